@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(lasyn VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+# LASYN_FUZZ builds only the core library and the libFuzzer targets, instrumented with
+# sanitizers; it needs clang. The ordinary build makes everything else.
+option(LASYN_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+
+if(LASYN_FUZZ)
+  set(LASYN_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefined)
+  add_compile_options(${LASYN_SANITIZE} -fsanitize=fuzzer-no-link)
+  add_link_options(${LASYN_SANITIZE})
+endif()
+
+enable_testing()
+add_subdirectory(src)
+if(NOT LASYN_FUZZ)
+  add_subdirectory(synth)
+  add_subdirectory(src/pipeline)
+  add_subdirectory(src/cli)
+endif()
+add_subdirectory(tests)

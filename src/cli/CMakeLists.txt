@@ -1,0 +1,5 @@
+find_package(CLI11 REQUIRED)
+file(GLOB LASYN_CLI_SOURCES CONFIGURE_DEPENDS *.cpp)
+add_executable(lasyn ${LASYN_CLI_SOURCES})
+target_link_libraries(lasyn PRIVATE lasyn_pipeline CLI11::CLI11)
+set_target_properties(lasyn PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,62 @@
+#include "core/files.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+
+#include "core/error.hpp"
+
+namespace lasyn {
+namespace fs = std::filesystem;
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path.string(), std::string("cannot open: ") + std::strerror(errno));
+  std::string content;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw Error(path.string(), "cannot determine the file size");
+  content.resize(static_cast<std::size_t>(size));
+  in.seekg(0);
+  in.read(content.data(), size);
+  if (!in) throw Error(path.string(), "read failed");
+  return content;
+}
+
+namespace {
+
+// Unique within the process and across processes writing the same directory.
+fs::path temporary_name(const fs::path& path) {
+  static std::atomic<unsigned> counter{0};
+  return path.parent_path() / (path.filename().string() + ".tmp-" + std::to_string(::getpid()) +
+                               "-" + std::to_string(counter++));
+}
+
+}  // namespace
+
+void write_atomically(const fs::path& path, const std::function<void(const fs::path&)>& write) {
+  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  const fs::path temporary = temporary_name(path);
+  try {
+    write(temporary);
+    fs::rename(temporary, path);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(temporary, ignored);
+    throw;
+  }
+}
+
+void write_file(const fs::path& path, const std::string& content) {
+  write_atomically(path, [&](const fs::path& temporary) {
+    std::ofstream out(temporary, std::ios::binary);
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    out.close();
+    if (!out) throw Error(path.string(), "write failed");
+  });
+}
+
+}  // namespace lasyn

@@ -1,0 +1,21 @@
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+
+namespace lasyn {
+
+// The whole content of a file; throws Error naming the file when it cannot be read.
+std::string read_file(const std::filesystem::path& path);
+
+// Writes `path` so that it is either absent/unchanged or complete: `write` fills a temporary
+// file next to it, which is renamed into place only when `write` returns. On an exception the
+// temporary file is removed and the exception propagates. Creates missing parent directories.
+void write_atomically(const std::filesystem::path& path,
+                      const std::function<void(const std::filesystem::path& temporary)>& write);
+
+// write_atomically for text or bytes already in memory.
+void write_file(const std::filesystem::path& path, const std::string& content);
+
+}  // namespace lasyn

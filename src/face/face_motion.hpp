@@ -1,0 +1,34 @@
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace lasyn {
+
+// The rigid pose of the head frame (see marker_set.hpp) in the world, as a BVH root carries it:
+// translation of the head-frame origin in cm, and Euler angles in degrees about the x (pitch),
+// y (yaw) and z (roll) axes, composed in the BVH channel order Zrotation Xrotation Yrotation:
+// R = Rz * Rx * Ry.
+struct HeadPose {
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rotation_deg = Eigen::Vector3d::Zero();  // (x, y, z) angles
+
+  Eigen::Matrix3d rotation() const;
+  Eigen::Vector3d to_world(const Eigen::Vector3d& head_point) const {
+    return rotation() * head_point + translation;
+  }
+};
+
+// Facial motion capture: per frame the head pose and the 33 markers in the head frame.
+struct FaceMotion {
+  double frame_rate = 100.0;      // frames per second
+  std::vector<HeadPose> head;     // one per frame
+  Eigen::MatrixXd markers;        // frames x 99, cm, head frame, marker_set() order
+
+  std::size_t frames() const { return head.size(); }
+  double duration() const { return static_cast<double>(frames()) / frame_rate; }
+};
+
+}  // namespace lasyn

@@ -14,6 +14,7 @@ endif()
 option(LASYN_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+add_compile_definitions(LASYN_VERSION="${PROJECT_VERSION}")
 
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

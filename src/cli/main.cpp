@@ -1,17 +1,21 @@
+// The lasyn command line: one subcommand per pipeline stage.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <exception>
 
-#include "core/error.hpp"
+#include "cli/corpus_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"lasyn: HMM-based audio-visual laughter synthesis"};
-  app.set_version_flag("--version", "lasyn 0.1.0");
+  app.set_version_flag("--version", "lasyn " LASYN_VERSION);
   app.require_subcommand(1);
+  lasyn::add_corpus_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
-  } catch (const lasyn::Error& e) {
+  } catch (const std::exception& e) {
+    // lasyn::Error already says where; other exceptions (filesystem, memory) say what.
     std::fprintf(stderr, "lasyn: error: %s\n", e.what());
     return 1;
   }

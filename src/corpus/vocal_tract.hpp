@@ -1,0 +1,51 @@
+#pragma once
+
+#include <array>
+
+#include "corpus/laugh_plan.hpp"
+#include "corpus/resonator.hpp"
+
+namespace lasyn {
+
+// The resonances of one vocal-tract configuration of a male speaker: five oral formants plus
+// the nasal pole-zero pair of Klatt (1980). When the nasal zero sits on the nasal pole they
+// cancel (an oral sound); pulling the zero up makes the antiresonance of a nasal.
+struct TractShape {
+  static constexpr int kFormants = 5;
+  std::array<double, kFormants> frequency{};  // Hz
+  std::array<double, kFormants> bandwidth{};  // Hz
+  double nasal_zero = 0;                      // Hz
+};
+
+// The shape of a voiced phone (a vowel or m). Vowel formants F1-F3 are Peterson & Barney's
+// (1952) averages for men; see vocal_tract.cpp for the choices made for the other phones.
+TractShape tract_shape(Phone voiced_phone);
+
+// The same tract with the glottis held open, as for /h/: the subglottal coupling damps F1.
+TractShape aspirated(TractShape shape);
+
+// A cascade of resonators whose formants glide towards a target with a short time constant,
+// so that phone boundaries sound like articulation, not like a switch.
+class VocalTract {
+ public:
+  VocalTract(double sample_rate, const TractShape& initial);
+
+  // Moves the formants `seconds` of the way towards `target` (exponentially, in log
+  // frequency) and retunes the resonators; call it every millisecond or so between samples.
+  void glide(const TractShape& target, double seconds);
+
+  double process(double x);
+
+  const TractShape& shape() const { return shape_; }
+
+ private:
+  void retune();
+
+  double sample_rate_;
+  TractShape shape_;
+  std::array<Resonator, TractShape::kFormants> formants_;
+  Resonator nasal_pole_;
+  Antiresonator nasal_zero_;
+};
+
+}  // namespace lasyn

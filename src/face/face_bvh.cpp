@@ -1,0 +1,152 @@
+#include "face/face_bvh.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/error.hpp"
+#include "face/marker_set.hpp"
+
+namespace lasyn {
+namespace {
+
+using C = BvhChannel;
+constexpr double kDegrees = 180.0 / std::numbers::pi;
+
+int axis_of(C channel) {
+  switch (channel) {
+    case C::Xposition: case C::Xrotation: return 0;
+    case C::Yposition: case C::Yrotation: return 1;
+    case C::Zposition: case C::Zrotation: return 2;
+  }
+  return 0;
+}
+
+bool is_rotation(C channel) {
+  return channel == C::Xrotation || channel == C::Yrotation || channel == C::Zrotation;
+}
+
+bool has_all_positions(const BvhJoint& joint) {
+  int mask = 0;
+  for (C c : joint.channels) {
+    if (!is_rotation(c)) mask |= 1 << axis_of(c);
+  }
+  return mask == 7;
+}
+
+// The head pose of one frame from the root's channels, whatever their order.
+HeadPose root_pose(const BvhJoint& root, std::span<const double> frame, bool zxy_order) {
+  HeadPose pose;
+  pose.translation = root.offset;
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  for (std::size_t k = 0; k < root.channels.size(); ++k) {
+    const C c = root.channels[k];
+    const double value = frame[root.first_channel + k];
+    if (!is_rotation(c)) {
+      pose.translation[axis_of(c)] = value;
+    } else if (zxy_order) {
+      pose.rotation_deg[axis_of(c)] = value;
+    } else {
+      rotation *= Eigen::AngleAxisd(value / kDegrees, Eigen::Vector3d::Unit(axis_of(c))).toRotationMatrix();
+    }
+  }
+  if (!zxy_order) pose.rotation_deg = zxy_euler_degrees(rotation);
+  return pose;
+}
+
+bool is_zxy(const BvhJoint& root) {
+  std::vector<C> rotations;
+  std::copy_if(root.channels.begin(), root.channels.end(), std::back_inserter(rotations), is_rotation);
+  return rotations == std::vector<C>{C::Zrotation, C::Xrotation, C::Yrotation};
+}
+
+}  // namespace
+
+Eigen::Vector3d zxy_euler_degrees(const Eigen::Matrix3d& r) {
+  // R = Rz(c) Rx(a) Ry(b) has R(2,1) = sin a, R(2,0) = -cos a sin b, R(2,2) = cos a cos b,
+  // R(0,1) = -sin c cos a and R(1,1) = cos c cos a.
+  const double a = std::asin(std::clamp(r(2, 1), -1.0, 1.0));
+  const double b = std::atan2(-r(2, 0), r(2, 2));
+  const double c = std::atan2(-r(0, 1), r(1, 1));
+  return Eigen::Vector3d(a, b, c) * kDegrees;
+}
+
+Bvh face_motion_to_bvh(const FaceMotion& motion) {
+  Bvh bvh;
+  bvh.frame_time = 1.0 / motion.frame_rate;
+  bvh.frame_count = motion.frames();
+  BvhJoint root;
+  root.name = std::string(kHeadJointName);
+  root.channels = {C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Xrotation, C::Yrotation};
+  if (!motion.head.empty()) root.offset = motion.head.front().translation;
+  bvh.joints.push_back(root);
+  std::size_t column = root.channels.size();
+  for (const MarkerInfo& m : marker_set()) {
+    BvhJoint joint;
+    joint.name = std::string(m.name);
+    joint.parent = 0;
+    joint.offset = Eigen::Vector3d(m.x, m.y, m.z);
+    joint.channels = {C::Xposition, C::Yposition, C::Zposition};
+    joint.end_site = Eigen::Vector3d::Zero();
+    joint.first_channel = column;
+    column += 3;
+    bvh.joints.push_back(joint);
+  }
+  bvh.motion.reserve(bvh.frame_count * column);
+  for (std::size_t f = 0; f < motion.frames(); ++f) {
+    const HeadPose& pose = motion.head[f];
+    const Eigen::Vector3d& t = pose.translation;
+    const Eigen::Vector3d& r = pose.rotation_deg;
+    bvh.motion.insert(bvh.motion.end(), {t.x(), t.y(), t.z(), r.z(), r.x(), r.y()});
+    for (int k = 0; k < 3 * kMarkerCount; ++k) bvh.motion.push_back(motion.markers(f, k));
+  }
+  return bvh;
+}
+
+FaceMotion face_motion_from_bvh(const Bvh& bvh, const std::string& file) {
+  if (bvh.joints.empty()) throw Error(file, "no joints");
+  const BvhJoint& root = bvh.joints.front();
+  const std::size_t rotations = std::count_if(root.channels.begin(), root.channels.end(), is_rotation);
+  if (!has_all_positions(root) || rotations != 3) {
+    throw Error(file, "root joint \"" + root.name + "\" must carry the head pose in 6 channels (3 positions, 3 rotations)");
+  }
+  std::vector<const BvhJoint*> markers;
+  for (const MarkerInfo& m : marker_set()) {
+    const std::optional<int> index = bvh.find_joint(m.name);
+    if (!index) throw Error(file, "marker joint \"" + std::string(m.name) + "\" is missing");
+    const BvhJoint& joint = bvh.joints[*index];
+    if (joint.parent != 0 || !has_all_positions(joint)) {
+      throw Error(file, "marker joint \"" + joint.name + "\" must be a child of the root with Xposition Yposition Zposition channels");
+    }
+    markers.push_back(&joint);
+  }
+
+  FaceMotion motion;
+  motion.frame_rate = 1.0 / bvh.frame_time;
+  motion.head.reserve(bvh.frame_count);
+  motion.markers.resize(static_cast<Eigen::Index>(bvh.frame_count), 3 * kMarkerCount);
+  const bool zxy = is_zxy(root);
+  for (std::size_t f = 0; f < bvh.frame_count; ++f) {
+    const std::span<const double> frame = bvh.frame(f);
+    motion.head.push_back(root_pose(root, frame, zxy));
+    for (int i = 0; i < kMarkerCount; ++i) {
+      const BvhJoint& joint = *markers[i];
+      for (std::size_t k = 0; k < joint.channels.size(); ++k) {
+        if (is_rotation(joint.channels[k])) continue;
+        motion.markers(static_cast<Eigen::Index>(f), 3 * i + axis_of(joint.channels[k])) =
+            frame[joint.first_channel + k];
+      }
+    }
+  }
+  return motion;
+}
+
+FaceMotion read_face_motion(const std::filesystem::path& path) {
+  return face_motion_from_bvh(read_bvh(path), path.string());
+}
+
+void write_face_motion(const std::filesystem::path& path, const FaceMotion& motion) {
+  write_bvh(path, face_motion_to_bvh(motion));
+}
+
+}  // namespace lasyn

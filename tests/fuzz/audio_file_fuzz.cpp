@@ -1,0 +1,26 @@
+// Audio: parse_audio on arbitrary bytes either throws lasyn::Error or returns mono samples
+// that are all finite, with a report that agrees.
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <string_view>
+
+#include "core/error.hpp"
+#include "formats/audio_file.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+  lasyn::AudioReadReport report;
+  lasyn::Audio audio;
+  try {
+    audio = lasyn::parse_audio(bytes, "fuzz.wav", std::nullopt, &report);
+  } catch (const lasyn::Error&) {
+    return 0;
+  }
+  if (audio.samples.empty() || !(audio.sample_rate > 0) || report.channels < 1) std::abort();
+  if (report.mixed_down != (report.channels > 1) || report.format.empty()) std::abort();
+  for (const float sample : audio.samples) {
+    if (!std::isfinite(sample)) std::abort();
+  }
+  return 0;
+}

@@ -15,12 +15,13 @@ struct F0Options {
   // round(i * frame_period * rate), the way SPTK's `frame` (and so HTS's feature extraction)
   // places its frames.
   double frame_period = 0.005;
-  // A frame taken alone is voiced when its highest normalised cross-correlation peak exceeds
-  // this; the tracker then trades that evidence against the cost of switching voicing on and
-  // off, so isolated frames above it in noise stay unvoiced and weak frames inside a syllable
-  // stay voiced. 0.45 sits between the correlation of white noise over the 7.5 ms window
-  // (peaks around 0.3) and that of breathy laughter vowels (0.6 and up). Must be in (0, 1).
-  double voicing_threshold = 0.45;
+  // A frame taken alone is voiced when its highest normalised cross-correlation (NCCF) peak
+  // exceeds this; the tracker then trades that evidence against the cost of switching voicing
+  // on and off, so isolated frames above it in noise stay unvoiced and weaker frames inside a
+  // syllable stay voiced. 0.5 lies above white noise over the 7.5 ms window (its highest peak
+  // in a frame is 0.2-0.36) and below breathy vowels (0.7-0.8 with noise 4 dB under them);
+  // on espeak-ng speech it balances agreement with SPTK's RAPT and SWIPE'. Must be in (0, 1).
+  double voicing_threshold = 0.5;
 };
 
 // A RAPT-like F0 estimator (Talkin 1995): normalised cross-correlation (NCCF) candidates,

@@ -23,7 +23,15 @@ Progress::Progress(std::string label, std::size_t total)
       start_(std::chrono::steady_clock::now()),
       last_draw_(start_) {}
 
-Progress::~Progress() { draw(done_.load(), true); }
+// An unfinished loop (an error is on its way to the user) leaves no summary line behind, only
+// the end of the bar's line on a terminal.
+Progress::~Progress() {
+  if (done_.load() >= total_) {
+    draw(done_.load(), true);
+  } else if (terminal_) {
+    std::fputc('\n', stderr);
+  }
+}
 
 void Progress::advance(std::size_t steps) {
   const std::size_t done = done_.fetch_add(steps) + steps;

@@ -1,53 +1,55 @@
 #include "corpus/action_curves.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <functional>
 #include <limits>
 
 namespace lasyn {
 namespace {
 
-using ClassLevel = std::function<double(VisualClass)>;
-using BoundaryRamp = std::function<double(VisualClass, VisualClass)>;
+// The durations of the transitions at each of the plan's visual boundaries: the jaw's take
+// 0.1-0.25 s, the smile's 0.3-0.6 s where the face leaves or regains neutral and the jaw's pace
+// otherwise. Where a laugh bursts straight out of a neutral face (N-L), the slower smile keeps
+// the frames just past the boundary nearer the laughing face than a closed-mouth smile.
+struct BoundaryRamps {
+  std::vector<double> jaw, smile;
+};
 
-// The plan's visual segments as a ramped curve: `level` per class, `ramp` per boundary.
+BoundaryRamps draw_ramps(const LaughPlan& plan, Rng& rng) {
+  BoundaryRamps ramps;
+  for (std::size_t k = 1; k < plan.visual.size(); ++k) {
+    const VisualClass a = plan.visual[k - 1].visual_class, b = plan.visual[k].visual_class;
+    const double jaw = rng.uniform(0.1, 0.25), slow = rng.uniform(0.3, 0.6);
+    ramps.jaw.push_back(jaw);
+    ramps.smile.push_back(a == VisualClass::N || b == VisualClass::N ? slow : jaw);
+  }
+  return ramps;
+}
+
+// The plan's visual segments as a ramped curve with a level per class (indexed N, B, L).
 std::vector<double> class_curve(const LaughPlan& plan, const FrameGrid& grid,
-                                const ClassLevel& level, const BoundaryRamp& ramp) {
+                                const std::array<double, 3>& level,
+                                const std::vector<double>& ramps) {
   std::vector<LevelSpan> spans;
-  std::vector<double> ramps;
-  for (std::size_t k = 0; k < plan.visual.size(); ++k) {
-    const VisualSegment& segment = plan.visual[k];
-    spans.push_back({segment.start, segment.end, level(segment.visual_class)});
-    if (k > 0) ramps.push_back(ramp(plan.visual[k - 1].visual_class, segment.visual_class));
+  for (const VisualSegment& segment : plan.visual) {
+    spans.push_back({segment.start, segment.end, level[static_cast<int>(segment.visual_class)]});
   }
   return ramped_levels(grid, spans, ramps);
 }
 
-// The smile rises across N-B over 0.3-0.6 s; it strengthens a little in audible laughter, at the
-// pace of the jaw. It wavers slowly while it holds.
-std::vector<double> smile_curve(const LaughPlan& plan, const FrameGrid& grid, Rng& rng) {
-  const double held = plan.smile;
-  const double laughing = held * rng.uniform(1.05, 1.15);
-  std::vector<double> smile = class_curve(
-      plan, grid,
-      [&](VisualClass c) {
-        return c == VisualClass::N ? 0.0 : c == VisualClass::B ? held : laughing;
-      },
-      [&](VisualClass a, VisualClass b) {
-        const bool from_neutral = a == VisualClass::N || b == VisualClass::N;
-        return from_neutral ? rng.uniform(0.3, 0.6) : rng.uniform(0.1, 0.25);
-      });
+// The smile holds through B and L and strengthens in audible laughter; it wavers slowly while
+// it holds. The plan's smile intensity maps to [0.4, 1] of the full smile: a weak smile moves the
+// face less, but never so little that it could pass for a neutral face, which would blur the N-B
+// boundary for the classifier of the prepare stage.
+std::vector<double> smile_curve(const LaughPlan& plan, const FrameGrid& grid,
+                                const std::vector<double>& ramps, Rng& rng) {
+  const double held = 0.4 + 0.6 * plan.smile;
+  const double laughing = held * rng.uniform(1.1, 1.25);
+  std::vector<double> smile = class_curve(plan, grid, {0.0, held, laughing}, ramps);
   const std::vector<double> waver = random_drift(grid, 0.8, 0.04, rng);
   for (int i = 0; i < grid.frames; ++i) smile[i] *= 1 + waver[i];
   return smile;
-}
-
-// 1 through the audible-laugh segments, 0 elsewhere, with 0.1-0.25 s ramps.
-std::vector<double> laugh_gate(const LaughPlan& plan, const FrameGrid& grid, Rng& rng) {
-  return class_curve(
-      plan, grid, [](VisualClass c) { return c == VisualClass::L ? 1.0 : 0.0; },
-      [&](VisualClass, VisualClass) { return rng.uniform(0.1, 0.25); });
 }
 
 double nucleus_centre(const PlannedSyllable& s) {
@@ -163,11 +165,13 @@ ActionLevels ActionCurves::at(int frame) const {
 }
 
 ActionCurves plan_action_curves(const LaughPlan& plan, const FrameGrid& grid, Rng& rng) {
-  Rng smile_rng = rng.fork(1), gate_rng = rng.fork(2), squeeze_rng = rng.fork(3),
+  Rng ramp_rng = rng.fork(1), smile_rng = rng.fork(2), squeeze_rng = rng.fork(3),
       raise_rng = rng.fork(4), blink_rng = rng.fork(5), jaw_rng = rng.fork(6);
-  const std::vector<double> gate = laugh_gate(plan, grid, gate_rng);
+  const BoundaryRamps ramps = draw_ramps(plan, ramp_rng);
+  // 1 through the audible-laugh segments, 0 elsewhere.
+  const std::vector<double> gate = class_curve(plan, grid, {0.0, 0.0, 1.0}, ramps.jaw);
   ActionCurves curves;
-  curves.smile = smile_curve(plan, grid, smile_rng);
+  curves.smile = smile_curve(plan, grid, ramps.smile, smile_rng);
   curves.squeeze = squeeze_curve(plan, grid, gate, squeeze_rng);
   curves.brow_raise = brow_raise_curve(plan, grid, raise_rng);
   curves.blink = blink_curve(plan, grid, blink_rng);

@@ -32,15 +32,17 @@ void validate(const DemoCorpusOptions& options) {
   }
   if (std::find(kSupportedRates.begin(), kSupportedRates.end(), options.audio_rate) ==
       kSupportedRates.end()) {
-    throw Error(fmt::format("lasyn corpus: unsupported audio rate {} Hz (use 16000, 22050, 32000, 44100 or 48000)",
-                            options.audio_rate));
+    throw Error(fmt::format(
+        "lasyn corpus: unsupported audio rate {} Hz (use 16000, 22050, 32000, 44100 or 48000)",
+        options.audio_rate));
   }
 }
 
 template <typename Segments, typename Name>
 std::vector<Label> labels_of(const Segments& segments, Name name) {
   std::vector<Label> labels;
-  for (const auto& s : segments) labels.push_back({to_htk_units(s.start), to_htk_units(s.end), name(s), {}});
+  for (const auto& s : segments)
+    labels.push_back({to_htk_units(s.start), to_htk_units(s.end), name(s), {}});
   return labels;
 }
 
@@ -59,10 +61,13 @@ void write_utterance(const fs::path& dir, const std::string& name, const LaughPl
   audio.samples = synthesize_laugh_voice(plan, audio_rate, voice_rng);
   write_wav16(dir / "wav" / (name + ".wav"), audio);
   write_face_motion(dir / "bvh" / (name + ".bvh"), synthesize_laugh_face(plan, face_rng));
-  write_labels(dir / "lab" / (name + ".lab"),
-               labels_of(plan.phones, [](const PlannedPhone& p) { return std::string(phone_name(p.phone)); }));
+  write_labels(dir / "lab" / (name + ".lab"), labels_of(plan.phones, [](const PlannedPhone& p) {
+                 return std::string(phone_name(p.phone));
+               }));
   write_labels(dir / "truth" / "visual" / (name + ".lab"),
-               labels_of(plan.visual, [](const VisualSegment& s) { return std::string(class_name(s.visual_class)); }));
+               labels_of(plan.visual, [](const VisualSegment& s) {
+                 return std::string(class_name(s.visual_class));
+               }));
   if (!plan.syllables.empty()) {
     write_labels(dir / "truth" / "syllables" / (name + ".lab"),
                  labels_of(plan.syllables, [](const PlannedSyllable& s) {
@@ -72,7 +77,8 @@ void write_utterance(const fs::path& dir, const std::string& name, const LaughPl
   write_file(dir / "truth" / "f0" / (name + ".f0"), f0_truth(plan));
 }
 
-nlohmann::json truth_summary(const std::vector<std::string>& names, const std::vector<LaughPlan>& plans) {
+nlohmann::json truth_summary(const std::vector<std::string>& names,
+                             const std::vector<LaughPlan>& plans) {
   nlohmann::json list = nlohmann::json::array();
   for (std::size_t i = 0; i < plans.size(); ++i) {
     const LaughPlan& p = plans[i];
@@ -97,8 +103,7 @@ std::string demo_utterance_name(int index, int count) {
 CorpusManifest write_demo_corpus(const fs::path& dir, const DemoCorpusOptions& options) {
   validate(options);
   // Every utterance draws from generators forked from the seed by its index alone, so the
-  // corpus is the same whatever the thread count, and utterance k is the same in corpora of
-  // any size.
+  // corpus is the same whatever the thread count.
   const Rng root(options.seed);
   Rng kinds_rng = root.fork(0);
   const std::vector<UtteranceKind> kinds = plan_corpus_kinds(options.utterances, kinds_rng);
@@ -107,14 +112,18 @@ CorpusManifest write_demo_corpus(const fs::path& dir, const DemoCorpusOptions& o
   std::vector<LaughPlan> plans(count);
   {
     Progress progress("generating demo corpus", count);
-    parallel_for(count, [&](std::size_t i) {
-      const Rng utterance = root.fork(1 + i);
-      names[i] = demo_utterance_name(static_cast<int>(i), options.utterances);
-      Rng plan_rng = utterance.fork(0);
-      plans[i] = plan_laugh(names[i], kinds[i], plan_rng);
-      write_utterance(dir, names[i], plans[i], options.audio_rate, utterance.fork(1), utterance.fork(2));
-      progress.advance();
-    }, options.threads);
+    parallel_for(
+        count,
+        [&](std::size_t i) {
+          const Rng utterance = root.fork(1 + i);
+          names[i] = demo_utterance_name(static_cast<int>(i), options.utterances);
+          Rng plan_rng = utterance.fork(0);
+          plans[i] = plan_laugh(names[i], kinds[i], plan_rng);
+          write_utterance(dir, names[i], plans[i], options.audio_rate, utterance.fork(1),
+                          utterance.fork(2));
+          progress.advance();
+        },
+        options.threads);
   }
   write_file(dir / "truth" / "truth.json", truth_summary(names, plans).dump(2) + "\n");
 
@@ -124,7 +133,8 @@ CorpusManifest write_demo_corpus(const fs::path& dir, const DemoCorpusOptions& o
   manifest.audio_rate = options.audio_rate;
   for (const MarkerInfo& m : marker_set()) manifest.markers.emplace_back(m.name);
   for (const std::string& name : names) {
-    manifest.utterances.push_back({name, "bvh/" + name + ".bvh", "wav/" + name + ".wav", "lab/" + name + ".lab"});
+    manifest.utterances.push_back(
+        {name, "bvh/" + name + ".bvh", "wav/" + name + ".wav", "lab/" + name + ".lab"});
   }
   manifest.generator = {{"program", "lasyn corpus"},
                         {"version", LASYN_VERSION},

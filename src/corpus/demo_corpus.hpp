@@ -26,7 +26,8 @@ struct DemoCorpusOptions {
 // Writes the corpus into `dir` (created if needed) and returns its manifest; corpus.json is
 // written last, so a directory without it is an unfinished corpus. The same options give the
 // same bytes.
-CorpusManifest write_demo_corpus(const std::filesystem::path& dir, const DemoCorpusOptions& options);
+CorpusManifest write_demo_corpus(const std::filesystem::path& dir,
+                                 const DemoCorpusOptions& options);
 
 // File name of utterance `index` (0-based) in a corpus of `count`: laugh_001, laugh_002, ...
 std::string demo_utterance_name(int index, int count);

@@ -18,15 +18,13 @@ struct GlottalSettings {
   double shimmer_db = 0.6;
   // Corner of the one-pole low-pass that adds spectral tilt to the pulses.
   double tilt_hz = 2000;
-  // Standard deviation of the aspiration noise at 16 kHz relative to the pulse amplitude,
-  // chosen so that a vowel's harmonics-to-noise ratio lands near 11 dB.
-  double aspiration = 0.1;
   // Aspiration noise left while the glottis is closed, relative to its open-phase peak.
   double closed_aspiration = 0.3;
 };
 
 // One sample of the source: the pulse train and the turbulence at the glottis, kept apart so
-// that their ratio (the harmonics-to-noise ratio) can be measured.
+// that the synthesizer can set their ratio (the harmonics-to-noise ratio) phone by phone. The
+// aspiration has unit RMS at 16 kHz and the same power per hertz at other rates.
 struct GlottalSample {
   double voice = 0;
   double aspiration = 0;
@@ -64,5 +62,10 @@ class GlottalSource {
   double tilt_state_ = 0;
   std::int64_t cycles_ = 0;
 };
+
+// The amplitude of harmonic k (1, 2, ...) of GlottalSource's voice output for a steady f0, from
+// the Fourier series of the KLGLOTT88 pulse and the response of the tilt filter: the line
+// spectrum that the vocal tract then shapes, so that loudness can be set before synthesis.
+double pulse_harmonic(const GlottalSettings& settings, int k, double f0, double sample_rate);
 
 }  // namespace lasyn

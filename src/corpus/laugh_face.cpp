@@ -113,7 +113,9 @@ FaceMotion synthesize_laugh_face(const LaughPlan& plan, Rng& rng, const LaughFac
   for (int i = 0; i < grid.frames; ++i) {
     face = rest;
     apply_actions(actions, curves.at(i), face);
-    for (double& value : face) value += options.marker_noise_cm * noise_rng.normal();
+    if (options.marker_noise_cm > 0) {
+      for (double& value : face) value += options.marker_noise_cm * noise_rng.normal();
+    }
     motion.markers.row(i) = face.transpose();
   }
   return motion;

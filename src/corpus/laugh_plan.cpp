@@ -9,15 +9,24 @@ namespace lasyn {
 
 std::string_view phone_name(Phone phone) {
   switch (phone) {
-    case Phone::Sil: return "sil";
-    case Phone::H: return "h";
-    case Phone::A: return "a";
-    case Phone::E: return "e";
-    case Phone::I: return "i";
-    case Phone::O: return "o";
-    case Phone::Ax: return "ax";
-    case Phone::M: return "m";
-    case Phone::Hin: return "hin";
+    case Phone::Sil:
+      return "sil";
+    case Phone::H:
+      return "h";
+    case Phone::A:
+      return "a";
+    case Phone::E:
+      return "e";
+    case Phone::I:
+      return "i";
+    case Phone::O:
+      return "o";
+    case Phone::Ax:
+      return "ax";
+    case Phone::M:
+      return "m";
+    case Phone::Hin:
+      return "hin";
   }
   return "?";
 }
@@ -27,22 +36,30 @@ bool is_vowel(Phone phone) {
          phone == Phone::Ax;
 }
 
-bool is_voiced(Phone phone) { return is_vowel(phone) || phone == Phone::M; }
+bool is_voiced(Phone phone) {
+  return is_vowel(phone) || phone == Phone::M;
+}
 
 std::string_view kind_name(UtteranceKind kind) {
   switch (kind) {
-    case UtteranceKind::Full: return "full";
-    case UtteranceKind::SmileOnly: return "smile-only";
-    case UtteranceKind::NoNeutral: return "no-neutral";
+    case UtteranceKind::Full:
+      return "full";
+    case UtteranceKind::SmileOnly:
+      return "smile-only";
+    case UtteranceKind::NoNeutral:
+      return "no-neutral";
   }
   return "?";
 }
 
 std::string_view class_name(VisualClass c) {
   switch (c) {
-    case VisualClass::N: return "N";
-    case VisualClass::B: return "B";
-    case VisualClass::L: return "L";
+    case VisualClass::N:
+      return "N";
+    case VisualClass::B:
+      return "B";
+    case VisualClass::L:
+      return "L";
   }
   return "?";
 }
@@ -76,7 +93,9 @@ namespace {
 
 // Times of phones live on a 1 ms grid and visual boundaries on the 10 ms motion-frame grid,
 // so that labels, audio samples (16, 44.1 and 48 kHz) and motion frames line up exactly.
-double on_grid(double t, double step) { return std::round(t / step) * step; }
+double on_grid(double t, double step) {
+  return std::round(t / step) * step;
+}
 constexpr double kPhoneGrid = 0.001;
 constexpr double kFrameGrid = 0.01;
 
@@ -113,7 +132,8 @@ class PlanBuilder {
   void phone(Phone phone, double end, double level = 0, double f0_start = 0, double f0_end = 0,
              int syllable = -1) {
     const double start = plan_.phones.empty() ? 0.0 : plan_.phones.back().end;
-    plan_.phones.push_back({phone, start, on_grid(end, kPhoneGrid), f0_start, f0_end, level, syllable});
+    plan_.phones.push_back(
+        {phone, start, on_grid(end, kPhoneGrid), f0_start, f0_end, level, syllable});
   }
 
   // A bout of laughter starting at `t`; returns its end.
@@ -122,7 +142,8 @@ class PlanBuilder {
     b.start = on_grid(t, kPhoneGrid);
     b.rate = rng_.uniform(4.0, 6.0);
     b.first_syllable = static_cast<int>(plan_.syllables.size());
-    b.syllable_count = std::clamp(static_cast<int>(std::lround(rng_.lognormal_mean_cv(9.0, 0.45))), 2, 22);
+    b.syllable_count =
+        std::clamp(static_cast<int>(std::lround(rng_.lognormal_mean_cv(9.0, 0.45))), 2, 22);
     const double f0_first = std::clamp(rng_.normal(400, 55), 260.0, 520.0);
     const double f0_decay = rng_.uniform(0.55, 0.8);
     const double loud_first = rng_.uniform(0.75, 1.0);
@@ -132,13 +153,14 @@ class PlanBuilder {
     phone(Phone::Sil, b.start);
     for (int k = 0; k < b.syllable_count; ++k) {
       const double x = b.syllable_count > 1 ? static_cast<double>(k) / (b.syllable_count - 1) : 0.0;
-      const double f0 = std::max(170.0, f0_first * std::pow(f0_decay, x) * rng_.uniform(0.95, 1.05));
+      const double f0 =
+          std::max(170.0, f0_first * std::pow(f0_decay, x) * rng_.uniform(0.95, 1.05));
       const double intensity = loud_first * std::pow(loud_decay, x) * rng_.uniform(0.85, 1.0);
       // Syllables slow down towards the end of a bout and turn voiceless more often.
       const double period = rng_.uniform(0.85, 1.15) * (1.0 + 0.25 * x * x) / b.rate;
       const bool voiced = !rng_.chance(0.06 + 0.15 * x);
-      t = syllable(t, period, k == 0, voiced, voiced && rng_.chance(0.06) ? Phone::M : vowel,
-                   f0, intensity, index);
+      t = syllable(t, period, k == 0, voiced, voiced && rng_.chance(0.06) ? Phone::M : vowel, f0,
+                   intensity, index);
     }
     b.end = plan_.phones.back().end;
     if (rng_.chance(0.8)) {
@@ -174,7 +196,8 @@ class PlanBuilder {
       s.end = s.nucleus_end = on_grid(t + std::max(period, onset + 0.06), kPhoneGrid);
       phone(Phone::H, s.nucleus_start, 0.35 * intensity, 0, 0, index);
       const double level = nucleus == Phone::M ? 0.5 * intensity : intensity;
-      phone(nucleus, s.end, level, f0 * rng_.uniform(1.0, 1.08), f0 * rng_.uniform(0.85, 0.95), index);
+      phone(nucleus, s.end, level, f0 * rng_.uniform(1.0, 1.08), f0 * rng_.uniform(0.85, 0.95),
+            index);
     }
     plan_.syllables.push_back(s);
     return s.end;
@@ -215,7 +238,8 @@ LaughPlan plan_laugh(std::string name, UtteranceKind kind, Rng& rng) {
   if (kind == UtteranceKind::SmileOnly) {
     plan.smile = rng.uniform(0.4, 0.9);
     builder.visual(VisualClass::N, rng.uniform(1.0, 2.5));
-    builder.visual(VisualClass::B, plan.visual.back().end + std::clamp(rng.lognormal_mean_cv(7.0, 0.4), 2.0, 15.0));
+    builder.visual(VisualClass::B,
+                   plan.visual.back().end + std::clamp(rng.lognormal_mean_cv(7.0, 0.4), 2.0, 15.0));
     builder.visual(VisualClass::N, plan.visual.back().end + rng.uniform(1.0, 2.5));
   } else {
     plan.smile = rng.uniform(0.6, 1.0);

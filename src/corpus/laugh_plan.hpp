@@ -39,13 +39,14 @@ struct PlannedPhone {
   Phone phone = Phone::Sil;
   double start = 0, end = 0;        // seconds, on a 1 ms grid
   double f0_start = 0, f0_end = 0;  // Hz, voiced phones only; the contour is exponential between
-  double level = 0;                 // peak amplitude relative to the loudest possible syllable, (0, 1]
-  int syllable = -1;                // index into LaughPlan::syllables; -1 for sil and hin
+  double level = 0;   // peak amplitude relative to the loudest possible syllable, (0, 1]
+  int syllable = -1;  // index into LaughPlan::syllables; -1 for sil and hin
 };
 
 struct PlannedSyllable {
-  double start = 0, end = 0;                  // onset /h/ plus nucleus
-  double nucleus_start = 0, nucleus_end = 0;  // the vowel or nasal; for a voiceless syllable, its /h/
+  double start = 0, end = 0;  // onset /h/ plus nucleus
+  double nucleus_start = 0,
+         nucleus_end = 0;  // the vowel or nasal; for a voiceless syllable, its /h/
   bool voiced = true;
   Phone nucleus = Phone::A;
   double intensity = 0;  // (0, 1]: loudness and jaw opening; decays across a bout

@@ -25,10 +25,18 @@ constexpr double kBlockSeconds = 0.001;
 constexpr double kRingSeconds = 0.1;
 // Noise levels are set at 16 kHz and keep their power per hertz at other rates.
 constexpr double kReferenceRate = 16000;
-// Level 1 makes a peak of about -3 dBFS for a voiced /a/ and for an /h/; measured on the
-// synthesizer itself, since the peak depends on formants, F0 and the pulse shape.
-constexpr double kVoiceGain = 0.235;
-constexpr double kBreathGain = 0.107;
+// A phone of level 1 has this RMS at the peak of its envelope (pulses and noise have crest
+// factors of about 3 and 4, so both peak near -3 dBFS). Levels are made independent of the
+// tract and of F0, which the plan has already accounted for.
+constexpr double kVoiceRms = 0.22;
+constexpr double kBreathRms = 0.16;
+// Harmonics-to-noise ratio of the voiced nuclei, before jitter and shimmer lower it further:
+// breathy, as laughter vowels are. A hummed /m/ is less so: its air leaves through the nose,
+// and aspiration concentrated in the narrow murmur resonance would sound (and track) like a
+// second, lower pitch when F0 lies above that resonance.
+constexpr double kVowelHnrDb = 12, kNasalHnrDb = 24;
+// Loudness is computed over the band that every supported rate covers.
+constexpr double kLoudnessBand = 8000;
 // Peaks beyond the knee are compressed smoothly towards kCeiling instead of clipping.
 constexpr double kKnee = 0.79, kCeiling = 0.99;
 
@@ -44,6 +52,8 @@ struct PhoneSound {
   double start = 0, duration = 0;  // seconds
   std::size_t begin = 0, end = 0;  // samples
   double level = 0;
+  double loudness = 0;    // the source gain that gives level 1 its RMS
+  double aspiration = 0;  // for a voiced phone, the gain of its aspiration relative to it
 };
 
 std::string plan_label(const LaughPlan& plan) {
@@ -52,6 +62,30 @@ std::string plan_label(const LaughPlan& plan) {
 
 std::string phone_label(const LaughPlan& plan, std::size_t i) {
   return "phone " + std::to_string(i) + " (" + std::string(phone_name(plan.phones[i].phone)) + ")";
+}
+
+// The gain that gives voiced pulses at `f0` unit RMS through `shape`: the harmonics' power.
+double voice_loudness(const TractShape& shape, double f0, double sample_rate) {
+  const GlottalSettings source;
+  double power = 0;
+  for (int k = 1; k * f0 < kLoudnessBand; ++k) {
+    const double amplitude =
+        pulse_harmonic(source, k, f0, sample_rate) * tract_gain(shape, k * f0, sample_rate);
+    power += amplitude * amplitude / 2;
+  }
+  return 1 / std::sqrt(power);
+}
+
+// The gain that gives white noise of unit RMS at 16 kHz (and the same power per hertz at other
+// rates) unit RMS through `shape`: its power is the tract's mean squared gain over the band.
+double noise_loudness(const TractShape& shape, double sample_rate) {
+  constexpr double kStep = 10;  // Hz, finer than the narrowest formant bandwidth
+  double sum = 0;
+  int count = 0;
+  for (double f = kStep / 2; f < kLoudnessBand; f += kStep, ++count) {
+    sum += std::pow(tract_gain(shape, f, sample_rate), 2);
+  }
+  return 1 / std::sqrt(sum / count);
 }
 
 bool finite_in(double x, double low, double high) {
@@ -130,8 +164,13 @@ std::vector<PhoneSound> score(const LaughPlan& plan, double sample_rate, std::si
       s.envelope = nucleus_envelope;
       s.tract = tract_shape(p.phone);
       s.has_tract = true;
+      const double voice = voice_loudness(s.tract, std::sqrt(p.f0_start * p.f0_end), sample_rate);
+      s.loudness = kVoiceRms * voice;
+      const double hnr = p.phone == Phone::M ? kNasalHnrDb : kVowelHnrDb;
+      s.aspiration = std::pow(10.0, -hnr / 20) * noise_loudness(s.tract, sample_rate) / voice;
     } else if (p.phone == Phone::H) {
       sound_h(plan, i, s);
+      s.loudness = kBreathRms * noise_loudness(s.tract, sample_rate);
     } else if (p.phone == Phone::Hin) {
       s.source = Source::Inhale;
     }
@@ -145,26 +184,30 @@ std::vector<PhoneSound> score(const LaughPlan& plan, double sample_rate, std::si
   return sounds;
 }
 
+// Per sample, the gains of the glottal pulses, of the glottal aspiration and of /h/ breath.
 struct GainTracks {
-  std::vector<float> voice, breath;
+  std::vector<float> voice, aspiration, breath;
 };
 
 GainTracks gain_tracks(const std::vector<PhoneSound>& sounds, double sample_rate,
                        std::size_t samples) {
-  GainTracks g{std::vector<float>(samples), std::vector<float>(samples)};
+  GainTracks g{std::vector<float>(samples), std::vector<float>(samples),
+               std::vector<float>(samples)};
   const auto time_of = [&](std::size_t i) { return static_cast<double>(i) / sample_rate; };
   for (const PhoneSound& s : sounds) {
     if (s.source != Source::Voice && s.source != Source::Breath) continue;
     std::vector<float>& track = s.source == Source::Voice ? g.voice : g.breath;
     for (std::size_t i = s.begin; i < s.end; ++i) {
-      track[i] += static_cast<float>(s.level * s.envelope(time_of(i) - s.start, s.duration));
+      const double gain = s.level * s.loudness * s.envelope(time_of(i) - s.start, s.duration);
+      track[i] += static_cast<float>(gain);
+      if (s.source == Source::Voice) g.aspiration[i] += static_cast<float>(gain * s.aspiration);
     }
     if (!s.tail) continue;
     const double end = s.start + s.duration;
     const std::size_t tail_end = std::min(
         samples, s.end + static_cast<std::size_t>(std::ceil(kOnsetTailSeconds * sample_rate)));
     for (std::size_t i = s.end; i < tail_end; ++i) {
-      track[i] += static_cast<float>(s.level * onset_tail(time_of(i) - end));
+      track[i] += static_cast<float>(s.level * s.loudness * onset_tail(time_of(i) - end));
     }
   }
   return g;
@@ -183,7 +226,7 @@ bool block_is_silent(const GainTracks& gains, std::size_t begin, std::size_t end
 std::vector<double> exhalations(const LaughPlan& plan, const std::vector<PhoneSound>& sounds,
                                 double sample_rate, std::size_t samples, Rng& rng) {
   const GainTracks gains = gain_tracks(sounds, sample_rate, samples);
-  const double noise_scale = kBreathGain * std::sqrt(sample_rate / kReferenceRate);
+  const double noise_scale = std::sqrt(sample_rate / kReferenceRate);
   const auto block =
       static_cast<std::size_t>(std::max(1.0, std::round(kBlockSeconds * sample_rate)));
   const double block_seconds = static_cast<double>(block) / sample_rate;
@@ -206,7 +249,7 @@ std::vector<double> exhalations(const LaughPlan& plan, const std::vector<PhoneSo
         const double f0 = plan.f0_at(static_cast<double>(i) / sample_rate);
         if (f0 > 0) {
           const GlottalSample g = glottis.next(f0, rng);
-          x += gains.voice[i] * kVoiceGain * (g.voice + g.aspiration);
+          x += gains.voice[i] * g.voice + gains.aspiration[i] * g.aspiration;
         }
       }
       if (gains.breath[i] > 0) x += gains.breath[i] * noise_scale * rng.normal();

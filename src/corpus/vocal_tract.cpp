@@ -10,14 +10,32 @@ constexpr double kF4 = 3300, kF5 = 3750;
 // Laughter vowels are breathy, so the bandwidths are somewhat wider than Klatt's modal values.
 constexpr std::array<double, TractShape::kFormants> kVowelBandwidths{100, 120, 180, 250, 300};
 // Klatt's nasal pole; the nasal zero of an oral sound sits on it and cancels it.
-constexpr double kNasalPole = 270, kNasalPoleBandwidth = 100;
-// The antiformant of /m/ lies between 750 and 1250 Hz (Fujimura 1962).
-constexpr double kNasalZeroOfM = 1000;
+constexpr Resonance kNasalPole{270, 100};
 // How fast formants follow their targets: articulatory movements take tens of milliseconds.
 constexpr double kGlideTimeConstant = 0.010;
 
 TractShape vowel(double f1, double f2, double f3) {
-  return {{f1, f2, f3, kF4, kF5}, kVowelBandwidths, kNasalPole};
+  const std::array<double, TractShape::kFormants> f{f1, f2, f3, kF4, kF5};
+  TractShape shape;
+  for (int k = 0; k < TractShape::kFormants; ++k) shape.formants[k] = {f[k], kVowelBandwidths[k]};
+  shape.nasal_pole = shape.nasal_zero = kNasalPole;
+  return shape;
+}
+
+// The murmur of a closed-mouth /m/: the nasal resonance and a low first formant, both wide
+// (the nasal cavity is lossy), weak higher formants, and the antiformant between 750 and
+// 1250 Hz (Fujimura 1962).
+#ifndef M_F1
+#define M_F1 300
+#define M_B1 200
+#define M_NB 100
+#endif
+TractShape nasal_murmur() {
+  TractShape shape;
+  shape.formants = {{{M_F1, M_B1}, {1100, 300}, {2200, 300}, {kF4, 300}, {kF5, 350}}};
+  shape.nasal_pole = {270, M_NB};
+  shape.nasal_zero = {1000, 200};
+  return shape;
 }
 
 }  // namespace
@@ -35,19 +53,29 @@ TractShape tract_shape(Phone voiced_phone) {
     // Peterson & Barney have no schwa; these are the resonances of a uniform 17.5 cm tube.
     case Phone::Ax:
       return vowel(500, 1500, 2500);
-    // The murmur of a closed-mouth /m/: a low, narrow first resonance, weak and wide higher
-    // ones, and the nasal antiresonance.
     case Phone::M:
-      return {{250, 1100, 2200, kF4, kF5}, {60, 300, 300, 300, 350}, kNasalZeroOfM};
+      return nasal_murmur();
     default:
       return vowel(500, 1500, 2500);
   }
 }
 
 TractShape aspirated(TractShape shape) {
-  shape.bandwidth[0] *= 3;
-  shape.bandwidth[1] *= 1.5;
+  shape.formants[0].bandwidth *= 3;
+  shape.formants[1].bandwidth *= 1.5;
   return shape;
+}
+
+double tract_gain(const TractShape& shape, double frequency, double sample_rate) {
+  const auto resonator = [&](const Resonance& r) {
+    return Resonator(r.frequency, r.bandwidth, sample_rate).gain_at(frequency, sample_rate);
+  };
+  const Resonance& zero = shape.nasal_zero;
+  double gain = resonator(shape.nasal_pole) *
+                Antiresonator(zero.frequency, zero.bandwidth, sample_rate)
+                    .gain_at(frequency, sample_rate);
+  for (const Resonance& formant : shape.formants) gain *= resonator(formant);
+  return gain;
 }
 
 VocalTract::VocalTract(double sample_rate, const TractShape& initial)
@@ -57,11 +85,12 @@ VocalTract::VocalTract(double sample_rate, const TractShape& initial)
 
 void VocalTract::glide(const TractShape& target, double seconds) {
   const double step = 1 - std::exp(-seconds / kGlideTimeConstant);
-  const auto toward = [step](double& value, double goal) { value *= std::pow(goal / value, step); };
-  for (int k = 0; k < TractShape::kFormants; ++k) {
-    toward(shape_.frequency[k], target.frequency[k]);
-    toward(shape_.bandwidth[k], target.bandwidth[k]);
-  }
+  const auto toward = [step](Resonance& r, const Resonance& goal) {
+    r.frequency *= std::pow(goal.frequency / r.frequency, step);
+    r.bandwidth *= std::pow(goal.bandwidth / r.bandwidth, step);
+  };
+  for (int k = 0; k < TractShape::kFormants; ++k) toward(shape_.formants[k], target.formants[k]);
+  toward(shape_.nasal_pole, target.nasal_pole);
   toward(shape_.nasal_zero, target.nasal_zero);
   retune();
 }
@@ -74,10 +103,10 @@ double VocalTract::process(double x) {
 
 void VocalTract::retune() {
   for (int k = 0; k < TractShape::kFormants; ++k) {
-    formants_[k].tune(shape_.frequency[k], shape_.bandwidth[k], sample_rate_);
+    formants_[k].tune(shape_.formants[k].frequency, shape_.formants[k].bandwidth, sample_rate_);
   }
-  nasal_pole_.tune(kNasalPole, kNasalPoleBandwidth, sample_rate_);
-  nasal_zero_.tune(shape_.nasal_zero, kNasalPoleBandwidth, sample_rate_);
+  nasal_pole_.tune(shape_.nasal_pole.frequency, shape_.nasal_pole.bandwidth, sample_rate_);
+  nasal_zero_.tune(shape_.nasal_zero.frequency, shape_.nasal_zero.bandwidth, sample_rate_);
 }
 
 }  // namespace lasyn

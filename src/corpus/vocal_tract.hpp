@@ -7,14 +7,17 @@
 
 namespace lasyn {
 
+struct Resonance {
+  double frequency = 0, bandwidth = 0;  // Hz
+};
+
 // The resonances of one vocal-tract configuration of a male speaker: five oral formants plus
 // the nasal pole-zero pair of Klatt (1980). When the nasal zero sits on the nasal pole they
 // cancel (an oral sound); pulling the zero up makes the antiresonance of a nasal.
 struct TractShape {
   static constexpr int kFormants = 5;
-  std::array<double, kFormants> frequency{};  // Hz
-  std::array<double, kFormants> bandwidth{};  // Hz
-  double nasal_zero = 0;                      // Hz
+  std::array<Resonance, kFormants> formants{};
+  Resonance nasal_pole, nasal_zero;
 };
 
 // The shape of a voiced phone (a vowel or m). Vowel formants F1-F3 are Peterson & Barney's
@@ -23,6 +26,9 @@ TractShape tract_shape(Phone voiced_phone);
 
 // The same tract with the glottis held open, as for /h/: the subglottal coupling damps F1.
 TractShape aspirated(TractShape shape);
+
+// The magnitude of the tract's frequency response at `frequency` Hz.
+double tract_gain(const TractShape& shape, double frequency, double sample_rate);
 
 // A cascade of resonators whose formants glide towards a target with a short time constant,
 // so that phone boundaries sound like articulation, not like a switch.

@@ -40,7 +40,7 @@ class Tokens {
 
   // The next token, or an empty view at the end of the text.
   std::string_view next() {
-    std::string_view token = next_token(rest_);
+    std::string_view token = split_token();
     while (token.empty()) {
       const std::optional<std::string_view> line = lines_.next();
       if (!line) {
@@ -48,10 +48,10 @@ class Tokens {
         return {};
       }
       rest_ = *line;
-      token = next_token(rest_);
+      token = split_token();
     }
     token_line_ = lines_.line_number();
-    return split_brace(token);
+    return token;
   }
 
   // The line of the token last returned (the last line after the end of the text).
@@ -64,13 +64,19 @@ class Tokens {
   }
 
  private:
-  std::string_view split_brace(std::string_view token) {
-    const std::size_t brace = is_brace(token[0]) ? 1 : token.find_first_of("{}");
-    if (brace == std::string_view::npos || brace == token.size()) return token;
-    const char* const end = rest_.data() + rest_.size();
-    rest_ = std::string_view(token.data() + brace,
-                             static_cast<std::size_t>(end - token.data()) - brace);
-    return token.substr(0, brace);
+  // Splits the next token off rest_: a lone brace, or a run of characters up to a blank or brace.
+  std::string_view split_token() {
+    std::size_t begin = 0;
+    while (begin < rest_.size() && is_blank(rest_[begin])) ++begin;
+    std::size_t end = begin;
+    if (end < rest_.size() && is_brace(rest_[end])) {
+      ++end;
+    } else {
+      while (end < rest_.size() && !is_blank(rest_[end]) && !is_brace(rest_[end])) ++end;
+    }
+    const std::string_view token = rest_.substr(begin, end - begin);
+    rest_.remove_prefix(end);
+    return token;
   }
 
   TextLines& lines_;
@@ -278,7 +284,7 @@ double read_frame_time(Tokens& tokens) {
   const std::string_view token = value_after(tokens, "Frame Time:");
   const std::optional<double> time = parse_finite_double(token);
   if (!time) throw tokens.error("Frame Time: needs a number, found " + in_quotes(token));
-  if (*time <= 0) throw tokens.error("Frame Time must be positive, found " + std::string(token));
+  if (*time <= 0) throw tokens.error("Frame Time must be positive, found " + in_quotes(token));
   std::string_view rest = tokens.rest_of_line();
   if (const std::string_view extra = next_token(rest); !extra.empty()) {
     throw tokens.error("unexpected " + in_quotes(extra) + " after the frame time");
@@ -431,10 +437,14 @@ void append_offset(std::string& out, const std::string& indent, const Eigen::Vec
   out += '\n';
 }
 
+// One tab per nesting level, up to a limit far beyond real skeletons, so that the size of the
+// text stays proportional to the hierarchy even for a chain of a million joints.
+std::string indentation(std::size_t depth) { return std::string(std::min<std::size_t>(depth, 32), '\t'); }
+
 void open_block(std::string& out, const Bvh& bvh, std::size_t index, std::size_t depth) {
   const BvhJoint& joint = bvh.joints[index];
-  const std::string indent(depth, '\t');
-  const std::string inner(depth + 1, '\t');
+  const std::string indent = indentation(depth);
+  const std::string inner = indentation(depth + 1);
   out += indent + (joint.parent < 0 ? "ROOT " : "JOINT ") + joint.name + '\n';
   out += indent + "{\n";
   append_offset(out, inner, joint.offset);
@@ -446,7 +456,7 @@ void open_block(std::string& out, const Bvh& bvh, std::size_t index, std::size_t
   out += '\n';
   if (joint.end_site) {
     out += inner + "End Site\n" + inner + "{\n";
-    append_offset(out, inner + '\t', *joint.end_site);
+    append_offset(out, indentation(depth + 2), *joint.end_site);
     out += inner + "}\n";
   }
 }
@@ -459,7 +469,7 @@ void append_hierarchy(std::string& out, const Bvh& bvh, const std::string& where
   std::vector<int> open;
   auto close_block = [&] {
     open.pop_back();
-    out += std::string(open.size(), '\t') + "}\n";
+    out += indentation(open.size()) + "}\n";
   };
   for (std::size_t i = 0; i < bvh.joints.size(); ++i) {
     const int parent = bvh.joints[i].parent;

@@ -143,7 +143,11 @@ CorpusManifest parse_corpus_manifest(std::string_view text, const std::string& f
   try {
     root = json::parse(text);
   } catch (const json::parse_error& e) {
-    throw Error::at_byte(file, e.byte, "not valid JSON");
+    // nlohmann counts bytes from 1 and prefixes its message with an exception id.
+    const std::string detail = e.what();
+    const std::size_t id_end = detail.find("] ");
+    throw Error::at_byte(file, e.byte > 0 ? e.byte - 1 : 0,
+                         "not valid JSON (" + (id_end == std::string::npos ? detail : detail.substr(id_end + 2)) + ")");
   }
   const Fields top(root, "", file);
   if (top.text("format", "lasyn-corpus") != "lasyn-corpus") {

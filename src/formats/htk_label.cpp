@@ -14,6 +14,13 @@ namespace {
 // Enough to tell a valid line (at most 4 fields) from one with auxiliary levels.
 constexpr std::size_t kMaxFieldsSeen = 5;
 
+// A token for an error message, cut short so that garbage input gives a readable line.
+std::string quote(std::string_view token) {
+  constexpr std::size_t kShown = 40;
+  if (token.size() <= kShown) return "'" + std::string(token) + "'";
+  return "'" + std::string(token.substr(0, kShown)) + "...'";
+}
+
 bool is_decimal_integer(std::string_view token) {
   if (!token.empty() && (token[0] == '-' || token[0] == '+')) token.remove_prefix(1);
   return !token.empty() &&
@@ -21,16 +28,12 @@ bool is_decimal_integer(std::string_view token) {
 }
 
 std::int64_t parse_time(std::string_view token, const char* what, const TextLines& lines) {
-  const std::string quoted = "'" + std::string(token) + "'";
-  if (const auto value = parse_int64(token)) {
-    if (*value < 0) throw lines.error(std::string(what) + " time " + quoted + " is negative");
-    return *value;
-  }
-  if (is_decimal_integer(token)) {
-    throw lines.error(std::string(what) + " time " + quoted + " does not fit in 64 bits");
-  }
-  throw lines.error(std::string(what) + " time " + quoted +
-                    " is not an integer (HTK times are whole 100 ns units)");
+  const auto value = parse_int64(token);
+  if (value && *value >= 0) return *value;
+  const std::string subject = std::string(what) + " time " + quote(token);
+  if (value) throw lines.error(subject + " is negative");
+  if (is_decimal_integer(token)) throw lines.error(subject + " does not fit in 64 bits");
+  throw lines.error(subject + " is not an integer (HTK times are whole 100 ns units)");
 }
 
 // Why `label` cannot follow a label ending at `previous_end` (0 before the first label, whose
@@ -80,8 +83,8 @@ Label parse_label_line(std::string_view line, const TextLines& lines) {
   if (count == 4) {
     label.score = parse_finite_double(fields[3]);
     if (!label.score) {
-      throw lines.error("fourth field '" + std::string(fields[3]) +
-                        "' is not a finite score (auxiliary label levels are not supported)");
+      throw lines.error("fourth field " + quote(fields[3]) +
+                        " is not a finite score (auxiliary label levels are not supported)");
     }
   }
   return label;

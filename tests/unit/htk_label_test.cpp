@@ -73,6 +73,12 @@ TEST(HtkLabel, AcceptsTheLargestTime) {
   EXPECT_EQ(parse_labels("0 9223372036854775807 a", "t.lab")[0].end, INT64_MAX);
 }
 
+TEST(HtkLabel, CutsLongTokensShortInMessages) {
+  EXPECT_EQ(parse_error(std::string(100, 'z') + " 10 a"),
+            "t.lab:1: start time '" + std::string(40, 'z') +
+                "...' is not an integer (HTK times are whole 100 ns units)");
+}
+
 TEST(HtkLabel, RejectsEmptyAndReversedSegments) {
   EXPECT_EQ(parse_error("10 10 a"), "t.lab:1: end time 10 is not after start time 10");
   EXPECT_EQ(parse_error("10 5 a"), "t.lab:1: end time 5 is not after start time 10");

@@ -298,7 +298,7 @@ TEST(LaughFace, DeformationGrowsFromNeutralToSmileToLaugh) {
 
 TEST(LaughFace, MouthStaysClosedInSmileAndOpensInLaughter) {
   const LaughPlan plan = sketch_plan({});
-  const FaceMotion motion = synthesize(plan, 6);
+  const FaceMotion motion = synthesize(plan, 6, 0.0);
   const double closed = neutral_template()[3 * marker("UPPER_LIP_C") + 1] -
                         neutral_template()[3 * marker("LOWER_LIP_C") + 1];
   const double rest_corner = 0.5 * (neutral_template()[3 * marker("MOUTH_CORNER_L") + 1] +
@@ -311,7 +311,7 @@ TEST(LaughFace, MouthStaysClosedInSmileAndOpensInLaughter) {
     // Away from the ramps: 0.3 s inside each segment.
     if (plan.class_at(t - 0.3) != c || plan.class_at(t + 0.3) != c) continue;
     if (c == VisualClass::B) {
-      EXPECT_LT(std::abs(lip_gap(motion, f) - closed), 0.25) << t;
+      EXPECT_LT(std::abs(lip_gap(motion, f) - closed), 0.2) << t;
       EXPECT_GT(corner_height(motion, f) - rest_corner, 0.3) << t;
     } else if (c == VisualClass::L) {
       min_open = std::min(min_open, lip_gap(motion, f) - closed);
@@ -347,8 +347,14 @@ TEST(LaughFace, JawPulsesPeakOnTheSyllableNuclei) {
   std::printf("[ figures  ] lip-gap maxima within 60 ms of %d of %zu nuclei\n", hits,
               plan.syllables.size());
   EXPECT_GE(hits, static_cast<int>(0.9 * plan.syllables.size()));
-  // And no more maxima than syllables plus the inhalations: the pulses are the syllables'.
-  EXPECT_LE(peaks.size(), plan.syllables.size() + 2 * plan.bouts.size());
+  // And while the syllables sound, no more maxima than syllables: the pulses are the syllables'.
+  for (const PlannedBout& bout : plan.bouts) {
+    const double from = plan.syllables[bout.first_syllable].start;
+    const double to = plan.syllables[bout.first_syllable + bout.syllable_count - 1].end;
+    EXPECT_EQ(std::count_if(peaks.begin(), peaks.end(),
+                            [&](double p) { return p >= from && p <= to; }),
+              bout.syllable_count);
+  }
 }
 
 TEST(LaughFace, NearestClassMeanRecoversThePlannedClasses) {

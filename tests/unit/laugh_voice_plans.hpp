@@ -22,7 +22,9 @@ struct BoutScore {
   double loudness = 1;                   // intensity of the first syllable; the last has half
 };
 
-inline double on_ms_grid(double t) { return std::round(t * 1000.0) / 1000.0; }
+inline double on_ms_grid(double t) {
+  return std::round(t * 1000.0) / 1000.0;
+}
 
 class VoicePlanBuilder {
  public:
@@ -79,8 +81,8 @@ class VoicePlanBuilder {
     plan_.syllables.push_back(s);
   }
 
-  void phone(Phone phone, double seconds, double level = 0, double f0_start = 0,
-             double f0_end = 0, int syllable = -1) {
+  void phone(Phone phone, double seconds, double level = 0, double f0_start = 0, double f0_end = 0,
+             int syllable = -1) {
     const double start = now();
     plan_.phones.push_back(
         {phone, start, on_ms_grid(start + seconds), f0_start, f0_end, level, syllable});

@@ -1,0 +1,87 @@
+// Parsing speed of parse_bvh against assimp's BVH importer on the same CMU file, both from
+// memory. Prints MB/s for each and, at the end, how many times longer assimp takes.
+
+#include <assimp/Importer.hpp>
+#include <assimp/config.h>
+#include <assimp/scene.h>
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include "core/files.hpp"
+#include "formats/bvh.hpp"
+
+namespace {
+
+const char* const kFile = "/usr/share/assimp/models/BVH/01_03.bvh";
+
+const std::string& file_text() {
+  static const std::string text = lasyn::read_file(kFile);
+  return text;
+}
+
+void BM_LasynParseBvh(benchmark::State& state) {
+  const std::string& text = file_text();
+  for (auto _ : state) {
+    lasyn::Bvh bvh = lasyn::parse_bvh(text, kFile);
+    benchmark::DoNotOptimize(bvh.motion.data());
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * text.size()));
+}
+
+void BM_AssimpImportBvh(benchmark::State& state) {
+  const std::string& text = file_text();
+  for (auto _ : state) {
+    Assimp::Importer importer;
+    // Only the import itself: no post-processing and no skeleton mesh, which lasyn does not build.
+    importer.SetPropertyInteger(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, 1);
+    const aiScene* scene = importer.ReadFileFromMemory(text.data(), text.size(), 0, "bvh");
+    if (scene == nullptr) {
+      state.SkipWithError(importer.GetErrorString());
+      break;
+    }
+    benchmark::DoNotOptimize(scene->mAnimations);
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * text.size()));
+}
+
+BENCHMARK(BM_LasynParseBvh)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AssimpImportBvh)->Unit(benchmark::kMillisecond);
+
+// Remembers the seconds per iteration of each benchmark so that main can compare them.
+class TimingReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& run : runs) {
+      if (run.run_type == Run::RT_Iteration && run.iterations > 0) {
+        seconds_[run.benchmark_name()] =
+            run.real_accumulated_time / static_cast<double>(run.iterations);
+      }
+    }
+  }
+  const std::map<std::string, double>& seconds() const { return seconds_; }
+
+ private:
+  std::map<std::string, double> seconds_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  std::printf("%s: %zu bytes\n", kFile, file_text().size());
+  TimingReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  const auto& seconds = reporter.seconds();
+  const auto lasyn = seconds.find("BM_LasynParseBvh");
+  const auto assimp = seconds.find("BM_AssimpImportBvh");
+  if (lasyn != seconds.end() && assimp != seconds.end()) {
+    std::printf("assimp time / parse_bvh time: %.2f\n", assimp->second / lasyn->second);
+  }
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,68 @@
+#pragma once
+
+// Helpers shared by the integration tests: temporary directories, running programs, comparing
+// trees of files.
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "core/files.hpp"
+
+namespace lasyn::testing_support {
+
+namespace fs = std::filesystem;
+
+// A fresh directory under /tmp, removed at the end of the test.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& name) : path_(fs::temp_directory_path() / ("lasyn_test_" + name)) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  const fs::path& path() const { return path_; }
+  fs::path operator/(const std::string& child) const { return path_ / child; }
+
+ private:
+  fs::path path_;
+};
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+// Runs a shell command line, capturing stdout and stderr.
+inline RunResult run(const std::string& command) {
+  const fs::path err_file = fs::temp_directory_path() / ("lasyn_test_stderr_" + std::to_string(::getpid()));
+  RunResult result;
+  FILE* pipe = ::popen((command + " 2>" + err_file.string()).c_str(), "r");
+  if (!pipe) return result;
+  std::array<char, 4096> buffer;
+  std::size_t n;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.out.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (fs::exists(err_file)) result.err = read_file(err_file);
+  fs::remove(err_file);
+  return result;
+}
+
+inline std::string lasyn_command(const std::string& arguments) {
+  return std::string(LASYN_BINARY) + " " + arguments;
+}
+
+// Relative path -> content of every regular file below `root`.
+inline std::map<std::string, std::string> tree_contents(const fs::path& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(root)) {
+    if (entry.is_regular_file()) files[fs::relative(entry.path(), root).string()] = read_file(entry.path());
+  }
+  return files;
+}
+
+}  // namespace lasyn::testing_support

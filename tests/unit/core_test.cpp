@@ -1,0 +1,133 @@
+// The small core utilities: seeded randomness, parallel loops, atomic files, text lines.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include "core/error.hpp"
+#include "core/files.hpp"
+#include "core/parallel.hpp"
+#include "core/rng.hpp"
+#include "core/text_lines.hpp"
+#include "pipeline/distribution.hpp"
+
+namespace lasyn {
+namespace {
+namespace fs = std::filesystem;
+
+TEST(Rng, SequenceIsFixedBySeed) {
+  Rng a(42), b(42), c(43);
+  for (int i = 0; i < 100; ++i) {
+    const std::uint64_t x = a.next_u64();
+    EXPECT_EQ(x, b.next_u64());
+    EXPECT_NE(x, c.next_u64());
+  }
+  // The numbers themselves are part of the corpus's reproducibility: pin the first one.
+  EXPECT_EQ(Rng(0).next_u64(), 0x99ec5f36cb75f2b4ULL);
+}
+
+TEST(Rng, ForkDependsOnlyOnSeedAndStream) {
+  Rng used(9);
+  used.next_u64();
+  EXPECT_EQ(used.fork(3).next_u64(), Rng(9).fork(3).next_u64());
+  EXPECT_NE(Rng(9).fork(3).next_u64(), Rng(9).fork(4).next_u64());
+}
+
+TEST(Rng, DistributionsHaveTheirMoments) {
+  Rng rng(1);
+  constexpr int n = 200000;
+  double sum = 0, sum2 = 0, usum = 0, lsum = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = rng.normal();
+    sum += x;
+    sum2 += x * x;
+    usum += rng.uniform();
+    lsum += rng.lognormal_mean_cv(5.0, 0.4);
+  }
+  EXPECT_NEAR(sum / n, 0.0, 0.01);
+  EXPECT_NEAR(sum2 / n, 1.0, 0.01);
+  EXPECT_NEAR(usum / n, 0.5, 0.005);
+  EXPECT_NEAR(lsum / n, 5.0, 0.03);
+  for (int i = 0; i < 1000; ++i) {
+    const int k = rng.integer(-2, 3);
+    EXPECT_GE(k, -2);
+    EXPECT_LE(k, 3);
+  }
+}
+
+TEST(Parallel, RunsEveryIndexOnceAndRethrowsTheLowestFailure) {
+  std::vector<std::atomic<int>> hits(1000);
+  parallel_for(hits.size(), [&](std::size_t i) { ++hits[i]; }, 2);
+  for (const auto& h : hits) EXPECT_EQ(h.load(), 1);
+  EXPECT_THAT([] {
+    parallel_for(100, [](std::size_t i) {
+      if (i % 10 == 7) throw std::runtime_error("item " + std::to_string(i));
+    }, 2);
+  }, testing::ThrowsMessage<std::runtime_error>(testing::StrEq("item 7")));
+}
+
+TEST(Files, WriteAtomicallyLeavesNothingBehindOnFailure) {
+  const fs::path dir = fs::temp_directory_path() / "lasyn_files_test";
+  fs::remove_all(dir);
+  const fs::path target = dir / "sub" / "out.txt";
+  write_file(target, "first");
+  EXPECT_EQ(read_file(target), "first");
+  EXPECT_THROW(write_atomically(target, [](const fs::path& temporary) {
+    write_file(temporary, "half");
+    throw Error("interrupted");
+  }), Error);
+  EXPECT_EQ(read_file(target), "first");  // the old content survives
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir / "sub"), fs::directory_iterator()), 1);
+  EXPECT_THAT([&] { read_file(dir / "missing"); },
+              testing::ThrowsMessage<Error>(testing::HasSubstr("missing: cannot open")));
+  fs::remove_all(dir);
+}
+
+TEST(TextLines, CountsLinesAndSplitsTokens) {
+  TextLines lines("a b\r\n\n\tc  d \nlast", "f.txt");
+  EXPECT_EQ(*lines.next(), "a b");
+  EXPECT_EQ(lines.line_number(), 1u);
+  EXPECT_EQ(*lines.next(), "");
+  std::string_view third = *lines.next();
+  EXPECT_EQ(next_token(third), "c");
+  EXPECT_EQ(next_token(third), "d");
+  EXPECT_EQ(next_token(third), "");
+  EXPECT_EQ(*lines.next(), "last");
+  EXPECT_STREQ(lines.error("bad").what(), "f.txt:4: bad");
+  EXPECT_FALSE(lines.next());
+}
+
+TEST(TextLines, NumbersParseWholeTokensOnly) {
+  EXPECT_EQ(parse_finite_double("1.5"), 1.5);
+  EXPECT_EQ(parse_finite_double("+2"), 2.0);
+  EXPECT_EQ(parse_finite_double("-1e-3"), -1e-3);
+  EXPECT_FALSE(parse_finite_double("1.5x"));
+  EXPECT_FALSE(parse_finite_double("nan"));
+  EXPECT_FALSE(parse_finite_double("inf"));
+  EXPECT_FALSE(parse_finite_double("1e999"));
+  EXPECT_FALSE(parse_finite_double(""));
+  EXPECT_FALSE(parse_finite_double("+-1"));
+  EXPECT_EQ(parse_int64("-12"), -12);
+  EXPECT_FALSE(parse_int64("99999999999999999999"));
+  EXPECT_FALSE(parse_int64("1.0"));
+  for (double x : {0.1, 1.0 / 3.0, -123.456e-7, 1e300}) EXPECT_EQ(parse_finite_double(format_double(x)), x);
+}
+
+TEST(Distribution, QuantilesInterpolateOrderStatistics) {
+  const Distribution d = summarize({5, 1, 4, 2, 3});
+  EXPECT_EQ(d.count, 5u);
+  EXPECT_DOUBLE_EQ(d.mean, 3);
+  EXPECT_DOUBLE_EQ(d.min, 1);
+  EXPECT_DOUBLE_EQ(d.max, 5);
+  EXPECT_DOUBLE_EQ(d.median, 3);
+  EXPECT_DOUBLE_EQ(d.p25, 2);
+  EXPECT_DOUBLE_EQ(d.p5, 1.2);
+  EXPECT_DOUBLE_EQ(d.p95, 4.8);
+  EXPECT_EQ(summarize({}).count, 0u);
+}
+
+}  // namespace
+}  // namespace lasyn

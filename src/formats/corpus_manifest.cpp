@@ -148,6 +148,8 @@ CorpusManifest parse_corpus_manifest(std::string_view text, const std::string& f
     const std::size_t id_end = detail.find("] ");
     throw Error::at_byte(file, e.byte > 0 ? e.byte - 1 : 0,
                          "not valid JSON (" + (id_end == std::string::npos ? detail : detail.substr(id_end + 2)) + ")");
+  } catch (const json::exception& e) {  // e.g. a number too large for a double
+    throw Error(file, std::string("not valid JSON (") + e.what() + ")");
   }
   const Fields top(root, "", file);
   if (top.text("format", "lasyn-corpus") != "lasyn-corpus") {

@@ -351,9 +351,9 @@ TEST(LaughFace, JawPulsesPeakOnTheSyllableNuclei) {
   for (const PlannedBout& bout : plan.bouts) {
     const double from = plan.syllables[bout.first_syllable].start;
     const double to = plan.syllables[bout.first_syllable + bout.syllable_count - 1].end;
-    EXPECT_EQ(std::count_if(peaks.begin(), peaks.end(),
-                            [&](double p) { return p >= from && p <= to; }),
-              bout.syllable_count);
+    EXPECT_EQ(
+        std::count_if(peaks.begin(), peaks.end(), [&](double p) { return p >= from && p <= to; }),
+        bout.syllable_count);
   }
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "synth/spectral_whitening.hpp"
 
 namespace lasyn {
 
@@ -69,11 +70,11 @@ struct PaddedSignal {
   const float* origin() const { return samples.data() + pad; }
 };
 
-// The signal through a one-pole DC blocker: an offset would correlate perfectly at every lag.
-// The corner, min_f0 / 4, leaves the lowest F0 untouched.
-PaddedSignal dc_blocked(std::span<const float> samples, std::size_t pad, double corner,
-                        double sample_rate) {
-  PaddedSignal out{std::vector<float>(samples.size() + 2 * pad, 0.0f), pad};
+// The signal through a one-pole DC blocker (an offset would correlate perfectly at every
+// lag; the corner, min_f0 / 4, leaves the lowest F0 untouched), then spectrally whitened.
+PaddedSignal conditioned(std::span<const float> samples, std::size_t pad, double corner,
+                         double sample_rate) {
+  std::vector<float> blocked(samples.size());
   const double pole = std::exp(-2 * std::numbers::pi * corner / sample_rate);
   double previous_in = 0;
   double previous_out = 0;
@@ -83,8 +84,13 @@ PaddedSignal dc_blocked(std::span<const float> samples, std::size_t pad, double 
     }
     previous_out = samples[n] - previous_in + pole * previous_out;
     previous_in = samples[n];
-    out.samples[pad + n] = static_cast<float>(previous_out);
+    blocked[n] = static_cast<float>(previous_out);
   }
+#ifdef WHITEN
+  blocked = whiten(blocked, sample_rate);
+#endif
+  PaddedSignal out{std::vector<float>(samples.size() + 2 * pad, 0.0f), pad};
+  std::copy(blocked.begin(), blocked.end(), out.samples.begin() + static_cast<std::ptrdiff_t>(pad));
   return out;
 }
 
@@ -289,7 +295,7 @@ CandidateSearch::CandidateSearch(std::span<const float> samples, double sample_r
       g_(geometry(sample_rate, options)),
       // Frame centres round to at most one sample past the end, the low-pass reaches half its
       // length beyond a sample, and the decimated signal is up to one sample longer.
-      signal_(dc_blocked(
+      signal_(conditioned(
           samples,
           std::max(g_.reach, kLowpassTapsPerDecimation * g_.decimation / 2 + g_.decimation) + 2,
           options.min_f0 / 4, sample_rate)),

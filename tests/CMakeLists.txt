@@ -41,7 +41,7 @@ function(lasyn_add_tests kind)
       LASYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       LASYN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
     add_dependencies(${target} lasyn)
-    gtest_discover_tests(${target} PROPERTIES LABELS ${kind} DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${target} TEST_PREFIX ${target}. PROPERTIES LABELS ${kind} DISCOVERY_TIMEOUT 60)
   endforeach()
 endfunction()
 lasyn_add_tests(unit)

@@ -13,6 +13,8 @@ namespace lasyn {
 namespace fs = std::filesystem;
 
 std::string read_file(const fs::path& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw Error(path.string(), "is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path.string(), std::string("cannot open: ") + std::strerror(errno));
   std::string content;

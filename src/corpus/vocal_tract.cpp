@@ -25,15 +25,10 @@ TractShape vowel(double f1, double f2, double f3) {
 // The murmur of a closed-mouth /m/: the nasal resonance and a low first formant, both wide
 // (the nasal cavity is lossy), weak higher formants, and the antiformant between 750 and
 // 1250 Hz (Fujimura 1962).
-#ifndef M_F1
-#define M_F1 300
-#define M_B1 200
-#define M_NB 100
-#endif
 TractShape nasal_murmur() {
   TractShape shape;
-  shape.formants = {{{M_F1, M_B1}, {1100, 300}, {2200, 300}, {kF4, 300}, {kF5, 350}}};
-  shape.nasal_pole = {270, M_NB};
+  shape.formants = {{{350, 300}, {1100, 300}, {2200, 300}, {kF4, 300}, {kF5, 350}}};
+  shape.nasal_pole = {270, 300};
   shape.nasal_zero = {1000, 200};
   return shape;
 }
@@ -71,9 +66,9 @@ double tract_gain(const TractShape& shape, double frequency, double sample_rate)
     return Resonator(r.frequency, r.bandwidth, sample_rate).gain_at(frequency, sample_rate);
   };
   const Resonance& zero = shape.nasal_zero;
-  double gain = resonator(shape.nasal_pole) *
-                Antiresonator(zero.frequency, zero.bandwidth, sample_rate)
-                    .gain_at(frequency, sample_rate);
+  double gain =
+      resonator(shape.nasal_pole) *
+      Antiresonator(zero.frequency, zero.bandwidth, sample_rate).gain_at(frequency, sample_rate);
   for (const Resonance& formant : shape.formants) gain *= resonator(formant);
   return gain;
 }

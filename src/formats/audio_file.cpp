@@ -7,6 +7,7 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <mutex>
 
 #include "core/error.hpp"
 #include "core/files.hpp"
@@ -22,6 +23,17 @@ struct SndfileCloser {
   void operator()(SNDFILE* file) const { sf_close(file); }
 };
 using Sndfile = std::unique_ptr<SNDFILE, SndfileCloser>;
+
+// libsndfile keeps the error of a failed open in one global, so opening and reading that error
+// happen under one lock: parallel readers must not report each other's failures.
+template <typename Open>
+Sndfile open_or_throw(const std::string& file, Open open) {
+  static std::mutex mutex;
+  std::lock_guard lock(mutex);
+  Sndfile sndfile(open());
+  if (!sndfile) throw Error(file, sf_strerror(nullptr));
+  return sndfile;
+}
 
 // libsndfile virtual I/O over a byte buffer.
 struct MemoryFile {
@@ -187,8 +199,7 @@ std::string AudioReadReport::describe() const {
 Audio read_audio(const std::filesystem::path& path, std::optional<double> expected_rate,
                  AudioReadReport* report) {
   SF_INFO info{};
-  const Sndfile sndfile(sf_open(path.c_str(), SFM_READ, &info));
-  if (!sndfile) throw Error(path.string(), sf_strerror(nullptr));
+  const Sndfile sndfile = open_or_throw(path.string(), [&] { return sf_open(path.c_str(), SFM_READ, &info); });
   return decode(sndfile.get(), info, path.string(), expected_rate, report);
 }
 
@@ -197,8 +208,7 @@ Audio parse_audio(std::string_view bytes, const std::string& file,
   SF_VIRTUAL_IO io{memory_length, memory_seek, memory_read, memory_write, memory_tell};
   MemoryFile memory{bytes};
   SF_INFO info{};
-  const Sndfile sndfile(sf_open_virtual(&io, SFM_READ, &info, &memory));
-  if (!sndfile) throw Error(file, sf_strerror(nullptr));
+  const Sndfile sndfile = open_or_throw(file, [&] { return sf_open_virtual(&io, SFM_READ, &info, &memory); });
   return decode(sndfile.get(), info, file, expected_rate, report);
 }
 
@@ -213,8 +223,7 @@ std::size_t write_wav16(const std::filesystem::path& path, const Audio& audio) {
     info.samplerate = static_cast<int>(audio.sample_rate);
     info.channels = 1;
     info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
-    Sndfile sndfile(sf_open(temporary.c_str(), SFM_WRITE, &info));
-    if (!sndfile) throw Error(file, sf_strerror(nullptr));
+    Sndfile sndfile = open_or_throw(file, [&] { return sf_open(temporary.c_str(), SFM_WRITE, &info); });
     const auto frames = static_cast<sf_count_t>(pcm.size());
     if (sf_writef_short(sndfile.get(), pcm.data(), frames) != frames) {
       throw Error(file, sf_strerror(sndfile.get()));

@@ -12,8 +12,8 @@
 namespace lasyn {
 namespace {
 
-constexpr std::array<std::string_view, 6> kChannelNames = {
-    "Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation"};
+constexpr std::array<std::string_view, 6> kChannelNames = {"Xposition", "Yposition", "Zposition",
+                                                           "Xrotation", "Yrotation", "Zrotation"};
 
 std::optional<BvhChannel> parse_channel(std::string_view name) {
   for (std::size_t i = 0; i < kChannelNames.size(); ++i) {
@@ -22,10 +22,16 @@ std::optional<BvhChannel> parse_channel(std::string_view name) {
   return std::nullopt;
 }
 
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
-bool is_brace(char c) { return c == '{' || c == '}'; }
+bool is_blank(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
+bool is_brace(char c) {
+  return c == '{' || c == '}';
+}
 
-std::string in_quotes(std::string_view token) { return "'" + std::string(token) + "'"; }
+std::string in_quotes(std::string_view token) {
+  return "'" + std::string(token) + "'";
+}
 
 std::string describe(std::string_view token) {
   return token.empty() ? std::string("the end of the file") : in_quotes(token);
@@ -303,8 +309,8 @@ void read_motion_header(Tokens& tokens, Bvh& bvh) {
 
 // Appends the values of one frame line to `motion`; returns how many tokens the line holds, which
 // differs from `expected` only on a malformed line (then `motion` is left partly extended).
-std::size_t read_frame_line(std::string_view line, std::size_t expected, std::vector<double>& motion,
-                            const TextLines& lines) {
+std::size_t read_frame_line(std::string_view line, std::size_t expected,
+                            std::vector<double>& motion, const TextLines& lines) {
   const char* p = line.data();
   const char* const end = p + line.size();
   std::size_t found = 0;
@@ -326,7 +332,9 @@ std::size_t read_frame_line(std::string_view line, std::size_t expected, std::ve
   }
 }
 
-bool is_blank_line(std::string_view line) { return std::all_of(line.begin(), line.end(), is_blank); }
+bool is_blank_line(std::string_view line) {
+  return std::all_of(line.begin(), line.end(), is_blank);
+}
 
 void read_frames(TextLines& lines, std::size_t remaining_bytes, Bvh& bvh) {
   const std::size_t width = bvh.channel_count();
@@ -439,7 +447,9 @@ void append_offset(std::string& out, const std::string& indent, const Eigen::Vec
 
 // One tab per nesting level, up to a limit far beyond real skeletons, so that the size of the
 // text stays proportional to the hierarchy even for a chain of a million joints.
-std::string indentation(std::size_t depth) { return std::string(std::min<std::size_t>(depth, 32), '\t'); }
+std::string indentation(std::size_t depth) {
+  return std::string(std::min<std::size_t>(depth, 32), '\t');
+}
 
 void open_block(std::string& out, const Bvh& bvh, std::size_t index, std::size_t depth) {
   const BvhJoint& joint = bvh.joints[index];
@@ -546,9 +556,13 @@ Bvh parse_bvh(std::string_view text, const std::string& file) {
   return bvh;
 }
 
-Bvh read_bvh(const std::filesystem::path& path) { return parse_bvh(read_file(path), path.string()); }
+Bvh read_bvh(const std::filesystem::path& path) {
+  return parse_bvh(read_file(path), path.string());
+}
 
-std::string format_bvh(const Bvh& bvh) { return format_bvh_for(bvh, "format_bvh"); }
+std::string format_bvh(const Bvh& bvh) {
+  return format_bvh_for(bvh, "format_bvh");
+}
 
 void write_bvh(const std::filesystem::path& path, const Bvh& bvh) {
   write_file(path, format_bvh_for(bvh, path.string()));

@@ -128,7 +128,8 @@ Eigen::MatrixXd bvh_trajectories(const Bvh& bvh, BvhPoints points) {
     world_transforms(bvh, bvh.frame(f), world);
     const auto row = static_cast<Eigen::Index>(f);
     for (std::size_t j = 0; j < joints; ++j) {
-      result.block<1, 3>(row, static_cast<Eigen::Index>(3 * j)) = world[j].translation().transpose();
+      result.block<1, 3>(row, static_cast<Eigen::Index>(3 * j)) =
+          world[j].translation().transpose();
     }
     for (std::size_t k = 0; k < sites.size(); ++k) {
       const auto j = static_cast<std::size_t>(sites[k]);

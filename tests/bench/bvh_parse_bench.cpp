@@ -1,11 +1,11 @@
 // Parsing speed of parse_bvh against assimp's BVH importer on the same CMU file, both from
 // memory. Prints MB/s for each and, at the end, how many times longer assimp takes.
 
-#include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/scene.h>
 #include <benchmark/benchmark.h>
 
+#include <assimp/Importer.hpp>
 #include <cstdio>
 #include <map>
 #include <string>

@@ -33,8 +33,7 @@ bool identical(const lasyn::Bvh& a, const lasyn::Bvh& b) {
   return std::equal(a.joints.begin(), a.joints.end(), b.joints.begin(), b.joints.end(),
                     same_joint) &&
          same_bits(a.frame_time, b.frame_time) && a.frame_count == b.frame_count &&
-         std::equal(a.motion.begin(), a.motion.end(), b.motion.begin(), b.motion.end(),
-                    same_bits);
+         std::equal(a.motion.begin(), a.motion.end(), b.motion.begin(), b.motion.end(), same_bits);
 }
 
 // Kinematics on the first few frames only: the input may hold many.

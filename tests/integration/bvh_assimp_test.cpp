@@ -6,12 +6,12 @@
 // single precision. World positions here are accumulated in double from those float keys, so
 // the differences measure assimp's float rounding, plus any disagreement in conventions.
 
-#include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/scene.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <assimp/Importer.hpp>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -71,8 +71,7 @@ Eigen::Matrix4d to_eigen(const aiMatrix4x4& m) {
 // one (position key, or the single constant key; rotation key), else its node transform.
 Eigen::Matrix4d assimp_local(const aiNode* node, const aiNodeAnim* channel, unsigned frame) {
   if (channel == nullptr) return to_eigen(node->mTransformation);
-  const aiVectorKey& position =
-      channel->mPositionKeys[channel->mNumPositionKeys == 1 ? 0 : frame];
+  const aiVectorKey& position = channel->mPositionKeys[channel->mNumPositionKeys == 1 ? 0 : frame];
   const aiMatrix3x3 rotation = channel->mRotationKeys[frame].mValue.GetMatrix();
   Eigen::Matrix4d local = Eigen::Matrix4d::Identity();
   local.block<3, 3>(0, 0) = to_eigen(aiMatrix4x4(rotation)).block<3, 3>(0, 0);
@@ -111,7 +110,8 @@ class AssimpScene {
       const auto channel = channels_.find(nodes_[i].node->mName.C_Str());
       const Eigen::Matrix4d local = assimp_local(
           nodes_[i].node, channel == channels_.end() ? nullptr : channel->second, frame);
-      world[i] = nodes_[i].parent < 0 ? local : world[static_cast<std::size_t>(nodes_[i].parent)] * local;
+      world[i] =
+          nodes_[i].parent < 0 ? local : world[static_cast<std::size_t>(nodes_[i].parent)] * local;
       positions[i] = world[i].block<3, 1>(0, 3);
     }
     return positions;
@@ -150,9 +150,11 @@ void check_structure(const Bvh& bvh, const aiScene& scene, const AssimpScene& fl
     ASSERT_GE(node, 0) << joint.name;
     const int parent = flat.nodes()[static_cast<std::size_t>(node)].parent;
     const std::string parent_name =
-        parent < 0 ? std::string() : flat.nodes()[static_cast<std::size_t>(parent)].node->mName.C_Str();
-    EXPECT_EQ(parent_name,
-              joint.parent < 0 ? std::string() : bvh.joints[static_cast<std::size_t>(joint.parent)].name);
+        parent < 0 ? std::string()
+                   : flat.nodes()[static_cast<std::size_t>(parent)].node->mName.C_Str();
+    EXPECT_EQ(parent_name, joint.parent < 0
+                               ? std::string()
+                               : bvh.joints[static_cast<std::size_t>(joint.parent)].name);
   }
 }
 
@@ -169,8 +171,10 @@ Comparison compare_positions(const Bvh& bvh, const AssimpScene& scene) {
     const std::vector<Eigen::Vector3d> theirs = scene.world_positions(static_cast<unsigned>(f));
     for (std::size_t p = 0; p < points.size(); ++p) {
       const Eigen::Vector3d mine =
-          ours.block<1, 3>(static_cast<Eigen::Index>(f), static_cast<Eigen::Index>(3 * p)).transpose();
-      const double error = (mine - theirs[static_cast<std::size_t>(points[p])]).cwiseAbs().maxCoeff();
+          ours.block<1, 3>(static_cast<Eigen::Index>(f), static_cast<Eigen::Index>(3 * p))
+              .transpose();
+      const double error =
+          (mine - theirs[static_cast<std::size_t>(points[p])]).cwiseAbs().maxCoeff();
       result.worst_error = std::max(result.worst_error, error);
     }
   }
@@ -218,8 +222,8 @@ TEST(BvhAssimp, WorldPositionsAgreeOnEveryFrameOfEveryCmuFile) {
     importer.SetPropertyInteger(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, 1);
     const aiScene* scene = importer.ReadFile(file.string(), 0);
     if (scene == nullptr) {
-      std::cout << file.filename().string() << ": assimp cannot load it (" << importer.GetErrorString()
-                << "), skipped\n";
+      std::cout << file.filename().string() << ": assimp cannot load it ("
+                << importer.GetErrorString() << "), skipped\n";
       continue;
     }
     const Bvh bvh = read_declared_frames(file);
@@ -229,14 +233,15 @@ TEST(BvhAssimp, WorldPositionsAgreeOnEveryFrameOfEveryCmuFile) {
     const double relative = comparison.worst_error / comparison.scale;
     std::cout << file.filename().string() << ": " << bvh.joints.size() << " joints, "
               << bvh_end_site_joints(bvh).size() << " End Sites, " << bvh.frame_count
-              << " frames; worst coordinate difference " << comparison.worst_error
-              << " at scale " << comparison.scale << " (relative " << relative << ")\n";
+              << " frames; worst coordinate difference " << comparison.worst_error << " at scale "
+              << comparison.scale << " (relative " << relative << ")\n";
     EXPECT_LE(relative, kRelativeTolerance);
     worst_relative = std::max(worst_relative, relative);
     ++compared;
   }
   EXPECT_GT(compared, 0) << "assimp loaded none of the files";
-  std::cout << "worst relative difference over " << compared << " files: " << worst_relative << "\n";
+  std::cout << "worst relative difference over " << compared << " files: " << worst_relative
+            << "\n";
 }
 
 }  // namespace

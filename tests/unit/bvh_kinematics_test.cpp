@@ -15,7 +15,9 @@ namespace {
 
 constexpr double kTolerance = 1e-12;
 
-Bvh parse(const std::string& text) { return parse_bvh(text, "kinematics.bvh"); }
+Bvh parse(const std::string& text) {
+  return parse_bvh(text, "kinematics.bvh");
+}
 
 void expect_near(const Eigen::Vector3d& actual, const Eigen::Vector3d& expected) {
   EXPECT_LT((actual - expected).norm(), kTolerance)
@@ -97,13 +99,13 @@ TEST(BvhKinematics, ElementalRotationsTurnCounterClockwise) {
 TEST(BvhKinematics, RotationsComposeInChannelOrder) {
   const std::vector<double> angles = {90, 90};
   // Rz * Rx: Rx(90) takes y to z, which Rz leaves alone.
-  expect_near(bvh_rotation(joint_with({C::Zrotation, C::Xrotation}), angles) *
-                  Eigen::Vector3d::UnitY(),
-              {0, 0, 1});
+  expect_near(
+      bvh_rotation(joint_with({C::Zrotation, C::Xrotation}), angles) * Eigen::Vector3d::UnitY(),
+      {0, 0, 1});
   // Rx * Rz: Rz(90) takes y to -x, which Rx leaves alone.
-  expect_near(bvh_rotation(joint_with({C::Xrotation, C::Zrotation}), angles) *
-                  Eigen::Vector3d::UnitY(),
-              {-1, 0, 0});
+  expect_near(
+      bvh_rotation(joint_with({C::Xrotation, C::Zrotation}), angles) * Eigen::Vector3d::UnitY(),
+      {-1, 0, 0});
 }
 
 TEST(BvhKinematics, PositionChannelsReplaceOnlyTheirOffsetComponent) {

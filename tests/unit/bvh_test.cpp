@@ -2,6 +2,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <bit>
@@ -10,8 +11,6 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
-
-#include <unistd.h>
 
 #include "core/error.hpp"
 #include "core/files.hpp"
@@ -22,28 +21,30 @@ namespace {
 
 // Line numbers matter: the error tests below refer to them.
 constexpr const char* kTwoJoints =
-    "HIERARCHY\n"                                                                // 1
-    "ROOT Hips\n"                                                                // 2
-    "{\n"                                                                        // 3
-    "\tOFFSET 1 2 3\n"                                                           // 4
+    "HIERARCHY\n"                                                                 // 1
+    "ROOT Hips\n"                                                                 // 2
+    "{\n"                                                                         // 3
+    "\tOFFSET 1 2 3\n"                                                            // 4
     "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"  // 5
-    "\tJOINT Chest\n"                                                            // 6
-    "\t{\n"                                                                      // 7
-    "\t\tOFFSET 0 5 0\n"                                                         // 8
-    "\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"                             // 9
-    "\t\tEnd Site\n"                                                             // 10
-    "\t\t{\n"                                                                    // 11
-    "\t\t\tOFFSET 0 3 0\n"                                                       // 12
-    "\t\t}\n"                                                                    // 13
-    "\t}\n"                                                                      // 14
-    "}\n"                                                                        // 15
-    "MOTION\n"                                                                   // 16
-    "Frames: 2\n"                                                                // 17
-    "Frame Time: 0.0083333\n"                                                    // 18
-    "0 1 2 3 4 5 6 7 8\n"                                                        // 19
-    "-1 -2 -3 -4 -5 -6 -7 -8 -9\n";                                              // 20
+    "\tJOINT Chest\n"                                                             // 6
+    "\t{\n"                                                                       // 7
+    "\t\tOFFSET 0 5 0\n"                                                          // 8
+    "\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"                              // 9
+    "\t\tEnd Site\n"                                                              // 10
+    "\t\t{\n"                                                                     // 11
+    "\t\t\tOFFSET 0 3 0\n"                                                        // 12
+    "\t\t}\n"                                                                     // 13
+    "\t}\n"                                                                       // 14
+    "}\n"                                                                         // 15
+    "MOTION\n"                                                                    // 16
+    "Frames: 2\n"                                                                 // 17
+    "Frame Time: 0.0083333\n"                                                     // 18
+    "0 1 2 3 4 5 6 7 8\n"                                                         // 19
+    "-1 -2 -3 -4 -5 -6 -7 -8 -9\n";                                               // 20
 
-Bvh parse(const std::string& text) { return parse_bvh(text, "test.bvh"); }
+Bvh parse(const std::string& text) {
+  return parse_bvh(text, "test.bvh");
+}
 
 // kTwoJoints with exactly one occurrence of `from` replaced by `to`.
 std::string variant(const std::string& from, const std::string& to) {
@@ -168,7 +169,8 @@ TEST(BvhParse, DeepNestingDoesNotRecurse) {
   constexpr int kDepth = 100000;
   std::string text = "HIERARCHY\n";
   for (int i = 0; i < kDepth; ++i) {
-    text += (i == 0 ? "ROOT j" : "JOINT j") + std::to_string(i) + "{OFFSET 0 1 0 CHANNELS 1 Xrotation\n";
+    text += (i == 0 ? "ROOT j" : "JOINT j") + std::to_string(i) +
+            "{OFFSET 0 1 0 CHANNELS 1 Xrotation\n";
   }
   text += std::string(kDepth, '}') + "\nMOTION\nFrames: 1\nFrame Time: 1\n";
   for (int i = 0; i < kDepth; ++i) text += "0 ";
@@ -184,7 +186,9 @@ struct ErrorCase {
   std::string message;
 };
 
-void PrintTo(const ErrorCase& c, std::ostream* out) { *out << c.name; }
+void PrintTo(const ErrorCase& c, std::ostream* out) {
+  *out << c.name;
+}
 
 class BvhParseError : public testing::TestWithParam<ErrorCase> {};
 
@@ -217,9 +221,11 @@ INSTANTIATE_TEST_SUITE_P(
                   "test.bvh:16: expected ROOT or MOTION, found '}'"},
         ErrorCase{"end_without_site", variant("End Site", "End Sight"),
                   "test.bvh:10: expected 'Site' after 'End', found 'Sight'"},
-        ErrorCase{"duplicate_channel", variant("3 Zrotation Xrotation Yrotation", "3 Zrotation Xrotation Zrotation"),
+        ErrorCase{"duplicate_channel",
+                  variant("3 Zrotation Xrotation Yrotation", "3 Zrotation Xrotation Zrotation"),
                   "test.bvh:9: duplicate channel 'Zrotation' in joint 'Chest'"},
-        ErrorCase{"unknown_channel", variant("3 Zrotation Xrotation Yrotation", "3 Zrotation Wrotation Yrotation"),
+        ErrorCase{"unknown_channel",
+                  variant("3 Zrotation Xrotation Yrotation", "3 Zrotation Wrotation Yrotation"),
                   "test.bvh:9: unknown channel 'Wrotation' in joint 'Chest'"},
         ErrorCase{"too_many_channels", variant("CHANNELS 3", "CHANNELS 7"),
                   "test.bvh:9: CHANNELS of joint 'Chest' needs a count from 0 to 6, found '7'"},
@@ -227,14 +233,16 @@ INSTANTIATE_TEST_SUITE_P(
                   "test.bvh:9: CHANNELS of joint 'Chest' needs a count from 0 to 6, found 'three'"},
         ErrorCase{"second_channels", variant("\t\tEnd Site", "\t\tCHANNELS 0\n\t\tEnd Site"),
                   "test.bvh:10: second CHANNELS in joint 'Chest'"},
-        ErrorCase{"few_channel_values", variant("-1 -2 -3 -4 -5 -6 -7 -8 -9", "-1 -2 -3 -4 -5 -6 -7 -8"),
+        ErrorCase{"few_channel_values",
+                  variant("-1 -2 -3 -4 -5 -6 -7 -8 -9", "-1 -2 -3 -4 -5 -6 -7 -8"),
                   "test.bvh:20: expected 9 channel values, found 8"},
         ErrorCase{"many_channel_values", variant("0 1 2 3 4 5 6 7 8", "0 1 2 3 4 5 6 7 8 9 10"),
                   "test.bvh:19: expected 9 channel values, found 11"},
         ErrorCase{"truncated", variant("Frames: 2", "Frames: 3"),
                   "test.bvh:20: truncated: Frames: declares 3 frames but only 2 follow"},
-        ErrorCase{"huge_frame_count", variant("Frames: 2", "Frames: 1000000000000"),
-                  "test.bvh:20: truncated: Frames: declares 1000000000000 frames but only 2 follow"},
+        ErrorCase{
+            "huge_frame_count", variant("Frames: 2", "Frames: 1000000000000"),
+            "test.bvh:20: truncated: Frames: declares 1000000000000 frames but only 2 follow"},
         ErrorCase{"tiny_file_huge_frame_count",
                   "HIERARCHY ROOT a{OFFSET 0 0 0 CHANNELS 1 Xposition}\nMOTION Frames: "
                   "1000000000000 Frame Time: 1\n1\n",
@@ -251,8 +259,9 @@ INSTANTIATE_TEST_SUITE_P(
                   "test.bvh:19: invalid channel value '1e999' (column 2)"},
         ErrorCase{"nan_offset", variant("OFFSET 1 2 3", "OFFSET 1 nan 3"),
                   "test.bvh:4: expected a number for the OFFSET of joint 'Hips', found 'nan'"},
-        ErrorCase{"short_offset", variant("OFFSET 0 5 0", "OFFSET 0 5"),
-                  "test.bvh:9: expected a number for the OFFSET of joint 'Chest', found 'CHANNELS'"},
+        ErrorCase{
+            "short_offset", variant("OFFSET 0 5 0", "OFFSET 0 5"),
+            "test.bvh:9: expected a number for the OFFSET of joint 'Chest', found 'CHANNELS'"},
         ErrorCase{"zero_frame_time", variant("Frame Time: 0.0083333", "Frame Time: 0"),
                   "test.bvh:18: Frame Time must be positive, found '0'"},
         ErrorCase{"negative_frame_time", variant("Frame Time: 0.0083333", "Frame Time: -0.01"),
@@ -265,7 +274,8 @@ INSTANTIATE_TEST_SUITE_P(
                   "test.bvh:18: Frame Time: has no value"},
         ErrorCase{"missing_frame_count", variant("Frames: 2", "Frames:"),
                   "test.bvh:17: Frames: has no value"},
-        ErrorCase{"trailing_after_frame_time", variant("Frame Time: 0.0083333", "Frame Time: 0.01 0.02"),
+        ErrorCase{"trailing_after_frame_time",
+                  variant("Frame Time: 0.0083333", "Frame Time: 0.01 0.02"),
                   "test.bvh:18: unexpected '0.02' after the frame time"},
         ErrorCase{"negative_frame_count", variant("Frames: 2", "Frames: -1"),
                   "test.bvh:17: negative frame count -1"},
@@ -288,7 +298,8 @@ INSTANTIATE_TEST_SUITE_P(
                   "test.bvh:6: duplicate joint name 'Hips' (first at line 2)"},
         ErrorCase{"joint_without_offset", variant("\t\tOFFSET 0 5 0\n", ""),
                   "test.bvh:13: joint 'Chest' has no OFFSET"},
-        ErrorCase{"second_offset", variant("\t\tOFFSET 0 5 0\n", "\t\tOFFSET 0 5 0\n\t\tOFFSET 0 5 0\n"),
+        ErrorCase{"second_offset",
+                  variant("\t\tOFFSET 0 5 0\n", "\t\tOFFSET 0 5 0\n\t\tOFFSET 0 5 0\n"),
                   "test.bvh:9: second OFFSET in joint 'Chest'"},
         ErrorCase{"end_site_without_offset", variant("\t\t\tOFFSET 0 3 0\n", ""),
                   "test.bvh:12: the End Site of joint 'Chest' has no OFFSET"},
@@ -370,7 +381,8 @@ Bvh random_bvh(Rng& rng) {
   }
   bvh.frame_time = rng.chance(0.5) ? 0.01 : rng.uniform(1e-6, 1.0);
   bvh.frame_count = column == 0 ? 0 : static_cast<std::size_t>(rng.integer(0, 12));
-  for (std::size_t i = 0; i < bvh.frame_count * column; ++i) bvh.motion.push_back(random_double(rng));
+  for (std::size_t i = 0; i < bvh.frame_count * column; ++i)
+    bvh.motion.push_back(random_double(rng));
   return bvh;
 }
 
@@ -406,7 +418,8 @@ TEST(BvhFormat, RefusesWhatCouldNotBeReadBack) {
   EXPECT_EQ(format_error_of(bad), "format_bvh: joint name 'Left Arm' is not a single word");
   bad = good;
   bad.motion.pop_back();
-  EXPECT_EQ(format_error_of(bad), "format_bvh: 17 motion values do not make 2 frames of 9 channels");
+  EXPECT_EQ(format_error_of(bad),
+            "format_bvh: 17 motion values do not make 2 frames of 9 channels");
   bad = good;
   bad.motion[3] = std::nan("");
   EXPECT_EQ(format_error_of(bad), "format_bvh: non-finite motion value");
@@ -442,7 +455,8 @@ TEST(BvhFile, WritesAtomicallyAndReadsBack) {
   EXPECT_THROW(write_bvh(path, bad), Error);
   expect_same_bvh(read_bvh(path), bvh);  // untouched by the failed write
   std::size_t entries = 0;
-  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(path.parent_path())) {
+  for ([[maybe_unused]] const auto& entry :
+       std::filesystem::directory_iterator(path.parent_path())) {
     ++entries;
   }
   EXPECT_EQ(entries, 1u);  // no temporary left behind
@@ -450,8 +464,8 @@ TEST(BvhFile, WritesAtomicallyAndReadsBack) {
 }
 
 TEST(BvhFile, ReadErrorsNameThePath) {
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / ("lasyn_bvh_bad_" + std::to_string(::getpid()) + ".bvh");
+  const std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                     ("lasyn_bvh_bad_" + std::to_string(::getpid()) + ".bvh");
   write_file(path, variant("Frames: 2", "Frames: -2"));
   try {
     read_bvh(path);

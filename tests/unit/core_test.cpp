@@ -83,6 +83,7 @@ TEST(Files, WriteAtomicallyLeavesNothingBehindOnFailure) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir / "sub"), fs::directory_iterator()), 1);
   EXPECT_THAT([&] { read_file(dir / "missing"); },
               testing::ThrowsMessage<Error>(testing::HasSubstr("missing: cannot open")));
+  EXPECT_THAT([&] { read_file(dir); }, testing::ThrowsMessage<Error>(testing::HasSubstr("is a directory")));
   fs::remove_all(dir);
 }
 

@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "core/error.hpp"
@@ -170,6 +172,78 @@ TEST(F0Estimator, LaughCaricature) {
   EXPECT_GT(static_cast<double>(agree), 0.9 * static_cast<double>(f0.size()));
   EXPECT_LT(static_cast<double>(gross), 0.05 * static_cast<double>(both));
   EXPECT_GT(both, f0.size() / 2);
+}
+
+// Glottal pulses (single-sample impulses at the given times) through one formant.
+std::vector<float> pulses(std::size_t n, const std::vector<std::pair<double, double>>& times_gains,
+                          double formant) {
+  std::vector<float> x(n, 0.0f);
+  for (const auto& [time, gain] : times_gains) {
+    const auto i = static_cast<std::size_t>(std::llround(time * kRate));
+    if (i < n) x[i] = static_cast<float>(gain);
+  }
+  return resonate(std::move(x), formant, 150);
+}
+
+// Fast, high laughter: 70 ms nuclei at 400-550 Hz, each after 60 ms of /h/ (noise through
+// the vowel's formant, swelling towards the vowel). The nuclei must be found and the
+// aspiration before them must stay unvoiced.
+TEST(F0Estimator, ShortNucleiAfterBreathyOnsets) {
+  Rng rng(77);
+  std::vector<float> x;
+  std::vector<double> truth;  // per sample, 0 outside nuclei
+  std::vector<std::size_t> starts;
+  for (int syllable = 0; syllable < 8; ++syllable) {
+    std::vector<float> h = resonate(white_noise(960, 1, 10 + syllable), 900, 300);
+    for (std::size_t i = 0; i < h.size(); ++i) {
+      x.push_back(h[i] * 0.3f * static_cast<float>(i) / static_cast<float>(h.size()));
+      truth.push_back(0);
+    }
+    const double f = rng.uniform(400, 550);
+    starts.push_back(x.size());
+    std::vector<std::pair<double, double>> times;
+    for (double t = 0; t < 0.07; t += 1 / f) times.emplace_back(t, 1.0);
+    for (float v : pulses(1120, times, 900)) {
+      x.push_back(v);
+      truth.push_back(f);
+    }
+  }
+  const std::vector<double> f0 = estimate(x);
+  std::size_t nucleus_frames = 0, found = 0, breath_frames = 0, breath_voiced = 0;
+  for (std::size_t i = 0; i < f0.size(); ++i) {
+    const std::size_t sample = i * 80;
+    const double want = truth[sample];
+    if (want > 0) {
+      ++nucleus_frames;
+      found += f0[i] > 0 && std::abs(f0[i] / want - 1) < 0.02;
+      continue;
+    }
+    // Aspiration at least 10 ms before the next nucleus and after the previous one.
+    const bool near_nucleus = std::any_of(starts.begin(), starts.end(), [&](std::size_t start) {
+      return sample + 160 > start && sample < start + 1120 + 160;
+    });
+    if (near_nucleus) continue;
+    ++breath_frames;
+    breath_voiced += f0[i] > 0;
+  }
+  EXPECT_GT(static_cast<double>(found), 0.9 * static_cast<double>(nucleus_frames));
+  EXPECT_LT(static_cast<double>(breath_voiced), 0.05 * static_cast<double>(breath_frames));
+  EXPECT_GT(breath_frames, 60u);
+}
+
+// Laughter's irregular phonation: alternate pulses 30 % weaker (shimmer) and 1 % jitter make
+// the two-period lag correlate better than the single period; the F0 must still not halve.
+TEST(F0Estimator, ShimmerDoesNotHalveF0) {
+  Rng rng(5);
+  std::vector<std::pair<double, double>> times;
+  int k = 0;
+  for (double t = 0; t < 0.5; t += (1 + 0.01 * rng.normal()) / 350, ++k) {
+    times.emplace_back(t, k % 2 ? 0.7 : 1.0);
+  }
+  const std::vector<double> f0 = estimate(pulses(8000, times, 700));
+  for (std::size_t i = 4; i < 96; ++i) {
+    EXPECT_NEAR(f0[i], 350, 350 * 0.05) << "frame " << i;
+  }
 }
 
 TEST(F0Estimator, FrameCountIsCeilOfSamplesOverHop) {

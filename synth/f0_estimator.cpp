@@ -15,7 +15,7 @@ namespace {
 // One frame of octave jump costs 0.5 ln2 + 1.5 ln2^2 ~ 1.07, several frames of strong
 // voicing evidence; a glide of 0.2 octave per 25 ms costs under 0.03 per frame.
 constexpr PitchTrackingWeights kJumpWeights{0.5, 1.5};
-// Below 1 kHz the 7.5 ms correlation window holds too few samples to mean anything; below
+// Below 1 kHz the 10 ms correlation window holds too few samples to mean anything; below
 // 20 Hz there is no voice, and the lag range would grow without bound.
 constexpr double kMinSampleRate = 1000;
 constexpr double kLowestMinF0 = 20;

@@ -18,10 +18,10 @@ struct F0Options {
   // A frame taken alone is voiced when its highest normalised cross-correlation (NCCF) peak
   // exceeds this; the tracker then trades that evidence against the cost of switching voicing
   // on and off, so isolated frames above it in noise stay unvoiced and weaker frames inside a
-  // syllable stay voiced. 0.5 lies above white noise over the 7.5 ms window (its highest peak
-  // in a frame is 0.2-0.36) and below breathy vowels (0.7-0.8 with noise 4 dB under them);
-  // on espeak-ng speech it balances agreement with SPTK's RAPT and SWIPE'. Must be in (0, 1).
-  double voicing_threshold = 0.5;
+  // syllable stay voiced. Typical peaks: white noise 0.15-0.3, breath noise shaped by a
+  // formant 0.45 (median), a vowel with noise 4 dB under it 0.7, a clean vowel 0.9 and up.
+  // Must be in (0, 1).
+  double voicing_threshold = 0.55;
 };
 
 // A RAPT-like F0 estimator (Talkin 1995): normalised cross-correlation (NCCF) candidates,
@@ -29,12 +29,14 @@ struct F0Options {
 // (synth/pitch_tracking_dp.hpp) that chooses per frame between "unvoiced" and each candidate.
 //
 // Why RAPT and not SWIPE': laughter's voiced nuclei last 70-150 ms and their F0 moves fast.
-// The NCCF needs only a 7.5 ms window whatever the F0, so it follows those movements and finds
-// voicing in a few periods; SWIPE' needs windows of several periods of the lowest F0 (tens of
-// ms at 70 Hz), which smears short nuclei into the breathy /h/ around them. The tracker takes
-// voicing decisions for whole stretches at once, against an explicit price for switching
-// (cheaper where the energy rises or falls), and charges F0 jumps quadratically in log F0,
-// so a syllable does not jump an octave for a frame or two while fast glides stay cheap.
+// The NCCF needs only a 10 ms window at laughter's F0 (1.5 periods at low F0), so it follows
+// those movements and finds voicing in a few periods; SWIPE' needs windows of several periods
+// of the lowest F0 (tens of ms at 70 Hz), which smears short nuclei into the breathy /h/
+// around them. The tracker takes voicing decisions for whole stretches at once, against an
+// explicit price for switching (cheaper where the energy rises or falls), and charges F0 jumps
+// quadratically in log F0, so a syllable does not jump an octave for a frame or two while fast
+// glides stay cheap. Departures from RAPT, for breathy laughter: longer correlation windows,
+// and a peak must rise clearly above the NCCF's dip at shorter lags (pitch_candidates.cpp).
 //
 // Correlation windows are placed symmetrically about the frame centre for every lag, so an
 // estimate belongs to the frame's own instant. (SPTK 3's RAPT, `pitch -a 0`, instead starts its

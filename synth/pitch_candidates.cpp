@@ -8,15 +8,18 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "synth/spectral_whitening.hpp"
 
 namespace lasyn {
 
 namespace {
 
-// RAPT's correlation window: long enough for a stable NCCF at 600 Hz, short enough to follow
-// F0 that changes by tens of Hz per period.
-constexpr double kCorrelationWindow = 0.0075;  // s
+// Correlation windows last kCorrelationWindow, or kWindowPeriods lags for long lags. RAPT's
+// 7.5 ms let breath noise through: /h/ is noise shaped by the vocal tract's formants, and over
+// so short a window its NCCF reaches 0.5-0.7 at random lags (at 2 / F1 and 3 / F1 too, where
+// laughter's F0 often lies). 10 ms and 1.5 periods bring its median to 0.45, and still
+// resolve F0 moving 2 Hz per ms.
+constexpr double kCorrelationWindow = 0.01;  // s
+constexpr double kWindowPeriods = 1.5;
 // Energy before and after a frame centre, compared to price voicing switches.
 constexpr double kEnergyWindow = 0.02;  // s
 // Candidate search rate: about eight samples per period of max_f0 keep the coarse NCCF peak
@@ -57,9 +60,14 @@ LagRange lag_range(double min_lag, double max_lag) {
           static_cast<std::size_t>(std::ceil(max_lag) + 1)};
 }
 
+// The window for a lag: at least 1.5 periods, see kWindowPeriods.
+std::size_t window_for_lag(std::size_t window, std::size_t lag) {
+  return std::max(window, static_cast<std::size_t>(kWindowPeriods * static_cast<double>(lag)));
+}
+
 // Samples either side of a centre that the NCCF up to lags.high reads.
 std::size_t reach_for(LagRange lags, std::size_t window) {
-  return (lags.high + window + 1) / 2 + 1;
+  return (lags.high + window_for_lag(window, lags.high) + 1) / 2 + 1;
 }
 
 // A signal with zeros on both sides, so that windows may run past its ends.
@@ -70,11 +78,11 @@ struct PaddedSignal {
   const float* origin() const { return samples.data() + pad; }
 };
 
-// The signal through a one-pole DC blocker (an offset would correlate perfectly at every
-// lag; the corner, min_f0 / 4, leaves the lowest F0 untouched), then spectrally whitened.
-PaddedSignal conditioned(std::span<const float> samples, std::size_t pad, double corner,
-                         double sample_rate) {
-  std::vector<float> blocked(samples.size());
+// The signal through a one-pole DC blocker: an offset would correlate perfectly at every lag.
+// The corner, min_f0 / 4, leaves the lowest F0 untouched.
+PaddedSignal dc_blocked(std::span<const float> samples, std::size_t pad, double corner,
+                        double sample_rate) {
+  PaddedSignal out{std::vector<float>(samples.size() + 2 * pad, 0.0f), pad};
   const double pole = std::exp(-2 * std::numbers::pi * corner / sample_rate);
   double previous_in = 0;
   double previous_out = 0;
@@ -84,13 +92,8 @@ PaddedSignal conditioned(std::span<const float> samples, std::size_t pad, double
     }
     previous_out = samples[n] - previous_in + pole * previous_out;
     previous_in = samples[n];
-    blocked[n] = static_cast<float>(previous_out);
+    out.samples[pad + n] = static_cast<float>(previous_out);
   }
-#ifdef WHITEN
-  blocked = whiten(blocked, sample_rate);
-#endif
-  PaddedSignal out{std::vector<float>(samples.size() + 2 * pad, 0.0f), pad};
-  std::copy(blocked.begin(), blocked.end(), out.samples.begin() + static_cast<std::ptrdiff_t>(pad));
   return out;
 }
 
@@ -150,11 +153,7 @@ class LocalCorrelator {
  public:
   // Every centre used must have `reach` + 1 samples of `signal` (or padding) on either side.
   LocalCorrelator(const PaddedSignal& signal, std::size_t window, std::size_t reach)
-      : signal_(signal.origin()),
-        window_(window),
-        reach_(reach),
-        floor_(kEnergyFloor * static_cast<double>(window)),
-        prefix_(2 * reach + 2, 0.0) {}
+      : signal_(signal.origin()), window_(window), reach_(reach), prefix_(2 * reach + 2, 0.0) {}
 
   void centre_on(std::size_t centre) {
     centre_ = centre;
@@ -164,12 +163,14 @@ class LocalCorrelator {
     }
   }
 
-  // For lags with (lag + window + 1) / 2 <= reach.
+  // For lags with (lag + window_for_lag(window, lag) + 1) / 2 <= reach.
   double nccf(std::size_t lag) const {
-    const std::size_t first = centre_ - (lag + window_) / 2;
-    const double cross = dot(signal_ + first, signal_ + first + lag, window_);
-    const double e0 = energy(first, window_) + floor_;
-    const double e1 = energy(first + lag, window_) + floor_;
+    const std::size_t window = window_for_lag(window_, lag);
+    const std::size_t first = centre_ - (lag + window) / 2;
+    const double cross = dot(signal_ + first, signal_ + first + lag, window);
+    const double floor = kEnergyFloor * static_cast<double>(window);
+    const double e0 = energy(first, window) + floor;
+    const double e1 = energy(first + lag, window) + floor;
     return cross / std::sqrt(e0 * e1);
   }
 
@@ -183,7 +184,6 @@ class LocalCorrelator {
   const float* signal_;
   std::size_t window_;
   std::size_t reach_;
-  double floor_;
   std::vector<double> prefix_;
   std::size_t centre_ = 0;
 };
@@ -295,7 +295,7 @@ CandidateSearch::CandidateSearch(std::span<const float> samples, double sample_r
       g_(geometry(sample_rate, options)),
       // Frame centres round to at most one sample past the end, the low-pass reaches half its
       // length beyond a sample, and the decimated signal is up to one sample longer.
-      signal_(conditioned(
+      signal_(dc_blocked(
           samples,
           std::max(g_.reach, kLowpassTapsPerDecimation * g_.decimation / 2 + g_.decimation) + 2,
           options.min_f0 / 4, sample_rate)),

@@ -8,10 +8,14 @@
 namespace lasyn {
 namespace {
 
-// The durations of the transitions at each of the plan's visual boundaries: the jaw's take
-// 0.1-0.25 s, the smile's 0.3-0.6 s where the face leaves or regains neutral and the jaw's pace
-// otherwise. Where a laugh bursts straight out of a neutral face (N-L), the slower smile keeps
-// the frames just past the boundary nearer the laughing face than a closed-mouth smile.
+// The durations of the transitions at each of the plan's visual boundaries. The jaw's take
+// 0.1-0.25 s; the smile's 0.3-0.5 s where the face leaves or regains neutral through a smile
+// (N-B), and the jaw's duration elsewhere. Where a laugh bursts straight out of a neutral face or
+// falls straight back into one (N-L), smile and jaw move together, so that no frame on the way
+// looks like a closed-mouth smile: a clustering of the motion would find a B segment there that
+// the plan does not have. The N-B ramps are kept short because the neutral face is the tightest
+// cluster: a clustering assigns a frame to B as soon as the smile reaches a quarter or so of its
+// height, and that moment must stay well within 100 ms of the boundary.
 struct BoundaryRamps {
   std::vector<double> jaw, smile;
 };
@@ -20,9 +24,11 @@ BoundaryRamps draw_ramps(const LaughPlan& plan, Rng& rng) {
   BoundaryRamps ramps;
   for (std::size_t k = 1; k < plan.visual.size(); ++k) {
     const VisualClass a = plan.visual[k - 1].visual_class, b = plan.visual[k].visual_class;
-    const double jaw = rng.uniform(0.1, 0.25), slow = rng.uniform(0.3, 0.6);
+    const double jaw = rng.uniform(0.1, 0.25), slow = rng.uniform(0.3, 0.5);
+    const bool neutral = a == VisualClass::N || b == VisualClass::N;
+    const bool laugh = a == VisualClass::L || b == VisualClass::L;
     ramps.jaw.push_back(jaw);
-    ramps.smile.push_back(a == VisualClass::N || b == VisualClass::N ? slow : jaw);
+    ramps.smile.push_back(neutral && !laugh ? slow : jaw);
   }
   return ramps;
 }
@@ -39,12 +45,12 @@ std::vector<double> class_curve(const LaughPlan& plan, const FrameGrid& grid,
 }
 
 // The smile holds through B and L and strengthens in audible laughter; it wavers slowly while
-// it holds. The plan's smile intensity maps to [0.4, 1] of the full smile: a weak smile moves the
+// it holds. The plan's smile intensity maps to [0.5, 1] of the full smile: a weak smile moves the
 // face less, but never so little that it could pass for a neutral face, which would blur the N-B
 // boundary for the classifier of the prepare stage.
 std::vector<double> smile_curve(const LaughPlan& plan, const FrameGrid& grid,
                                 const std::vector<double>& ramps, Rng& rng) {
-  const double held = 0.4 + 0.6 * plan.smile;
+  const double held = 0.5 + 0.5 * plan.smile;
   const double laughing = held * rng.uniform(1.1, 1.25);
   std::vector<double> smile = class_curve(plan, grid, {0.0, held, laughing}, ramps);
   const std::vector<double> waver = random_drift(grid, 0.8, 0.04, rng);

@@ -84,7 +84,8 @@ Eigen::VectorXd blink_field() {
 }
 
 // The hinge sits just in front of and below the tragi; the lower lip rides on the incisors but
-// stretches a little, the corners are shared with the upper lip, the lower cheeks only drag.
+// stretches a little; the corners are shared with the upper lip and held up by the smile, so the
+// jaw takes them down only a little; the lower cheeks merely drag.
 JawAction typical_jaw() {
   JawAction jaw;
   jaw.hinge = Eigen::Vector3d(0.0, -1.0, 1.5);
@@ -92,11 +93,11 @@ JawAction typical_jaw() {
   jaw.glide = Eigen::Vector3d(0.0, -0.2, 0.6);
   jaw.weight.fill(0.0);
   const std::initializer_list<std::pair<std::string_view, double>> weights = {
-      {"CHIN_L", 1.0},          {"CHIN_C", 1.0},        {"CHIN_R", 1.0},
-      {"JAW_L", 1.0},           {"JAW_R", 1.0},         {"LOWER_LIP_C", 0.82},
-      {"LOWER_LIP_L", 0.78},    {"LOWER_LIP_R", 0.78},  {"MOUTH_CORNER_L", 0.45},
-      {"MOUTH_CORNER_R", 0.45}, {"CHEEK_L", 0.2},       {"CHEEK_R", 0.2},
-      {"NASOLABIAL_L", 0.08},   {"NASOLABIAL_R", 0.08},
+      {"CHIN_L", 1.0},         {"CHIN_C", 1.0},        {"CHIN_R", 1.0},
+      {"JAW_L", 1.0},          {"JAW_R", 1.0},         {"LOWER_LIP_C", 0.82},
+      {"LOWER_LIP_L", 0.78},   {"LOWER_LIP_R", 0.78},  {"MOUTH_CORNER_L", 0.3},
+      {"MOUTH_CORNER_R", 0.3}, {"CHEEK_L", 0.1},       {"CHEEK_R", 0.1},
+      {"NASOLABIAL_L", 0.05},  {"NASOLABIAL_R", 0.05},
   };
   for (const auto& [name, weight] : weights) jaw.weight[index_of(name)] = weight;
   return jaw;

@@ -38,16 +38,14 @@ double mean_square_modulation(const GlottalSettings& settings) {
 
 }  // namespace
 
-double pulse_harmonic(const GlottalSettings& settings, int k, double f0, double sample_rate) {
+double pulse_harmonic(const GlottalSettings& settings, int k, double f0) {
   // Flow over one cycle: U(phase) = x^2 (1 - x), x = phase / OQ, during the open phase. Its
   // Fourier coefficient is c_k = OQ * integral of (x^2 - x^3) e^{-j 2 pi k OQ x} dx; the output,
   // OQ dU/dphase, has coefficients j 2 pi k OQ c_k, and a real harmonic twice that magnitude.
   const double oq = settings.open_quotient;
   const auto m = moments(2 * std::numbers::pi * k * oq);
   const double derivative = 2 * std::numbers::pi * k * oq * oq * std::abs(m[2] - m[3]);
-  const double pole = std::exp(-2 * std::numbers::pi * settings.tilt_hz / sample_rate);
-  const std::complex<double> z1 = std::polar(1.0, -2 * std::numbers::pi * k * f0 / sample_rate);
-  const double tilt = (1 - pole) / std::abs(1.0 - pole * z1);
+  const double tilt = 1 / std::hypot(1.0, k * f0 / settings.tilt_hz);
   return 2 * derivative * tilt;
 }
 

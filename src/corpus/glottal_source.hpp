@@ -64,8 +64,10 @@ class GlottalSource {
 };
 
 // The amplitude of harmonic k (1, 2, ...) of GlottalSource's voice output for a steady f0, from
-// the Fourier series of the KLGLOTT88 pulse and the response of the tilt filter: the line
-// spectrum that the vocal tract then shapes, so that loudness can be set before synthesis.
-double pulse_harmonic(const GlottalSettings& settings, int k, double f0, double sample_rate);
+// the Fourier series of the KLGLOTT88 pulse and the tilt's analog response: the line spectrum
+// that the vocal tract then shapes, so that loudness can be set before synthesis. (At a given
+// rate the digital tilt is a little brighter and the per-sample averaging a little duller; the
+// two nearly cancel.)
+double pulse_harmonic(const GlottalSettings& settings, int k, double f0);
 
 }  // namespace lasyn

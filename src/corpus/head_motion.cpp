@@ -49,7 +49,7 @@ void add_bouts(const LaughPlan& plan, const FrameGrid& grid, PoseCurves& pose, R
                       yaw = grid.zeros();
   for (const PlannedBout& bout : plan.bouts) {
     const double intensity = mean_intensity(plan, bout);
-    add_plateau(grid, back, bout.start, bout.end, 0.3, rng.uniform(2.0, 5.0) * intensity);
+    add_plateau(grid, back, bout.start, bout.end, 0.3, rng.uniform(3.0, 6.0) * intensity);
     add_plateau(grid, lean, bout.start, bout.end, 0.5, intensity);
     add_plateau(grid, roll, bout.start, bout.end, 0.6, rng.normal(0.0, 1.5));
     add_plateau(grid, yaw, bout.start, bout.end, 0.6, rng.normal(0.0, 2.0));

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "corpus/resonator.hpp"
+#include "corpus/resonator_equalizer.hpp"
 
 namespace lasyn {
 namespace {
@@ -76,6 +77,7 @@ std::vector<double> breath_noise(std::size_t samples, double sample_rate, Rng& r
       out[i] = y;
     }
   }
+  equalize_resonators(out, static_cast<int>(kPeaks.size()), sample_rate);
   return out;
 }
 

@@ -21,6 +21,6 @@ std::vector<double> synthesize_inhalation(std::size_t samples, double level, dou
 constexpr double kInhalationRms = 0.12;
 
 // The whoop's level relative to the breath noise (power ratio in dB), for tests.
-constexpr double kWhoopBelowNoiseDb = 16;
+constexpr double kWhoopBelowNoiseDb = 8;
 
 }  // namespace lasyn

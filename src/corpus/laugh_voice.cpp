@@ -9,6 +9,7 @@
 #include "corpus/glottal_source.hpp"
 #include "corpus/inhalation.hpp"
 #include "corpus/phone_envelope.hpp"
+#include "corpus/resonator_equalizer.hpp"
 #include "corpus/room_noise.hpp"
 #include "corpus/vocal_tract.hpp"
 
@@ -65,12 +66,11 @@ std::string phone_label(const LaughPlan& plan, std::size_t i) {
 }
 
 // The gain that gives voiced pulses at `f0` unit RMS through `shape`: the harmonics' power.
-double voice_loudness(const TractShape& shape, double f0, double sample_rate) {
+double voice_loudness(const TractShape& shape, double f0) {
   const GlottalSettings source;
   double power = 0;
   for (int k = 1; k * f0 < kLoudnessBand; ++k) {
-    const double amplitude =
-        pulse_harmonic(source, k, f0, sample_rate) * tract_gain(shape, k * f0, sample_rate);
+    const double amplitude = pulse_harmonic(source, k, f0) * tract_gain(shape, k * f0);
     power += amplitude * amplitude / 2;
   }
   return 1 / std::sqrt(power);
@@ -78,12 +78,12 @@ double voice_loudness(const TractShape& shape, double f0, double sample_rate) {
 
 // The gain that gives white noise of unit RMS at 16 kHz (and the same power per hertz at other
 // rates) unit RMS through `shape`: its power is the tract's mean squared gain over the band.
-double noise_loudness(const TractShape& shape, double sample_rate) {
+double noise_loudness(const TractShape& shape) {
   constexpr double kStep = 10;  // Hz, finer than the narrowest formant bandwidth
   double sum = 0;
   int count = 0;
   for (double f = kStep / 2; f < kLoudnessBand; f += kStep, ++count) {
-    sum += std::pow(tract_gain(shape, f, sample_rate), 2);
+    sum += std::pow(tract_gain(shape, f), 2);
   }
   return 1 / std::sqrt(sum / count);
 }
@@ -164,13 +164,13 @@ std::vector<PhoneSound> score(const LaughPlan& plan, double sample_rate, std::si
       s.envelope = nucleus_envelope;
       s.tract = tract_shape(p.phone);
       s.has_tract = true;
-      const double voice = voice_loudness(s.tract, std::sqrt(p.f0_start * p.f0_end), sample_rate);
+      const double voice = voice_loudness(s.tract, std::sqrt(p.f0_start * p.f0_end));
       s.loudness = kVoiceRms * voice;
       const double hnr = p.phone == Phone::M ? kNasalHnrDb : kVowelHnrDb;
-      s.aspiration = std::pow(10.0, -hnr / 20) * noise_loudness(s.tract, sample_rate) / voice;
+      s.aspiration = std::pow(10.0, -hnr / 20) * noise_loudness(s.tract) / voice;
     } else if (p.phone == Phone::H) {
       sound_h(plan, i, s);
-      s.loudness = kBreathRms * noise_loudness(s.tract, sample_rate);
+      s.loudness = kBreathRms * noise_loudness(s.tract);
     } else if (p.phone == Phone::Hin) {
       s.source = Source::Inhale;
     }
@@ -285,6 +285,7 @@ std::vector<float> synthesize_laugh_voice(const LaughPlan& plan, double sample_r
   Rng voice_rng(rng.next_u64()), inhale_rng(rng.next_u64()), room_rng(rng.next_u64());
   const std::vector<PhoneSound> sounds = score(plan, sample_rate, samples);
   std::vector<double> mix = exhalations(plan, sounds, sample_rate, samples, voice_rng);
+  equalize_resonators(mix, TractShape::kPolePairs, sample_rate);
   add_inhalations(sounds, sample_rate, mix, inhale_rng);
   RoomNoise room(sample_rate, room_rng);
   std::vector<float> out(samples);

@@ -28,15 +28,15 @@ double pole(const FrameGrid& grid, double tau) {
 // From `from` to `to` across a ramp of half-width `half` centred on `boundary`.
 double blend(double from, double to, double boundary, double half, double t) {
   if (half <= 0) return t < boundary ? from : to;
-  return from + (to - from) * smoothstep((t - boundary + half) / (2 * half));
+  return from + (to - from) * ease((t - boundary + half) / (2 * half));
 }
 
 }  // namespace
 
-double smoothstep(double x) {
+double ease(double x) {
   if (x <= 0) return 0;
   if (x >= 1) return 1;
-  return x * x * (3 - 2 * x);
+  return x * x * x * (x * (6 * x - 15) + 10);
 }
 
 std::vector<double> ramped_levels(const FrameGrid& grid, const std::vector<LevelSpan>& spans,

@@ -18,8 +18,10 @@ struct FrameGrid {
   std::vector<double> zeros() const { return std::vector<double>(frames, 0.0); }
 };
 
-// 0 below 0, 1 above 1, 3x^2 - 2x^3 in between: a ramp whose slope starts and ends at zero.
-double smoothstep(double x);
+// 0 below 0, 1 above 1, 6x^5 - 15x^4 + 10x^3 in between: a ramp whose slope and curvature start
+// and end at zero, and which does most of its travel in its middle third, so that a transition
+// stays recognisably centred on its boundary.
+double ease(double x);
 
 // A held level over each of a run of contiguous segments.
 struct LevelSpan {
@@ -27,8 +29,8 @@ struct LevelSpan {
   double level = 0;
 };
 
-// `spans` as a curve that holds each span's level and passes from one level to the next by a
-// smoothstep ramp centred on their common boundary; ramps[k] is the duration of the ramp between
+// `spans` as a curve that holds each span's level and passes from one level to the next by an
+// eased ramp centred on their common boundary; ramps[k] is the duration of the ramp between
 // spans k and k+1. A ramp is shortened to the shorter of its two spans so that the two ramps of
 // a span never overlap and every span reaches its own level. Frames outside the spans hold the
 // level of the nearest one.
@@ -40,7 +42,7 @@ std::vector<double> ramped_levels(const FrameGrid& grid, const std::vector<Level
 void add_bump(const FrameGrid& grid, std::vector<double>& curve, double centre, double rise,
               double fall, double amplitude);
 
-// Adds `amplitude` over [start, end], entered and left by smoothstep ramps of `ramp` seconds
+// Adds `amplitude` over [start, end], entered and left by eased ramps of `ramp` seconds
 // centred on start and end.
 void add_plateau(const FrameGrid& grid, std::vector<double>& curve, double start, double end,
                  double ramp, double amplitude);

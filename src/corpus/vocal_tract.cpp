@@ -61,15 +61,17 @@ TractShape aspirated(TractShape shape) {
   return shape;
 }
 
-double tract_gain(const TractShape& shape, double frequency, double sample_rate) {
-  const auto resonator = [&](const Resonance& r) {
-    return Resonator(r.frequency, r.bandwidth, sample_rate).gain_at(frequency, sample_rate);
-  };
-  const Resonance& zero = shape.nasal_zero;
+// A pole pair at F with bandwidth B, normalised to unit gain at 0 Hz, has the response
+// (F^2 + B^2/4) / |F^2 + B^2/4 - f^2 + j B f|; a zero pair the inverse.
+double analog_resonance(const Resonance& r, double f) {
+  const double square = r.frequency * r.frequency + r.bandwidth * r.bandwidth / 4;
+  return square / std::hypot(square - f * f, r.bandwidth * f);
+}
+
+double tract_gain(const TractShape& shape, double frequency) {
   double gain =
-      resonator(shape.nasal_pole) *
-      Antiresonator(zero.frequency, zero.bandwidth, sample_rate).gain_at(frequency, sample_rate);
-  for (const Resonance& formant : shape.formants) gain *= resonator(formant);
+      analog_resonance(shape.nasal_pole, frequency) / analog_resonance(shape.nasal_zero, frequency);
+  for (const Resonance& formant : shape.formants) gain *= analog_resonance(formant, frequency);
   return gain;
 }
 

@@ -16,6 +16,8 @@ struct Resonance {
 // cancel (an oral sound); pulling the zero up makes the antiresonance of a nasal.
 struct TractShape {
   static constexpr int kFormants = 5;
+  // Poles minus zeros, for equalize_resonators: the nasal pair adds one of each.
+  static constexpr int kPolePairs = kFormants;
   std::array<Resonance, kFormants> formants{};
   Resonance nasal_pole, nasal_zero;
 };
@@ -27,8 +29,10 @@ TractShape tract_shape(Phone voiced_phone);
 // The same tract with the glottis held open, as for /h/: the subglottal coupling damps F1.
 TractShape aspirated(TractShape shape);
 
-// The magnitude of the tract's frequency response at `frequency` Hz.
-double tract_gain(const TractShape& shape, double frequency, double sample_rate);
+// The magnitude of the tract's frequency response at `frequency` Hz: that of the analog
+// resonators the digital ones model, which is what VocalTract's output has once
+// equalize_resonators has removed the digital lift (kPolePairs pairs, at any rate).
+double tract_gain(const TractShape& shape, double frequency);
 
 // A cascade of resonators whose formants glide towards a target with a short time constant,
 // so that phone boundaries sound like articulation, not like a switch.

@@ -345,18 +345,17 @@ void read_frames(TextLines& lines, std::size_t remaining_bytes, Bvh& bvh) {
     bvh.motion.reserve(std::min(bvh.frame_count, most_frames) * width);
   }
   std::size_t frames_read = 0;
+  std::vector<double> surplus;
   while (const std::optional<std::string_view> line = lines.next()) {
     if (is_blank_line(*line)) continue;
-    if (frames_read == bvh.frame_count) {
-      throw lines.error("unexpected line after the " + std::to_string(bvh.frame_count) +
-                        " frames declared by Frames:");
-    }
-    const std::size_t found = read_frame_line(*line, width, bvh.motion, lines);
+    const bool declared = frames_read < bvh.frame_count;
+    surplus.clear();
+    const std::size_t found = read_frame_line(*line, width, declared ? bvh.motion : surplus, lines);
     if (found != width) {
       throw lines.error("expected " + std::to_string(width) + " channel values, found " +
                         std::to_string(found));
     }
-    ++frames_read;
+    ++(declared ? frames_read : bvh.surplus_frames);
   }
   if (frames_read < bvh.frame_count) {
     throw Error(lines.file(), std::max<std::size_t>(lines.line_number(), 1),

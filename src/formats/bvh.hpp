@@ -1,5 +1,6 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -8,14 +9,19 @@
 #include <string_view>
 #include <vector>
 
-#include <Eigen/Core>
-
 namespace lasyn {
 
 // Biovision Hierarchy motion files: a joint hierarchy (HIERARCHY) and per-frame channel values
 // (MOTION). Any hierarchy, one or more roots, any joint count, 0-6 distinct channels per joint
 // in any order, End Sites.
-enum class BvhChannel : std::uint8_t { Xposition, Yposition, Zposition, Xrotation, Yrotation, Zrotation };
+enum class BvhChannel : std::uint8_t {
+  Xposition,
+  Yposition,
+  Zposition,
+  Xrotation,
+  Yrotation,
+  Zrotation
+};
 
 std::string_view channel_name(BvhChannel channel);
 
@@ -33,6 +39,10 @@ struct Bvh {
   double frame_time = 0.01;      // seconds per frame
   std::size_t frame_count = 0;
   std::vector<double> motion;  // frame_count rows of channel_count() values, row-major
+  // Complete frame lines found after the frame_count declared by "Frames:". Exporters get the
+  // count wrong by one (Boxing_Toes.bvh of Debian's assimp-testmodels); like assimp, the
+  // parser checks such lines and ignores them, and says how many here so callers can tell.
+  std::size_t surplus_frames = 0;
 
   std::size_t channel_count() const;
   std::span<const double> frame(std::size_t index) const;
@@ -42,6 +52,12 @@ struct Bvh {
 
 // Parses BVH text; `file` names the source in error messages ("FILE:LINE: ..."). Throws Error
 // on any malformed input.
+// Layout is free in HIERARCHY (tokens may spread over lines, braces may touch names, CRLF, tabs,
+// blank lines); keywords are case-sensitive; joint names are one word and unique; every joint
+// and End Site has one OFFSET; a joint has at most one CHANNELS (absent: none) and one End Site.
+// "Frames: N" and "Frame Time: T" have their value on the keyword's line; then come exactly N
+// non-blank lines of exactly channel_count() finite numbers each. Unlike assimp, which stops
+// after N frames, lines beyond them are an error.
 Bvh parse_bvh(std::string_view text, const std::string& file);
 Bvh read_bvh(const std::filesystem::path& path);
 

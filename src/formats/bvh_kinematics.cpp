@@ -1,5 +1,6 @@
 #include "formats/bvh_kinematics.hpp"
 
+#include <cmath>
 #include <numbers>
 #include <string>
 
@@ -18,15 +19,17 @@ std::span<const double> joint_values(const BvhJoint& joint, std::span<const doub
   return frame.subspan(joint.first_channel, joint.channels.size());
 }
 
-Eigen::Vector3d axis_of(BvhChannel channel) {
-  switch (channel) {
-    case BvhChannel::Xrotation:
-      return Eigen::Vector3d::UnitX();
-    case BvhChannel::Yrotation:
-      return Eigen::Vector3d::UnitY();
-    default:
-      return Eigen::Vector3d::UnitZ();
-  }
+// rotation = rotation * R_axis(degrees), computed on the only two columns that R_axis mixes (y and
+// z for the x axis) instead of as a full matrix product.
+void turn(Eigen::Matrix3d& rotation, int axis, double degrees) {
+  const double radians = degrees * (std::numbers::pi / 180.0);
+  const double c = std::cos(radians);
+  const double s = std::sin(radians);
+  const int i = (axis + 1) % 3;
+  const int j = (axis + 2) % 3;
+  const Eigen::Vector3d column_i = rotation.col(i);
+  rotation.col(i) = c * column_i + s * rotation.col(j);
+  rotation.col(j) = c * rotation.col(j) - s * column_i;
 }
 
 bool is_rotation(BvhChannel channel) {
@@ -59,9 +62,10 @@ Eigen::Matrix3d bvh_rotation(const BvhJoint& joint, std::span<const double> fram
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   for (std::size_t k = 0; k < values.size(); ++k) {
     const BvhChannel channel = joint.channels[k];
-    if (!is_rotation(channel)) continue;
-    const double radians = values[k] * (std::numbers::pi / 180.0);
-    rotation = rotation * Eigen::AngleAxisd(radians, axis_of(channel)).toRotationMatrix();
+    if (is_rotation(channel)) {
+      turn(rotation, static_cast<int>(channel) - static_cast<int>(BvhChannel::Xrotation),
+           values[k]);
+    }
   }
   return rotation;
 }
@@ -71,6 +75,7 @@ Eigen::Vector3d bvh_translation(const BvhJoint& joint, std::span<const double> f
   Eigen::Vector3d translation = joint.offset;
   for (std::size_t k = 0; k < values.size(); ++k) {
     const BvhChannel channel = joint.channels[k];
+    // Xposition, Yposition, Zposition are channels 0, 1, 2.
     if (!is_rotation(channel)) translation[static_cast<int>(channel)] = values[k];
   }
   return translation;

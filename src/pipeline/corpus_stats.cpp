@@ -60,7 +60,9 @@ class UtteranceMeter {
 
   UtteranceStats run(const std::optional<fs::path>& visual_dir) {
     const FaceMotion motion = read_motion();
-    const Audio audio = read_audio(dir_ / u_.wav, manifest_.audio_rate);
+    AudioReadReport report;
+    const Audio audio = read_audio(dir_ / u_.wav, manifest_.audio_rate, &report);
+    if (report.mixed_down) s_.audio_conversion = report.describe();
     s_.motion_seconds = motion.duration();
     s_.audio_seconds = audio.duration();
     const fs::path lab_path = dir_ / u_.lab;

@@ -34,6 +34,7 @@ struct PhoneTally {
 struct UtteranceStats {
   std::string name;
   double motion_seconds = 0, audio_seconds = 0, audible_seconds = 0;
+  std::string audio_conversion;  // what reading the audio did, e.g. "2 channels mixed down to mono"
   std::map<std::string, PhoneTally> phones;
   std::size_t bouts = 0, syllables = 0, voiceless_syllables = 0;
   std::vector<double> syllable_rates, inhalation_seconds;

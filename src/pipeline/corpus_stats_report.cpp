@@ -11,7 +11,7 @@ namespace {
 constexpr std::array<const char*, 3> kClassNames{"N", "B", "L"};
 
 struct Summary {
-  std::size_t utterances = 0, silent = 0, fewer_than_three_classes = 0, duration_mismatches = 0;
+  std::size_t utterances = 0, silent = 0, fewer_than_three_classes = 0, duration_mismatches = 0, mixed_down = 0;
   Distribution motion_seconds, audible_seconds, audible_seconds_when_sounding;
   double motion_total = 0, audible_total = 0;
   std::map<std::string, PhoneTally> phones;
@@ -43,6 +43,7 @@ Summary summarize(const CorpusStats& stats) {
     } else {
       ++s.silent;
     }
+    s.mixed_down += !u.audio_conversion.empty();
     // One motion frame is the finest resolution both tracks share.
     if (std::abs(u.motion_seconds - u.audio_seconds) > 1.0 / stats.manifest.motion_rate + 1e-9) {
       ++s.duration_mismatches;
@@ -113,6 +114,9 @@ void format_durations(std::string& out, const CorpusStats& stats, const Summary&
   out += fmt::format("audible laughter  {:.1f} min in all, {:.2f} s per utterance; {:.2f} s per utterance with sound\n",
                      s.audible_total / 60, s.audible_seconds.mean, s.audible_seconds_when_sounding.mean);
   out += fmt::format("no sound at all   {} utterances\n", s.silent);
+  if (s.mixed_down > 0) {
+    out += fmt::format("note: {} audio files had several channels and were mixed down to mono\n", s.mixed_down);
+  }
   if (s.duration_mismatches > 0) {
     out += fmt::format("warning: {} utterances whose audio and motion durations differ by more than a frame\n",
                        s.duration_mismatches);
@@ -193,6 +197,7 @@ nlohmann::json corpus_stats_json(const CorpusStats& stats) {
         {"per_sounding_utterance", to_json(s.audible_seconds_when_sounding)}}},
       {"silent_utterances", s.silent},
       {"duration_mismatches", s.duration_mismatches},
+      {"audio_mixed_down", s.mixed_down},
       {"phones", phones},
       {"bouts", s.bouts},
       {"syllables", s.syllables},

@@ -50,22 +50,29 @@ void BM_AssimpImportBvh(benchmark::State& state) {
 BENCHMARK(BM_LasynParseBvh)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AssimpImportBvh)->Unit(benchmark::kMillisecond);
 
-// Remembers the seconds per iteration of each benchmark so that main can compare them.
+// Remembers the wall-clock and CPU seconds per iteration of each benchmark so that main can
+// compare them; on a busy machine the CPU times are the steadier figure.
 class TimingReporter : public benchmark::ConsoleReporter {
  public:
+  struct Seconds {
+    double real = 0;
+    double cpu = 0;
+  };
+
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs) {
       if (run.run_type == Run::RT_Iteration && run.iterations > 0) {
-        seconds_[run.benchmark_name()] =
-            run.real_accumulated_time / static_cast<double>(run.iterations);
+        const auto iterations = static_cast<double>(run.iterations);
+        seconds_[run.benchmark_name()] = {run.real_accumulated_time / iterations,
+                                          run.cpu_accumulated_time / iterations};
       }
     }
   }
-  const std::map<std::string, double>& seconds() const { return seconds_; }
+  const std::map<std::string, Seconds>& seconds() const { return seconds_; }
 
  private:
-  std::map<std::string, double> seconds_;
+  std::map<std::string, Seconds> seconds_;
 };
 
 }  // namespace
@@ -80,7 +87,8 @@ int main(int argc, char** argv) {
   const auto lasyn = seconds.find("BM_LasynParseBvh");
   const auto assimp = seconds.find("BM_AssimpImportBvh");
   if (lasyn != seconds.end() && assimp != seconds.end()) {
-    std::printf("assimp time / parse_bvh time: %.2f\n", assimp->second / lasyn->second);
+    std::printf("assimp time / parse_bvh time: %.2f (wall clock), %.2f (CPU)\n",
+                assimp->second.real / lasyn->second.real, assimp->second.cpu / lasyn->second.cpu);
   }
   benchmark::Shutdown();
   return 0;

@@ -31,7 +31,8 @@ namespace fs = std::filesystem;
 const fs::path kModels = "/usr/share/assimp/models/BVH";
 
 // Relative to the largest coordinate of the file's motion: assimp's floats carry about 7
-// significant digits, and rounding accumulates a little along a chain of joints.
+// significant digits, and rounding accumulates a little along a chain of joints. The three CMU
+// files show at most 4.2e-7.
 constexpr double kRelativeTolerance = 2e-6;
 
 std::vector<fs::path> bvh_files() {
@@ -181,34 +182,6 @@ Comparison compare_positions(const Bvh& bvh, const AssimpScene& scene) {
   return result;
 }
 
-// The first `lines` lines of `text`.
-std::string first_lines(const std::string& text, std::size_t lines) {
-  std::size_t end = 0;
-  for (std::size_t i = 0; i < lines && end != std::string::npos; ++i) {
-    end = text.find('\n', end);
-    if (end != std::string::npos) ++end;
-  }
-  return text.substr(0, end);
-}
-
-// lasyn refuses frame lines beyond the declared Frames: count, which assimp silently ignores
-// (Boxing_Toes.bvh declares 3069 frames and holds 3070). Such a file is checked to fail exactly
-// there, then compared on the frames it declares: the text cut before the first surplus line.
-Bvh read_declared_frames(const fs::path& file) {
-  const std::string text = read_file(file);
-  try {
-    return parse_bvh(text, file.string());
-  } catch (const Error& error) {
-    const std::string message = error.what();
-    const std::string prefix = file.string() + ":";
-    const std::size_t surplus = message.find(": unexpected line after the ");
-    if (message.rfind(prefix, 0) != 0 || surplus == std::string::npos) throw;
-    std::cout << message << "; comparing the declared frames only\n";
-    const std::size_t line = std::stoul(message.substr(prefix.size(), surplus - prefix.size()));
-    return parse_bvh(first_lines(text, line - 1), file.string());
-  }
-}
-
 TEST(BvhAssimp, WorldPositionsAgreeOnEveryFrameOfEveryCmuFile) {
   ASSERT_TRUE(fs::is_directory(kModels))
       << kModels << " is missing: install assimp-testmodels (ci/install-deps)";
@@ -226,7 +199,9 @@ TEST(BvhAssimp, WorldPositionsAgreeOnEveryFrameOfEveryCmuFile) {
                 << importer.GetErrorString() << "), skipped\n";
       continue;
     }
-    const Bvh bvh = read_declared_frames(file);
+    // Boxing_Toes.bvh declares 3069 frames and holds 3070: both readers take the declared ones.
+    const Bvh bvh = read_bvh(file);
+    if (bvh.surplus_frames > 0) std::cout << file.filename().string() << ": " << bvh.surplus_frames << " surplus frame lines ignored\n";
     const AssimpScene flat(*scene);
     check_structure(bvh, *scene, flat);
     const Comparison comparison = compare_positions(bvh, flat);

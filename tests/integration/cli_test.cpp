@@ -107,6 +107,17 @@ TEST_F(CliTest, WrongSampleRateIsReported) {
   EXPECT_THAT(r.err, HasSubstr("16000"));
 }
 
+TEST_F(CliTest, StereoAudioIsMixedDownAndSaidSo) {
+  const auto corpus = copy("stereo");
+  const auto wav = corpus / "wav" / "laugh_001.wav";
+  const auto stereo = corpus / "stereo.wav";
+  ASSERT_EQ(run("sox '" + wav.string() + "' '" + stereo.string() + "' remix 1 1").exit_code, 0);
+  std::filesystem::rename(stereo, wav);
+  const auto r = run(lasyn_command("corpus stats " + corpus.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("note: 1 audio files had several channels and were mixed down to mono"));
+}
+
 TEST_F(CliTest, MissingOrBrokenManifest) {
   expect_one_line_error(run(lasyn_command("corpus stats " + (dir_->path() / "nothing").string())),
                         "corpus.json: cannot open");

@@ -57,7 +57,7 @@ TEST(ActionCurves, SmileHoldsThroughSmileAndLaughAndCrossesHalfAtTheBoundaries) 
   sketch.smile = 0.5;
   const LaughPlan plan = sketch_plan(sketch);
   const ActionCurves curves = curves_of(plan, 1);
-  const double held = 0.4 + 0.6 * sketch.smile;
+  const double held = 0.5 + 0.5 * sketch.smile;
   for (int i : inside(plan, VisualClass::N, 0.31)) EXPECT_EQ(curves.smile[i], 0.0) << i;
   for (int i : inside(plan, VisualClass::B, 0.31)) EXPECT_NEAR(curves.smile[i], held, 0.15 * held);
   for (int i : inside(plan, VisualClass::L, 0.13)) {

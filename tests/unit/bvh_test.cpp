@@ -247,8 +247,8 @@ INSTANTIATE_TEST_SUITE_P(
                   "HIERARCHY ROOT a{OFFSET 0 0 0 CHANNELS 1 Xposition}\nMOTION Frames: "
                   "1000000000000 Frame Time: 1\n1\n",
                   "test.bvh:3: truncated: Frames: declares 1000000000000 frames but only 1 follow"},
-        ErrorCase{"extra_line", kBaseText + "\n1 2 3\n",
-                  "test.bvh:22: unexpected line after the 2 frames declared by Frames:"},
+        ErrorCase{"incomplete_surplus_line", kBaseText + "\n1 2 3\n",
+                  "test.bvh:22: expected 9 channel values, found 3"},
         ErrorCase{"nan_value", variant("0 1 2 3", "0 1 nan 3"),
                   "test.bvh:19: invalid channel value 'nan' (column 3)"},
         ErrorCase{"inf_value", variant("-5 -6", "-5 -inf"),
@@ -311,6 +311,15 @@ INSTANTIATE_TEST_SUITE_P(
                   "HIERARCHY\nROOT a\n{\nOFFSET 0 0 0\n}\nMOTION\nFrames: 1\nFrame Time: 1\n\n",
                   "test.bvh:8: Frames: 1 but the hierarchy has no channels"}),
     [](const testing::TestParamInfo<ErrorCase>& info) { return std::string(info.param.name); });
+
+// Like assimp, complete frame lines beyond the declared count are checked, counted and ignored.
+TEST(BvhParse, CountsAndIgnoresSurplusFrames) {
+  const Bvh bvh = parse_bvh(kBaseText + "9 8 7 6 5 4 3 2 1\n\n9 8 7 6 5 4 3 2 1\n", "test.bvh");
+  EXPECT_EQ(bvh.frame_count, 2u);
+  EXPECT_EQ(bvh.motion.size(), 2u * 9u);
+  EXPECT_EQ(bvh.surplus_frames, 2u);
+  EXPECT_EQ(parse_bvh(kBaseText, "test.bvh").surplus_frames, 0u);
+}
 
 TEST(BvhFormat, WritesTheConventionalLayout) {
   EXPECT_EQ(format_bvh(parse(kTwoJoints)),

@@ -193,8 +193,9 @@ TEST(F0Estimator, ShortNucleiAfterBreathyOnsets) {
   std::vector<float> x;
   std::vector<double> truth;  // per sample, 0 outside nuclei
   std::vector<std::size_t> starts;
-  for (int syllable = 0; syllable < 8; ++syllable) {
-    std::vector<float> h = resonate(white_noise(960, 1, 10 + syllable), 900, 300);
+  for (int syllable = 0; syllable < 24; ++syllable) {
+    const double formant = rng.uniform(700, 1000);
+    std::vector<float> h = resonate(white_noise(960, 1, 10 + syllable), formant, 300);
     for (std::size_t i = 0; i < h.size(); ++i) {
       x.push_back(h[i] * 0.3f * static_cast<float>(i) / static_cast<float>(h.size()));
       truth.push_back(0);
@@ -203,7 +204,7 @@ TEST(F0Estimator, ShortNucleiAfterBreathyOnsets) {
     starts.push_back(x.size());
     std::vector<std::pair<double, double>> times;
     for (double t = 0; t < 0.07; t += 1 / f) times.emplace_back(t, 1.0);
-    for (float v : pulses(1120, times, 900)) {
+    for (float v : pulses(1120, times, formant)) {
       x.push_back(v);
       truth.push_back(f);
     }
@@ -228,7 +229,7 @@ TEST(F0Estimator, ShortNucleiAfterBreathyOnsets) {
   }
   EXPECT_GT(static_cast<double>(found), 0.9 * static_cast<double>(nucleus_frames));
   EXPECT_LT(static_cast<double>(breath_voiced), 0.05 * static_cast<double>(breath_frames));
-  EXPECT_GT(breath_frames, 60u);
+  EXPECT_GT(breath_frames, 200u);
 }
 
 // Laughter's irregular phonation: alternate pulses 30 % weaker (shimmer) and 1 % jitter make

@@ -88,7 +88,8 @@ TEST(HeadMotion, PitchesBackAtTheOnsetAndLeansForwardInALongBout) {
   }
   std::printf("[ figures  ] mean pitch change at onset %.2f deg, forward lean by the end %.2f cm\n",
               back / kSeeds, lean / kSeeds);
-  EXPECT_LT(back / kSeeds, -1.0);
+  // The nods (forward) pull this mean the other way.
+  EXPECT_LT(back / kSeeds, -1.2);
   EXPECT_GT(lean / kSeeds, 0.4);
 }
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -303,7 +305,8 @@ TEST(LaughFace, MouthStaysClosedInSmileAndOpensInLaughter) {
                         neutral_template()[3 * marker("LOWER_LIP_C") + 1];
   const double rest_corner = 0.5 * (neutral_template()[3 * marker("MOUTH_CORNER_L") + 1] +
                                     neutral_template()[3 * marker("MOUTH_CORNER_R") + 1]);
-  double min_open = 1e9, mean_open = 0, n_open = 0;
+  const double rest_cheek = neutral_template()[3 * marker("CHEEK_L") + 1];
+  double min_open = 1e9, mean_open = 0, n_open = 0, laugh_corner = 0, laugh_cheek = 0;
   for (std::size_t i = 0; i < motion.frames(); ++i) {
     const int f = static_cast<int>(i);
     const double t = f / 100.0;
@@ -316,6 +319,8 @@ TEST(LaughFace, MouthStaysClosedInSmileAndOpensInLaughter) {
     } else if (c == VisualClass::L) {
       min_open = std::min(min_open, lip_gap(motion, f) - closed);
       mean_open += lip_gap(motion, f) - closed;
+      laugh_corner += corner_height(motion, f) - rest_corner;
+      laugh_cheek += coordinate(motion, f, "CHEEK_L", 1) - rest_cheek;
       n_open += 1;
     } else {
       EXPECT_LT(std::abs(corner_height(motion, f) - rest_corner), 0.12) << t;
@@ -325,6 +330,10 @@ TEST(LaughFace, MouthStaysClosedInSmileAndOpensInLaughter) {
               mean_open / n_open);
   EXPECT_GT(min_open, 0.7);
   EXPECT_GT(mean_open / n_open, 1.0);
+  // The open mouth still smiles: the jaw takes the corners down less than the smile lifts them,
+  // and the cheeks stay up.
+  EXPECT_GT(laugh_corner / n_open, 0.05);
+  EXPECT_GT(laugh_cheek / n_open, 0.3);
 }
 
 TEST(LaughFace, JawPulsesPeakOnTheSyllableNuclei) {
@@ -333,10 +342,19 @@ TEST(LaughFace, JawPulsesPeakOnTheSyllableNuclei) {
   sketch.pause = 0.5;
   const LaughPlan plan = sketch_plan(sketch);
   const FaceMotion motion = synthesize(plan, 7, 0.0);
+  // Maxima standing at least 0.05 cm above the lowest point within 100 ms on both sides: the
+  // mouth opening again, not a ripple of its slow waver.
   std::vector<double> peaks;
-  for (int i = 1; i + 1 < static_cast<int>(motion.frames()); ++i) {
+  const int frames = static_cast<int>(motion.frames());
+  for (int i = 10; i + 10 < frames; ++i) {
     const double g = lip_gap(motion, i);
-    if (g > lip_gap(motion, i - 1) && g >= lip_gap(motion, i + 1)) peaks.push_back(i / 100.0);
+    if (!(g > lip_gap(motion, i - 1) && g >= lip_gap(motion, i + 1))) continue;
+    double left = g, right = g;
+    for (int k = 1; k <= 10; ++k) {
+      left = std::min(left, lip_gap(motion, i - k));
+      right = std::min(right, lip_gap(motion, i + k));
+    }
+    if (g - std::max(left, right) >= 0.05) peaks.push_back(i / 100.0);
   }
   int hits = 0;
   for (const PlannedSyllable& s : plan.syllables) {
@@ -398,6 +416,92 @@ TEST(LaughFace, PooledClassMeansSeparateAPlannedCorpus) {
       share, found / plans.size());
   EXPECT_GE(share, 0.93);
   EXPECT_GE(found / plans.size(), 0.9);
+}
+
+// The clustering of the prepare stage, written out independently: the deformations projected
+// on their first four principal components, then a three-component full-covariance Gaussian
+// mixture fitted by EM. EM starts from the plan's classes, so the test asks whether the planned
+// classes are where the mixture's likelihood settles, and how closely.
+std::vector<VisualClass> pca_gmm_labels(const Eigen::MatrixXd& deformations,
+                                        const std::vector<VisualClass>& start) {
+  const Eigen::RowVectorXd mean = deformations.colwise().mean();
+  const Eigen::MatrixXd centred = deformations.rowwise() - mean;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> pca(centred.transpose() * centred);
+  const Eigen::MatrixXd scores = centred * pca.eigenvectors().rightCols(4);
+  const Eigen::Index n = scores.rows();
+  Eigen::MatrixXd responsibility = Eigen::MatrixXd::Zero(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) responsibility(i, static_cast<int>(start[i])) = 1;
+  for (int iteration = 0; iteration < 60; ++iteration) {
+    std::array<Eigen::RowVector4d, 3> mu;
+    std::array<Eigen::Matrix4d, 3> inverse;
+    std::array<double, 3> log_scale{};
+    for (int k = 0; k < 3; ++k) {
+      const double nk = responsibility.col(k).sum();
+      mu[k] = responsibility.col(k).transpose() * scores / nk;
+      const Eigen::MatrixXd d = scores.rowwise() - mu[k];
+      const Eigen::Matrix4d cov = d.transpose() * responsibility.col(k).asDiagonal() * d / nk +
+                                  1e-8 * Eigen::Matrix4d::Identity();
+      inverse[k] = cov.inverse();
+      log_scale[k] = std::log(nk / n) - 0.5 * std::log(cov.determinant());
+    }
+    for (Eigen::Index i = 0; i < n; ++i) {
+      std::array<double, 3> log_p{};
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::RowVector4d d = scores.row(i) - mu[k];
+        log_p[k] = log_scale[k] - 0.5 * d * inverse[k] * d.transpose();
+      }
+      const double top = *std::max_element(log_p.begin(), log_p.end());
+      double sum = 0;
+      for (int k = 0; k < 3; ++k) sum += responsibility(i, k) = std::exp(log_p[k] - top);
+      responsibility.row(i) /= sum;
+    }
+  }
+  std::vector<VisualClass> labels(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    Eigen::Index best;
+    responsibility.row(i).maxCoeff(&best);
+    labels[i] = static_cast<VisualClass>(best);
+  }
+  return labels;
+}
+
+TEST(LaughFace, PcaGmmClusteringRecoversThePlannedClasses) {
+  Rng rng(77);
+  const std::vector<UtteranceKind> kinds = plan_corpus_kinds(40, rng);
+  std::vector<LaughPlan> plans;
+  std::vector<FaceMotion> motions;
+  Eigen::Index frames = 0;
+  for (std::size_t k = 0; k < kinds.size(); ++k) {
+    Rng plan_rng = rng.fork(k), face_rng = rng.fork(1000 + k);
+    plans.push_back(plan_laugh("u" + std::to_string(k), kinds[k], plan_rng));
+    motions.push_back(synthesize_laugh_face(plans.back(), face_rng));
+    frames += static_cast<Eigen::Index>(motions.back().frames());
+  }
+  Eigen::MatrixXd deformations(frames, 3 * kMarkerCount);
+  std::vector<VisualClass> planned;
+  Eigen::Index row = 0;
+  for (std::size_t k = 0; k < plans.size(); ++k) {
+    for (int i = 0; i < static_cast<int>(motions[k].frames()); ++i) {
+      deformations.row(row++) = deformation(motions[k], i);
+      planned.push_back(class_of(plans[k], i));
+    }
+  }
+  const std::vector<VisualClass> labels = pca_gmm_labels(deformations, planned);
+  double agree = 0, found = 0;
+  for (std::size_t i = 0; i < labels.size(); ++i) agree += labels[i] == planned[i];
+  std::size_t offset = 0;
+  for (std::size_t k = 0; k < plans.size(); ++k) {
+    const std::vector<VisualClass> own(labels.begin() + offset,
+                                       labels.begin() + offset + motions[k].frames());
+    found += boundaries_found(plans[k], own, 0.1);
+    offset += motions[k].frames();
+  }
+  std::printf(
+      "[ figures  ] PCA(4) + GMM(3) over 40 planned utterances: agreement %.4f, "
+      "boundaries within 100 ms %.3f\n",
+      agree / labels.size(), found / plans.size());
+  EXPECT_GE(agree / labels.size(), 0.95);
+  EXPECT_GE(found / plans.size(), 0.95);
 }
 
 TEST(LaughFace, SmileComesBeforeTheSoundAndOutlastsIt) {

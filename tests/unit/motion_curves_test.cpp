@@ -12,15 +12,17 @@ namespace {
 
 const FrameGrid kGrid{400, 100.0};  // 4 s
 
-TEST(MotionCurves, SmoothstepIsAFlatEndedRamp) {
-  EXPECT_EQ(smoothstep(-1.0), 0.0);
-  EXPECT_EQ(smoothstep(0.0), 0.0);
-  EXPECT_DOUBLE_EQ(smoothstep(0.5), 0.5);
-  EXPECT_DOUBLE_EQ(smoothstep(0.25), 0.15625);
-  EXPECT_EQ(smoothstep(1.0), 1.0);
-  EXPECT_EQ(smoothstep(3.0), 1.0);
-  // Slope ~0 at the ends.
-  EXPECT_LT(smoothstep(1e-3) / 1e-3, 0.01);
+TEST(MotionCurves, EaseIsAFlatEndedRamp) {
+  EXPECT_EQ(ease(-1.0), 0.0);
+  EXPECT_EQ(ease(0.0), 0.0);
+  EXPECT_DOUBLE_EQ(ease(0.5), 0.5);
+  EXPECT_DOUBLE_EQ(ease(0.25), 106.0 / 1024.0);
+  EXPECT_DOUBLE_EQ(ease(0.75), 1.0 - 106.0 / 1024.0);
+  EXPECT_EQ(ease(1.0), 1.0);
+  EXPECT_EQ(ease(3.0), 1.0);
+  // Slope and curvature ~0 at the ends.
+  EXPECT_LT(ease(1e-2) / 1e-2, 1e-3);
+  EXPECT_LT((1.0 - ease(1 - 1e-2)) / 1e-2, 1e-3);
 }
 
 TEST(MotionCurves, RampedLevelsHoldAndCrossAtTheBoundaries) {
@@ -29,7 +31,7 @@ TEST(MotionCurves, RampedLevelsHoldAndCrossAtTheBoundaries) {
   EXPECT_EQ(curve[50], 0.0);
   EXPECT_EQ(curve[79], 0.0);  // before the ramp's start at 0.8 s
   EXPECT_DOUBLE_EQ(curve[100], 1.0);
-  EXPECT_NEAR(curve[90], 2.0 * smoothstep(0.25), 1e-12);
+  EXPECT_NEAR(curve[90], 2.0 * ease(0.25), 1e-12);
   EXPECT_EQ(curve[121], 2.0);
   EXPECT_EQ(curve[250], 2.0);
   EXPECT_DOUBLE_EQ(curve[300], 1.5);
@@ -120,8 +122,9 @@ TEST(MotionCurves, RandomDriftHasItsStationarySpread) {
     const double n = static_cast<double>(drift.size());
     EXPECT_NEAR(std::sqrt(sum2 / n), 1.5, 0.1) << tau;
     EXPECT_NEAR(sum / n, 0.0, 0.2) << tau;
-    // Slow: a frame's step is a small fraction of the spread.
-    EXPECT_LT(std::sqrt(steps2 / n), 0.15 * 1.5 / tau) << tau;
+    // Slow: a frame's step is about sd / (tau * rate), for the two-pole cascade.
+    EXPECT_GT(std::sqrt(steps2 / n), 0.5 * 1.5 / (tau * 100)) << tau;
+    EXPECT_LT(std::sqrt(steps2 / n), 1.5 * 1.5 / (tau * 100)) << tau;
   }
   // Already stationary at the first frame (the warm-up works): its spread across draws is sd.
   double first2 = 0;

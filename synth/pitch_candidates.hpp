@@ -14,7 +14,8 @@ namespace lasyn {
 // max_f0, refined at full rate, each priced 1 - nccf tilted towards short lags; the price of
 // the frame being unvoiced, which sets the voicing threshold; and the prices of switching
 // voicing on or off there, lower where the energy rises or falls. `options` must satisfy
-// F0Estimator's checks; a non-finite sample throws lasyn::Error.
+// F0Estimator's checks and every frame centre must lie within the signal (frames at most
+// ceil(samples / hop)); a non-finite sample throws lasyn::Error.
 PitchLattice find_pitch_candidates(std::span<const float> samples, double sample_rate,
                                    const F0Options& options, std::size_t frames);
 

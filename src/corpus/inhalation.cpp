@@ -20,9 +20,10 @@ constexpr double kWanderSeconds = 0.08;
 constexpr double kGlideSeconds = 0.03;
 
 struct Peak {
-  double centre, bandwidth, spread;  // Hz, Hz, relative range of the wander
+  Resonance typical;
+  double spread;  // relative range of the wander of its centre
 };
-constexpr std::array<Peak, 2> kPeaks{{{1300, 700, 0.2}, {3200, 1200, 0.15}}};
+constexpr std::array<Peak, 2> kPeaks{{{{1300, 700}, 0.2}, {{3200, 1200}, 0.15}}};
 
 double ramp(double x) {
   if (x <= 0) return 0;
@@ -56,17 +57,17 @@ std::vector<double> breath_noise(std::size_t samples, double sample_rate, Rng& r
   const double high_pass = std::exp(-2 * std::numbers::pi * kHighPassHz / sample_rate);
 
   std::array<double, kPeaks.size()> centre{}, target{};
-  for (std::size_t k = 0; k < kPeaks.size(); ++k) centre[k] = kPeaks[k].centre;
+  for (std::size_t k = 0; k < kPeaks.size(); ++k) centre[k] = kPeaks[k].typical.frequency;
   std::array<Resonator, kPeaks.size()> resonators;
   std::vector<double> out(samples);
   double previous_input = 0, high_passed = 0;
   for (std::size_t start = 0, b = 0; start < samples; start += block, ++b) {
     for (std::size_t k = 0; k < kPeaks.size(); ++k) {
       if (b % wander_blocks == 0) {
-        target[k] = kPeaks[k].centre * (1 + kPeaks[k].spread * rng.uniform(-1, 1));
+        target[k] = kPeaks[k].typical.frequency * (1 + kPeaks[k].spread * rng.uniform(-1, 1));
       }
       centre[k] += glide * (target[k] - centre[k]);
-      resonators[k].tune(centre[k], kPeaks[k].bandwidth, sample_rate);
+      resonators[k].tune(centre[k], kPeaks[k].typical.bandwidth, sample_rate);
     }
     for (std::size_t i = start; i < std::min(samples, start + block); ++i) {
       const double input = rng.normal();
@@ -77,7 +78,8 @@ std::vector<double> breath_noise(std::size_t samples, double sample_rate, Rng& r
       out[i] = y;
     }
   }
-  equalize_resonators(out, static_cast<int>(kPeaks.size()), sample_rate);
+  const std::array<Resonance, kPeaks.size()> typical{kPeaks[0].typical, kPeaks[1].typical};
+  equalize_resonators(out, typical, sample_rate);
   return out;
 }
 

@@ -9,7 +9,6 @@
 #include "corpus/glottal_source.hpp"
 #include "corpus/inhalation.hpp"
 #include "corpus/phone_envelope.hpp"
-#include "corpus/resonator_equalizer.hpp"
 #include "corpus/room_noise.hpp"
 #include "corpus/vocal_tract.hpp"
 
@@ -285,7 +284,7 @@ std::vector<float> synthesize_laugh_voice(const LaughPlan& plan, double sample_r
   Rng voice_rng(rng.next_u64()), inhale_rng(rng.next_u64()), room_rng(rng.next_u64());
   const std::vector<PhoneSound> sounds = score(plan, sample_rate, samples);
   std::vector<double> mix = exhalations(plan, sounds, sample_rate, samples, voice_rng);
-  equalize_resonators(mix, TractShape::kPolePairs, sample_rate);
+  equalize_tract(mix, sample_rate);
   add_inhalations(sounds, sample_rate, mix, inhale_rng);
   RoomNoise room(sample_rate, room_rng);
   std::vector<float> out(samples);

@@ -27,6 +27,11 @@ std::complex<double> denominator(double b, double c, double frequency, double sa
 
 }  // namespace
 
+double analog_gain(const Resonance& r, double at) {
+  const double square = r.frequency * r.frequency + r.bandwidth * r.bandwidth / 4;
+  return square / std::hypot(square - at * at, r.bandwidth * at);
+}
+
 void Resonator::tune(double frequency, double bandwidth, double sample_rate) {
   const PolePair p = pole_pair(frequency, bandwidth, sample_rate);
   a_ = p.a;

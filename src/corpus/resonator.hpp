@@ -2,6 +2,14 @@
 
 namespace lasyn {
 
+struct Resonance {
+  double frequency = 0, bandwidth = 0;  // Hz
+};
+
+// The response at `at` Hz of the analog pole pair a Resonator models, normalised to unit gain at
+// 0 Hz: (F^2 + B^2/4) / |F^2 + B^2/4 - f^2 + j B f|. The antiresonator's is its inverse.
+double analog_gain(const Resonance& r, double at);
+
 // Klatt's (1980) second-order digital resonator, the building block of a formant synthesizer:
 // y[n] = A x[n] + B y[n-1] + C y[n-2], a pole pair at `frequency` with 3 dB bandwidth
 // `bandwidth` (Hz), normalized to unit gain at 0 Hz so that cascading resonators does not

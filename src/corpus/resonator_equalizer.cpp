@@ -15,7 +15,7 @@ constexpr int kFitPoints = 400;
 using Taps = std::array<double, kHalfLength + 1>;  // centre, then each side's
 
 // Least squares over the band: h0 + 2 sum h_m cos(m w) = 1 / lift(w).
-Taps fit(int pole_pairs, double sample_rate) {
+Taps fit(std::span<const Resonance> cascade, double sample_rate) {
   constexpr auto kTaps = static_cast<Eigen::Index>(kHalfLength + 1);
   Eigen::MatrixXd a(kFitPoints, kTaps);
   Eigen::VectorXd target(kFitPoints);
@@ -24,7 +24,7 @@ Taps fit(int pole_pairs, double sample_rate) {
     const double w = 2 * std::numbers::pi * f / sample_rate;
     a(j, 0) = 1;
     for (Eigen::Index m = 1; m < kTaps; ++m) a(j, m) = 2 * std::cos(static_cast<double>(m) * w);
-    target(j) = 1 / resonator_lift(pole_pairs, f, sample_rate);
+    target(j) = 1 / resonator_lift(cascade, f, sample_rate);
   }
   const Eigen::VectorXd h = a.colPivHouseholderQr().solve(target);
   Taps taps;
@@ -34,13 +34,18 @@ Taps fit(int pole_pairs, double sample_rate) {
 
 }  // namespace
 
-double resonator_lift(int pole_pairs, double frequency, double sample_rate) {
-  const double half = std::numbers::pi * frequency / sample_rate;
-  return half == 0 ? 1.0 : std::pow(half / std::sin(half), 2 * pole_pairs);
+double resonator_lift(std::span<const Resonance> cascade, double frequency, double sample_rate) {
+  double lift = 1;
+  for (const Resonance& r : cascade) {
+    lift *= Resonator(r.frequency, r.bandwidth, sample_rate).gain_at(frequency, sample_rate) /
+            analog_gain(r, frequency);
+  }
+  return lift;
 }
 
-void equalize_resonators(std::vector<double>& signal, int pole_pairs, double sample_rate) {
-  const Taps taps = fit(pole_pairs, sample_rate);
+void equalize_resonators(std::vector<double>& signal, std::span<const Resonance> cascade,
+                         double sample_rate) {
+  const Taps taps = fit(cascade, sample_rate);
   // The inputs before i, newest first, as the output overwrites them.
   std::array<double, kHalfLength> past{};
   const std::size_t n = signal.size();

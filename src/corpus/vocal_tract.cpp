@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "corpus/resonator_equalizer.hpp"
+
 namespace lasyn {
 namespace {
 
@@ -61,18 +63,15 @@ TractShape aspirated(TractShape shape) {
   return shape;
 }
 
-// A pole pair at F with bandwidth B, normalised to unit gain at 0 Hz, has the response
-// (F^2 + B^2/4) / |F^2 + B^2/4 - f^2 + j B f|; a zero pair the inverse.
-double analog_resonance(const Resonance& r, double f) {
-  const double square = r.frequency * r.frequency + r.bandwidth * r.bandwidth / 4;
-  return square / std::hypot(square - f * f, r.bandwidth * f);
+double tract_gain(const TractShape& shape, double frequency) {
+  double gain = analog_gain(shape.nasal_pole, frequency) / analog_gain(shape.nasal_zero, frequency);
+  for (const Resonance& formant : shape.formants) gain *= analog_gain(formant, frequency);
+  return gain;
 }
 
-double tract_gain(const TractShape& shape, double frequency) {
-  double gain =
-      analog_resonance(shape.nasal_pole, frequency) / analog_resonance(shape.nasal_zero, frequency);
-  for (const Resonance& formant : shape.formants) gain *= analog_resonance(formant, frequency);
-  return gain;
+void equalize_tract(std::vector<double>& signal, double sample_rate) {
+  const TractShape neutral = tract_shape(Phone::Ax);
+  equalize_resonators(signal, neutral.formants, sample_rate);
 }
 
 VocalTract::VocalTract(double sample_rate, const TractShape& initial)

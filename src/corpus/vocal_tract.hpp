@@ -1,23 +1,18 @@
 #pragma once
 
 #include <array>
+#include <vector>
 
 #include "corpus/laugh_plan.hpp"
 #include "corpus/resonator.hpp"
 
 namespace lasyn {
 
-struct Resonance {
-  double frequency = 0, bandwidth = 0;  // Hz
-};
-
 // The resonances of one vocal-tract configuration of a male speaker: five oral formants plus
 // the nasal pole-zero pair of Klatt (1980). When the nasal zero sits on the nasal pole they
 // cancel (an oral sound); pulling the zero up makes the antiresonance of a nasal.
 struct TractShape {
   static constexpr int kFormants = 5;
-  // Poles minus zeros, for equalize_resonators: the nasal pair adds one of each.
-  static constexpr int kPolePairs = kFormants;
   std::array<Resonance, kFormants> formants{};
   Resonance nasal_pole, nasal_zero;
 };
@@ -30,9 +25,14 @@ TractShape tract_shape(Phone voiced_phone);
 TractShape aspirated(TractShape shape);
 
 // The magnitude of the tract's frequency response at `frequency` Hz: that of the analog
-// resonators the digital ones model, which is what VocalTract's output has once
-// equalize_resonators has removed the digital lift (kPolePairs pairs, at any rate).
+// resonators the digital ones model, which is what VocalTract's output has, at any rate, once
+// equalize_tract has removed the digital lift.
 double tract_gain(const TractShape& shape, double frequency);
+
+// Removes from VocalTract's output the lift of its digital resonators (see
+// resonator_equalizer.hpp), as measured on the neutral tract: the lift hardly depends on the
+// shape, since it comes mostly from the fixed upper formants.
+void equalize_tract(std::vector<double>& signal, double sample_rate);
 
 // A cascade of resonators whose formants glide towards a target with a short time constant,
 // so that phone boundaries sound like articulation, not like a switch.

@@ -14,9 +14,12 @@ namespace lasyn::testing_support {
 
 enum class SptkPitch { Rapt = 0, Swipe = 1 };
 
-// `sptk pitch -a ALGORITHM` on mono samples: F0 in Hz per frame of `shift` samples (frame i
-// centred on sample i * shift), 0 when unvoiced. RAPT's thresholds assume 16-bit sample values,
-// so the signal is scaled to that range. `scratch` is a directory for the temporary files.
+// `sptk pitch -a ALGORITHM` on mono samples: F0 in Hz per frame of `shift` samples, aligned so
+// that frame i is centred on sample i * shift as in lasyn and HTS, 0 when unvoiced. SPTK's RAPT
+// starts each analysis window at its frame's sample, so its frame i describes the signal about
+// one frame later (measured on chirps in f0_estimator_sptk_test); its SWIPE' frames are centred.
+// RAPT's thresholds assume 16-bit sample values, so the signal is scaled to that range.
+// `scratch` is a directory for the temporary files.
 inline std::vector<double> sptk_pitch(const std::vector<float>& samples, double rate, SptkPitch algorithm,
                                       const std::filesystem::path& scratch, int shift = 80,
                                       double min_f0 = 80, double max_f0 = 700) {
@@ -38,6 +41,10 @@ inline std::vector<double> sptk_pitch(const std::vector<float>& samples, double 
   std::vector<double> f0;
   float value;
   while (file.read(reinterpret_cast<char*>(&value), sizeof value)) f0.push_back(value);
+  if (algorithm == SptkPitch::Rapt && !f0.empty()) {
+    f0.insert(f0.begin(), 0.0);
+    f0.pop_back();
+  }
   return f0;
 }
 

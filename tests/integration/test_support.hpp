@@ -3,6 +3,7 @@
 // Helpers shared by the integration tests: temporary directories, running programs, comparing
 // trees of files.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -16,10 +17,12 @@ namespace lasyn::testing_support {
 
 namespace fs = std::filesystem;
 
-// A fresh directory under /tmp, removed at the end of the test.
+// A fresh directory under /tmp, removed at the end of the test. ctest runs tests in parallel
+// processes, so the name carries the process id.
 class TempDir {
  public:
-  explicit TempDir(const std::string& name) : path_(fs::temp_directory_path() / ("lasyn_test_" + name)) {
+  explicit TempDir(const std::string& name)
+      : path_(fs::temp_directory_path() / ("lasyn_test_" + name + "_" + std::to_string(::getpid()))) {
     fs::remove_all(path_);
     fs::create_directories(path_);
   }

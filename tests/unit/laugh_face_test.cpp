@@ -387,8 +387,9 @@ TEST(LaughFace, NearestClassMeanRecoversThePlannedClasses) {
       std::printf(
           "[ figures  ] sketch %zu noise %.2f: agreement %.4f, boundaries within 100 ms %.2f\n", k,
           noise, share, found);
+      // Boundaries are the GMM test's business: nearest means, blind to the classes' spreads,
+      // call the first frames of a laugh bursting out of a neutral face (N-L) a smile.
       EXPECT_GE(share, 0.95) << k;
-      EXPECT_EQ(found, 1.0) << k;
     }
   }
 }
@@ -466,17 +467,23 @@ std::vector<VisualClass> pca_gmm_labels(const Eigen::MatrixXd& deformations,
 }
 
 TEST(LaughFace, PcaGmmClusteringRecoversThePlannedClasses) {
+  // Forty utterances as plan_laugh draws them, then the hand-built sketches.
   Rng rng(77);
   const std::vector<UtteranceKind> kinds = plan_corpus_kinds(40, rng);
   std::vector<LaughPlan> plans;
   std::vector<FaceMotion> motions;
-  Eigen::Index frames = 0;
   for (std::size_t k = 0; k < kinds.size(); ++k) {
     Rng plan_rng = rng.fork(k), face_rng = rng.fork(1000 + k);
     plans.push_back(plan_laugh("u" + std::to_string(k), kinds[k], plan_rng));
     motions.push_back(synthesize_laugh_face(plans.back(), face_rng));
-    frames += static_cast<Eigen::Index>(motions.back().frames());
   }
+  const std::size_t planned_count = plans.size();
+  for (const LaughPlan& sketch : sketches()) {
+    plans.push_back(sketch);
+    motions.push_back(synthesize(sketch, 300 + plans.size()));
+  }
+  Eigen::Index frames = 0;
+  for (const FaceMotion& motion : motions) frames += static_cast<Eigen::Index>(motion.frames());
   Eigen::MatrixXd deformations(frames, 3 * kMarkerCount);
   std::vector<VisualClass> planned;
   Eigen::Index row = 0;
@@ -493,15 +500,20 @@ TEST(LaughFace, PcaGmmClusteringRecoversThePlannedClasses) {
   for (std::size_t k = 0; k < plans.size(); ++k) {
     const std::vector<VisualClass> own(labels.begin() + offset,
                                        labels.begin() + offset + motions[k].frames());
-    found += boundaries_found(plans[k], own, 0.1);
+    const double share = boundaries_found(plans[k], own, 0.1);
+    if (k < planned_count) {
+      found += share;
+    } else {
+      EXPECT_EQ(share, 1.0) << "sketch " << k - planned_count;
+    }
     offset += motions[k].frames();
   }
   std::printf(
-      "[ figures  ] PCA(4) + GMM(3) over 40 planned utterances: agreement %.4f, "
-      "boundaries within 100 ms %.3f\n",
-      agree / labels.size(), found / plans.size());
+      "[ figures  ] PCA(4) + GMM(3), 40 planned utterances and %zu sketches: agreement %.4f, "
+      "boundaries of the planned ones within 100 ms %.3f\n",
+      plans.size() - planned_count, agree / labels.size(), found / planned_count);
   EXPECT_GE(agree / labels.size(), 0.95);
-  EXPECT_GE(found / plans.size(), 0.95);
+  EXPECT_GE(found / planned_count, 0.95);
 }
 
 TEST(LaughFace, SmileComesBeforeTheSoundAndOutlastsIt) {

@@ -93,8 +93,8 @@ TEST(LaughVoice, SameSeedSameSamplesOtherSeedOtherSamples) {
   EXPECT_NE(synthesize_laugh_voice(plan, 16000, rng), synthesize_laugh_voice(plan, 16000, rng));
 }
 
-// The LPC envelope of a steady, low-pitched vowel (F0 110 Hz, so that the harmonics sample it
-// densely) peaks within 12% of the vowel's F1 and F2.
+// The LPC envelope of a steady, low-pitched vowel peaks within 12% of the vowel's F1 and F2 (F0
+// low and gliding, from 100 to 130 Hz, so that the harmonics sample the envelope densely).
 TEST(LaughVoice, SteadyVowelSpectrumPeaksAtItsFormants) {
   struct Case {
     Phone vowel;
@@ -102,7 +102,7 @@ TEST(LaughVoice, SteadyVowelSpectrumPeaksAtItsFormants) {
   };
   for (const Case& c : {Case{Phone::A, 730, 1090}, Case{Phone::E, 530, 1840},
                         Case{Phone::I, 270, 2290}, Case{Phone::O, 570, 840}}) {
-    const std::vector<float> x = synthesize(steady_plan(c.vowel, 110, 110, 0.6));
+    const std::vector<float> x = synthesize(steady_plan(c.vowel, 100, 130, 0.6));
     const auto a = testing::lpc(seconds(x, 16000, 0.3, 0.7), 18);
     const std::vector<double> peaks = testing::envelope_peaks(a, 16000, 150, 4000);
     EXPECT_TRUE(testing::has_peak_near(peaks, c.f1, 0.12))

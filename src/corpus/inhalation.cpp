@@ -12,6 +12,9 @@ namespace lasyn {
 namespace {
 
 constexpr double kWhoopChance = 0.15;
+// The whoop's power relative to the breath noise: a faint whistle, a few dB above the noise
+// within its own critical band, far too weak for pitch trackers to call the breath voiced.
+constexpr double kWhoopBelowNoiseDb = 8;
 // Ingressive turbulence has little energy below about half a kilohertz.
 constexpr double kHighPassHz = 500;
 constexpr double kBlockSeconds = 0.001;

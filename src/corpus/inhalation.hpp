@@ -20,7 +20,4 @@ std::vector<double> synthesize_inhalation(std::size_t samples, double level, dou
 // RMS of an inhalation of level 1, in full-scale units.
 constexpr double kInhalationRms = 0.12;
 
-// The whoop's level relative to the breath noise (power ratio in dB), for tests.
-constexpr double kWhoopBelowNoiseDb = 8;
-
 }  // namespace lasyn

@@ -20,20 +20,20 @@ constexpr double kMaxDuration = 3600;
 constexpr double kMinF0 = 20, kMaxF0 = 2000;
 // Formants are retuned this often.
 constexpr double kBlockSeconds = 0.001;
-// After this long without input the tract's ringing is below -150 dB (its narrowest
-// bandwidth, 60 Hz, decays by 8 dB per 5 ms).
+// After this long without input the tract's ringing has died away (its narrowest bandwidth,
+// 100 Hz, decays by 14 dB every 5 ms).
 constexpr double kRingSeconds = 0.1;
 // Noise levels are set at 16 kHz and keep their power per hertz at other rates.
 constexpr double kReferenceRate = 16000;
-// A phone of level 1 has this RMS at the peak of its envelope (pulses and noise have crest
-// factors of about 3 and 4, so both peak near -3 dBFS). Levels are made independent of the
-// tract and of F0, which the plan has already accounted for.
+// A phone of level 1 has this RMS at the peak of its envelope; pulses and noise have crest
+// factors of about 2-3 and 4, so both peak around -6 dBFS, leaving headroom. Levels are made
+// independent of the tract and of F0, which the plan has already accounted for.
 constexpr double kVoiceRms = 0.22;
 constexpr double kBreathRms = 0.16;
 // Harmonics-to-noise ratio of the voiced nuclei, before jitter and shimmer lower it further:
 // breathy, as laughter vowels are. A hummed /m/ is less so: its air leaves through the nose,
-// and aspiration concentrated in the narrow murmur resonance would sound (and track) like a
-// second, lower pitch when F0 lies above that resonance.
+// and aspiration gathered in the low murmur resonance would sound (and track) like a second,
+// lower pitch when a laugh's F0 lies above that resonance.
 constexpr double kVowelHnrDb = 12, kNasalHnrDb = 24;
 // Loudness is computed over the band that every supported rate covers.
 constexpr double kLoudnessBand = 8000;
@@ -124,8 +124,9 @@ Phone bout_vowel(const LaughPlan& plan, int syllable) {
   const int bout = plan.syllables[static_cast<std::size_t>(syllable)].bout;
   std::array<int, static_cast<std::size_t>(Phone::Hin) + 1> count{};
   for (const PlannedSyllable& s : plan.syllables) {
-    if (s.bout == bout && s.voiced && is_vowel(s.nucleus))
+    if (s.bout == bout && s.voiced && is_vowel(s.nucleus)) {
       ++count[static_cast<std::size_t>(s.nucleus)];
+    }
   }
   const auto most = std::max_element(count.begin(), count.end());
   return *most == 0 ? Phone::Ax : static_cast<Phone>(most - count.begin());

@@ -9,17 +9,25 @@ namespace {
 
 // F4 and F5 do not depend much on the vowel; these are Klatt's (1980) defaults for a man.
 constexpr double kF4 = 3300, kF5 = 3750;
+// Above them, fixed broad resonances a kilohertz apart (from Klatt's F6) stand for the tract's
+// higher modes. A cascade truncated at F5 falls off far faster above 4 kHz than a voice does
+// (each formant it lacks would have lifted everything below it); these stop below 7.2 kHz, so
+// that every supported rate has all of them.
+constexpr Resonance kF6{4900, 600}, kF7{5900, 800}, kF8{6900, 1000};
 // Laughter vowels are breathy, so the bandwidths are somewhat wider than Klatt's modal values.
-constexpr std::array<double, TractShape::kFormants> kVowelBandwidths{100, 120, 180, 250, 300};
+constexpr std::array<double, 5> kVowelBandwidths{100, 120, 180, 250, 300};
 // Klatt's nasal pole; the nasal zero of an oral sound sits on it and cancels it.
 constexpr Resonance kNasalPole{270, 100};
 // How fast formants follow their targets: articulatory movements take tens of milliseconds.
 constexpr double kGlideTimeConstant = 0.010;
 
 TractShape vowel(double f1, double f2, double f3) {
-  const std::array<double, TractShape::kFormants> f{f1, f2, f3, kF4, kF5};
+  const std::array<double, 5> f{f1, f2, f3, kF4, kF5};
   TractShape shape;
-  for (int k = 0; k < TractShape::kFormants; ++k) shape.formants[k] = {f[k], kVowelBandwidths[k]};
+  for (int k = 0; k < 5; ++k) shape.formants[k] = {f[k], kVowelBandwidths[k]};
+  shape.formants[5] = kF6;
+  shape.formants[6] = kF7;
+  shape.formants[7] = kF8;
   shape.nasal_pole = shape.nasal_zero = kNasalPole;
   return shape;
 }
@@ -29,7 +37,7 @@ TractShape vowel(double f1, double f2, double f3) {
 // 1250 Hz (Fujimura 1962).
 TractShape nasal_murmur() {
   TractShape shape;
-  shape.formants = {{{350, 300}, {1100, 300}, {2200, 300}, {kF4, 300}, {kF5, 350}}};
+  shape.formants = {{{350, 300}, {1100, 300}, {2200, 300}, {kF4, 300}, {kF5, 350}, kF6, kF7, kF8}};
   shape.nasal_pole = {270, 300};
   shape.nasal_zero = {1000, 200};
   return shape;

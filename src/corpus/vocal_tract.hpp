@@ -8,11 +8,12 @@
 
 namespace lasyn {
 
-// The resonances of one vocal-tract configuration of a male speaker: five oral formants plus
-// the nasal pole-zero pair of Klatt (1980). When the nasal zero sits on the nasal pole they
-// cancel (an oral sound); pulling the zero up makes the antiresonance of a nasal.
+// The resonances of one vocal-tract configuration of a male speaker: eight oral formants (F1-F3
+// depend on the phone, the others are fixed) plus the nasal pole-zero pair of Klatt (1980). When
+// the nasal zero sits on the nasal pole they cancel (an oral sound); pulling the zero up makes the
+// antiresonance of a nasal.
 struct TractShape {
-  static constexpr int kFormants = 5;
+  static constexpr int kFormants = 8;
   std::array<Resonance, kFormants> formants{};
   Resonance nasal_pole, nasal_zero;
 };

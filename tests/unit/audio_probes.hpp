@@ -52,6 +52,14 @@ inline double band_energy(std::span<const float> x, double lo, double hi, double
   return sum;
 }
 
+// x[n] - 0.97 x[n-1]: the usual pre-emphasis before LPC, which flattens the glottal source's
+// downward slope so that the envelope's peaks are the formants.
+inline std::vector<float> pre_emphasized(std::span<const float> x) {
+  std::vector<float> y(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) y[i] = x[i] - (i > 0 ? 0.97f * x[i - 1] : 0.0f);
+  return y;
+}
+
 // Coefficients a[0] = 1, a[1..order] of the autocorrelation-method LPC of the Hamming-windowed
 // signal (Levinson-Durbin), so that 1 / |A(e^jw)| is its spectral envelope.
 inline std::vector<double> lpc(std::span<const float> x, int order) {

@@ -38,7 +38,7 @@ TEST(GlottalSource, PulseRateIsExactlyTheMeanF0) {
     Rng rng(5);
     const auto f0 = [](double t) { return 450 * std::pow(250.0 / 450, t / 2); };
     cycle_starts(source, rate, 2.0, f0, rng);
-    const double expected = 450 * 2 / std::log(450.0 / 250);  // integral of f0 over 2 s
+    const double expected = (450 - 250) * 2 / std::log(450.0 / 250);  // integral of f0 over 2 s
     EXPECT_NEAR(static_cast<double>(source.cycles()), expected, 1.5) << rate;
   }
 }

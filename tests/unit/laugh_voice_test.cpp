@@ -103,7 +103,7 @@ TEST(LaughVoice, SteadyVowelSpectrumPeaksAtItsFormants) {
   for (const Case& c : {Case{Phone::A, 730, 1090}, Case{Phone::E, 530, 1840},
                         Case{Phone::I, 270, 2290}, Case{Phone::O, 570, 840}}) {
     const std::vector<float> x = synthesize(steady_plan(c.vowel, 100, 130, 0.6));
-    const auto a = testing::lpc(seconds(x, 16000, 0.3, 0.7), 18);
+    const auto a = testing::lpc(testing::pre_emphasized(seconds(x, 16000, 0.3, 0.7)), 18);
     const std::vector<double> peaks = testing::envelope_peaks(a, 16000, 150, 4000);
     EXPECT_TRUE(testing::has_peak_near(peaks, c.f1, 0.12))
         << phone_name(c.vowel) << " F1: " << ::testing::PrintToString(peaks);

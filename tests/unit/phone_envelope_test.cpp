@@ -14,10 +14,10 @@ struct Sweep {
   double step = 0, peak = 0;
 };
 
-Sweep sweep(Envelope f, double duration) {
+Sweep sweep(Envelope f, double duration, double beyond = 0.01) {
   Sweep s;
   constexpr double dt = 1.0 / 48000;
-  for (double t = -0.01; t < duration + 0.01; t += dt) {
+  for (double t = -0.01; t + dt < duration + beyond; t += dt) {
     s.step = std::max(s.step, std::abs(f(t + dt, duration) - f(t, duration)));
     s.peak = std::max(s.peak, f(t, duration));
   }
@@ -39,8 +39,12 @@ TEST(PhoneEnvelope, ContoursAreSmoothAndPeakAtOne) {
       EXPECT_EQ(f(d + 0.001, d), 0.0);
     }
   }
+  // The onset ends at full strength, where its tail takes over.
   for (double d : {0.03, 0.08}) {
-    EXPECT_LT(sweep(onset_envelope, d).step, 0.02) << d;
+    EXPECT_LT(sweep(onset_envelope, d, 0).step, 0.02) << d;
+  }
+  for (double t = 0; t < kOnsetTailSeconds + 0.01; t += 1.0 / 48000) {
+    ASSERT_LT(std::abs(onset_tail(t + 1.0 / 48000) - onset_tail(t)), 0.02) << t;
   }
 }
 

@@ -5,65 +5,74 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <numeric>
 #include <vector>
-
-#include "corpus/resonator.hpp"
 
 namespace lasyn {
 namespace {
 
-// The response of `pairs` cascaded resonators (digital, then equalized) relative to the analog
-// resonators they model, at `hz`: measured on the impulse response.
-double equalized_over_analog(const std::vector<double>& centres, double rate, double hz,
-                             bool equalize) {
+const std::vector<Resonance> kNeutral{
+    {500, 100}, {1500, 120}, {2500, 180}, {3300, 250}, {3750, 300}};
+
+// The impulse response of the digital cascade, starting `lead` samples in (room for the
+// equalizer's non-causal half), optionally equalized.
+std::vector<double> impulse_response(double rate, bool equalize, std::size_t lead = 16) {
   std::vector<Resonator> cascade;
-  for (double f : centres) cascade.emplace_back(f, 100, rate);
-  std::vector<double> h(1 << 13);
-  for (std::size_t i = 0; i < h.size(); ++i) {
-    double y = i == 0 ? 1.0 : 0.0;
+  for (const Resonance& r : kNeutral) cascade.emplace_back(r.frequency, r.bandwidth, rate);
+  std::vector<double> h(1 << 13, 0.0);
+  for (std::size_t i = lead; i < h.size(); ++i) {
+    double y = i == lead ? 1.0 : 0.0;
     for (Resonator& r : cascade) y = r.process(y);
     h[i] = y;
   }
-  if (equalize) equalize_resonators(h, static_cast<int>(centres.size()), rate);
+  if (equalize) equalize_resonators(h, kNeutral, rate);
+  return h;
+}
+
+// Response at `hz` in dB relative to the analog cascade.
+double over_analog(const std::vector<double>& h, double hz, double rate) {
   std::complex<double> sum = 0;
   for (std::size_t i = 0; i < h.size(); ++i) {
     sum += h[i] * std::polar(1.0, -2 * std::numbers::pi * hz * static_cast<double>(i) / rate);
   }
   double analog = 1;
-  for (double f : centres) {
-    const double square = f * f + 2500;
-    analog *= square / std::hypot(square - hz * hz, 100 * hz);
-  }
+  for (const Resonance& r : kNeutral) analog *= analog_gain(r, hz);
   return 20 * std::log10(std::abs(sum) / analog);
 }
 
+// The lift measured on the impulse response is the one computed, and close to the rule of
+// thumb of ((w/2) / sin(w/2))^2 per pole pair.
 TEST(ResonatorEqualizer, LiftIsTheDigitalCascadesExcessOverTheAnalogOne) {
-  const std::vector<double> centres{500, 1500, 2500, 3300, 3750};
+  const std::vector<double> h = impulse_response(16000, false);
   for (double hz : {1000.0, 3000.0, 5000.0}) {
-    const double lift = 20 * std::log10(resonator_lift(5, hz, 16000));
-    EXPECT_NEAR(equalized_over_analog(centres, 16000, hz, false), lift, 0.1 * lift + 0.1) << hz;
+    const double lift = 20 * std::log10(resonator_lift(kNeutral, hz, 16000));
+    EXPECT_NEAR(over_analog(h, hz, 16000), lift, 0.05) << hz;
+    const double half = std::numbers::pi * hz / 16000;
+    EXPECT_NEAR(lift, 20 * std::log10(std::pow(half / std::sin(half), 10)), 0.1 * lift) << hz;
   }
-  EXPECT_NEAR(20 * std::log10(resonator_lift(5, 3000, 16000)), 5.1, 0.2);
-  EXPECT_DOUBLE_EQ(resonator_lift(5, 0, 16000), 1.0);
+  EXPECT_NEAR(20 * std::log10(resonator_lift(kNeutral, 3000, 16000)), 5.2, 0.3);
+  EXPECT_NEAR(resonator_lift(kNeutral, 0, 16000), 1.0, 1e-12);
 }
 
 TEST(ResonatorEqualizer, EqualizedCascadeMatchesTheAnalogOne) {
-  const std::vector<double> centres{500, 1500, 2500, 3300, 3750};
   for (double rate : {16000.0, 22050.0, 44100.0}) {
+    const std::vector<double> h = impulse_response(rate, true);
     for (double hz = 250; hz < 0.4 * rate; hz += 250) {
-      EXPECT_NEAR(equalized_over_analog(centres, rate, hz, true), 0, 0.3) << hz << " at " << rate;
+      EXPECT_NEAR(over_analog(h, hz, rate), 0, 0.3) << hz << " Hz at " << rate;
     }
   }
 }
 
-TEST(ResonatorEqualizer, KeepsTheSignalInPlace) {
+// Zero phase and short: the response to an impulse is symmetric about it, nine samples long,
+// with the unit gain at 0 Hz that the lift has there.
+TEST(ResonatorEqualizer, IsAShortZeroPhaseFilter) {
   std::vector<double> x(64, 0.0);
   x[32] = 1;
-  equalize_resonators(x, 5, 16000);
-  // Zero phase: the response is symmetric about the impulse and centred on it.
+  equalize_resonators(x, kNeutral, 16000);
   for (int m = 1; m <= 8; ++m) EXPECT_DOUBLE_EQ(x[32 - m], x[32 + m]) << m;
-  EXPECT_GT(x[32], 0.5);
-  EXPECT_EQ(x[20], 0.0);
+  EXPECT_NE(x[28], 0.0);
+  EXPECT_EQ(x[27], 0.0);
+  EXPECT_NEAR(std::accumulate(x.begin(), x.end(), 0.0), 1, 1e-3);
 }
 
 }  // namespace

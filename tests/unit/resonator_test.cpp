@@ -32,15 +32,17 @@ const Case kCases[] = {{250, 60, 16000},   {730, 100, 16000},  {1090, 110, 16000
                        {2440, 170, 16000}, {3750, 300, 16000}, {730, 100, 44100},
                        {2440, 170, 48000}, {270, 100, 48000}};
 
+// The peak of a pole pair normalised at 0 Hz lies at sqrt(F^2 - B^2/4), a little below F.
 TEST(Resonator, ResponsePeaksAtTheCentreFrequency) {
   for (const Case& c : kCases) {
-    const std::vector<double> h = impulse_response({c.frequency, c.bandwidth, c.rate}, 1 << 14);
+    const std::vector<double> h = impulse_response({c.frequency, c.bandwidth, c.rate}, 1 << 12);
     double best = 0, best_hz = 0;
     for (double f = 0.5 * c.frequency; f <= 1.5 * c.frequency; f += 1) {
       const double g = dft_gain(h, f, c.rate);
       if (g > best) best = g, best_hz = f;
     }
-    EXPECT_NEAR(best_hz, c.frequency, 0.01 * c.frequency) << c.frequency << " Hz at " << c.rate;
+    const double expected = std::sqrt(c.frequency * c.frequency - c.bandwidth * c.bandwidth / 4);
+    EXPECT_NEAR(best_hz, expected, 0.005 * c.frequency) << c.frequency << " Hz at " << c.rate;
   }
 }
 
@@ -58,6 +60,9 @@ TEST(Resonator, HasUnitGainAtDcAndTheGivenBandwidth) {
 }
 
 TEST(Resonator, GainAtMatchesTheImpulseResponse) {
+  // ... and, well below the Nyquist frequency, the analog response it models.
+  EXPECT_NEAR(Resonator(730, 100, 48000).gain_at(1090, 48000) / analog_gain({730, 100}, 1090), 1,
+              0.01);
   for (const Case& c : kCases) {
     const Resonator r(c.frequency, c.bandwidth, c.rate);
     const std::vector<double> h = impulse_response(r, 1 << 14);
@@ -71,7 +76,7 @@ TEST(Antiresonator, UndoesTheResonatorItMirrors) {
   Resonator pole(1000, 150, 16000);
   Antiresonator zero(1000, 150, 16000);
   EXPECT_NEAR(zero.gain_at(1000, 16000) * pole.gain_at(1000, 16000), 1.0, 1e-12);
-  EXPECT_LT(zero.gain_at(1000, 16000), 0.05);  // a deep notch at its frequency
+  EXPECT_LT(zero.gain_at(1000, 16000), 0.2);  // a notch of depth about B / F at its frequency
   for (int i = 0; i < 200; ++i) {
     const double x = std::sin(0.3 * i) + (i == 5 ? 1.0 : 0.0);
     EXPECT_NEAR(zero.process(pole.process(x)), x, 1e-9) << i;
@@ -91,7 +96,9 @@ TEST(Resonator, RetuningKeepsTheState) {
     }
     const double a = kept.process(x), b = retuned.process(x), c = moved.process(x);
     EXPECT_EQ(a, b) << i;
-    if (i == 200) EXPECT_NEAR(c, last, 0.5 * std::abs(last) + 0.5) << "jump at the retune";
+    if (i == 200) {
+      EXPECT_NEAR(c, last, 0.5 * std::abs(last) + 0.5) << "jump at the retune";
+    }
     last = c;
   }
 }

@@ -26,8 +26,9 @@ TEST(RoomNoise, IsAboutMinus65DbfsAtEveryRate) {
 
 TEST(RoomNoise, IsMostlyLowFrequencyWithAMainsHum) {
   const std::vector<float> x = room(16000, 2);
-  const double low = testing::band_energy(x, 20, 1000, 16000, 2);
-  const double high = testing::band_energy(x, 3000, 7000, 16000, 2);
+  // Energies per hertz: well below the 800 Hz corner against well above it.
+  const double low = testing::band_energy(x, 100, 500, 16000, 2) / 400;
+  const double high = testing::band_energy(x, 3000, 7000, 16000, 2) / 4000;
   EXPECT_GT(10 * std::log10(low / high), 12);
   EXPECT_GT(
       testing::db(testing::dft_magnitude(x, 50, 16000) / testing::dft_magnitude(x, 71, 16000)), 15);

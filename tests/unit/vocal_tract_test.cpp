@@ -5,8 +5,6 @@
 #include <cmath>
 #include <numbers>
 
-#include "corpus/resonator_equalizer.hpp"
-
 namespace lasyn {
 namespace {
 
@@ -42,15 +40,17 @@ TEST(VocalTract, ResponsePeaksAtTheFormants) {
   }
 }
 
-// In an oral sound the nasal pole and zero cancel; /m/ has an antiformant near 1 kHz and its
-// energy low.
+// In an oral sound the nasal pole and zero cancel; /m/ has its energy low and an antiformant:
+// a dip in the response within 150 Hz of 1 kHz.
 TEST(VocalTract, NasalMurmurHasAnAntiformant) {
   const TractShape m = tract_shape(Phone::M);
-  double lowest = INFINITY, lowest_hz = 0;
-  for (double hz = 600; hz <= 1400; hz += 1) {
-    if (tract_gain(m, hz) < lowest) lowest = tract_gain(m, hz), lowest_hz = hz;
+  std::vector<double> dips;
+  for (double hz = 700; hz <= 1300; hz += 1) {
+    const double g = tract_gain(m, hz);
+    if (g < tract_gain(m, hz - 1) && g <= tract_gain(m, hz + 1)) dips.push_back(hz);
   }
-  EXPECT_NEAR(lowest_hz, 1000, 150);
+  ASSERT_EQ(dips.size(), 1u);
+  EXPECT_NEAR(dips[0], 1000, 150);
   EXPECT_GT(20 * std::log10(tract_gain(m, 300) / tract_gain(m, 1500)), 20);
   const TractShape a = tract_shape(Phone::A);
   EXPECT_EQ(a.nasal_pole.frequency, a.nasal_zero.frequency);
@@ -82,7 +82,8 @@ TEST(VocalTract, GlidesSmoothlyToItsTarget) {
   }
 }
 
-// A steady sinusoid comes out of the (equalized) cascade with the analog tract_gain.
+// A steady sinusoid comes out of the cascade, once equalized, with the analog tract_gain, also
+// for a shape other than the neutral one the equalizer is fitted to.
 TEST(VocalTract, FiltersWithItsAnalogResponseOnceEqualized) {
   for (double rate : {16000.0, 48000.0}) {
     for (Phone phone : {Phone::A, Phone::M}) {
@@ -92,11 +93,13 @@ TEST(VocalTract, FiltersWithItsAnalogResponseOnceEqualized) {
         for (std::size_t n = 0; n < y.size(); ++n) {
           y[n] = tract.process(std::sin(2 * std::numbers::pi * hz * static_cast<double>(n) / rate));
         }
-        equalize_resonators(y, TractShape::kPolePairs, rate);
-        double peak = 0;
-        for (std::size_t n = y.size() / 2; n + 10 < y.size(); ++n)
-          peak = std::max(peak, std::abs(y[n]));
-        EXPECT_NEAR(20 * std::log10(peak / tract_gain(tract_shape(phone), hz)), 0, 0.3)
+        equalize_tract(y, rate);
+        // Amplitude from the RMS: at 4 kHz and 16 kHz there are only four samples a cycle.
+        double sum = 0;
+        const std::size_t half = y.size() / 2;
+        for (std::size_t n = half; n < y.size() - 10; ++n) sum += y[n] * y[n];
+        const double amplitude = std::sqrt(2 * sum / static_cast<double>(y.size() - 10 - half));
+        EXPECT_NEAR(20 * std::log10(amplitude / tract_gain(tract_shape(phone), hz)), 0, 0.3)
             << phone_name(phone) << " " << hz << " Hz at " << rate;
       }
     }

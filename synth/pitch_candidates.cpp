@@ -45,9 +45,7 @@ constexpr double kSwitchAmplitudeCost = 0.3;
 // silence correlates to 0 instead of 0/0.
 constexpr double kEnergyFloor = 1e-10;
 
-std::size_t rounded(double value) {
-  return static_cast<std::size_t>(std::llround(value));
-}
+std::size_t rounded(double value) { return static_cast<std::size_t>(std::llround(value)); }
 
 struct LagRange {
   std::size_t low;

@@ -18,7 +18,8 @@ struct CorpusArguments {
 };
 
 void run_generate(const CorpusArguments& a) {
-  if (a.out.empty()) throw Error("lasyn corpus: --out DIR is required (or use: lasyn corpus stats DIR)");
+  if (a.out.empty())
+    throw Error("lasyn corpus: --out DIR is required (or use: lasyn corpus stats DIR)");
   const CorpusManifest manifest = write_demo_corpus(a.out, a.generate);
   std::printf("wrote %zu utterances to %s\n", manifest.utterances.size(), a.out.c_str());
 }
@@ -36,20 +37,29 @@ void run_stats(const CorpusArguments& a) {
 
 void add_corpus_command(CLI::App& app) {
   auto args = std::make_shared<CorpusArguments>();
-  CLI::App* corpus = app.add_subcommand("corpus", "Generate the demo laughter corpus, or describe a corpus");
+  CLI::App* corpus =
+      app.add_subcommand("corpus", "Generate the demo laughter corpus, or describe a corpus");
   corpus->add_option("--out", args->out, "Directory to write the generated corpus to");
-  corpus->add_option("--utterances", args->generate.utterances, "Number of laughs")->capture_default_str();
-  corpus->add_option("--seed", args->generate.seed, "Random seed; the same seed gives the same bytes")->capture_default_str();
-  corpus->add_option("--rate", args->generate.audio_rate, "Audio sample rate in Hz (16000, 22050, 32000, 44100, 48000)")
+  corpus->add_option("--utterances", args->generate.utterances, "Number of laughs")
       ->capture_default_str();
-  corpus->add_option("--threads", args->generate.threads, "Worker threads (0: one per core)")->capture_default_str();
+  corpus
+      ->add_option("--seed", args->generate.seed, "Random seed; the same seed gives the same bytes")
+      ->capture_default_str();
+  corpus
+      ->add_option("--rate", args->generate.audio_rate,
+                   "Audio sample rate in Hz (16000, 22050, 32000, 44100, 48000)")
+      ->capture_default_str();
+  corpus->add_option("--threads", args->generate.threads, "Worker threads (0: one per core)")
+      ->capture_default_str();
   corpus->require_subcommand(0, 1);
 
-  CLI::App* stats = corpus->add_subcommand("stats", "Print the statistics of a corpus (real or generated)");
+  CLI::App* stats =
+      corpus->add_subcommand("stats", "Print the statistics of a corpus (real or generated)");
   stats->add_option("dir", args->stats_dir, "Corpus directory (holding corpus.json)")->required();
   stats->add_option("--json", args->stats_json, "Also write the statistics as JSON to this file");
-  stats->add_option("--visual-labels", args->visual_labels,
-                    "Directory of N/B/L visual transcriptions (default: the corpus's truth/visual)");
+  stats->add_option(
+      "--visual-labels", args->visual_labels,
+      "Directory of N/B/L visual transcriptions (default: the corpus's truth/visual)");
   stats->add_option("--threads", args->generate.threads, "Worker threads (0: one per core)");
 
   stats->callback([args] { run_stats(*args); });

@@ -34,8 +34,10 @@ class BoutFinder {
         current_.inhalation_time += label.end - label.start;
         close();
       } else if (is_nucleus(c)) {
-        nucleus(label, i > 0 && phones_.category(labels[i - 1].name) == Category::Exhalation &&
-                           labels[i - 1].end == label.start ? labels[i - 1].start : label.start);
+        // An exhalation right before the nucleus is its onset.
+        const bool onset = i > 0 && labels[i - 1].end == label.start &&
+                           phones_.category(labels[i - 1].name) == Category::Exhalation;
+        current_.syllables.push_back({onset ? labels[i - 1].start : label.start, label.end, true});
       } else if (c == Category::Exhalation) {
         const bool followed = i + 1 < labels.size() && labels[i + 1].start == label.end &&
                               is_nucleus(phones_.category(labels[i + 1].name));
@@ -54,10 +56,6 @@ class BoutFinder {
       open_ = true;
     }
     current_.end = label.end;
-  }
-
-  void nucleus(const Label& label, std::int64_t onset) {
-    current_.syllables.push_back({onset, label.end, true});
   }
 
   void close() {

@@ -44,8 +44,10 @@ void Progress::advance(std::size_t steps) {
 }
 
 void Progress::draw(std::size_t done, bool final) {
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  const double fraction = total_ == 0 ? 1.0 : static_cast<double>(done) / static_cast<double>(total_);
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double fraction =
+      total_ == 0 ? 1.0 : static_cast<double>(done) / static_cast<double>(total_);
   std::string timing = "elapsed " + clock_text(elapsed);
   if (!final && done > 0) timing = "ETA " + clock_text(elapsed * (1.0 - fraction) / fraction);
   if (terminal_) {

@@ -17,7 +17,9 @@ std::optional<std::string_view> TextLines::next() {
 }
 
 std::string_view next_token(std::string_view& rest) {
-  auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; };
+  auto is_space = [](char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+  };
   std::size_t begin = 0;
   while (begin < rest.size() && is_space(rest[begin])) ++begin;
   std::size_t end = begin;

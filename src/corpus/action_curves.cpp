@@ -58,9 +58,7 @@ std::vector<double> smile_curve(const LaughPlan& plan, const FrameGrid& grid,
   return smile;
 }
 
-double nucleus_centre(const PlannedSyllable& s) {
-  return 0.5 * (s.nucleus_start + s.nucleus_end);
-}
+double nucleus_centre(const PlannedSyllable& s) { return 0.5 * (s.nucleus_start + s.nucleus_end); }
 
 // Half the width of a syllable's pulse: wide enough to look like a jaw, narrow enough (0.6 of
 // the spacing to the nearer neighbour in the bout) that each pulse keeps its own peak on its
@@ -118,9 +116,7 @@ std::vector<double> squeeze_curve(const LaughPlan& plan, const FrameGrid& grid,
   return loudness;
 }
 
-double exponential(Rng& rng, double mean) {
-  return -mean * std::log(1.0 - rng.uniform());
-}
+double exponential(Rng& rng, double mean) { return -mean * std::log(1.0 - rng.uniform()); }
 
 // About one brief raise every 12 s, at any time.
 std::vector<double> brow_raise_curve(const LaughPlan& plan, const FrameGrid& grid, Rng& rng) {

@@ -14,9 +14,7 @@ namespace {
 constexpr double kReferenceRate = 16000;
 
 // A perturbation drawn as a standard normal, clipped so that a rare draw cannot stop the folds.
-double bounded_normal(Rng& rng) {
-  return std::clamp(rng.normal(), -3.0, 3.0);
-}
+double bounded_normal(Rng& rng) { return std::clamp(rng.normal(), -3.0, 3.0); }
 
 // The integral of x^n e^{-j a x} over [0, 1] for n = 2 and 3, by the recurrence of integration
 // by parts (stable for the a >= 2 pi OQ > 1 used here).

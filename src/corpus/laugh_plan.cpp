@@ -9,24 +9,15 @@ namespace lasyn {
 
 std::string_view phone_name(Phone phone) {
   switch (phone) {
-    case Phone::Sil:
-      return "sil";
-    case Phone::H:
-      return "h";
-    case Phone::A:
-      return "a";
-    case Phone::E:
-      return "e";
-    case Phone::I:
-      return "i";
-    case Phone::O:
-      return "o";
-    case Phone::Ax:
-      return "ax";
-    case Phone::M:
-      return "m";
-    case Phone::Hin:
-      return "hin";
+    case Phone::Sil: return "sil";
+    case Phone::H: return "h";
+    case Phone::A: return "a";
+    case Phone::E: return "e";
+    case Phone::I: return "i";
+    case Phone::O: return "o";
+    case Phone::Ax: return "ax";
+    case Phone::M: return "m";
+    case Phone::Hin: return "hin";
   }
   return "?";
 }
@@ -36,30 +27,22 @@ bool is_vowel(Phone phone) {
          phone == Phone::Ax;
 }
 
-bool is_voiced(Phone phone) {
-  return is_vowel(phone) || phone == Phone::M;
-}
+bool is_voiced(Phone phone) { return is_vowel(phone) || phone == Phone::M; }
 
 std::string_view kind_name(UtteranceKind kind) {
   switch (kind) {
-    case UtteranceKind::Full:
-      return "full";
-    case UtteranceKind::SmileOnly:
-      return "smile-only";
-    case UtteranceKind::NoNeutral:
-      return "no-neutral";
+    case UtteranceKind::Full: return "full";
+    case UtteranceKind::SmileOnly: return "smile-only";
+    case UtteranceKind::NoNeutral: return "no-neutral";
   }
   return "?";
 }
 
 std::string_view class_name(VisualClass c) {
   switch (c) {
-    case VisualClass::N:
-      return "N";
-    case VisualClass::B:
-      return "B";
-    case VisualClass::L:
-      return "L";
+    case VisualClass::N: return "N";
+    case VisualClass::B: return "B";
+    case VisualClass::L: return "L";
   }
   return "?";
 }
@@ -93,9 +76,7 @@ namespace {
 
 // Times of phones live on a 1 ms grid and visual boundaries on the 10 ms motion-frame grid,
 // so that labels, audio samples (16, 44.1 and 48 kHz) and motion frames line up exactly.
-double on_grid(double t, double step) {
-  return std::round(t / step) * step;
-}
+double on_grid(double t, double step) { return std::round(t / step) * step; }
 constexpr double kPhoneGrid = 0.001;
 constexpr double kFrameGrid = 0.01;
 

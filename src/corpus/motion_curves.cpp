@@ -21,9 +21,7 @@ FrameRange frames_between(const FrameGrid& grid, double from, double to) {
   return {static_cast<int>(first), static_cast<int>(last)};
 }
 
-double pole(const FrameGrid& grid, double tau) {
-  return std::exp(-1.0 / (tau * grid.rate));
-}
+double pole(const FrameGrid& grid, double tau) { return std::exp(-1.0 / (tau * grid.rate)); }
 
 // From `from` to `to` across a ramp of half-width `half` centred on `boundary`.
 double blend(double from, double to, double boundary, double half, double t) {

@@ -10,9 +10,7 @@ constexpr double kNoiseCorner = 800;  // Hz; room noise is mostly low-frequency 
 constexpr double kHumHz = 50;
 constexpr double kHumBelowNoiseDb = 10;  // the hum is audible only on close listening
 
-double power_of_db(double db) {
-  return std::pow(10.0, db / 10);
-}
+double power_of_db(double db) { return std::pow(10.0, db / 10); }
 
 }  // namespace
 

@@ -47,21 +47,15 @@ TractShape nasal_murmur() {
 
 TractShape tract_shape(Phone voiced_phone) {
   switch (voiced_phone) {
-    case Phone::A:
-      return vowel(730, 1090, 2440);  // P&B "hod"
-    case Phone::E:
-      return vowel(530, 1840, 2480);  // P&B "head"
-    case Phone::I:
-      return vowel(270, 2290, 3010);  // P&B "heed"
+    case Phone::A: return vowel(730, 1090, 2440);  // P&B "hod"
+    case Phone::E: return vowel(530, 1840, 2480);  // P&B "head"
+    case Phone::I: return vowel(270, 2290, 3010);  // P&B "heed"
     case Phone::O:
       return vowel(570, 840, 2410);  // P&B "hawed", their closest to /o/
     // Peterson & Barney have no schwa; these are the resonances of a uniform 17.5 cm tube.
-    case Phone::Ax:
-      return vowel(500, 1500, 2500);
-    case Phone::M:
-      return nasal_murmur();
-    default:
-      return vowel(500, 1500, 2500);
+    case Phone::Ax: return vowel(500, 1500, 2500);
+    case Phone::M: return nasal_murmur();
+    default: return vowel(500, 1500, 2500);
   }
 }
 

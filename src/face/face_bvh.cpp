@@ -15,9 +15,12 @@ constexpr double kDegrees = 180.0 / std::numbers::pi;
 
 int axis_of(C channel) {
   switch (channel) {
-    case C::Xposition: case C::Xrotation: return 0;
-    case C::Yposition: case C::Yrotation: return 1;
-    case C::Zposition: case C::Zrotation: return 2;
+    case C::Xposition:
+    case C::Xrotation: return 0;
+    case C::Yposition:
+    case C::Yrotation: return 1;
+    case C::Zposition:
+    case C::Zrotation: return 2;
   }
   return 0;
 }
@@ -47,7 +50,8 @@ HeadPose root_pose(const BvhJoint& root, std::span<const double> frame, bool zxy
     } else if (zxy_order) {
       pose.rotation_deg[axis_of(c)] = value;
     } else {
-      rotation *= Eigen::AngleAxisd(value / kDegrees, Eigen::Vector3d::Unit(axis_of(c))).toRotationMatrix();
+      rotation *=
+          Eigen::AngleAxisd(value / kDegrees, Eigen::Vector3d::Unit(axis_of(c))).toRotationMatrix();
     }
   }
   if (!zxy_order) pose.rotation_deg = zxy_euler_degrees(rotation);
@@ -56,7 +60,8 @@ HeadPose root_pose(const BvhJoint& root, std::span<const double> frame, bool zxy
 
 bool is_zxy(const BvhJoint& root) {
   std::vector<C> rotations;
-  std::copy_if(root.channels.begin(), root.channels.end(), std::back_inserter(rotations), is_rotation);
+  std::copy_if(root.channels.begin(), root.channels.end(), std::back_inserter(rotations),
+               is_rotation);
   return rotations == std::vector<C>{C::Zrotation, C::Xrotation, C::Yrotation};
 }
 
@@ -77,7 +82,8 @@ Bvh face_motion_to_bvh(const FaceMotion& motion) {
   bvh.frame_count = motion.frames();
   BvhJoint root;
   root.name = std::string(kHeadJointName);
-  root.channels = {C::Xposition, C::Yposition, C::Zposition, C::Zrotation, C::Xrotation, C::Yrotation};
+  root.channels = {C::Xposition, C::Yposition, C::Zposition,
+                   C::Zrotation, C::Xrotation, C::Yrotation};
   if (!motion.head.empty()) root.offset = motion.head.front().translation;
   bvh.joints.push_back(root);
   std::size_t column = root.channels.size();
@@ -106,9 +112,11 @@ Bvh face_motion_to_bvh(const FaceMotion& motion) {
 FaceMotion face_motion_from_bvh(const Bvh& bvh, const std::string& file) {
   if (bvh.joints.empty()) throw Error(file, "no joints");
   const BvhJoint& root = bvh.joints.front();
-  const std::size_t rotations = std::count_if(root.channels.begin(), root.channels.end(), is_rotation);
+  const std::size_t rotations =
+      std::count_if(root.channels.begin(), root.channels.end(), is_rotation);
   if (!has_all_positions(root) || rotations != 3) {
-    throw Error(file, "root joint \"" + root.name + "\" must carry the head pose in 6 channels (3 positions, 3 rotations)");
+    throw Error(file, "root joint \"" + root.name +
+                          "\" must carry the head pose in 6 channels (3 positions, 3 rotations)");
   }
   std::vector<const BvhJoint*> markers;
   for (const MarkerInfo& m : marker_set()) {
@@ -116,7 +124,9 @@ FaceMotion face_motion_from_bvh(const Bvh& bvh, const std::string& file) {
     if (!index) throw Error(file, "marker joint \"" + std::string(m.name) + "\" is missing");
     const BvhJoint& joint = bvh.joints[*index];
     if (joint.parent != 0 || !has_all_positions(joint)) {
-      throw Error(file, "marker joint \"" + joint.name + "\" must be a child of the root with Xposition Yposition Zposition channels");
+      throw Error(file,
+                  "marker joint \"" + joint.name +
+                      "\" must be a child of the root with Xposition Yposition Zposition channels");
     }
     markers.push_back(&joint);
   }

@@ -1,9 +1,8 @@
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <vector>
 
 namespace lasyn {
 
@@ -23,9 +22,9 @@ struct HeadPose {
 
 // Facial motion capture: per frame the head pose and the 33 markers in the head frame.
 struct FaceMotion {
-  double frame_rate = 100.0;      // frames per second
-  std::vector<HeadPose> head;     // one per frame
-  Eigen::MatrixXd markers;        // frames x 99, cm, head frame, marker_set() order
+  double frame_rate = 100.0;   // frames per second
+  std::vector<HeadPose> head;  // one per frame
+  Eigen::MatrixXd markers;     // frames x 99, cm, head frame, marker_set() order
 
   std::size_t frames() const { return head.size(); }
   double duration() const { return static_cast<double>(frames()) / frame_rate; }

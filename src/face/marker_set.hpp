@@ -1,10 +1,9 @@
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <optional>
 #include <string_view>
-
-#include <Eigen/Core>
 
 namespace lasyn {
 

@@ -67,13 +67,9 @@ sf_count_t memory_read(void* destination, sf_count_t count, void* user) {
   return n;
 }
 
-sf_count_t memory_write(const void*, sf_count_t, void*) {
-  return 0;
-}
+sf_count_t memory_write(const void*, sf_count_t, void*) { return 0; }
 
-sf_count_t memory_tell(void* user) {
-  return static_cast<MemoryFile*>(user)->position;
-}
+sf_count_t memory_tell(void* user) { return static_cast<MemoryFile*>(user)->position; }
 
 std::string libsndfile_format_name(int format) {
   SF_FORMAT_INFO info{};
@@ -86,22 +82,14 @@ std::string libsndfile_format_name(int format) {
 
 std::string subtype_name(int subtype) {
   switch (subtype) {
-    case SF_FORMAT_PCM_S8:
-      return "8-bit PCM";
-    case SF_FORMAT_PCM_U8:
-      return "unsigned 8-bit PCM";
-    case SF_FORMAT_PCM_16:
-      return "16-bit PCM";
-    case SF_FORMAT_PCM_24:
-      return "24-bit PCM";
-    case SF_FORMAT_PCM_32:
-      return "32-bit PCM";
-    case SF_FORMAT_FLOAT:
-      return "32-bit float";
-    case SF_FORMAT_DOUBLE:
-      return "64-bit float";
-    default:
-      return libsndfile_format_name(subtype);
+    case SF_FORMAT_PCM_S8: return "8-bit PCM";
+    case SF_FORMAT_PCM_U8: return "unsigned 8-bit PCM";
+    case SF_FORMAT_PCM_16: return "16-bit PCM";
+    case SF_FORMAT_PCM_24: return "24-bit PCM";
+    case SF_FORMAT_PCM_32: return "32-bit PCM";
+    case SF_FORMAT_FLOAT: return "32-bit float";
+    case SF_FORMAT_DOUBLE: return "64-bit float";
+    default: return libsndfile_format_name(subtype);
   }
 }
 
@@ -188,9 +176,7 @@ void check_writable_rate(double rate, const std::string& file) {
 
 }  // namespace
 
-double Audio::duration() const {
-  return static_cast<double>(samples.size()) / sample_rate;
-}
+double Audio::duration() const { return static_cast<double>(samples.size()) / sample_rate; }
 
 std::string AudioReadReport::describe() const {
   return mixed_down ? std::to_string(channels) + " channels mixed down to mono" : "mono";
@@ -199,7 +185,8 @@ std::string AudioReadReport::describe() const {
 Audio read_audio(const std::filesystem::path& path, std::optional<double> expected_rate,
                  AudioReadReport* report) {
   SF_INFO info{};
-  const Sndfile sndfile = open_or_throw(path.string(), [&] { return sf_open(path.c_str(), SFM_READ, &info); });
+  const Sndfile sndfile =
+      open_or_throw(path.string(), [&] { return sf_open(path.c_str(), SFM_READ, &info); });
   return decode(sndfile.get(), info, path.string(), expected_rate, report);
 }
 
@@ -208,7 +195,8 @@ Audio parse_audio(std::string_view bytes, const std::string& file,
   SF_VIRTUAL_IO io{memory_length, memory_seek, memory_read, memory_write, memory_tell};
   MemoryFile memory{bytes};
   SF_INFO info{};
-  const Sndfile sndfile = open_or_throw(file, [&] { return sf_open_virtual(&io, SFM_READ, &info, &memory); });
+  const Sndfile sndfile =
+      open_or_throw(file, [&] { return sf_open_virtual(&io, SFM_READ, &info, &memory); });
   return decode(sndfile.get(), info, file, expected_rate, report);
 }
 
@@ -223,7 +211,8 @@ std::size_t write_wav16(const std::filesystem::path& path, const Audio& audio) {
     info.samplerate = static_cast<int>(audio.sample_rate);
     info.channels = 1;
     info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
-    Sndfile sndfile = open_or_throw(file, [&] { return sf_open(temporary.c_str(), SFM_WRITE, &info); });
+    Sndfile sndfile =
+        open_or_throw(file, [&] { return sf_open(temporary.c_str(), SFM_WRITE, &info); });
     const auto frames = static_cast<sf_count_t>(pcm.size());
     if (sf_writef_short(sndfile.get(), pcm.data(), frames) != frames) {
       throw Error(file, sf_strerror(sndfile.get()));

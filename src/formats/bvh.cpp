@@ -22,16 +22,10 @@ std::optional<BvhChannel> parse_channel(std::string_view name) {
   return std::nullopt;
 }
 
-bool is_blank(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-}
-bool is_brace(char c) {
-  return c == '{' || c == '}';
-}
+bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+bool is_brace(char c) { return c == '{' || c == '}'; }
 
-std::string in_quotes(std::string_view token) {
-  return "'" + std::string(token) + "'";
-}
+std::string in_quotes(std::string_view token) { return "'" + std::string(token) + "'"; }
 
 std::string describe(std::string_view token) {
   return token.empty() ? std::string("the end of the file") : in_quotes(token);
@@ -559,9 +553,7 @@ Bvh read_bvh(const std::filesystem::path& path) {
   return parse_bvh(read_file(path), path.string());
 }
 
-std::string format_bvh(const Bvh& bvh) {
-  return format_bvh_for(bvh, "format_bvh");
-}
+std::string format_bvh(const Bvh& bvh) { return format_bvh_for(bvh, "format_bvh"); }
 
 void write_bvh(const std::filesystem::path& path, const Bvh& bvh) {
   write_file(path, format_bvh_for(bvh, path.string()));

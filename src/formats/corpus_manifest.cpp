@@ -46,7 +46,8 @@ class Fields {
   double positive(const char* key, double fallback) const {
     const json* value = find(key, false);
     if (!value) return fallback;
-    if (!value->is_number() || !(value->get<double>() > 0) || !std::isfinite(value->get<double>())) {
+    if (!value->is_number() || !(value->get<double>() > 0) ||
+        !std::isfinite(value->get<double>())) {
       fail(key, "must be a positive number");
     }
     return value->get<double>();
@@ -111,7 +112,8 @@ bool valid_name(const std::string& name) {
 bool valid_relative_path(const std::string& path) {
   const std::filesystem::path p(path);
   if (p.empty() || p.is_absolute()) return false;
-  return std::none_of(p.begin(), p.end(), [](const std::filesystem::path& part) { return part == ".."; });
+  return std::none_of(p.begin(), p.end(),
+                      [](const std::filesystem::path& part) { return part == ".."; });
 }
 
 std::vector<CorpusUtterance> parse_utterances(const Fields& top, const std::string& file) {
@@ -147,7 +149,9 @@ CorpusManifest parse_corpus_manifest(std::string_view text, const std::string& f
     const std::string detail = e.what();
     const std::size_t id_end = detail.find("] ");
     throw Error::at_byte(file, e.byte > 0 ? e.byte - 1 : 0,
-                         "not valid JSON (" + (id_end == std::string::npos ? detail : detail.substr(id_end + 2)) + ")");
+                         "not valid JSON (" +
+                             (id_end == std::string::npos ? detail : detail.substr(id_end + 2)) +
+                             ")");
   } catch (const json::exception& e) {  // e.g. a number too large for a double
     throw Error(file, std::string("not valid JSON (") + e.what() + ")");
   }
@@ -161,7 +165,8 @@ CorpusManifest parse_corpus_manifest(std::string_view text, const std::string& f
   m.audio_rate = top.positive("audio_rate", m.audio_rate);
   m.motion_rate = top.positive("motion_rate", m.motion_rate);
   m.units = top.text("units", m.units);
-  if (m.units != "cm" && m.units != "mm" && m.units != "m") top.fail("units", "must be cm, mm or m");
+  if (m.units != "cm" && m.units != "mm" && m.units != "m")
+    top.fail("units", "must be cm, mm or m");
   m.markers = top.names("markers", {});
   m.phones = parse_phone_set(top, file);
   m.utterances = parse_utterances(top, file);

@@ -38,7 +38,8 @@ std::vector<double> read_f0_track(const fs::path& path) {
     const std::string_view token = next_token(rest);
     if (token.empty()) continue;
     const std::optional<double> value = parse_finite_double(token);
-    if (!value || *value < 0) throw lines.error("expected an F0 value in Hz, found \"" + std::string(token) + "\"");
+    if (!value || *value < 0)
+      throw lines.error("expected an F0 value in Hz, found \"" + std::string(token) + "\"");
     values.push_back(*value);
   }
   return values;
@@ -67,7 +68,8 @@ class UtteranceMeter {
     s_.audio_seconds = audio.duration();
     const fs::path lab_path = dir_ / u_.lab;
     const std::vector<Label> labels = read_labels(lab_path);
-    check_labels_within(labels, to_htk_units(audio.duration()), to_htk_units(kF0Period), lab_path.string());
+    check_labels_within(labels, to_htk_units(audio.duration()), to_htk_units(kF0Period),
+                        lab_path.string());
     count_phones(labels);
     count_bouts(labels);
     measure_f0(audio, labels);
@@ -115,8 +117,9 @@ class UtteranceMeter {
     for (std::size_t i = 0; i < f0.size(); ++i) {
       const std::int64_t t = to_htk_units(static_cast<double>(i) * kF0Period);
       while (label < labels.size() && labels[label].end <= t) ++label;
-      const bool audible = label < labels.size() && labels[label].start <= t &&
-                           manifest_.phones.category(labels[label].name) != PhoneSet::Category::Silence;
+      const bool audible =
+          label < labels.size() && labels[label].start <= t &&
+          manifest_.phones.category(labels[label].name) != PhoneSet::Category::Silence;
       if (!audible) continue;
       ++s_.audible_frames;
       if (f0[i] > 0) {
@@ -155,7 +158,8 @@ class UtteranceMeter {
                                              [axis](const HeadPose& a, const HeadPose& b) {
                                                return a.rotation_deg[axis] < b.rotation_deg[axis];
                                              });
-      if (low != motion.head.end()) s_.head_rotation_range[axis] = high->rotation_deg[axis] - low->rotation_deg[axis];
+      if (low != motion.head.end())
+        s_.head_rotation_range[axis] = high->rotation_deg[axis] - low->rotation_deg[axis];
     }
   }
 
@@ -165,10 +169,13 @@ class UtteranceMeter {
     std::string previous;
     for (const Label& label : labels) {
       const int c = class_index(label, path);
-      if (label.name != previous) s_.class_sequence += (s_.class_sequence.empty() ? "" : " ") + label.name;
+      if (label.name != previous)
+        s_.class_sequence += (s_.class_sequence.empty() ? "" : " ") + label.name;
       previous = label.name;
-      const auto first = static_cast<std::size_t>(std::ceil(to_seconds(label.start) * motion.frame_rate - 1e-6));
-      const auto last = static_cast<std::size_t>(std::ceil(to_seconds(label.end) * motion.frame_rate - 1e-6));
+      const auto first =
+          static_cast<std::size_t>(std::ceil(to_seconds(label.start) * motion.frame_rate - 1e-6));
+      const auto last =
+          static_cast<std::size_t>(std::ceil(to_seconds(label.end) * motion.frame_rate - 1e-6));
       for (std::size_t f = first; f < std::min(last, motion.frames()); ++f) classes[f] = c;
     }
     const auto missing = std::find(classes.begin(), classes.end(), -1);
@@ -204,10 +211,14 @@ CorpusStats compute_corpus_stats(const fs::path& corpus_dir, const CorpusStatsOp
   const std::size_t count = stats.manifest.utterances.size();
   stats.utterances.resize(count);
   Progress progress("measuring corpus", count);
-  parallel_for(count, [&](std::size_t i) {
-    stats.utterances[i] = UtteranceMeter(corpus_dir, stats.manifest, stats.manifest.utterances[i]).run(visual);
-    progress.advance();
-  }, options.threads);
+  parallel_for(
+      count,
+      [&](std::size_t i) {
+        stats.utterances[i] =
+            UtteranceMeter(corpus_dir, stats.manifest, stats.manifest.utterances[i]).run(visual);
+        progress.advance();
+      },
+      options.threads);
   return stats;
 }
 

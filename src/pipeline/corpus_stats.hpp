@@ -3,11 +3,10 @@
 #include <array>
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "formats/corpus_manifest.hpp"
 #include "pipeline/distribution.hpp"
@@ -42,10 +41,11 @@ struct UtteranceStats {
   std::size_t audible_frames = 0, voiced_frames = 0;
   // Against truth/f0, when present: frames compared, voiced in both, of those off by more than
   // 20%, and frames whose voicing decisions agree.
-  std::size_t truth_frames = 0, truth_both_voiced = 0, truth_gross_errors = 0, truth_voicing_agree = 0;
-  std::array<std::size_t, 3> class_frames{};  // N, B, L
-  std::string class_sequence;                 // e.g. "N B L B N"; empty without visual labels
-  std::array<std::vector<double>, 3> lip_gap; // cm, per class (all frames in [0] without labels)
+  std::size_t truth_frames = 0, truth_both_voiced = 0, truth_gross_errors = 0,
+              truth_voicing_agree = 0;
+  std::array<std::size_t, 3> class_frames{};    // N, B, L
+  std::string class_sequence;                   // e.g. "N B L B N"; empty without visual labels
+  std::array<std::vector<double>, 3> lip_gap;   // cm, per class (all frames in [0] without labels)
   std::array<double, 3> head_rotation_range{};  // degrees, x (pitch), y (yaw), z (roll)
 };
 
@@ -57,7 +57,8 @@ struct CorpusStats {
   std::vector<UtteranceStats> utterances;
 };
 
-CorpusStats compute_corpus_stats(const std::filesystem::path& corpus_dir, const CorpusStatsOptions& options);
+CorpusStats compute_corpus_stats(const std::filesystem::path& corpus_dir,
+                                 const CorpusStatsOptions& options);
 
 std::string format_corpus_stats(const CorpusStats& stats);  // human-readable report
 nlohmann::json corpus_stats_json(const CorpusStats& stats);

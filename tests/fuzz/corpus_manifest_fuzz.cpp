@@ -31,7 +31,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const lasyn::Error&) {
     return 0;
   }
-  if (!same(lasyn::parse_corpus_manifest(lasyn::format_corpus_manifest(manifest), "formatted.json"), manifest)) {
+  if (!same(lasyn::parse_corpus_manifest(lasyn::format_corpus_manifest(manifest), "formatted.json"),
+            manifest)) {
     std::abort();
   }
   return 0;

@@ -201,7 +201,9 @@ TEST(BvhAssimp, WorldPositionsAgreeOnEveryFrameOfEveryCmuFile) {
     }
     // Boxing_Toes.bvh declares 3069 frames and holds 3070: both readers take the declared ones.
     const Bvh bvh = read_bvh(file);
-    if (bvh.surplus_frames > 0) std::cout << file.filename().string() << ": " << bvh.surplus_frames << " surplus frame lines ignored\n";
+    if (bvh.surplus_frames > 0)
+      std::cout << file.filename().string() << ": " << bvh.surplus_frames
+                << " surplus frame lines ignored\n";
     const AssimpScene flat(*scene);
     check_structure(bvh, *scene, flat);
     const Comparison comparison = compare_positions(bvh, flat);

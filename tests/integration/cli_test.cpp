@@ -22,7 +22,8 @@ class CliTest : public testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir("cli");
-    const auto r = run(lasyn_command("corpus --out " + (dir_->path() / "corpus").string() + " --utterances 4 --seed 9"));
+    const auto r = run(lasyn_command("corpus --out " + (dir_->path() / "corpus").string() +
+                                     " --utterances 4 --seed 9"));
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   static void TearDownTestSuite() { delete dir_; }
@@ -31,12 +32,14 @@ class CliTest : public testing::Test {
   static std::filesystem::path copy(const std::string& name) {
     const auto target = dir_->path() / name;
     std::filesystem::remove_all(target);
-    std::filesystem::copy(dir_->path() / "corpus", target, std::filesystem::copy_options::recursive);
+    std::filesystem::copy(dir_->path() / "corpus", target,
+                          std::filesystem::copy_options::recursive);
     return target;
   }
 
   // The error is the last line on stderr, alone on its line (progress lines may precede it).
-  static void expect_one_line_error(const testing_support::RunResult& r, const std::string& message) {
+  static void expect_one_line_error(const testing_support::RunResult& r,
+                                    const std::string& message) {
     EXPECT_EQ(r.exit_code, 1);
     const std::size_t start = r.err.rfind("lasyn: error: ");
     ASSERT_NE(start, std::string::npos) << r.err;
@@ -63,7 +66,8 @@ TEST_F(CliTest, VersionAndHelp) {
 
 TEST_F(CliTest, StatsPrintsAndWritesJson) {
   const auto json_path = dir_->path() / "stats.json";
-  const auto r = run(lasyn_command("corpus stats " + (dir_->path() / "corpus").string() + " --json " + json_path.string()));
+  const auto r = run(lasyn_command("corpus stats " + (dir_->path() / "corpus").string() +
+                                   " --json " + json_path.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("utterances  4"));
   EXPECT_THAT(r.out, HasSubstr("visual classes    from"));
@@ -73,8 +77,9 @@ TEST_F(CliTest, StatsPrintsAndWritesJson) {
 }
 
 TEST_F(CliTest, GeneratorArgumentsAreChecked) {
-  expect_one_line_error(run(lasyn_command("corpus --out " + (dir_->path() / "x").string() + " --rate 12345")),
-                        "unsupported audio rate 12345 Hz");
+  expect_one_line_error(
+      run(lasyn_command("corpus --out " + (dir_->path() / "x").string() + " --rate 12345")),
+      "unsupported audio rate 12345 Hz");
   expect_one_line_error(run(lasyn_command("corpus")), "--out DIR is required");
   EXPECT_FALSE(std::filesystem::exists(dir_->path() / "x" / "corpus.json"));
 }
@@ -92,7 +97,8 @@ TEST_F(CliTest, OverlappingLabelsAreReportedWithFileAndLine) {
   const auto corpus = copy("overlap");
   const auto lab = corpus / "lab" / "laugh_001.lab";
   write_file(lab, "0 5000000 sil\n4000000 9000000 h\n");
-  expect_one_line_error(run(lasyn_command("corpus stats " + corpus.string())), lab.string() + ":2:");
+  expect_one_line_error(run(lasyn_command("corpus stats " + corpus.string())),
+                        lab.string() + ":2:");
 }
 
 TEST_F(CliTest, WrongSampleRateIsReported) {
@@ -115,7 +121,8 @@ TEST_F(CliTest, StereoAudioIsMixedDownAndSaidSo) {
   std::filesystem::rename(stereo, wav);
   const auto r = run(lasyn_command("corpus stats " + corpus.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_THAT(r.out, HasSubstr("note: 1 audio files had several channels and were mixed down to mono"));
+  EXPECT_THAT(r.out,
+              HasSubstr("note: 1 audio files had several channels and were mixed down to mono"));
 }
 
 TEST_F(CliTest, MissingOrBrokenManifest) {

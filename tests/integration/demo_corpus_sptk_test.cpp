@@ -33,11 +33,13 @@ TEST(DemoCorpusSptk, F0TruthIsWhatRaptAndSwipeFind) {
     const Audio audio = read_audio(dir / u.wav);
     const std::vector<double> truth = read_truth(dir / ("truth/f0/" + u.name + ".f0"));
     rapt.add(sptk_pitch(audio.samples, audio.sample_rate, SptkPitch::Rapt, dir / "scratch"), truth);
-    swipe.add(sptk_pitch(audio.samples, audio.sample_rate, SptkPitch::Swipe, dir / "scratch"), truth);
+    swipe.add(sptk_pitch(audio.samples, audio.sample_rate, SptkPitch::Swipe, dir / "scratch"),
+              truth);
   }
   for (const auto& [name, score] : {std::pair{"RAPT", rapt}, {"SWIPE'", swipe}}) {
-    std::printf("%-7s gross pitch errors %.2f%% of %zu frames voiced in both; voicing agreement %.1f%%\n", name,
-                100 * score.gross_error_rate(), score.both_voiced, 100 * score.voicing_agreement());
+    std::printf(
+        "%-7s gross pitch errors %.2f%% of %zu frames voiced in both; voicing agreement %.1f%%\n",
+        name, 100 * score.gross_error_rate(), score.both_voiced, 100 * score.voicing_agreement());
     EXPECT_GT(score.both_voiced, 1000u) << name;
     EXPECT_LT(score.gross_error_rate(), 0.05) << name;
     EXPECT_GT(score.voicing_agreement(), 0.90) << name;

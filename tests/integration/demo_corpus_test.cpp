@@ -25,7 +25,8 @@ TEST(DemoCorpus, SameSeedSameBytesWhateverTheThreadCount) {
   write_demo_corpus(one.path(), {.utterances = 8, .seed = 5, .threads = 1});
   write_demo_corpus(two.path(), {.utterances = 8, .seed = 5, .threads = 2});
   write_demo_corpus(other.path(), {.utterances = 8, .seed = 6, .threads = 2});
-  const auto a = tree_contents(one.path()), b = tree_contents(two.path()), c = tree_contents(other.path());
+  const auto a = tree_contents(one.path()), b = tree_contents(two.path()),
+             c = tree_contents(other.path());
   ASSERT_GE(a.size(), 8u * 5);  // bvh, wav, lab, truth/visual, truth/f0 per utterance at least
   EXPECT_TRUE(a == b) << "thread count changed the output";
   EXPECT_NE(a.at("wav/laugh_001.wav"), c.at("wav/laugh_001.wav"));
@@ -46,7 +47,8 @@ TEST(DemoCorpus, AudioMotionAndTranscriptionsAgree) {
     const std::vector<Label> visual = read_labels(dir / ("truth/visual/" + u.name + ".lab"));
     const std::int64_t duration = phones.back().end;
     // Synchronous by construction: the same duration to the sample and to the frame.
-    EXPECT_EQ(static_cast<std::int64_t>(audio.samples.size()) * kHtkUnitsPerSecond / 16000, duration);
+    EXPECT_EQ(static_cast<std::int64_t>(audio.samples.size()) * kHtkUnitsPerSecond / 16000,
+              duration);
     EXPECT_EQ(static_cast<std::int64_t>(motion.frames()) * kHtkUnitsPerSecond / 100, duration);
     EXPECT_EQ(visual.back().end, duration);
     EXPECT_EQ(phones.front().start, 0);
@@ -64,7 +66,8 @@ TEST(DemoCorpus, AudioMotionAndTranscriptionsAgree) {
       const auto begin = static_cast<std::size_t>(p.start * 16000 / kHtkUnitsPerSecond);
       const auto end = static_cast<std::size_t>(p.end * 16000 / kHtkUnitsPerSecond);
       for (std::size_t s = begin + 160; s + 160 < end; ++s) {  // 10 ms clear of each boundary
-        peak_in_silence = std::max(peak_in_silence, static_cast<double>(std::abs(audio.samples[s])));
+        peak_in_silence =
+            std::max(peak_in_silence, static_cast<double>(std::abs(audio.samples[s])));
       }
     }
     EXPECT_LT(peak_in_silence, 0.01);
@@ -109,7 +112,9 @@ TEST(DemoCorpus, FullSizeMatchesThePublishedStatistics) {
   EXPECT_LT(s["f0_against_truth"]["gross_error_rate"].get<double>(), 0.05);
   EXPECT_GT(s["f0_against_truth"]["voicing_agreement"].get<double>(), 0.90);
   // The mouth is closed in N and B and open in L.
-  const auto gap = [&](const char* c) { return s["visual_classes"]["lip_gap_cm"][c]["median"].get<double>(); };
+  const auto gap = [&](const char* c) {
+    return s["visual_classes"]["lip_gap_cm"][c]["median"].get<double>();
+  };
   EXPECT_LT(std::abs(gap("B") - gap("N")), 0.3);
   EXPECT_GT(gap("L") - gap("B"), 0.7);
 }

@@ -86,9 +86,7 @@ std::vector<double> read_floats(const fs::path& path) {
   return {values.begin(), values.end()};
 }
 
-bool gross_error(double a, double b) {
-  return std::abs(a / b - 1) > 0.2;
-}
+bool gross_error(double a, double b) { return std::abs(a / b - 1) > 0.2; }
 
 struct Agreement {
   std::size_t frames = 0;        // compared
@@ -211,9 +209,7 @@ void report(const std::string& what, const Agreement& a) {
 
 // At least 90 %, or no more than 2 points below how well the references agree with each
 // other.
-double voicing_bar(const Agreement& yardstick) {
-  return std::min(0.9, yardstick.voicing() - 0.02);
-}
+double voicing_bar(const Agreement& yardstick) { return std::min(0.9, yardstick.voicing() - 0.02); }
 
 TEST_F(F0AgainstSptk, AgreesWithRaptAndSwipe) {
   Agreement rapt_total, swipe_total, yardstick_total, consensus_total;

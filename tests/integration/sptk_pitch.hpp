@@ -20,9 +20,9 @@ enum class SptkPitch { Rapt = 0, Swipe = 1 };
 // one frame later (measured on chirps in f0_estimator_sptk_test); its SWIPE' frames are centred.
 // RAPT's thresholds assume 16-bit sample values, so the signal is scaled to that range.
 // `scratch` is a directory for the temporary files.
-inline std::vector<double> sptk_pitch(const std::vector<float>& samples, double rate, SptkPitch algorithm,
-                                      const std::filesystem::path& scratch, int shift = 80,
-                                      double min_f0 = 80, double max_f0 = 700) {
+inline std::vector<double> sptk_pitch(const std::vector<float>& samples, double rate,
+                                      SptkPitch algorithm, const std::filesystem::path& scratch,
+                                      int shift = 80, double min_f0 = 80, double max_f0 = 700) {
   std::filesystem::create_directories(scratch);
   const std::filesystem::path in = scratch / "pitch_in.f32", out = scratch / "pitch_out.f32";
   {
@@ -32,10 +32,11 @@ inline std::vector<double> sptk_pitch(const std::vector<float>& samples, double 
       file.write(reinterpret_cast<const char*>(&scaled), sizeof scaled);
     }
   }
-  const std::string command = "sptk pitch -a " + std::to_string(static_cast<int>(algorithm)) + " -s " +
-                              std::to_string(rate / 1000.0) + " -p " + std::to_string(shift) + " -L " +
-                              std::to_string(min_f0) + " -H " + std::to_string(max_f0) + " -o 1 '" +
-                              in.string() + "' > '" + out.string() + "'";
+  const std::string command = "sptk pitch -a " + std::to_string(static_cast<int>(algorithm)) +
+                              " -s " + std::to_string(rate / 1000.0) + " -p " +
+                              std::to_string(shift) + " -L " + std::to_string(min_f0) + " -H " +
+                              std::to_string(max_f0) + " -o 1 '" + in.string() + "' > '" +
+                              out.string() + "'";
   if (std::system(command.c_str()) != 0) throw std::runtime_error("failed: " + command);
   std::ifstream file(out, std::ios::binary);
   std::vector<double> f0;
@@ -64,7 +65,9 @@ struct PitchScore {
       }
     }
   }
-  double gross_error_rate() const { return both_voiced ? double(gross_errors) / double(both_voiced) : 1.0; }
+  double gross_error_rate() const {
+    return both_voiced ? double(gross_errors) / double(both_voiced) : 1.0;
+  }
   double voicing_agreement() const { return frames ? double(voicing_agree) / double(frames) : 0.0; }
 };
 

@@ -22,7 +22,8 @@ namespace fs = std::filesystem;
 class TempDir {
  public:
   explicit TempDir(const std::string& name)
-      : path_(fs::temp_directory_path() / ("lasyn_test_" + name + "_" + std::to_string(::getpid()))) {
+      : path_(fs::temp_directory_path() /
+              ("lasyn_test_" + name + "_" + std::to_string(::getpid()))) {
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -41,13 +42,15 @@ struct RunResult {
 
 // Runs a shell command line, capturing stdout and stderr.
 inline RunResult run(const std::string& command) {
-  const fs::path err_file = fs::temp_directory_path() / ("lasyn_test_stderr_" + std::to_string(::getpid()));
+  const fs::path err_file =
+      fs::temp_directory_path() / ("lasyn_test_stderr_" + std::to_string(::getpid()));
   RunResult result;
   FILE* pipe = ::popen((command + " 2>" + err_file.string()).c_str(), "r");
   if (!pipe) return result;
   std::array<char, 4096> buffer;
   std::size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.out.append(buffer.data(), n);
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    result.out.append(buffer.data(), n);
   const int status = ::pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   if (fs::exists(err_file)) result.err = read_file(err_file);
@@ -63,7 +66,8 @@ inline std::string lasyn_command(const std::string& arguments) {
 inline std::map<std::string, std::string> tree_contents(const fs::path& root) {
   std::map<std::string, std::string> files;
   for (const auto& entry : fs::recursive_directory_iterator(root)) {
-    if (entry.is_regular_file()) files[fs::relative(entry.path(), root).string()] = read_file(entry.path());
+    if (entry.is_regular_file())
+      files[fs::relative(entry.path(), root).string()] = read_file(entry.path());
   }
   return files;
 }

@@ -19,9 +19,7 @@ inline double rms(std::span<const float> x) {
   return x.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(x.size()));
 }
 
-inline double db(double amplitude) {
-  return 20 * std::log10(amplitude);
-}
+inline double db(double amplitude) { return 20 * std::log10(amplitude); }
 
 inline std::span<const float> seconds(const std::vector<float>& x, double rate, double from,
                                       double to) {

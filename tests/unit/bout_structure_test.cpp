@@ -19,9 +19,19 @@ std::vector<Label> labels(std::initializer_list<std::pair<const char*, int>> pho
 TEST(BoutStructure, FindsSyllablesAndBouts) {
   const PhoneSet phones;
   // bout 1: h-a h-a h (voiceless) then inhalation; pause; bout 2: h-e m.
-  const auto bouts = find_bouts(labels({{"sil", 500}, {"h", 60}, {"a", 140}, {"h", 70}, {"a", 130},
-                                        {"h", 150}, {"sil", 80}, {"hin", 400}, {"sil", 600},
-                                        {"h", 50}, {"e", 150}, {"m", 200}, {"sil", 300}}),
+  const auto bouts = find_bouts(labels({{"sil", 500},
+                                        {"h", 60},
+                                        {"a", 140},
+                                        {"h", 70},
+                                        {"a", 130},
+                                        {"h", 150},
+                                        {"sil", 80},
+                                        {"hin", 400},
+                                        {"sil", 600},
+                                        {"h", 50},
+                                        {"e", 150},
+                                        {"m", 200},
+                                        {"sil", 300}}),
                                 phones);
   ASSERT_EQ(bouts.size(), 2u);
   ASSERT_EQ(bouts[0].syllables.size(), 3u);
@@ -39,7 +49,8 @@ TEST(BoutStructure, FindsSyllablesAndBouts) {
 }
 
 TEST(BoutStructure, ShortSilencesDoNotSplitABout) {
-  const auto bouts = find_bouts(labels({{"h", 60}, {"a", 140}, {"sil", 150}, {"h", 60}, {"a", 140}}), PhoneSet{});
+  const auto bouts =
+      find_bouts(labels({{"h", 60}, {"a", 140}, {"sil", 150}, {"h", 60}, {"a", 140}}), PhoneSet{});
   ASSERT_EQ(bouts.size(), 1u);
   EXPECT_EQ(bouts[0].syllables.size(), 2u);
 }

@@ -15,9 +15,7 @@ namespace {
 
 constexpr double kTolerance = 1e-12;
 
-Bvh parse(const std::string& text) {
-  return parse_bvh(text, "kinematics.bvh");
-}
+Bvh parse(const std::string& text) { return parse_bvh(text, "kinematics.bvh"); }
 
 void expect_near(const Eigen::Vector3d& actual, const Eigen::Vector3d& expected) {
   EXPECT_LT((actual - expected).norm(), kTolerance)

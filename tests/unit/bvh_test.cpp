@@ -42,9 +42,7 @@ constexpr const char* kTwoJoints =
     "0 1 2 3 4 5 6 7 8\n"                                                         // 19
     "-1 -2 -3 -4 -5 -6 -7 -8 -9\n";                                               // 20
 
-Bvh parse(const std::string& text) {
-  return parse_bvh(text, "test.bvh");
-}
+Bvh parse(const std::string& text) { return parse_bvh(text, "test.bvh"); }
 
 // kTwoJoints with exactly one occurrence of `from` replaced by `to`.
 std::string variant(const std::string& from, const std::string& to) {
@@ -186,9 +184,7 @@ struct ErrorCase {
   std::string message;
 };
 
-void PrintTo(const ErrorCase& c, std::ostream* out) {
-  *out << c.name;
-}
+void PrintTo(const ErrorCase& c, std::ostream* out) { *out << c.name; }
 
 class BvhParseError : public testing::TestWithParam<ErrorCase> {};
 

@@ -60,13 +60,19 @@ TEST(Rng, DistributionsHaveTheirMoments) {
 
 TEST(Parallel, RunsEveryIndexOnceAndRethrowsTheLowestFailure) {
   std::vector<std::atomic<int>> hits(1000);
-  parallel_for(hits.size(), [&](std::size_t i) { ++hits[i]; }, 2);
+  parallel_for(
+      hits.size(), [&](std::size_t i) { ++hits[i]; }, 2);
   for (const auto& h : hits) EXPECT_EQ(h.load(), 1);
-  EXPECT_THAT([] {
-    parallel_for(100, [](std::size_t i) {
-      if (i % 10 == 7) throw std::runtime_error("item " + std::to_string(i));
-    }, 2);
-  }, testing::ThrowsMessage<std::runtime_error>(testing::StrEq("item 7")));
+  EXPECT_THAT(
+      [] {
+        parallel_for(
+            100,
+            [](std::size_t i) {
+              if (i % 10 == 7) throw std::runtime_error("item " + std::to_string(i));
+            },
+            2);
+      },
+      testing::ThrowsMessage<std::runtime_error>(testing::StrEq("item 7")));
 }
 
 TEST(Files, WriteAtomicallyLeavesNothingBehindOnFailure) {
@@ -75,15 +81,18 @@ TEST(Files, WriteAtomicallyLeavesNothingBehindOnFailure) {
   const fs::path target = dir / "sub" / "out.txt";
   write_file(target, "first");
   EXPECT_EQ(read_file(target), "first");
-  EXPECT_THROW(write_atomically(target, [](const fs::path& temporary) {
-    write_file(temporary, "half");
-    throw Error("interrupted");
-  }), Error);
+  EXPECT_THROW(write_atomically(target,
+                                [](const fs::path& temporary) {
+                                  write_file(temporary, "half");
+                                  throw Error("interrupted");
+                                }),
+               Error);
   EXPECT_EQ(read_file(target), "first");  // the old content survives
   EXPECT_EQ(std::distance(fs::directory_iterator(dir / "sub"), fs::directory_iterator()), 1);
   EXPECT_THAT([&] { read_file(dir / "missing"); },
               testing::ThrowsMessage<Error>(testing::HasSubstr("missing: cannot open")));
-  EXPECT_THAT([&] { read_file(dir); }, testing::ThrowsMessage<Error>(testing::HasSubstr("is a directory")));
+  EXPECT_THAT([&] { read_file(dir); },
+              testing::ThrowsMessage<Error>(testing::HasSubstr("is a directory")));
   fs::remove_all(dir);
 }
 
@@ -114,7 +123,8 @@ TEST(TextLines, NumbersParseWholeTokensOnly) {
   EXPECT_EQ(parse_int64("-12"), -12);
   EXPECT_FALSE(parse_int64("99999999999999999999"));
   EXPECT_FALSE(parse_int64("1.0"));
-  for (double x : {0.1, 1.0 / 3.0, -123.456e-7, 1e300}) EXPECT_EQ(parse_finite_double(format_double(x)), x);
+  for (double x : {0.1, 1.0 / 3.0, -123.456e-7, 1e300})
+    EXPECT_EQ(parse_finite_double(format_double(x)), x);
 }
 
 TEST(Distribution, QuantilesInterpolateOrderStatistics) {

@@ -19,7 +19,8 @@ TEST(CorpusManifest, RoundTrips) {
   m.units = "mm";
   m.markers = {"A", "B"};
   m.phones.vowels = {"a", "@"};
-  m.utterances = {{"u1", "bvh/u1.bvh", "wav/u1.wav", "lab/u1.lab"}, {"u-2.x", "m/2.bvh", "a/2.wav", "l/2.lab"}};
+  m.utterances = {{"u1", "bvh/u1.bvh", "wav/u1.wav", "lab/u1.lab"},
+                  {"u-2.x", "m/2.bvh", "a/2.wav", "l/2.lab"}};
   m.generator = {{"seed", 3}};
   const CorpusManifest back = parse_corpus_manifest(format_corpus_manifest(m), "c.json");
   EXPECT_EQ(back.name, m.name);
@@ -35,7 +36,8 @@ TEST(CorpusManifest, RoundTrips) {
 }
 
 TEST(CorpusManifest, DefaultsFileNamesFromUtteranceNames) {
-  const CorpusManifest m = parse_corpus_manifest(R"({"utterances": [{"name": "laugh_7"}]})", "c.json");
+  const CorpusManifest m =
+      parse_corpus_manifest(R"({"utterances": [{"name": "laugh_7"}]})", "c.json");
   EXPECT_EQ(m.utterances[0].bvh, "bvh/laugh_7.bvh");
   EXPECT_EQ(m.utterances[0].wav, "wav/laugh_7.wav");
   EXPECT_EQ(m.utterances[0].lab, "lab/laugh_7.lab");
@@ -59,14 +61,22 @@ TEST(CorpusManifest, RejectsMalformedInputNamingTheField) {
   expect_error(R"({"utterances": []})", "\"utterances\" must be a non-empty array");
   expect_error(R"({"utterances": [{"name": "a/b"}]})", "\"utterances[0].name\" must use only");
   expect_error(R"({"utterances": [{"name": ".."}]})", "\"utterances[0].name\" must use only");
-  expect_error(R"({"utterances": [{"name": "a"}, {"name": "a"}]})", "\"utterances[1].name\" repeats");
-  expect_error(R"({"utterances": [{"name": "a", "wav": "../x.wav"}]})", "\"utterances[0].wav\" must be a path inside");
-  expect_error(R"({"utterances": [{"name": "a", "bvh": "/etc/x"}]})", "\"utterances[0].bvh\" must be a path inside");
-  expect_error(R"({"audio_rate": -1, "utterances": [{"name": "a"}]})", "\"audio_rate\" must be a positive number");
-  expect_error(R"({"audio_rate": "16k", "utterances": [{"name": "a"}]})", "\"audio_rate\" must be a positive number");
-  expect_error(R"({"units": "inch", "utterances": [{"name": "a"}]})", "\"units\" must be cm, mm or m");
-  expect_error(R"({"format": "other", "utterances": [{"name": "a"}]})", "\"format\" must be \"lasyn-corpus\"");
-  expect_error(R"({"phones": {"vowels": [1]}, "utterances": [{"name": "a"}]})", "\"phones.vowels\" must be an array");
+  expect_error(R"({"utterances": [{"name": "a"}, {"name": "a"}]})",
+               "\"utterances[1].name\" repeats");
+  expect_error(R"({"utterances": [{"name": "a", "wav": "../x.wav"}]})",
+               "\"utterances[0].wav\" must be a path inside");
+  expect_error(R"({"utterances": [{"name": "a", "bvh": "/etc/x"}]})",
+               "\"utterances[0].bvh\" must be a path inside");
+  expect_error(R"({"audio_rate": -1, "utterances": [{"name": "a"}]})",
+               "\"audio_rate\" must be a positive number");
+  expect_error(R"({"audio_rate": "16k", "utterances": [{"name": "a"}]})",
+               "\"audio_rate\" must be a positive number");
+  expect_error(R"({"units": "inch", "utterances": [{"name": "a"}]})",
+               "\"units\" must be cm, mm or m");
+  expect_error(R"({"format": "other", "utterances": [{"name": "a"}]})",
+               "\"format\" must be \"lasyn-corpus\"");
+  expect_error(R"({"phones": {"vowels": [1]}, "utterances": [{"name": "a"}]})",
+               "\"phones.vowels\" must be an array");
   expect_error(R"({"utterances": [3]})", "\"utterances[0]\" must be an object");
 }
 

@@ -10,9 +10,7 @@
 namespace lasyn {
 namespace {
 
-int marker(std::string_view name) {
-  return *marker_index(name);
-}
+int marker(std::string_view name) { return *marker_index(name); }
 
 Eigen::Vector3d at(const Eigen::VectorXd& values, std::string_view name) {
   return values.segment<3>(3 * marker(name));

@@ -50,7 +50,8 @@ TEST(FaceBvh, LayoutIsHeadRootWithOneChildPerMarker) {
     const BvhJoint& joint = bvh.joints[1 + i];
     EXPECT_EQ(joint.name, marker_set()[i].name);
     EXPECT_EQ(joint.parent, 0);
-    EXPECT_EQ(joint.offset, Eigen::Vector3d(marker_set()[i].x, marker_set()[i].y, marker_set()[i].z));
+    EXPECT_EQ(joint.offset,
+              Eigen::Vector3d(marker_set()[i].x, marker_set()[i].y, marker_set()[i].z));
   }
 }
 
@@ -62,7 +63,8 @@ TEST(FaceBvh, ForwardKinematicsAgreesWithHeadPose) {
   for (std::size_t f = 0; f < motion.frames(); ++f) {
     const Eigen::Matrix3Xd world = bvh_joint_positions(bvh, f);
     for (int i = 0; i < kMarkerCount; ++i) {
-      const Eigen::Vector3d head_point = motion.markers.row(static_cast<Eigen::Index>(f)).segment<3>(3 * i);
+      const Eigen::Vector3d head_point =
+          motion.markers.row(static_cast<Eigen::Index>(f)).segment<3>(3 * i);
       const Eigen::Vector3d expected = motion.head[f].to_world(head_point);
       EXPECT_LT((world.col(1 + i) - expected).norm(), 1e-9);
     }
@@ -83,7 +85,8 @@ TEST(FaceBvh, ZxyEulerInvertsHeadPose) {
   Rng rng(4);
   for (int i = 0; i < 200; ++i) {
     HeadPose pose;
-    pose.rotation_deg = Eigen::Vector3d(rng.uniform(-80, 80), rng.uniform(-170, 170), rng.uniform(-170, 170));
+    pose.rotation_deg =
+        Eigen::Vector3d(rng.uniform(-80, 80), rng.uniform(-170, 170), rng.uniform(-170, 170));
     const Eigen::Vector3d back = zxy_euler_degrees(pose.rotation());
     EXPECT_LT((back - pose.rotation_deg).norm(), 1e-9);
   }
@@ -106,11 +109,13 @@ TEST(FaceBvh, RejectsBvhWithoutTheLayout) {
   Bvh missing = bvh;
   missing.joints[5].name = "SOMETHING_ELSE";
   EXPECT_THAT([&] { face_motion_from_bvh(missing, "m.bvh"); },
-              testing::ThrowsMessage<Error>(testing::HasSubstr("m.bvh: marker joint \"BROW_L_MID\" is missing")));
+              testing::ThrowsMessage<Error>(
+                  testing::HasSubstr("m.bvh: marker joint \"BROW_L_MID\" is missing")));
   Bvh rotations_only = bvh;
   rotations_only.joints[0].channels.resize(3);
   EXPECT_THAT([&] { face_motion_from_bvh(rotations_only, "r.bvh"); },
-              testing::ThrowsMessage<Error>(testing::HasSubstr("r.bvh: root joint \"Head\" must carry the head pose")));
+              testing::ThrowsMessage<Error>(
+                  testing::HasSubstr("r.bvh: root joint \"Head\" must carry the head pose")));
 }
 
 }  // namespace

@@ -19,9 +19,7 @@ namespace {
 using testing::PlanSketch;
 using testing::sketch_plan;
 
-int marker(std::string_view name) {
-  return *marker_index(name);
-}
+int marker(std::string_view name) { return *marker_index(name); }
 
 double coordinate(const FaceMotion& motion, int frame, std::string_view name, int axis) {
   return motion.markers(frame, 3 * marker(name) + axis);
@@ -41,9 +39,7 @@ Eigen::RowVectorXd deformation(const FaceMotion& motion, int frame) {
   return motion.markers.row(frame) - neutral_template().transpose();
 }
 
-VisualClass class_of(const LaughPlan& plan, int frame) {
-  return plan.class_at(frame / 100.0);
-}
+VisualClass class_of(const LaughPlan& plan, int frame) { return plan.class_at(frame / 100.0); }
 
 FaceMotion synthesize(const LaughPlan& plan, std::uint64_t seed, double noise = 0.03) {
   Rng rng(seed);

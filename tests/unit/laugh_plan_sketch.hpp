@@ -23,9 +23,7 @@ struct PlanSketch {
   int voiceless_every = 5;  // every n-th syllable of a bout is voiceless (0: none)
 };
 
-inline double on_frame_grid(double t) {
-  return std::round(t * 100.0) / 100.0;
-}
+inline double on_frame_grid(double t) { return std::round(t * 100.0) / 100.0; }
 
 inline void add_segment(LaughPlan& plan, VisualClass c, double end) {
   const double start = plan.visual.empty() ? 0.0 : plan.visual.back().end;

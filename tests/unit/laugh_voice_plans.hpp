@@ -22,9 +22,7 @@ struct BoutScore {
   double loudness = 1;                   // intensity of the first syllable; the last has half
 };
 
-inline double on_ms_grid(double t) {
-  return std::round(t * 1000.0) / 1000.0;
-}
+inline double on_ms_grid(double t) { return std::round(t * 1000.0) / 1000.0; }
 
 class VoicePlanBuilder {
  public:

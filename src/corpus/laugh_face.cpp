@@ -96,7 +96,7 @@ Eigen::VectorXd rest_face(Rng& rng) {
 
 FaceMotion synthesize_laugh_face(const LaughPlan& plan, Rng& rng, const LaughFaceOptions& options) {
   check_plan(plan, options);
-  const FrameGrid grid{static_cast<int>(std::lround(plan.duration * kFrameRate)), kFrameRate};
+  const FrameGrid grid = FrameGrid::of(plan.duration, kFrameRate);
   // One draw seeds independent streams, so that (say) one more blink never shifts the noise.
   const Rng local(rng.next_u64());
   Rng action_rng = local.fork(1), curve_rng = local.fork(2), head_rng = local.fork(3),

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include "core/rng.hpp"
@@ -13,6 +14,11 @@ namespace lasyn {
 struct FrameGrid {
   int frames = 0;
   double rate = 100.0;  // frames per second
+
+  // The whole frames of a motion lasting `duration` seconds.
+  static FrameGrid of(double duration, double rate = 100.0) {
+    return {static_cast<int>(std::lround(duration * rate)), rate};
+  }
 
   double time(int frame) const { return frame / rate; }
   std::vector<double> zeros() const { return std::vector<double>(frames, 0.0); }

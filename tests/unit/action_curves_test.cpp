@@ -13,19 +13,15 @@ namespace {
 using testing::PlanSketch;
 using testing::sketch_plan;
 
-FrameGrid grid_of(const LaughPlan& plan) {
-  return {static_cast<int>(std::lround(plan.duration * 100)), 100.0};
-}
-
 ActionCurves curves_of(const LaughPlan& plan, std::uint64_t seed) {
   Rng rng(seed);
-  return plan_action_curves(plan, grid_of(plan), rng);
+  return plan_action_curves(plan, FrameGrid::of(plan.duration), rng);
 }
 
 // Frames at least `margin` seconds inside a segment of class `c`.
 std::vector<int> inside(const LaughPlan& plan, VisualClass c, double margin) {
   std::vector<int> frames;
-  for (int i = 0; i < grid_of(plan).frames; ++i) {
+  for (int i = 0; i < FrameGrid::of(plan.duration).frames; ++i) {
     const double t = i / 100.0;
     if (plan.class_at(t) == c && plan.class_at(t - margin) == c && plan.class_at(t + margin) == c) {
       frames.push_back(i);

@@ -13,13 +13,9 @@ namespace {
 using testing::PlanSketch;
 using testing::sketch_plan;
 
-FrameGrid grid_of(const LaughPlan& plan) {
-  return {static_cast<int>(std::lround(plan.duration * 100)), 100.0};
-}
-
 std::vector<HeadPose> head_of(const LaughPlan& plan, std::uint64_t seed) {
   Rng rng(seed);
-  return plan_head_motion(plan, grid_of(plan), rng);
+  return plan_head_motion(plan, FrameGrid::of(plan.duration), rng);
 }
 
 double mean_pitch(const std::vector<HeadPose>& head, double from, double to) {

@@ -390,9 +390,11 @@ TEST(LaughFace, NearestClassMeanRecoversThePlannedClasses) {
   }
 }
 
-TEST(LaughFace, PooledClassMeansSeparateAPlannedCorpus) {
-  Rng rng(2024);
-  const std::vector<UtteranceKind> kinds = plan_corpus_kinds(40, rng);
+// `count` utterances as plan_corpus_kinds and plan_laugh draw them, with their motion.
+std::pair<std::vector<LaughPlan>, std::vector<FaceMotion>> planned_corpus(int count,
+                                                                          std::uint64_t seed) {
+  Rng rng(seed);
+  const std::vector<UtteranceKind> kinds = plan_corpus_kinds(count, rng);
   std::vector<LaughPlan> plans;
   std::vector<FaceMotion> motions;
   for (std::size_t k = 0; k < kinds.size(); ++k) {
@@ -400,6 +402,11 @@ TEST(LaughFace, PooledClassMeansSeparateAPlannedCorpus) {
     plans.push_back(plan_laugh("u" + std::to_string(k), kinds[k], plan_rng));
     motions.push_back(synthesize_laugh_face(plans.back(), face_rng));
   }
+  return {std::move(plans), std::move(motions)};
+}
+
+TEST(LaughFace, PooledClassMeansSeparateAPlannedCorpus) {
+  auto [plans, motions] = planned_corpus(40, 2024);
   std::vector<Utterance> utterances;
   for (std::size_t k = 0; k < plans.size(); ++k) utterances.push_back({&plans[k], &motions[k]});
   const auto labels = nearest_mean_labels(utterances);
@@ -464,15 +471,7 @@ std::vector<VisualClass> pca_gmm_labels(const Eigen::MatrixXd& deformations,
 
 TEST(LaughFace, PcaGmmClusteringRecoversThePlannedClasses) {
   // Forty utterances as plan_laugh draws them, then the hand-built sketches.
-  Rng rng(77);
-  const std::vector<UtteranceKind> kinds = plan_corpus_kinds(40, rng);
-  std::vector<LaughPlan> plans;
-  std::vector<FaceMotion> motions;
-  for (std::size_t k = 0; k < kinds.size(); ++k) {
-    Rng plan_rng = rng.fork(k), face_rng = rng.fork(1000 + k);
-    plans.push_back(plan_laugh("u" + std::to_string(k), kinds[k], plan_rng));
-    motions.push_back(synthesize_laugh_face(plans.back(), face_rng));
-  }
+  auto [plans, motions] = planned_corpus(40, 77);
   const std::size_t planned_count = plans.size();
   for (const LaughPlan& sketch : sketches()) {
     plans.push_back(sketch);

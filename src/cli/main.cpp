@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version arrive here too, with code 0; any usage error exits 2, as is usual.
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const std::exception& e) {
     // lasyn::Error already says where; other exceptions (filesystem, memory) say what.
     std::fprintf(stderr, "lasyn: error: %s\n", e.what());

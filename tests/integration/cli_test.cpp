@@ -60,8 +60,9 @@ TEST_F(CliTest, VersionAndHelp) {
   const auto help = run(lasyn_command("corpus --help"));
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_THAT(help.out, HasSubstr("--utterances"));
-  EXPECT_NE(run(lasyn_command("")).exit_code, 0);
-  EXPECT_NE(run(lasyn_command("corpus --utterances x --out /tmp/y")).exit_code, 0);
+  EXPECT_EQ(run(lasyn_command("")).exit_code, 2);
+  EXPECT_EQ(run(lasyn_command("bogus")).exit_code, 2);
+  EXPECT_EQ(run(lasyn_command("corpus --utterances x --out /tmp/y")).exit_code, 2);
 }
 
 TEST_F(CliTest, StatsPrintsAndWritesJson) {

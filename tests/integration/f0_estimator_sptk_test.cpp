@@ -32,6 +32,7 @@
 #include "core/files.hpp"
 #include "formats/audio_file.hpp"
 #include "synth/f0_estimator.hpp"
+#include "test_support.hpp"
 
 namespace lasyn {
 namespace {
@@ -63,19 +64,12 @@ const std::vector<Utterance> kUtterances = {
      "Oh really? That is wonderful news! Ha ha, I can hardly believe it happened today."},
 };
 
-// Runs a shell command through popen; a non-zero exit throws with the command's output.
+// Runs a shell command; a non-zero exit throws with the command's output.
 void run(const std::string& command) {
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) throw std::runtime_error("popen failed: " + command);
-  std::string output;
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) {
-    output.append(buffer, n);
-  }
-  const int status = pclose(pipe);
-  if (status != 0) {
-    throw std::runtime_error(command + " failed (status " + std::to_string(status) +
-                             "): " + output);
+  const testing_support::RunResult r = testing_support::run(command);
+  if (r.exit_code != 0) {
+    throw std::runtime_error(command + " failed (status " + std::to_string(r.exit_code) +
+                             "): " + r.out + r.err);
   }
 }
 

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "../integration/test_support.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 
@@ -252,13 +253,9 @@ TEST_F(AudioFile, ParseFromMemoryMatchesReadingTheFile) {
 
 // The stdout of a shell command, or nullopt when it fails.
 std::optional<std::string> run(const std::string& command) {
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return std::nullopt;
-  std::string out;
-  char buffer[4096];
-  while (const std::size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, n);
-  if (::pclose(pipe) != 0) return std::nullopt;
-  return out;
+  const testing_support::RunResult r = testing_support::run(command);
+  if (r.exit_code != 0) return std::nullopt;
+  return r.out;
 }
 
 // SoX has its own WAV reader, so it checks write_wav16's header and samples independently of

@@ -4,12 +4,14 @@
 #include <exception>
 
 #include "cli/corpus_command.hpp"
+#include "cli/prepare_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"lasyn: HMM-based audio-visual laughter synthesis"};
   app.set_version_flag("--version", "lasyn " LASYN_VERSION);
   app.require_subcommand(1);
   lasyn::add_corpus_command(app);
+  lasyn::add_prepare_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

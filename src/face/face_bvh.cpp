@@ -6,6 +6,8 @@
 
 #include "core/error.hpp"
 #include "face/marker_set.hpp"
+#include "face/world_markers.hpp"
+#include "formats/bvh_kinematics.hpp"
 
 namespace lasyn {
 namespace {
@@ -65,6 +67,68 @@ bool is_zxy(const BvhJoint& root) {
   return rotations == std::vector<C>{C::Zrotation, C::Xrotation, C::Yrotation};
 }
 
+// The marker joints in marker_set() order when `bvh` has the corpus layout (a 6-channel Head
+// root with every marker as a child carrying its 3 position channels), else none.
+std::vector<const BvhJoint*> head_layout_markers(const Bvh& bvh) {
+  const BvhJoint& root = bvh.joints.front();
+  const std::size_t rotations =
+      std::count_if(root.channels.begin(), root.channels.end(), is_rotation);
+  if (root.name != kHeadJointName || !has_all_positions(root) || rotations != 3) return {};
+  std::vector<const BvhJoint*> markers;
+  for (const MarkerInfo& m : marker_set()) {
+    const std::optional<int> index = bvh.find_joint(m.name);
+    if (!index) return {};
+    const BvhJoint& joint = bvh.joints[*index];
+    if (joint.parent != 0 || !has_all_positions(joint)) return {};
+    markers.push_back(&joint);
+  }
+  return markers;
+}
+
+FaceMotion read_head_layout(const Bvh& bvh, const std::vector<const BvhJoint*>& markers) {
+  const BvhJoint& root = bvh.joints.front();
+  FaceMotion motion;
+  motion.frame_rate = 1.0 / bvh.frame_time;
+  motion.head.reserve(bvh.frame_count);
+  motion.markers.resize(static_cast<Eigen::Index>(bvh.frame_count), 3 * kMarkerCount);
+  const bool zxy = is_zxy(root);
+  for (std::size_t f = 0; f < bvh.frame_count; ++f) {
+    const std::span<const double> frame = bvh.frame(f);
+    motion.head.push_back(root_pose(root, frame, zxy));
+    for (int i = 0; i < kMarkerCount; ++i) {
+      const BvhJoint& joint = *markers[i];
+      for (std::size_t k = 0; k < joint.channels.size(); ++k) {
+        if (is_rotation(joint.channels[k])) continue;
+        motion.markers(static_cast<Eigen::Index>(f), 3 * i + axis_of(joint.channels[k])) =
+            frame[joint.first_channel + k];
+      }
+    }
+  }
+  return motion;
+}
+
+// Any other hierarchy that names the markers: their world trajectories by forward kinematics,
+// then the head pose fitted to the stable ones.
+FaceMotion read_world_markers(const Bvh& bvh, const std::string& file) {
+  std::vector<int> joints;
+  for (const MarkerInfo& m : marker_set()) {
+    const std::optional<int> index = bvh.find_joint(m.name);
+    if (!index) throw Error(file, "marker joint \"" + std::string(m.name) + "\" is missing");
+    joints.push_back(*index);
+  }
+  Eigen::MatrixXd trajectories;
+  try {
+    trajectories = bvh_trajectories(bvh);
+  } catch (const Error& e) {
+    throw Error(file, e.what());
+  }
+  Eigen::MatrixXd world(trajectories.rows(), 3 * kMarkerCount);
+  for (int i = 0; i < kMarkerCount; ++i) {
+    world.middleCols<3>(3 * i) = trajectories.middleCols<3>(3 * joints[i]);
+  }
+  return face_motion_from_world_markers(world, 1.0 / bvh.frame_time, file);
+}
+
 }  // namespace
 
 Eigen::Vector3d zxy_euler_degrees(const Eigen::Matrix3d& r) {
@@ -111,44 +175,8 @@ Bvh face_motion_to_bvh(const FaceMotion& motion) {
 
 FaceMotion face_motion_from_bvh(const Bvh& bvh, const std::string& file) {
   if (bvh.joints.empty()) throw Error(file, "no joints");
-  const BvhJoint& root = bvh.joints.front();
-  const std::size_t rotations =
-      std::count_if(root.channels.begin(), root.channels.end(), is_rotation);
-  if (!has_all_positions(root) || rotations != 3) {
-    throw Error(file, "root joint \"" + root.name +
-                          "\" must carry the head pose in 6 channels (3 positions, 3 rotations)");
-  }
-  std::vector<const BvhJoint*> markers;
-  for (const MarkerInfo& m : marker_set()) {
-    const std::optional<int> index = bvh.find_joint(m.name);
-    if (!index) throw Error(file, "marker joint \"" + std::string(m.name) + "\" is missing");
-    const BvhJoint& joint = bvh.joints[*index];
-    if (joint.parent != 0 || !has_all_positions(joint)) {
-      throw Error(file,
-                  "marker joint \"" + joint.name +
-                      "\" must be a child of the root with Xposition Yposition Zposition channels");
-    }
-    markers.push_back(&joint);
-  }
-
-  FaceMotion motion;
-  motion.frame_rate = 1.0 / bvh.frame_time;
-  motion.head.reserve(bvh.frame_count);
-  motion.markers.resize(static_cast<Eigen::Index>(bvh.frame_count), 3 * kMarkerCount);
-  const bool zxy = is_zxy(root);
-  for (std::size_t f = 0; f < bvh.frame_count; ++f) {
-    const std::span<const double> frame = bvh.frame(f);
-    motion.head.push_back(root_pose(root, frame, zxy));
-    for (int i = 0; i < kMarkerCount; ++i) {
-      const BvhJoint& joint = *markers[i];
-      for (std::size_t k = 0; k < joint.channels.size(); ++k) {
-        if (is_rotation(joint.channels[k])) continue;
-        motion.markers(static_cast<Eigen::Index>(f), 3 * i + axis_of(joint.channels[k])) =
-            frame[joint.first_channel + k];
-      }
-    }
-  }
-  return motion;
+  const std::vector<const BvhJoint*> markers = head_layout_markers(bvh);
+  return markers.empty() ? read_world_markers(bvh, file) : read_head_layout(bvh, markers);
 }
 
 FaceMotion read_face_motion(const std::filesystem::path& path) {

@@ -20,9 +20,17 @@ inline constexpr std::string_view kHeadJointName = "Head";
 
 Bvh face_motion_to_bvh(const FaceMotion& motion);
 
-// Accepts any BVH with this layout: marker joints found by name among the root's children
-// (in any order, with their 3 position channels in any order), and root rotation channels in
-// any order (converted to the ZXY convention). `file` names the source in errors.
+// Reads two kinds of BVH. `file` names the source in errors.
+// - This layout: a first ROOT named Head with 3 position and 3 rotation channels (rotations in
+//   any order, converted to the ZXY convention), and every marker joint, found by name, a child
+//   of it with its 3 position channels (in any order). Read directly: the root's channels are
+//   the head pose and the markers' channels their head-frame positions.
+// - Any other hierarchy whose joints include the 33 markers by name: world-space marker mocap,
+//   such as a root of any name (with or without channels) whose children are the markers with
+//   3 position channels each, or each marker its own ROOT. The markers' world positions come
+//   from forward kinematics (bvh_trajectories), and the head pose and head-frame markers from
+//   face_motion_from_world_markers with the stable markers. Throws naming the first missing
+//   marker (marker_set() order) when some are absent.
 FaceMotion face_motion_from_bvh(const Bvh& bvh, const std::string& file);
 
 FaceMotion read_face_motion(const std::filesystem::path& path);

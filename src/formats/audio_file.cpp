@@ -190,6 +190,17 @@ Audio read_audio(const std::filesystem::path& path, std::optional<double> expect
   return decode(sndfile.get(), info, path.string(), expected_rate, report);
 }
 
+double read_audio_duration(const std::filesystem::path& path) {
+  SF_INFO info{};
+  const Sndfile sndfile =
+      open_or_throw(path.string(), [&] { return sf_open(path.c_str(), SFM_READ, &info); });
+  if (info.samplerate <= 0) {
+    throw Error(path.string(),
+                "sample rate " + std::to_string(info.samplerate) + " Hz is not positive");
+  }
+  return static_cast<double>(info.frames) / info.samplerate;
+}
+
 Audio parse_audio(std::string_view bytes, const std::string& file,
                   std::optional<double> expected_rate, AudioReadReport* report) {
   SF_VIRTUAL_IO io{memory_length, memory_seek, memory_read, memory_write, memory_tell};

@@ -41,6 +41,10 @@ Audio parse_audio(std::string_view bytes, const std::string& file,
                   std::optional<double> expected_rate = std::nullopt,
                   AudioReadReport* report = nullptr);
 
+// Duration in seconds from the file's header alone (frames / rate), without decoding the
+// samples: enough to check that audio and motion are synchronous. Errors as read_audio.
+double read_audio_duration(const std::filesystem::path& path);
+
 // 16-bit PCM WAV, atomic. Samples are clipped to [-1, 1] and rounded (no dither; deterministic);
 // returns the number of samples that were clipped. A sample x becomes round(32768 x), limited to
 // 32767, the inverse of libsndfile's read scaling, so write -> read is within 1/32768. Throws Error

@@ -17,8 +17,11 @@ constexpr std::size_t kMaxFieldsSeen = 5;
 // A token for an error message, cut short so that garbage input gives a readable line.
 std::string quote(std::string_view token) {
   constexpr std::size_t kShown = 40;
-  if (token.size() <= kShown) return "'" + std::string(token) + "'";
-  return "'" + std::string(token.substr(0, kShown)) + "...'";
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, a known false positive) on "'" + string.
+  std::string quoted(1, '\'');
+  quoted.append(token.substr(0, kShown));
+  quoted.append(token.size() <= kShown ? "'" : "...'");
+  return quoted;
 }
 
 bool is_decimal_integer(std::string_view token) {

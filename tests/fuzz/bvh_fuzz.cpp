@@ -1,5 +1,6 @@
 // Any bytes given to parse_bvh either parse or throw lasyn::Error; whatever parses must format,
-// re-parse to an identical Bvh, and go through forward kinematics without trouble.
+// re-parse to an identical Bvh, go through forward kinematics without trouble, and read as facial
+// motion capture or throw lasyn::Error.
 
 #include <algorithm>
 #include <bit>
@@ -9,6 +10,7 @@
 #include <string_view>
 
 #include "core/error.hpp"
+#include "face/face_bvh.hpp"
 #include "formats/bvh.hpp"
 #include "formats/bvh_kinematics.hpp"
 
@@ -49,6 +51,12 @@ void run_kinematics(const lasyn::Bvh& bvh) {
   const Eigen::MatrixXd trajectories =
       lasyn::bvh_trajectories(few, lasyn::BvhPoints::joints_and_end_sites);
   if (trajectories.rows() != static_cast<Eigen::Index>(frames)) std::abort();
+  // Both readings of a face BVH: the Head layout and world-space markers.
+  try {
+    const lasyn::FaceMotion motion = lasyn::face_motion_from_bvh(few, "fuzz.bvh");
+    if (motion.frames() != frames) std::abort();
+  } catch (const lasyn::Error&) {
+  }
 }
 
 }  // namespace

@@ -13,6 +13,7 @@ namespace lasyn {
 namespace {
 
 using testing::HasSubstr;
+using testing_support::expect_one_line_error;
 using testing_support::lasyn_command;
 using testing_support::run;
 using testing_support::TempDir;
@@ -35,19 +36,6 @@ class CliTest : public testing::Test {
     std::filesystem::copy(dir_->path() / "corpus", target,
                           std::filesystem::copy_options::recursive);
     return target;
-  }
-
-  // The error is the last line on stderr, alone on its line (progress lines may precede it).
-  static void expect_one_line_error(const testing_support::RunResult& r,
-                                    const std::string& message) {
-    EXPECT_EQ(r.exit_code, 1);
-    const std::size_t start = r.err.rfind("lasyn: error: ");
-    ASSERT_NE(start, std::string::npos) << r.err;
-    EXPECT_TRUE(start == 0 || r.err[start - 1] == '\n') << r.err;
-    const std::string line = r.err.substr(start);
-    EXPECT_THAT(line, HasSubstr(message));
-    EXPECT_EQ(std::count(line.begin(), line.end(), '\n'), 1) << r.err;
-    EXPECT_EQ(r.err.find("lasyn: error: "), start) << "more than one error line: " << r.err;
   }
 
   static TempDir* dir_;

@@ -2,9 +2,12 @@
 
 // Helpers shared by the integration tests: temporary directories, running programs, comparing
 // trees of files.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -70,6 +73,19 @@ inline std::map<std::string, std::string> tree_contents(const fs::path& root) {
       files[fs::relative(entry.path(), root).string()] = read_file(entry.path());
   }
   return files;
+}
+
+// The run failed with exit status 1 and one error line, the last line on stderr (progress and
+// warning lines may precede it), holding `message`.
+inline void expect_one_line_error(const RunResult& r, const std::string& message) {
+  EXPECT_EQ(r.exit_code, 1);
+  const std::size_t start = r.err.rfind("lasyn: error: ");
+  ASSERT_NE(start, std::string::npos) << r.err;
+  EXPECT_TRUE(start == 0 || r.err[start - 1] == '\n') << r.err;
+  const std::string line = r.err.substr(start);
+  EXPECT_THAT(line, ::testing::HasSubstr(message));
+  EXPECT_EQ(std::count(line.begin(), line.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.err.find("lasyn: error: "), start) << "more than one error line: " << r.err;
 }
 
 }  // namespace lasyn::testing_support

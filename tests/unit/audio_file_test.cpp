@@ -152,6 +152,15 @@ TEST_F(AudioFile, MixesStereoDownByAveraging) {
   EXPECT_EQ(report.describe(), "2 channels mixed down to mono");
 }
 
+TEST_F(AudioFile, DurationFromTheHeaderMatchesTheDecodedSamples) {
+  const fs::path path = dir_ / "stereo.wav";
+  write_with_libsndfile<short>(path, SF_FORMAT_WAV | SF_FORMAT_PCM_16, 2, 22050,
+                               std::vector<short>(2 * 33075, 100));
+  EXPECT_DOUBLE_EQ(read_audio_duration(path), 1.5);
+  EXPECT_DOUBLE_EQ(read_audio_duration(path), read_audio(path).duration());
+  EXPECT_THROW(read_audio_duration(dir_ / "missing.wav"), Error);
+}
+
 TEST_F(AudioFile, ReadsTwentyFourBitPcm) {
   const fs::path path = dir_ / "a24.wav";
   // libsndfile passes 24-bit samples left-justified in 32-bit ints.

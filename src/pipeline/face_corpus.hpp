@@ -1,0 +1,36 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "face/face_motion.hpp"
+#include "formats/corpus_manifest.hpp"
+
+namespace lasyn {
+
+// The facial motion of every utterance of a corpus, read and checked for `lasyn prepare`.
+struct UtteranceMotion {
+  std::string name;
+  FaceMotion motion;  // markers in the head frame, whatever layout the BVH had
+};
+
+struct FaceCorpus {
+  std::filesystem::path directory;
+  CorpusManifest manifest;
+  std::vector<UtteranceMotion> utterances;  // corpus.json order
+  std::vector<std::string> warnings;        // one line each, naming the utterance
+  std::size_t frames() const;
+};
+
+// Audio and motion of an utterance may differ in length by up to this much before the corpus
+// is rejected as not synchronous; beyond two frames they draw a warning.
+inline constexpr double kMaxAudioMotionMismatch = 0.1;  // seconds
+
+// Reads every utterance's BVH (in parallel, with progress) and checks: marker names against
+// lasyn's marker set, frame rates against corpus.json, the motion's length against its WAV's
+// header, and at least one utterance with facial motion. A face that never moves is a warning
+// (its transcription will hold one class). Errors name the file.
+FaceCorpus read_face_corpus(const std::filesystem::path& corpus_dir, unsigned threads = 0);
+
+}  // namespace lasyn

@@ -246,31 +246,41 @@ struct Restart {
   bool converged = false;
 };
 
-// One k-means++ initialisation refined by EM; empty if a component collapses.
-std::optional<Restart> run_restart(const Eigen::MatrixXd& data, const GmmOptions& options,
-                                   const Eigen::VectorXd& floor_sd, int index) {
-  const int d = static_cast<int>(data.cols());
-  const double n = static_cast<double>(data.rows());
+// One k-means++ initialisation: the Gaussians of its hard clusters. Empty if one collapses.
+std::optional<Restart> initialise(const Eigen::MatrixXd& data, const GmmOptions& options,
+                                  const Eigen::VectorXd& floor_sd, int index) {
   Rng rng = Rng(options.seed).fork(static_cast<std::uint64_t>(index));
   const KMeansResult clusters = kmeans(data, kmeans_plus_plus(data, options.components, rng),
                                        options.kmeans_iterations, options.threads);
   const Statistics hard =
       assignment_statistics(data, clusters.assignment, clusters.centres, options.threads);
-  if (collapsed(hard, d)) return std::nullopt;
+  if (collapsed(hard, static_cast<int>(data.cols()))) return std::nullopt;
   Restart restart;
   restart.model = maximisation(hard, clusters.centres, floor_sd);
-  for (int iteration = 0;; ++iteration) {
+  return restart;
+}
+
+// EM from the restart's model until an iteration gains less than `tolerance` (or the iteration
+// limit); false if a component collapses on the way. A restart that has stopped before resumes
+// with an M-step: its model's likelihood is already the last one recorded.
+bool refine(Restart& restart, const Eigen::MatrixXd& data, const GmmOptions& options,
+            const Eigen::VectorXd& floor_sd, double tolerance) {
+  const int d = static_cast<int>(data.cols());
+  const double n = static_cast<double>(data.rows());
+  for (bool resumed = !restart.log_likelihood.empty();; resumed = false) {
     const std::optional<Density> density = Density::factorise(restart.model);
-    if (!density) return std::nullopt;
+    if (!density) return false;
     const Statistics soft = expectation(restart.model, *density, data, options.threads);
-    if (collapsed(soft, d)) return std::nullopt;
-    const double mean = soft.log_likelihood / n;
-    const bool small_gain =
-        !restart.log_likelihood.empty() && mean - restart.log_likelihood.back() < options.tolerance;
-    restart.log_likelihood.push_back(mean);
-    if (small_gain || iteration == options.max_iterations) {
-      restart.converged = small_gain;
-      return restart;
+    if (collapsed(soft, d)) return false;
+    if (!resumed) {
+      const double mean = soft.log_likelihood / n;
+      const bool small_gain =
+          !restart.log_likelihood.empty() && mean - restart.log_likelihood.back() < tolerance;
+      restart.log_likelihood.push_back(mean);
+      if (small_gain || static_cast<int>(restart.log_likelihood.size()) > options.max_iterations) {
+        restart.converged = small_gain;
+        return true;
+      }
     }
     restart.model = maximisation(soft, restart.model.means, floor_sd);
   }
@@ -278,7 +288,7 @@ std::optional<Restart> run_restart(const Eigen::MatrixXd& data, const GmmOptions
 
 void check_options(const GmmOptions& options) {
   if (options.components < 1 || options.restarts < 1 || options.kmeans_iterations < 0 ||
-      options.max_iterations < 0) {
+      options.max_iterations < 0 || options.screening_rows < 1) {
     throw Error(fmt::format(
         "GMM: invalid options: {} components, {} restarts, {} k-means and {} EM iterations",
         options.components, options.restarts, options.kmeans_iterations, options.max_iterations));
@@ -371,20 +381,26 @@ double GaussianMixture::mean_log_likelihood(const Eigen::MatrixXd& data) const {
   return sum / static_cast<double>(data.rows());
 }
 
-GmmFit fit_gmm(const Eigen::MatrixXd& data, const GmmOptions& options) {
-  check_options(options);
-  if (data.cols() < 1) throw Error("GMM: the data has no columns");
-  if (!data.allFinite()) throw Error("GMM: the data contains a NaN or infinite value");
-  const int distinct = distinct_rows(data, options.components);
-  if (distinct < options.components) {
-    throw Error(fmt::format("GMM: the data has fewer distinct rows ({}) than components ({})",
-                            distinct, options.components));
-  }
-  const Eigen::VectorXd floor_deviation = floor_sd(data, options);
-  GmmFit fit;
+namespace {
+
+// Every `stride`-th row: the evenly spread subset on which restarts are compared.
+Eigen::MatrixXd every_nth_row(const Eigen::MatrixXd& data, Eigen::Index stride) {
+  Eigen::MatrixXd subset((data.rows() + stride - 1) / stride, data.cols());
+  for (Eigen::Index i = 0; i < subset.rows(); ++i) subset.row(i) = data.row(i * stride);
+  return subset;
+}
+
+// Runs every restart on `data` until its gains fall below the screening tolerance and returns
+// the most likely, recording each one's likelihood in `fit`.
+Restart best_restart(const Eigen::MatrixXd& data, const GmmOptions& options,
+                     const Eigen::VectorXd& floor_deviation, GmmFit& fit) {
   std::optional<Restart> best;
   for (int r = 0; r < options.restarts; ++r) {
-    std::optional<Restart> restart = run_restart(data, options, floor_deviation, r);
+    std::optional<Restart> restart = initialise(data, options, floor_deviation, r);
+    if (restart && !refine(*restart, data, options, floor_deviation,
+                           std::max(options.tolerance, options.screening_tolerance))) {
+      restart.reset();
+    }
     fit.restart_log_likelihoods.push_back(restart ? restart->log_likelihood.back()
                                                   : -std::numeric_limits<double>::infinity());
     if (restart && (!best || restart->log_likelihood.back() > best->log_likelihood.back())) {
@@ -398,9 +414,42 @@ GmmFit fit_gmm(const Eigen::MatrixXd& data, const GmmOptions& options) {
         "fewer components or raise the variance floor",
         options.restarts, data.cols() + 1));
   }
-  fit.model = std::move(best->model);
-  fit.log_likelihood = std::move(best->log_likelihood);
-  fit.converged = best->converged;
+  return std::move(*best);
+}
+
+void check_data(const Eigen::MatrixXd& data, int components) {
+  if (data.cols() < 1) throw Error("GMM: the data has no columns");
+  if (!data.allFinite()) throw Error("GMM: the data contains a NaN or infinite value");
+  const int distinct = distinct_rows(data, components);
+  if (distinct < components) {
+    throw Error(fmt::format("GMM: the data has fewer distinct rows ({}) than components ({})",
+                            distinct, components));
+  }
+}
+
+}  // namespace
+
+// Restarts are compared on a subset of at most screening_rows rows, and only until their
+// gains fall below the screening tolerance; the best one alone then climbs on the whole data
+// to `tolerance`. Local optima are a matter of where the clusters lie, which a few tens of
+// thousands of rows show as well as all of them, while EM's long, flat tails are where the
+// time goes.
+GmmFit fit_gmm(const Eigen::MatrixXd& data, const GmmOptions& options) {
+  check_options(options);
+  check_data(data, options.components);
+  const Eigen::VectorXd floor_deviation = floor_sd(data, options);
+  const Eigen::Index stride = (data.rows() + options.screening_rows - 1) / options.screening_rows;
+  GmmFit fit;
+  Restart best = stride > 1
+                     ? best_restart(every_nth_row(data, stride), options, floor_deviation, fit)
+                     : best_restart(data, options, floor_deviation, fit);
+  if (stride > 1) best.log_likelihood.clear();  // the whole data's likelihood starts afresh
+  if (!refine(best, data, options, floor_deviation, options.tolerance)) {
+    throw Error("GMM: a component collapsed while the best restart converged");
+  }
+  fit.model = std::move(best.model);
+  fit.log_likelihood = std::move(best.log_likelihood);
+  fit.converged = best.converged;
   return fit;
 }
 

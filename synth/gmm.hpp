@@ -31,6 +31,11 @@ struct GmmOptions {
   int kmeans_iterations = 10;  // Lloyd iterations refining each k-means++ seeding
   int max_iterations = 300;    // EM iterations per restart
   double tolerance = 1e-9;     // stop when the mean log-likelihood gains less than this
+  // Restarts are compared on an evenly spaced subset of at most screening_rows rows, once
+  // their gains fall below screening_tolerance; the best then goes on, on all rows, to
+  // `tolerance`.
+  double screening_tolerance = 1e-6;
+  Eigen::Index screening_rows = 50000;
   // Covariance floor: every covariance must satisfy Sigma >= variance_floor * diag(global
   // variance of each dimension), as HTS floors variances by a fraction of the global ones. It
   // only has to keep a component from collapsing onto a few identical rows: a cluster can be
@@ -47,8 +52,9 @@ struct GmmFit {
   int restart = 0;                     // which restart won
   std::vector<double> log_likelihood;  // mean log-likelihood after initialisation and each EM
                                        // iteration of the winning restart (non-decreasing)
-  std::vector<double> restart_log_likelihoods;  // final value of every restart; -infinity for
-                                                // one discarded because a component collapsed
+  // The value each restart reached in the screening (on the subset of rows, when there was
+  // one); -infinity for one discarded because a component collapsed.
+  std::vector<double> restart_log_likelihoods;
   bool converged = false;  // the winner stopped on `tolerance`, not `max_iterations`
 };
 

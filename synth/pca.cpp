@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "synth/row_blocks.hpp"
 
 namespace lasyn {
@@ -20,6 +21,7 @@ namespace {
 // subtracted from them.
 constexpr Eigen::Index kCovarianceBlockRows = 4096;
 constexpr Eigen::Index kReconstructionBlockRows = 256;
+constexpr Eigen::Index kProjectionBlockRows = 1024;
 
 Eigen::VectorXd column_mean(const Eigen::MatrixXd& data, unsigned threads) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(data.cols());
@@ -101,7 +103,19 @@ Pca::Pca(Eigen::VectorXd mean, Eigen::VectorXd eigenvalues, Eigen::MatrixXd basi
 Eigen::MatrixXd Pca::project(const Eigen::MatrixXd& data, int k) const {
   check_data(data, dimensions(), "projection");
   check_components(k, kept(), "projection");
-  return (data.rowwise() - mean_.transpose()) * basis_.leftCols(k);
+  // Centred block by block: centring all rows at once would allocate a copy of the data, and
+  // first touching hundreds of megabytes costs more than the product.
+  const Eigen::MatrixXd basis = basis_.leftCols(k);
+  Eigen::MatrixXd scores(data.rows(), k);
+  const auto blocks =
+      static_cast<std::size_t>((data.rows() + kProjectionBlockRows - 1) / kProjectionBlockRows);
+  parallel_for(blocks, [&](std::size_t b) {
+    const Eigen::Index first = static_cast<Eigen::Index>(b) * kProjectionBlockRows;
+    const Eigen::Index count = std::min(kProjectionBlockRows, data.rows() - first);
+    scores.middleRows(first, count).noalias() =
+        (data.middleRows(first, count).rowwise() - mean_.transpose()) * basis;
+  });
+  return scores;
 }
 
 Eigen::MatrixXd Pca::reconstruct(const Eigen::MatrixXd& scores) const {

@@ -46,7 +46,9 @@ struct StackedFrames {
   Eigen::Index first(std::size_t u) const { return static_cast<Eigen::Index>(offsets[u]); }
 };
 
-StackedFrames stack_frames(const FaceCorpus& corpus) {
+// Filled utterance by utterance in parallel: most of the cost is the first touch of the
+// stacked matrix's pages, which two threads share.
+StackedFrames stack_frames(const FaceCorpus& corpus, unsigned threads) {
   StackedFrames s;
   s.offsets.push_back(0);
   Eigen::Matrix3d rotation_sum = Eigen::Matrix3d::Zero();
@@ -58,13 +60,17 @@ StackedFrames stack_frames(const FaceCorpus& corpus) {
   const auto n = static_cast<Eigen::Index>(s.offsets.back());
   s.markers.resize(n, 3 * kMarkerCount);
   s.head.resize(n, kHeadPoseFeatures);
-  for (std::size_t u = 0; u < corpus.utterances.size(); ++u) {
-    const FaceMotion& motion = corpus.utterances[u].motion;
-    s.markers.middleRows(s.first(u), s.rows(u)) = motion.markers;
-    for (Eigen::Index i = 0; i < s.rows(u); ++i) {
-      s.head.row(s.first(u) + i) = head_pose_features(motion.head[i], s.head_reference).transpose();
-    }
-  }
+  parallel_for(
+      corpus.utterances.size(),
+      [&](std::size_t u) {
+        const FaceMotion& motion = corpus.utterances[u].motion;
+        s.markers.middleRows(s.first(u), s.rows(u)) = motion.markers;
+        for (Eigen::Index i = 0; i < s.rows(u); ++i) {
+          s.head.row(s.first(u) + i) =
+              head_pose_features(motion.head[i], s.head_reference).transpose();
+        }
+      },
+      threads);
   return s;
 }
 
@@ -275,7 +281,7 @@ VisualPrepareResult prepare_visual(const fs::path& corpus_dir, const fs::path& w
   auto start = Clock::now();
   const FaceCorpus corpus = read_face_corpus(corpus_dir, options.threads);
   r.warnings = corpus.warnings;
-  const StackedFrames frames = stack_frames(corpus);
+  const StackedFrames frames = stack_frames(corpus, options.threads);
   r.frames = frames.offsets.back();
   r.seconds_reading = seconds_since(start);
 

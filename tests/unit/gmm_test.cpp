@@ -371,11 +371,29 @@ TEST(Gmm, ResultDoesNotDependOnThreadsAndFollowsTheSeed) {
   }
   options.seed = 2;
   EXPECT_NE(fit_gmm(data, options).restart_log_likelihoods, one.restart_log_likelihoods);
-  // The winner is the restart with the highest final likelihood.
-  EXPECT_EQ(one.restart_log_likelihoods[one.restart], one.log_likelihood.back());
+  // The winner is the restart most likely in the screening; converging only raised it.
   EXPECT_EQ(
       *std::max_element(one.restart_log_likelihoods.begin(), one.restart_log_likelihoods.end()),
-      one.log_likelihood.back());
+      one.restart_log_likelihoods[one.restart]);
+  EXPECT_GE(one.log_likelihood.back(), one.restart_log_likelihoods[one.restart]);
+}
+
+// Screening the restarts on a subset of the rows finds the same optimum as screening them on
+// all rows, and the winner's whole-data climb never goes down.
+TEST(Gmm, ScreeningOnASubsetReachesTheSameOptimum) {
+  Rng rng(21);
+  const Eigen::MatrixXd data = sample(overlapping_truth(), 20000, rng);
+  GmmOptions options;
+  options.restarts = 4;
+  options.threads = 1;
+  const GmmFit all_rows = fit_gmm(data, options);
+  options.screening_rows = 3000;
+  const GmmFit subset = fit_gmm(data, options);
+  EXPECT_NEAR(subset.log_likelihood.back(), all_rows.log_likelihood.back(), 1e-8);
+  for (std::size_t i = 1; i < subset.log_likelihood.size(); ++i) {
+    EXPECT_GE(subset.log_likelihood[i], subset.log_likelihood[i - 1]);
+  }
+  EXPECT_TRUE(subset.converged);
 }
 
 TEST(Gmm, RejectsDegenerateDataWithAClearError) {

@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/files.hpp"
+#include "formats/json_document.hpp"
 
 namespace lasyn {
 
@@ -141,20 +142,7 @@ std::vector<CorpusUtterance> parse_utterances(const Fields& top, const std::stri
 }  // namespace
 
 CorpusManifest parse_corpus_manifest(std::string_view text, const std::string& file) {
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    // nlohmann counts bytes from 1 and prefixes its message with an exception id.
-    const std::string detail = e.what();
-    const std::size_t id_end = detail.find("] ");
-    throw Error::at_byte(file, e.byte > 0 ? e.byte - 1 : 0,
-                         "not valid JSON (" +
-                             (id_end == std::string::npos ? detail : detail.substr(id_end + 2)) +
-                             ")");
-  } catch (const json::exception& e) {  // e.g. a number too large for a double
-    throw Error(file, std::string("not valid JSON (") + e.what() + ")");
-  }
+  const json root = parse_json_document(text, file);
   const Fields top(root, "", file);
   if (top.text("format", "lasyn-corpus") != "lasyn-corpus") {
     top.fail("format", "must be \"lasyn-corpus\"");

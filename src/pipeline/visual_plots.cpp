@@ -7,39 +7,34 @@
 namespace lasyn {
 namespace {
 
-std::vector<double> component_numbers(Eigen::Index count) {
-  std::vector<double> k;
-  for (Eigen::Index i = 1; i <= count; ++i) k.push_back(static_cast<double>(i));
-  return k;
+// A curve over k = 1, 2, ... components.
+Plot component_plot(std::string title, std::string y_label, const Eigen::VectorXd& values) {
+  Plot plot;
+  plot.title = std::move(title);
+  plot.x_label = "number of components";
+  plot.y_label = std::move(y_label);
+  plot.integer_x_ticks = true;
+  PlotSeries series;
+  for (Eigen::Index k = 0; k < values.size(); ++k) {
+    series.x.push_back(static_cast<double>(k + 1));
+    series.y.push_back(values[k]);
+  }
+  plot.series.push_back(series);
+  return plot;
 }
 
 }  // namespace
 
 Plot pca_contribution_plot(const VisualPrepareResult& r) {
-  Plot plot;
-  plot.title = "Cumulative contribution of the principal components";
-  plot.x_label = "number of components";
-  plot.y_label = "variance explained (%)";
-  plot.integer_x_ticks = true;
+  Plot plot = component_plot("Cumulative contribution of the principal components",
+                             "variance explained (%)", 100 * r.cumulative_contribution);
   plot.y_max = 100;
-  PlotSeries series;
-  series.x = component_numbers(r.cumulative_contribution.size());
-  for (const double c : r.cumulative_contribution) series.y.push_back(100 * c);
-  plot.series.push_back(series);
   return plot;
 }
 
 Plot pca_rmse_plot(const VisualPrepareResult& r) {
-  Plot plot;
-  plot.title = "Reconstruction error against components kept";
-  plot.x_label = "number of components";
-  plot.y_label = "RMSE (cm)";
-  plot.integer_x_ticks = true;
+  Plot plot = component_plot("Reconstruction error against components kept", "RMSE (cm)", r.rmse);
   plot.y_min = 0;
-  PlotSeries series;
-  series.x = component_numbers(r.rmse.size());
-  series.y.assign(r.rmse.begin(), r.rmse.end());
-  plot.series.push_back(series);
   return plot;
 }
 

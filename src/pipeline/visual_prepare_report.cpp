@@ -67,11 +67,10 @@ std::string format_visual_prepare_report(const VisualPrepareResult& r) {
   out += fmt::format(
       "  PCA: {} components keep {:.2f}% of the variance, reconstruction RMSE {:.4f} cm "
       "(k = 1..{} in pca.csv, pca_contribution.svg, pca_rmse.svg)\n",
-      r.components, 100 * r.variance_kept,
-      r.rmse[r.components - 1], r.rmse.size());
+      r.components, 100 * r.variance_kept, r.rmse[r.components - 1], r.rmse.size());
   out += fmt::format(
-      "  GMM: 3 full-covariance components, {} restarts, restart {} won after {} EM iterations{}: "
-      "{:.4f} per frame\n",
+      "  GMM: 3 full-covariance components, best of {} restarts (restart {}), then {} EM "
+      "iterations on all frames{}: mean log-likelihood {:.4f} per frame\n",
       r.restart_log_likelihoods.size(), r.gmm_restart + 1, r.gmm_log_likelihood.size() - 1,
       r.gmm_converged ? "" : " (not converged)", r.gmm_log_likelihood.back());
   for (int c = 0; c < 3; ++c) {

@@ -19,6 +19,7 @@
 #include "formats/visual_model.hpp"
 #include "pipeline/face_corpus.hpp"
 #include "pipeline/visual_plots.hpp"
+#include "pipeline/visual_tables.hpp"
 #include "synth/dynamic_features.hpp"
 #include "synth/gmm.hpp"
 #include "synth/pca.hpp"
@@ -171,35 +172,6 @@ std::optional<VisualLabelScore> score_against_truth(const FaceCorpus& corpus,
   return score;
 }
 
-std::string pca_csv(const VisualPrepareResult& r) {
-  std::string csv = "k,eigenvalue_cm2,contribution,cumulative_contribution,rmse_cm\n";
-  const double total = r.eigenvalues.sum();
-  for (Eigen::Index k = 0; k < r.rmse.size(); ++k) {
-    csv += fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g}\n", k + 1, r.eigenvalues[k],
-                       r.eigenvalues[k] / total, r.cumulative_contribution[k], r.rmse[k]);
-  }
-  return csv;
-}
-
-std::string utterances_csv(const std::vector<UtteranceTranscription>& utterances) {
-  std::string csv = "name,frames,N_frames,B_frames,L_frames,segments,sequence,trainable\n";
-  for (const UtteranceTranscription& u : utterances) {
-    const auto segments = std::count(u.sequence.begin(), u.sequence.end(), ' ') + 1;
-    csv += fmt::format("{},{},{},{},{},{},{},{}\n", u.name, u.frames, u.class_frames[0],
-                       u.class_frames[1], u.class_frames[2], segments, u.sequence,
-                       u.trainable ? "yes" : "no");
-  }
-  return csv;
-}
-
-std::string log_likelihood_csv(const std::vector<double>& log_likelihood) {
-  std::string csv = "iteration,mean_log_likelihood\n";
-  for (std::size_t i = 0; i < log_likelihood.size(); ++i) {
-    csv += fmt::format("{},{:.17g}\n", i, log_likelihood[i]);
-  }
-  return csv;
-}
-
 void write_dump(const fs::path& dir, const FaceCorpus& corpus, const StackedFrames& frames,
                 const Eigen::MatrixXd& scores, const VisualClasses& classes,
                 const std::vector<UtteranceOutput>& outputs) {
@@ -225,15 +197,13 @@ void replace_directory(const fs::path& staging, const fs::path& target) {
   fs::remove_all(old);
 }
 
-// Writes everything of WORK/visual into `staging`, and completes `r` with the transcriptions.
-void write_visual_dir(const fs::path& staging, const FaceCorpus& corpus,
-                      const StackedFrames& frames, const Pca& pca, const Eigen::MatrixXd& scores,
-                      const GaussianMixture& gmm, const Eigen::MatrixXd& posteriors,
-                      const VisualPrepareOptions& options, VisualPrepareResult& r) {
+// The transcription and observation file of every utterance, written in parallel.
+std::vector<UtteranceOutput> write_utterances(const fs::path& staging, const FaceCorpus& corpus,
+                                              const StackedFrames& frames,
+                                              const Eigen::MatrixXd& scores,
+                                              const Eigen::MatrixXd& posteriors, int min_frames,
+                                              unsigned threads) {
   const double rate = corpus.manifest.motion_rate;
-  r.min_segment_frames =
-      std::max(1, static_cast<int>(std::lround(options.min_segment_seconds * rate)));
-  fs::remove_all(staging);
   fs::create_directories(staging / "cmp");
   fs::create_directories(staging / "lab");
   std::vector<UtteranceOutput> outputs(corpus.utterances.size());
@@ -241,31 +211,47 @@ void write_visual_dir(const fs::path& staging, const FaceCorpus& corpus,
       corpus.utterances.size(),
       [&](std::size_t u) {
         const std::string& name = corpus.utterances[u].name;
-        outputs[u] = transcribe(name, posteriors.middleRows(frames.first(u), frames.rows(u)),
-                                r.min_segment_frames, rate);
+        const Eigen::Index first = frames.first(u), rows = frames.rows(u);
+        outputs[u] = transcribe(name, posteriors.middleRows(first, rows), min_frames, rate);
         write_labels(staging / "lab" / (name + ".lab"), outputs[u].labels);
         write_htk_parameters(
             staging / "cmp" / (name + ".cmp"),
-            observation(scores.middleRows(frames.first(u), frames.rows(u)),
-                        frames.head.middleRows(frames.first(u), frames.rows(u)), rate));
+            observation(scores.middleRows(first, rows), frames.head.middleRows(first, rows), rate));
       },
-      options.threads);
+      threads);
+  return outputs;
+}
+
+void write_plots(const fs::path& staging, const VisualPrepareResult& r,
+                 const Eigen::MatrixXd& scores, const std::vector<UtteranceOutput>& outputs) {
+  write_file(staging / "pca_contribution.svg", format_svg_plot(pca_contribution_plot(r)));
+  write_file(staging / "pca_rmse.svg", format_svg_plot(pca_rmse_plot(r)));
+  std::vector<int> classes;
+  for (const UtteranceOutput& out : outputs) {
+    classes.insert(classes.end(), out.classes.begin(), out.classes.end());
+  }
+  write_file(staging / "clusters.svg", format_svg_plot(cluster_plot(scores, classes)));
+}
+
+// Writes everything of WORK/visual into `staging`, and completes `r` with the transcriptions.
+void write_visual_dir(const fs::path& staging, const FaceCorpus& corpus,
+                      const StackedFrames& frames, const Pca& pca, const Eigen::MatrixXd& scores,
+                      const GaussianMixture& gmm, const Eigen::MatrixXd& posteriors,
+                      const VisualPrepareOptions& options, VisualPrepareResult& r) {
+  r.min_segment_frames = std::max(
+      1, static_cast<int>(std::lround(options.min_segment_seconds * corpus.manifest.motion_rate)));
+  fs::remove_all(staging);
+  const std::vector<UtteranceOutput> outputs = write_utterances(
+      staging, corpus, frames, scores, posteriors, r.min_segment_frames, options.threads);
   for (const UtteranceOutput& out : outputs) r.utterances.push_back(out.transcription);
   r.truth = score_against_truth(corpus, outputs);
-
   write_visual_model(staging / "model.json",
                      make_model(corpus.manifest, pca, r.components, frames, gmm, r.classes,
                                 options.min_segment_seconds));
-  write_file(staging / "pca.csv", pca_csv(r));
-  write_file(staging / "utterances.csv", utterances_csv(r.utterances));
-  write_file(staging / "gmm_log_likelihood.csv", log_likelihood_csv(r.gmm_log_likelihood));
-  write_file(staging / "pca_contribution.svg", format_svg_plot(pca_contribution_plot(r)));
-  write_file(staging / "pca_rmse.svg", format_svg_plot(pca_rmse_plot(r)));
-  std::vector<int> all_classes;
-  for (const UtteranceOutput& out : outputs) {
-    all_classes.insert(all_classes.end(), out.classes.begin(), out.classes.end());
-  }
-  write_file(staging / "clusters.svg", format_svg_plot(cluster_plot(scores, all_classes)));
+  write_file(staging / "pca.csv", pca_table(r));
+  write_file(staging / "utterances.csv", utterance_table(r.utterances));
+  write_file(staging / "gmm_log_likelihood.csv", log_likelihood_table(r.gmm_log_likelihood));
+  write_plots(staging, r, scores, outputs);
   if (options.dump_dir) write_dump(*options.dump_dir, corpus, frames, scores, r.classes, outputs);
   write_file(staging / "summary.json", visual_prepare_json(r).dump(2) + "\n");
 }

@@ -1,7 +1,7 @@
 // The text and JSON forms of VisualPrepareResult.
 #include <fmt/format.h>
 
-#include <numeric>
+#include <algorithm>
 
 #include "pipeline/distribution.hpp"
 #include "pipeline/visual_prepare.hpp"

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "face/face_bvh.hpp"
@@ -193,7 +194,10 @@ TEST_F(PrepareCli, WorldSpaceMarkerMocapGivesTheSameTranscriptions) {
   }
   // The head pose fitted to four close skull markers carries their noise (about 0.5 degrees
   // RMS with the demo's 0.03 cm), which costs a little agreement, not much.
-  EXPECT_GE(static_cast<double>(same) / static_cast<double>(frames), 0.95);
+  const double share = static_cast<double>(same) / static_cast<double>(frames);
+  std::printf("[ figures  ] world-space vs head-root transcriptions: %.4f of %zu frames agree\n",
+              share, frames);
+  EXPECT_GE(share, 0.95);
 }
 
 TEST_F(PrepareCli, UsageErrors) {

@@ -1,5 +1,5 @@
 // HTS voices: whatever parse_htsvoice accepts, format_htsvoice must write, and parsing that must
-// give the same voice back. Tree walks over an accepted voice must not fail either.
+// give the same voice back. Tree walks over an accepted voice must not crash either.
 #include <cstdint>
 #include <cstdlib>
 #include <string_view>
@@ -17,7 +17,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   if (lasyn::parse_htsvoice(lasyn::format_htsvoice(voice), "formatted.htsvoice") != voice)
     std::abort();
-  for (const lasyn::HtsTree& tree : voice.duration.trees)
-    lasyn::find_hts_pdf(voice.duration, tree.state, "x^x-a+b=c");
+  // A tree walk may find that no tree serves the label (an Error), but must not fail otherwise.
+  for (const lasyn::HtsTree& tree : voice.duration.trees) {
+    try {
+      lasyn::find_hts_pdf(voice.duration, tree.state, "x^x-a+b=c");
+    } catch (const lasyn::Error&) {
+    }
+  }
   return 0;
 }

@@ -279,7 +279,8 @@ std::string format_npy(const Eigen::MatrixXd& matrix) {
   append_le(out, header.size(), 2);
   out += header;
   out.reserve(out.size() + static_cast<std::size_t>(matrix.size()) * kValueBytes);
-  for (Eigen::Index r = 0; r < matrix.rows(); ++r) {
+  // No row loop over an empty matrix: a shape of (10^10, 0) has no values but many rows.
+  for (Eigen::Index r = 0; matrix.size() > 0 && r < matrix.rows(); ++r) {
     for (Eigen::Index c = 0; c < matrix.cols(); ++c) {
       append_le(out, std::bit_cast<std::uint64_t>(matrix(r, c)), kValueBytes);
     }

@@ -15,6 +15,7 @@
 #include "face/marker_set.hpp"
 #include "formats/audio_file.hpp"
 #include "formats/htk_label.hpp"
+#include "pipeline/face_corpus.hpp"
 #include "synth/f0_estimator.hpp"
 
 namespace lasyn {
@@ -60,7 +61,7 @@ class UtteranceMeter {
   }
 
   UtteranceStats run(const std::optional<fs::path>& visual_dir) {
-    const FaceMotion motion = read_motion();
+    const FaceMotion motion = read_corpus_motion(dir_ / u_.bvh, manifest_);
     AudioReadReport report;
     const Audio audio = read_audio(dir_ / u_.wav, manifest_.audio_rate, &report);
     if (report.mixed_down) s_.audio_conversion = report.describe();
@@ -78,16 +79,6 @@ class UtteranceMeter {
   }
 
  private:
-  FaceMotion read_motion() {
-    const fs::path path = dir_ / u_.bvh;
-    FaceMotion motion = read_face_motion(path);
-    if (std::abs(motion.frame_rate - manifest_.motion_rate) > 1e-3 * manifest_.motion_rate) {
-      throw Error(path.string(), fmt::format("frame rate is {:g} Hz, but corpus.json says {:g} Hz",
-                                             motion.frame_rate, manifest_.motion_rate));
-    }
-    return motion;
-  }
-
   void count_phones(const std::vector<Label>& labels) {
     for (const Label& label : labels) {
       PhoneTally& tally = s_.phones[label.name];

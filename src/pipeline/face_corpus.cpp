@@ -32,13 +32,6 @@ void check_markers(const CorpusManifest& manifest, const fs::path& dir) {
   }
 }
 
-void check_rate(const FaceMotion& motion, const CorpusManifest& manifest, const fs::path& path) {
-  if (std::abs(motion.frame_rate - manifest.motion_rate) > 1e-3 * manifest.motion_rate) {
-    throw Error(path.string(), fmt::format("frame rate is {:g} Hz, but corpus.json says {:g} Hz",
-                                           motion.frame_rate, manifest.motion_rate));
-  }
-}
-
 std::optional<std::string> check_sync(const FaceMotion& motion, const fs::path& bvh,
                                       const fs::path& wav, const std::string& name) {
   const double audio = read_audio_duration(wav);
@@ -60,6 +53,15 @@ bool face_is_still(const FaceMotion& motion) {
 
 }  // namespace
 
+FaceMotion read_corpus_motion(const fs::path& bvh, const CorpusManifest& manifest) {
+  FaceMotion motion = read_face_motion(bvh);
+  if (std::abs(motion.frame_rate - manifest.motion_rate) > 1e-3 * manifest.motion_rate) {
+    throw Error(bvh.string(), fmt::format("frame rate is {:g} Hz, but corpus.json says {:g} Hz",
+                                          motion.frame_rate, manifest.motion_rate));
+  }
+  return motion;
+}
+
 std::size_t FaceCorpus::frames() const {
   return std::accumulate(
       utterances.begin(), utterances.end(), std::size_t{0},
@@ -80,8 +82,7 @@ FaceCorpus read_face_corpus(const fs::path& corpus_dir, unsigned threads) {
       list.size(),
       [&](std::size_t i) {
         const fs::path bvh = corpus_dir / list[i].bvh;
-        FaceMotion motion = read_face_motion(bvh);
-        check_rate(motion, corpus.manifest, bvh);
+        FaceMotion motion = read_corpus_motion(bvh, corpus.manifest);
         sync[i] = check_sync(motion, bvh, corpus_dir / list[i].wav, list[i].name);
         still[i] = face_is_still(motion);
         corpus.utterances[i] = {list[i].name, std::move(motion)};

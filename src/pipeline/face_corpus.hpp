@@ -23,6 +23,9 @@ struct FaceCorpus {
   std::size_t frames() const;
 };
 
+// One utterance's BVH, whatever its layout, checked against corpus.json's frame rate.
+FaceMotion read_corpus_motion(const std::filesystem::path& bvh, const CorpusManifest& manifest);
+
 // Audio and motion of an utterance may differ in length by up to this much before the corpus
 // is rejected as not synchronous; beyond two frames they draw a warning.
 inline constexpr double kMaxAudioMotionMismatch = 0.1;  // seconds

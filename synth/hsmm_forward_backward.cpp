@@ -23,14 +23,19 @@ struct Band {
   int states = 0;
   int frames = 0;
   int max_duration = 0;
+  const std::vector<std::pair<int, int>>* windows = nullptr;  // HsmmOptions::boundary_windows
   // In 64 bits, as b * D can exceed int for long utterances without a bound.
   int lo(int b) const {
-    return static_cast<int>(
-        std::max<std::int64_t>(b, frames - static_cast<std::int64_t>(states - b) * max_duration));
+    const std::int64_t band =
+        std::max<std::int64_t>(b, frames - static_cast<std::int64_t>(states - b) * max_duration);
+    return static_cast<int>(windows->empty() ? band
+                                             : std::max<std::int64_t>(band, (*windows)[b].first));
   }
   int hi(int b) const {
-    return static_cast<int>(
-        std::min<std::int64_t>(static_cast<std::int64_t>(b) * max_duration, frames - (states - b)));
+    const std::int64_t band =
+        std::min<std::int64_t>(static_cast<std::int64_t>(b) * max_duration, frames - (states - b));
+    return static_cast<int>(windows->empty() ? band
+                                             : std::min<std::int64_t>(band, (*windows)[b].second));
   }
 };
 
@@ -50,6 +55,12 @@ void validate(const Eigen::MatrixXd& log_output, const std::vector<DurationGauss
   if (static_cast<std::size_t>(log_output.rows()) != durations.size()) {
     throw Error(kWhere + "log output probabilities have " + std::to_string(log_output.rows()) +
                 " rows for " + std::to_string(durations.size()) + " states");
+  }
+  if (!options.boundary_windows.empty() &&
+      options.boundary_windows.size() != durations.size() + 1) {
+    throw Error(kWhere + std::to_string(options.boundary_windows.size()) +
+                " boundary windows for " + std::to_string(durations.size()) +
+                " states (need one per state and one for the end)");
   }
   if (options.max_duration < 0) {
     throw Error(kWhere + "negative maximum duration " + std::to_string(options.max_duration));
@@ -238,7 +249,7 @@ HsmmPosteriors hsmm_forward_backward(const Eigen::MatrixXd& log_output,
   const int bound = options.max_duration == 0 ? frames : options.max_duration;
   check_feasible(states, frames, bound);
 
-  const Band band{states, frames, std::min(bound, frames - states + 1)};
+  const Band band{states, frames, std::min(bound, frames - states + 1), &options.boundary_windows};
   const Eigen::MatrixXd log_dur = log_duration_table(durations, band.max_duration);
   const Eigen::MatrixXd forward = forward_pass(log_output, log_dur, band);
   const Eigen::MatrixXd backward = backward_pass(log_output, log_dur, band);

@@ -23,6 +23,7 @@
 // and no earlier than T - (S - s) * D, and no later than s * D or T - (S - s).
 
 #include <Eigen/Core>
+#include <utility>
 #include <vector>
 
 namespace lasyn {
@@ -36,6 +37,12 @@ struct DurationGaussian {
 struct HsmmOptions {
   // The longest stay in one state, D, in frames; 0 means no bound (D = T).
   int max_duration = 0;
+  // Optional window for each boundary b = 0..S (the frame at which state b starts; boundary S
+  // is T): {earliest, latest}, intersected with the band. Embedded training pins the label
+  // boundaries to near where the transcription puts them, which both keeps states inside their
+  // labels and brings the cost down from O(S T D) to O(sum over states of window^2). Empty: no
+  // windows.
+  std::vector<std::pair<int, int>> boundary_windows;
 };
 
 // Sufficient statistics to re-estimate one duration Gaussian, summed over state visits (one
@@ -69,7 +76,8 @@ double log_duration_density(int d, const DurationGaussian& duration);
 // (-infinity allowed for impossible frames; NaN and +infinity are not). `durations` has S
 // entries. Throws lasyn::Error naming the numbers when no segmentation exists (T < S, or
 // T > S * D), when every segmentation has zero probability, or on malformed input (a
-// non-positive or non-finite variance, non-finite mean, a negative max_duration).
+// non-positive or non-finite variance, non-finite mean, a negative max_duration, windows that
+// are not S + 1).
 HsmmPosteriors hsmm_forward_backward(const Eigen::MatrixXd& log_output,
                                      const std::vector<DurationGaussian>& durations,
                                      const HsmmOptions& options = {});

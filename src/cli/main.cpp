@@ -5,6 +5,8 @@
 
 #include "cli/corpus_command.hpp"
 #include "cli/prepare_command.hpp"
+#include "cli/synth_command.hpp"
+#include "cli/train_command.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"lasyn: HMM-based audio-visual laughter synthesis"};
@@ -12,6 +14,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   lasyn::add_corpus_command(app);
   lasyn::add_prepare_command(app);
+  lasyn::add_train_command(app);
+  lasyn::add_synth_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -61,4 +61,25 @@ void write_file(const fs::path& path, const std::string& content) {
   });
 }
 
+void write_directory_atomically(
+    const std::filesystem::path& target,
+    const std::function<void(const std::filesystem::path& staging)>& fill) {
+  namespace fs = std::filesystem;
+  const fs::path staging = target.string() + ".partial";
+  const fs::path old = target.string() + ".old";
+  fs::remove_all(staging);
+  try {
+    fs::create_directories(staging);
+    fill(staging);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove_all(staging, ignored);
+    throw;
+  }
+  fs::remove_all(old);
+  if (fs::exists(target)) fs::rename(target, old);
+  fs::rename(staging, target);
+  fs::remove_all(old);
+}
+
 }  // namespace lasyn

@@ -15,6 +15,13 @@ std::string read_file(const std::filesystem::path& path);
 void write_atomically(const std::filesystem::path& path,
                       const std::function<void(const std::filesystem::path& temporary)>& write);
 
+// The same for a whole directory: `fill` writes into TARGET.partial, which replaces `target` only
+// when `fill` returns; on an exception the partial directory is removed and `target` is left as
+// it was.
+void write_directory_atomically(
+    const std::filesystem::path& target,
+    const std::function<void(const std::filesystem::path& staging)>& fill);
+
 // write_atomically for text or bytes already in memory.
 void write_file(const std::filesystem::path& path, const std::string& content);
 

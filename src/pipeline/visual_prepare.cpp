@@ -188,15 +188,6 @@ void write_dump(const fs::path& dir, const FaceCorpus& corpus, const StackedFram
   write_file(dir / "frames.csv", csv);
 }
 
-// Moves `staging` to `target`, replacing what was there only once staging is complete.
-void replace_directory(const fs::path& staging, const fs::path& target) {
-  const fs::path old = target.string() + ".old";
-  fs::remove_all(old);
-  if (fs::exists(target)) fs::rename(target, old);
-  fs::rename(staging, target);
-  fs::remove_all(old);
-}
-
 // The transcription and observation file of every utterance, written in parallel.
 std::vector<UtteranceOutput> write_utterances(const fs::path& staging, const FaceCorpus& corpus,
                                               const StackedFrames& frames,
@@ -301,15 +292,9 @@ VisualPrepareResult prepare_visual(const fs::path& corpus_dir, const fs::path& w
   r.seconds_gmm = seconds_since(start);
 
   start = Clock::now();
-  const fs::path staging = work_dir / "visual.partial";
-  try {
+  write_directory_atomically(r.visual_dir, [&](const fs::path& staging) {
     write_visual_dir(staging, corpus, frames, pca, scores, fit.model, posteriors, options, r);
-  } catch (...) {
-    std::error_code ignored;
-    fs::remove_all(staging, ignored);
-    throw;
-  }
-  replace_directory(staging, r.visual_dir);
+  });
   r.seconds_writing = seconds_since(start);
   return r;
 }

@@ -36,13 +36,17 @@ double gaussian_log_density(double x, double mean, double variance) {
 
 // Every composition of T into S parts of 1..D frames, scored and normalised directly.
 BruteForce brute_force(const Eigen::MatrixXd& log_b, const std::vector<DurationGaussian>& dur,
-                       int max_d) {
+                       int max_d, const std::vector<std::pair<int, int>>& windows = {}) {
   const int states = static_cast<int>(log_b.rows());
   const int frames = static_cast<int>(log_b.cols());
   std::vector<std::vector<int>> segmentations;
   std::vector<double> scores;
   std::vector<int> current;
   std::function<void(int)> extend = [&](int used) {
+    if (!windows.empty()) {
+      const auto [lo, hi] = windows[current.size()];  // where boundary current.size() may fall
+      if (used < lo || used > hi) return;
+    }
     if (static_cast<int>(current.size()) == states) {
       if (used != frames) return;
       double score = 0;
@@ -101,7 +105,7 @@ void expect_matches_brute_force(const Eigen::MatrixXd& log_b,
                                 const std::string& what) {
   const int frames = static_cast<int>(log_b.cols());
   const int states = static_cast<int>(log_b.rows());
-  const HsmmPosteriors got = hsmm_forward_backward(log_b, dur, {max_d});
+  const HsmmPosteriors got = hsmm_forward_backward(log_b, dur, {max_d, {}});
   const int bound = max_d == 0 ? frames : max_d;
   const BruteForce want = brute_force(log_b, dur, bound);
   ASSERT_NEAR(got.log_likelihood, want.log_likelihood, kTol) << what;
@@ -180,7 +184,7 @@ TEST(HsmmForwardBackward, SingleStateTakesAllFrames) {
   EXPECT_NEAR(got.durations[0].mean(), 9.0, kTol);
   EXPECT_NEAR(got.durations[0].variance(), 0.0, 1e-9);
   // A bound below T leaves no segmentation.
-  EXPECT_THROW(hsmm_forward_backward(log_b, {g}, {8}), Error);
+  EXPECT_THROW(hsmm_forward_backward(log_b, {g}, {8, {}}), Error);
 }
 
 TEST(HsmmForwardBackward, BoundCutsSegmentations) {
@@ -188,9 +192,9 @@ TEST(HsmmForwardBackward, BoundCutsSegmentations) {
   const Eigen::MatrixXd log_b = random_log_output(rng, 3, 10);
   // Long expected durations put most of the mass on stays longer than the bound.
   const std::vector<DurationGaussian> dur = {{6, 4}, {2, 1}, {5, 3}};
-  const HsmmPosteriors free = hsmm_forward_backward(log_b, dur, {0});
-  const HsmmPosteriors same = hsmm_forward_backward(log_b, dur, {10});
-  const HsmmPosteriors cut = hsmm_forward_backward(log_b, dur, {4});
+  const HsmmPosteriors free = hsmm_forward_backward(log_b, dur, {0, {}});
+  const HsmmPosteriors same = hsmm_forward_backward(log_b, dur, {10, {}});
+  const HsmmPosteriors cut = hsmm_forward_backward(log_b, dur, {4, {}});
   EXPECT_EQ(free.log_likelihood, same.log_likelihood);  // D = T is no bound at all
   EXPECT_LT(cut.log_likelihood, free.log_likelihood - 1e-3);
   EXPECT_EQ(cut.duration_posterior.cols(), 4);
@@ -216,7 +220,7 @@ TEST(HsmmForwardBackward, UniformOutputShiftOnlyShiftsLikelihood) {
 void expect_error_mentions(const Eigen::MatrixXd& log_b, const std::vector<DurationGaussian>& dur,
                            int max_d, const std::vector<std::string>& words) {
   try {
-    hsmm_forward_backward(log_b, dur, {max_d});
+    hsmm_forward_backward(log_b, dur, {max_d, {}});
     FAIL() << "expected an error";
   } catch (const Error& e) {
     for (const auto& w : words) {
@@ -243,7 +247,7 @@ TEST(HsmmForwardBackward, InfeasibleAndMalformedInputsAreErrors) {
   dead.row(1).setConstant(kNegInf);
   expect_error_mentions(dead, three, 0, {"zero probability"});
   // Exactly T = S and T = S * D are feasible, with a single segmentation.
-  const HsmmPosteriors tight = hsmm_forward_backward(Eigen::MatrixXd::Zero(3, 9), three, {3});
+  const HsmmPosteriors tight = hsmm_forward_backward(Eigen::MatrixXd::Zero(3, 9), three, {3, {}});
   EXPECT_NEAR(tight.log_likelihood, 3 * gaussian_log_density(3, 2, 1), kTol);
   EXPECT_NEAR(tight.occupancy(1, 4), 1.0, kTol);
 }
@@ -275,7 +279,7 @@ TEST(HsmmForwardBackward, LongUtteranceStaysInRange) {
   }
   const std::vector<DurationGaussian> dur(kStates, {30.0, 25.0});
   const auto start = std::chrono::steady_clock::now();
-  const HsmmPosteriors got = hsmm_forward_backward(log_b, dur, {kMaxD});
+  const HsmmPosteriors got = hsmm_forward_backward(log_b, dur, {kMaxD, {}});
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   std::cout << "S=50 T=1500 D=60: " << ms << " ms, log P = " << got.log_likelihood << "\n";
@@ -297,6 +301,35 @@ TEST(HsmmForwardBackward, LongUtteranceStaysInRange) {
     EXPECT_NEAR(got.durations[s].count, 1.0, 1e-9) << "state " << s;
     EXPECT_NEAR(got.durations[s].mean(), 30.0, 3.0) << "state " << s;
   }
+}
+
+TEST(HsmmForwardBackward, BoundaryWindowsRestrictTheSegmentations) {
+  Rng rng(11);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int states = 4, frames = 13;
+    const Eigen::MatrixXd log_b = random_log_output(rng, states, frames);
+    const std::vector<DurationGaussian> dur = random_durations(rng, states);
+    std::vector<std::pair<int, int>> windows = {{0, 0}};
+    for (int b = 1; b < states; ++b) {
+      const int centre = b * frames / states + rng.integer(-1, 1);
+      windows.emplace_back(centre - rng.integer(0, 2), centre + rng.integer(0, 2));
+    }
+    windows.emplace_back(frames, frames);
+    const HsmmPosteriors got = hsmm_forward_backward(log_b, dur, {0, windows});
+    const BruteForce want = brute_force(log_b, dur, frames, windows);
+    const BruteForce free = brute_force(log_b, dur, frames);
+    ASSERT_NEAR(got.log_likelihood, want.log_likelihood, kTol) << trial;
+    EXPECT_LT(got.log_likelihood, free.log_likelihood) << trial;
+    EXPECT_LT((got.occupancy - want.occupancy).cwiseAbs().maxCoeff(), kTol) << trial;
+    EXPECT_LT(
+        (got.duration_posterior - want.duration_posterior.leftCols(got.duration_posterior.cols()))
+            .cwiseAbs()
+            .maxCoeff(),
+        kTol)
+        << trial;
+  }
+  EXPECT_THROW(hsmm_forward_backward(Eigen::MatrixXd::Zero(2, 6), {{2, 1}, {2, 1}}, {0, {{0, 0}}}),
+               Error);
 }
 
 }  // namespace

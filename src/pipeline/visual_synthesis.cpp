@@ -1,0 +1,184 @@
+#include "pipeline/visual_synthesis.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <map>
+
+#include "core/error.hpp"
+#include "core/files.hpp"
+#include "core/parallel.hpp"
+#include "core/progress.hpp"
+#include "face/face_bvh.hpp"
+#include "formats/corpus_manifest.hpp"
+#include "formats/htsvoice.hpp"
+#include "formats/json_document.hpp"
+#include "formats/visual_model.hpp"
+#include "pipeline/face_corpus.hpp"
+#include "pipeline/visual_motion_synthesis.hpp"
+#include "pipeline/voice_data.hpp"
+#include "synth/voice_generation.hpp"
+
+namespace lasyn {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Utterance -> "train" / "held-out" from the voice's summary.json; the rest are untrainable.
+std::map<std::string, std::string> voice_split(const fs::path& voice_dir) {
+  const fs::path file = voice_dir / "summary.json";
+  const nlohmann::json j = parse_json_document(read_file(file), file.string());
+  std::map<std::string, std::string> split;
+  for (const char* set : {"training", "held_out"}) {
+    if (!j.contains(set) || !j[set].is_array())
+      throw Error(file.string() + ": no " + set + " list");
+    for (const auto& name : j[set]) {
+      if (!name.is_string()) throw Error(file.string() + ": " + set + ": not a name");
+      split[name.get<std::string>()] = set == std::string("training") ? "train" : "held-out";
+    }
+  }
+  return split;
+}
+
+std::vector<std::size_t> chosen(const VoiceData& data, const std::vector<std::string>& names) {
+  std::vector<std::size_t> out;
+  if (names.empty()) {
+    for (std::size_t u = 0; u < data.names.size(); ++u) out.push_back(u);
+    return out;
+  }
+  for (const std::string& name : names) {
+    const auto it = std::lower_bound(data.names.begin(), data.names.end(), name);
+    if (it == data.names.end() || *it != name)
+      throw Error((data.dir / "lab").string() + ": no transcription of utterance '" + name + "'");
+    out.push_back(static_cast<std::size_t>(it - data.names.begin()));
+  }
+  return out;
+}
+
+FaceMotion generate_motion(const HtsVoice& voice, const VisualModel& model, const VoiceData& data,
+                           std::size_t u, bool use_gv) {
+  const std::string file = (data.dir / "lab" / (data.names[u] + ".lab")).string();
+  GenerationOptions options;
+  options.use_gv = use_gv;
+  const GeneratedParameters p =
+      generate_from_voice(voice, full_context_labels(data.mono[u], data.context, file), options);
+  Eigen::MatrixXd statics(p.streams[0].rows(), p.streams[0].cols() + p.streams[1].cols());
+  statics << p.streams[0], p.streams[1];
+  return motion_from_visual_features(model, statics);
+}
+
+struct Originals {
+  CorpusManifest manifest;
+  std::map<std::string, std::string> bvh;  // utterance -> path
+  FaceMotion read(const fs::path& corpus, const std::string& name) const {
+    const auto it = bvh.find(name);
+    if (it == bvh.end())
+      throw Error(corpus.string() + ": corpus.json has no utterance '" + name + "'");
+    return read_corpus_motion(corpus / it->second, manifest);
+  }
+};
+
+ClassMeans training_class_means(const VisualModel& model, const VoiceData& data,
+                                const std::map<std::string, std::string>& split,
+                                const fs::path& corpus, const Originals& originals,
+                                unsigned threads) {
+  std::vector<std::size_t> train;
+  for (std::size_t u = 0; u < data.names.size(); ++u) {
+    const auto it = split.find(data.names[u]);
+    if (it != split.end() && it->second == "train") train.push_back(u);
+  }
+  std::vector<FaceMotion> motions(train.size());
+  std::vector<std::vector<Label>> labels;
+  parallel_for(
+      train.size(),
+      [&](std::size_t i) { motions[i] = originals.read(corpus, data.names[train[i]]); }, threads);
+  for (std::size_t u : train) labels.push_back(data.mono[u]);
+  return class_means(model, motions, labels);
+}
+
+void score(UtteranceSynthesis& s, const FaceMotion& synthesized, const FaceMotion& original,
+           const VisualModel& model, const ClassMeans& means, const std::vector<Label>& labels) {
+  s.synthesized = motion_error_sums(synthesized, original);
+  s.neutral = motion_error_sums(neutral_baseline(model, means, original.frames()), original);
+  s.class_mean =
+      motion_error_sums(class_mean_baseline(model, means, labels, original.frames()), original);
+  s.original_jump_cm = largest_marker_jump(original);
+}
+
+std::vector<SetScores> pool_scores(const std::vector<UtteranceSynthesis>& utterances) {
+  std::vector<SetScores> sets = {{"held-out", 0, {}, {}, {}, 0}, {"train", 0, {}, {}, {}, 0}};
+  for (const UtteranceSynthesis& u : utterances) {
+    if (!u.synthesized) continue;
+    for (SetScores& s : sets) {
+      if (s.set != u.set) continue;
+      ++s.utterances;
+      s.synthesized.add(*u.synthesized);
+      s.neutral.add(*u.neutral);
+      s.class_mean.add(*u.class_mean);
+      s.original_jump_cm = std::max(s.original_jump_cm, u.original_jump_cm);
+    }
+  }
+  std::erase_if(sets, [](const SetScores& s) { return s.utterances == 0; });
+  return sets;
+}
+
+}  // namespace
+
+VisualSynthesisResult synthesize_visual(const fs::path& work, const fs::path& out,
+                                        const VisualSynthesisOptions& options) {
+  const auto start = Clock::now();
+  const VoiceData data = read_voice_data(work, "visual");
+  const VisualModel model = read_visual_model(data.dir / "model.json");
+  const HtsVoice voice = read_htsvoice(data.dir / "voice" / "voice.htsvoice");
+  const std::map<std::string, std::string> split = voice_split(data.dir / "voice");
+  const std::vector<std::size_t> which = chosen(data, options.utterances);
+
+  Originals originals;
+  ClassMeans means;
+  if (options.corpus) {
+    originals.manifest = read_corpus_manifest(*options.corpus);
+    for (const CorpusUtterance& u : originals.manifest.utterances) originals.bvh[u.name] = u.bvh;
+    means = training_class_means(model, data, split, *options.corpus, originals, options.threads);
+  }
+
+  VisualSynthesisResult r;
+  r.out_dir = out;
+  r.utterances.resize(which.size());
+  std::vector<double> seconds(which.size());
+  Progress progress("synthesizing", which.size());
+  fs::create_directories(out);
+  parallel_for(
+      which.size(),
+      [&](std::size_t i) {
+        const std::size_t u = which[i];
+        UtteranceSynthesis& s = r.utterances[i];
+        s.name = data.names[u];
+        const auto it = split.find(s.name);
+        s.set = it == split.end() ? "untrainable" : it->second;
+        const auto begin = Clock::now();
+        const FaceMotion motion = generate_motion(voice, model, data, u, options.use_gv);
+        seconds[i] = seconds_since(begin);
+        s.frames = motion.frames();
+        write_face_motion(out / (s.name + ".bvh"), motion);
+        if (options.corpus)
+          score(s, motion, originals.read(*options.corpus, s.name), model, means, data.mono[u]);
+        progress.advance();
+      },
+      options.threads);
+  for (std::size_t i = 0; i < which.size(); ++i) {
+    r.frames += r.utterances[i].frames;
+    r.seconds_generating += seconds[i];
+  }
+  r.scores = pool_scores(r.utterances);
+  r.seconds_total = seconds_since(start);
+  return r;
+}
+
+}  // namespace lasyn

@@ -1,0 +1,345 @@
+#include "synth/hsmm_training.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <set>
+
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+
+namespace lasyn {
+namespace {
+
+void say(const TrainingOptions& options, const std::string& line) {
+  if (options.progress) options.progress(line);
+}
+
+std::string fixed(double value, int digits = 4) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
+  return buffer;
+}
+
+void validate(const TrainingData& data, int states) {
+  validate_layout(data.layout, "training data");
+  if (data.utterances.empty()) throw Error("training data: no utterances");
+  if (data.units.size() != data.utterances.size() || data.contexts.size() != data.utterances.size())
+    throw Error("training data: units or contexts missing for some utterances");
+  for (std::size_t u = 0; u < data.utterances.size(); ++u) {
+    const TrainingUtterance& utt = data.utterances[u];
+    const std::size_t labels = utt.label_starts.size();
+    if (labels == 0 || data.units[u].size() != labels || data.contexts[u].size() != labels)
+      throw Error(utt.name + ": " + std::to_string(labels) + " labels, " +
+                  std::to_string(data.units[u].size()) + " units, " +
+                  std::to_string(data.contexts[u].size()) + " contexts");
+    if (utt.frames.cols() != data.layout.width())
+      throw Error(utt.name + ": " + std::to_string(utt.frames.cols()) + " values per frame, the " +
+                  "layout has " + std::to_string(data.layout.width()));
+    if (!utt.frames.allFinite()) throw Error(utt.name + ": observations not finite");
+    int previous = 0;
+    for (int start : utt.label_starts) {
+      if (start < previous || start > utt.frames.rows())
+        throw Error(utt.name + ": label start frame " + std::to_string(start) + " out of order");
+      previous = start;
+    }
+  }
+  if (states < 1) throw Error("training: no states");
+}
+
+int label_end(const TrainingUtterance& utt, std::size_t l) {
+  return l + 1 < utt.label_starts.size() ? utt.label_starts[l + 1]
+                                         : static_cast<int>(utt.frames.rows());
+}
+
+// Step 2, initialisation: one model per unit, pool index = the unit's rank.
+ModelSet initialise_units(const TrainingData& data, const std::vector<std::string>& units,
+                          const VarianceFloors& floors, const TrainingOptions& options,
+                          std::vector<UnitReport>& reports) {
+  std::map<std::string, std::vector<SegmentRef>> segments;
+  for (std::size_t u = 0; u < data.utterances.size(); ++u) {
+    const TrainingUtterance& utt = data.utterances[u];
+    for (std::size_t l = 0; l < utt.label_starts.size(); ++l)
+      segments[data.units[u][l]].push_back(
+          {&utt.frames, utt.label_starts[l], label_end(utt, l) - utt.label_starts[l]});
+  }
+  std::vector<UnitInitialisation> init(units.size());
+  parallel_for(
+      units.size(),
+      [&](std::size_t i) {
+        try {
+          init[i] = initialise_unit(data.layout, options.states, segments[units[i]], floors,
+                                    options.initialisation);
+        } catch (const Error& e) {
+          throw Error("unit " + units[i] + ": " + e.what());
+        }
+      },
+      options.estep.threads);
+  ModelSet set = ModelSet::empty(data.layout, options.states);
+  for (std::size_t i = 0; i < units.size(); ++i) {
+    for (std::size_t s = 0; s < set.pdfs.size(); ++s)
+      for (int k = 0; k < options.states; ++k) set.pdfs[s][k].push_back(init[i].pdfs[s][k]);
+    set.durations.push_back(init[i].duration);
+    reports.push_back({units[i], init[i].segments, init[i].frames, init[i].log_likelihood});
+    say(options, "  " + units[i] + ": " + std::to_string(init[i].segments) + " segments, " +
+                     std::to_string(init[i].log_likelihood.size()) +
+                     " segmental k-means iterations, log-likelihood " +
+                     fixed(init[i].log_likelihood.back()) + " per frame");
+  }
+  return set;
+}
+
+ModelRef uniform_ref(std::size_t streams, int states, int index) {
+  return {std::vector<std::vector<int>>(streams, std::vector<int>(states, index)), index};
+}
+
+// EM iterations; the log holds the likelihood of the starting model and after each M-step.
+ModelSetStatistics run_em(ModelSet& set, const TrainingData& data,
+                          const std::vector<std::vector<ModelRef>>& refs, int iterations,
+                          const VarianceFloors& floors, const TrainingOptions& options,
+                          StageLog& log) {
+  for (int i = 0;; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    ModelSetStatistics stats = accumulate_statistics(set, data.utterances, refs, options.estep);
+    log.seconds.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    log.log_likelihood.push_back(stats.log_likelihood_per_frame());
+    say(options, "  " + log.name + " iteration " + std::to_string(i) + ": log-likelihood " +
+                     fixed(log.log_likelihood.back()) + " per frame (" +
+                     fixed(log.seconds.back(), 2) + " s)");
+    if (i == iterations) return stats;
+    reestimate(set, stats, floors);
+  }
+}
+
+ClusterItem cluster_item(const GaussianStatistics& g, bool msd) {
+  ClusterItem item;
+  item.occupancy = g.occupancy;
+  item.sum.assign(g.sum.data(), g.sum.data() + g.sum.size());
+  item.sum_squares.assign(g.sum_squares.data(), g.sum_squares.data() + g.sum_squares.size());
+  if (msd) item.zero_dim_occupancy = {g.absent};
+  return item;
+}
+
+ClusterItem duration_item(const std::vector<DurationStatistics>& states) {
+  ClusterItem item;
+  item.occupancy = states.front().count;
+  for (const DurationStatistics& d : states) {
+    item.sum.push_back(d.sum_d);
+    item.sum_squares.push_back(d.sum_d2);
+  }
+  return item;
+}
+
+StreamPdf leaf_pdf(const ClusterNode& node, bool msd, double weight_floor) {
+  StreamPdf pdf{Eigen::Map<const Eigen::VectorXd>(node.mean.data(), node.mean.size()),
+                Eigen::Map<const Eigen::VectorXd>(node.variance.data(), node.variance.size()), 1};
+  if (msd) pdf.weight = std::clamp(node.space_weights.front(), weight_floor, 1 - weight_floor);
+  return pdf;
+}
+
+// The position of each tree node among the leaves (-1 for internal nodes).
+std::vector<int> leaf_ranks(const ContextTree& tree) {
+  std::vector<int> rank(tree.nodes.size(), -1);
+  int next = 0;
+  for (int leaf : tree.leaves()) rank[leaf] = next++;
+  return rank;
+}
+
+}  // namespace
+
+VarianceFloors variance_floors(const TrainingData& data, double fraction, int states) {
+  VarianceFloors floors;
+  for (std::size_t s = 0; s < data.layout.streams.size(); ++s) {
+    const int width = data.layout.stream_width(s);
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(width), squares = Eigen::VectorXd::Zero(width);
+    double count = 0;
+    for (const TrainingUtterance& utt : data.utterances) {
+      for (Eigen::Index t = 0; t < utt.frames.rows(); ++t) {
+        if (!frame_present(data.layout, s, utt.frames.row(t))) continue;
+        const auto x = utt.frames.row(t).segment(data.layout.offset(s), width).transpose();
+        sum += x;
+        squares += x.cwiseAbs2();
+        count += 1;
+      }
+    }
+    if (count == 0)
+      throw Error("training data: stream " + data.layout.streams[s].name + " is never present");
+    const Eigen::VectorXd mean = sum / count;
+    floors.streams.push_back((fraction * (squares / count - mean.cwiseAbs2())).cwiseMax(1e-10));
+  }
+  // Durations: the same fraction of the variance of label length / states over all labels.
+  double sum = 0, squares = 0, count = 0;
+  for (const TrainingUtterance& utt : data.utterances) {
+    for (std::size_t l = 0; l < utt.label_starts.size(); ++l) {
+      const double d = double(label_end(utt, l) - utt.label_starts[l]) / states;
+      sum += d;
+      squares += d * d;
+      count += 1;
+    }
+  }
+  floors.duration = std::max(fraction * (squares / count - (sum / count) * (sum / count)), 0.01);
+  return floors;
+}
+
+std::vector<StreamPdf> global_variance_statistics(const ObservationLayout& layout,
+                                                  const std::vector<TrainingUtterance>& utterances,
+                                                  const VarianceFloors& floors) {
+  std::vector<StreamPdf> gv;
+  for (std::size_t s = 0; s < layout.streams.size(); ++s) {
+    const int size = layout.streams[s].static_size;
+    std::vector<Eigen::VectorXd> variances;
+    for (const TrainingUtterance& utt : utterances) {
+      Eigen::VectorXd sum = Eigen::VectorXd::Zero(size), squares = Eigen::VectorXd::Zero(size);
+      double count = 0;
+      for (Eigen::Index t = 0; t < utt.frames.rows(); ++t) {
+        if (!frame_present(layout, s, utt.frames.row(t))) continue;
+        const auto x = utt.frames.row(t).segment(layout.offset(s), size).transpose();
+        sum += x;
+        squares += x.cwiseAbs2();
+        count += 1;
+      }
+      if (count >= 2) variances.push_back(squares / count - (sum / count).cwiseAbs2());
+    }
+    if (variances.empty())
+      throw Error("global variance: stream " + layout.streams[s].name +
+                  " has no utterance with two frames");
+    GaussianStatistics stats{0, 0, Eigen::VectorXd::Zero(size), Eigen::VectorXd::Zero(size)};
+    for (const Eigen::VectorXd& v : variances) {
+      stats.occupancy += 1;
+      stats.sum += v;
+      stats.sum_squares += v.cwiseAbs2();
+    }
+    // The floor scales with the square of the static value's floor: both are squared units.
+    const Eigen::VectorXd floor = floors.streams[s].head(size).cwiseAbs2().cwiseMax(1e-20);
+    gv.push_back(gaussian_from_statistics(stats, floor, 0, false));
+  }
+  return gv;
+}
+
+TrainedVoice train_voice(const TrainingData& data, const std::vector<HtsQuestion>& questions,
+                         const TrainingOptions& options) {
+  validate(data, options.states);
+  const std::size_t streams = data.layout.streams.size();
+  TrainedVoice voice;
+  voice.questions = questions;
+  const VarianceFloors floors = variance_floors(data, options.variance_floor, options.states);
+
+  // Step 2: units.
+  std::set<std::string> unit_set;
+  for (const auto& u : data.units) unit_set.insert(u.begin(), u.end());
+  const std::vector<std::string> units(unit_set.begin(), unit_set.end());
+  say(options, "monophones: " + std::to_string(units.size()) + " units");
+  ModelSet mono = initialise_units(data, units, floors, options, voice.units);
+  std::vector<std::vector<ModelRef>> refs(data.utterances.size());
+  for (std::size_t u = 0; u < refs.size(); ++u)
+    for (const std::string& unit : data.units[u])
+      refs[u].push_back(uniform_ref(
+          streams, options.states,
+          static_cast<int>(std::lower_bound(units.begin(), units.end(), unit) - units.begin())));
+  voice.stages.push_back({"monophone", {}, {}});
+  run_em(mono, data, refs, options.monophone_iterations, floors, options, voice.stages.back());
+
+  // Step 3: full contexts cloned from their units, one E-step for their statistics.
+  std::map<std::string, int> context_index;
+  for (const auto& c : data.contexts)
+    for (const std::string& name : c) context_index.emplace(name, 0);
+  std::vector<std::string> contexts;
+  std::vector<int> context_unit;
+  for (auto& [name, index] : context_index) {
+    index = static_cast<int>(contexts.size());
+    contexts.push_back(name);
+  }
+  context_unit.assign(contexts.size(), 0);
+  std::vector<std::vector<ModelRef>> full_refs(data.utterances.size());
+  for (std::size_t u = 0; u < data.utterances.size(); ++u)
+    for (std::size_t l = 0; l < data.contexts[u].size(); ++l) {
+      const int c = context_index[data.contexts[u][l]];
+      context_unit[c] = refs[u][l].duration;
+      full_refs[u].push_back(uniform_ref(streams, options.states, c));
+    }
+  voice.contexts = static_cast<int>(contexts.size());
+  ModelSet full = ModelSet::empty(data.layout, options.states);
+  for (int c : context_unit) {
+    for (std::size_t s = 0; s < streams; ++s)
+      for (int k = 0; k < options.states; ++k) full.pdfs[s][k].push_back(mono.pdfs[s][k][c]);
+    full.durations.push_back(mono.durations[c]);
+  }
+  say(options, "full contexts: " + std::to_string(contexts.size()) + " distinct");
+  const ModelSetStatistics full_stats =
+      accumulate_statistics(full, data.utterances, full_refs, options.estep);
+
+  // Step 4: trees.
+  std::vector<std::vector<bool>> yes(questions.size(), std::vector<bool>(contexts.size()));
+  for (std::size_t q = 0; q < questions.size(); ++q)
+    for (std::size_t c = 0; c < contexts.size(); ++c)
+      yes[q][c] = hts_question_match(questions[q], contexts[c]);
+  ModelSet tied = ModelSet::empty(data.layout, options.states);
+  voice.trees.assign(streams, std::vector<ContextTree>(options.states));
+  for (std::size_t s = 0; s < streams; ++s) {
+    const bool msd = data.layout.streams[s].msd;
+    const ClusteringOptions clustering{
+        options.mdl_factor, options.min_leaf_occupancy,
+        std::vector<double>(floors.streams[s].data(),
+                            floors.streams[s].data() + floors.streams[s].size()),
+        options.estep.threads};
+    for (int k = 0; k < options.states; ++k) {
+      std::vector<ClusterItem> items;
+      for (std::size_t c = 0; c < contexts.size(); ++c)
+        items.push_back(cluster_item(full_stats.pdfs[s][k][c], msd));
+      ContextTree& tree = voice.trees[s][k] = grow_context_tree(items, yes, clustering);
+      for (int leaf : tree.leaves())
+        tied.pdfs[s][k].push_back(leaf_pdf(tree.nodes[leaf], msd, floors.space_weight));
+      say(options, "  tree " + data.layout.streams[s].name + " state " + std::to_string(k + 2) +
+                       ": " + std::to_string(tree.leaves().size()) + " leaves");
+    }
+  }
+  {
+    std::vector<ClusterItem> items;
+    for (std::size_t c = 0; c < contexts.size(); ++c)
+      items.push_back(duration_item(full_stats.durations[c]));
+    const ClusteringOptions clustering{options.mdl_factor, options.min_duration_leaf_occupancy,
+                                       std::vector<double>(options.states, floors.duration),
+                                       options.estep.threads};
+    voice.duration_tree = grow_context_tree(items, yes, clustering);
+    for (int leaf : voice.duration_tree.leaves()) {
+      const ClusterNode& node = voice.duration_tree.nodes[leaf];
+      tied.durations.push_back(
+          {Eigen::Map<const Eigen::VectorXd>(node.mean.data(), options.states),
+           Eigen::Map<const Eigen::VectorXd>(node.variance.data(), options.states)});
+    }
+    say(options, "  tree duration: " + std::to_string(tied.durations.size()) + " leaves");
+  }
+
+  // Step 5: the tied models, re-estimated.
+  std::vector<std::vector<std::vector<int>>> ranks(streams);
+  for (std::size_t s = 0; s < streams; ++s)
+    for (const ContextTree& tree : voice.trees[s]) ranks[s].push_back(leaf_ranks(tree));
+  const std::vector<int> duration_ranks = leaf_ranks(voice.duration_tree);
+  std::vector<ModelRef> context_refs(contexts.size());
+  for (std::size_t c = 0; c < contexts.size(); ++c) {
+    std::vector<bool> answers(questions.size());
+    for (std::size_t q = 0; q < questions.size(); ++q) answers[q] = yes[q][c];
+    ModelRef& ref = context_refs[c];
+    ref.pdf.assign(streams, std::vector<int>(options.states));
+    for (std::size_t s = 0; s < streams; ++s)
+      for (int k = 0; k < options.states; ++k)
+        ref.pdf[s][k] = ranks[s][k][find_leaf(voice.trees[s][k], answers)];
+    ref.duration = duration_ranks[find_leaf(voice.duration_tree, answers)];
+  }
+  std::vector<std::vector<ModelRef>> tied_refs(data.utterances.size());
+  for (std::size_t u = 0; u < data.utterances.size(); ++u)
+    for (const std::string& name : data.contexts[u])
+      tied_refs[u].push_back(context_refs[context_index[name]]);
+  voice.stages.push_back({"clustered", {}, {}});
+  const ModelSetStatistics last = run_em(tied, data, tied_refs, options.clustered_iterations,
+                                         floors, options, voice.stages.back());
+  voice.failed = last.failed;
+  voice.models = std::move(tied);
+
+  // Step 6.
+  voice.gv = global_variance_statistics(data.layout, data.utterances, floors);
+  return voice;
+}
+
+}  // namespace lasyn

@@ -39,15 +39,24 @@ struct Band {
   }
 };
 
-// Stable log(sum(exp(terms))); -infinity for no terms or only impossible ones.
-double log_sum_exp(const std::vector<double>& terms) {
-  double top = kNegInf;
-  for (double x : terms) top = std::max(top, x);
-  if (top == kNegInf) return kNegInf;
-  double sum = 0;
-  for (double x : terms) sum += std::exp(x - top);
-  return top + std::log(sum);
-}
+// log(sum(exp(x))) over terms added one at a time, stable: the sum is kept relative to the
+// largest term so far. -infinity for no terms or only impossible ones.
+class LogSum {
+ public:
+  void add(double x) {
+    if (x <= top_) {
+      if (x > kNegInf) sum_ += std::exp(x - top_);
+      return;
+    }
+    sum_ = sum_ * std::exp(top_ - x) + 1;  // exp(-inf) = 0 for the first term
+    top_ = x;
+  }
+  double value() const { return top_ == kNegInf ? kNegInf : top_ + std::log(sum_); }
+
+ private:
+  double top_ = kNegInf;
+  double sum_ = 0;
+};
 
 void validate(const Eigen::MatrixXd& log_output, const std::vector<DurationGaussian>& durations,
               const HsmmOptions& options) {
@@ -115,18 +124,17 @@ Eigen::MatrixXd forward_pass(const Eigen::MatrixXd& log_output, const Eigen::Mat
                              const Band& band) {
   Eigen::MatrixXd forward = Eigen::MatrixXd::Constant(band.states + 1, band.frames + 1, kNegInf);
   forward(0, 0) = 0;
-  std::vector<double> terms;
   for (int b = 1; b <= band.states; ++b) {
     const int s = b - 1;
     for (int t = band.lo(b); t <= band.hi(b); ++t) {
-      terms.clear();
+      LogSum sum;
       double segment = 0;
       for (int d = 1; d <= band.max_duration && t - d >= band.lo(s); ++d) {
         const int start = t - d;
         segment += log_output(s, start);
-        if (start <= band.hi(s)) terms.push_back(forward(s, start) + segment + log_dur(s, d - 1));
+        if (start <= band.hi(s)) sum.add(forward(s, start) + segment + log_dur(s, d - 1));
       }
-      forward(b, t) = log_sum_exp(terms);
+      forward(b, t) = sum.value();
     }
   }
   return forward;
@@ -137,18 +145,15 @@ Eigen::MatrixXd backward_pass(const Eigen::MatrixXd& log_output, const Eigen::Ma
                               const Band& band) {
   Eigen::MatrixXd backward = Eigen::MatrixXd::Constant(band.states + 1, band.frames + 1, kNegInf);
   backward(band.states, band.frames) = 0;
-  std::vector<double> terms;
   for (int b = band.states - 1; b >= 0; --b) {
     for (int t = band.lo(b); t <= band.hi(b); ++t) {
-      terms.clear();
+      LogSum sum;
       double segment = 0;
       for (int d = 1; d <= band.max_duration && t + d <= band.hi(b + 1); ++d) {
         segment += log_output(b, t + d - 1);
-        if (t + d >= band.lo(b + 1)) {
-          terms.push_back(segment + log_dur(b, d - 1) + backward(b + 1, t + d));
-        }
+        if (t + d >= band.lo(b + 1)) sum.add(segment + log_dur(b, d - 1) + backward(b + 1, t + d));
       }
-      backward(b, t) = log_sum_exp(terms);
+      backward(b, t) = sum.value();
     }
   }
   return backward;

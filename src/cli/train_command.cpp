@@ -10,12 +10,14 @@ namespace {
 
 struct TrainArguments {
   std::string work, questions;
+  int iterations = 5;
   VoiceTrainingOptions options;
 };
 
 void run_train(const TrainArguments& a) {
   VoiceTrainingOptions options = a.options;
   if (!a.questions.empty()) options.questions = a.questions;
+  options.training.monophone_iterations = options.training.clustered_iterations = a.iterations;
   options.training.progress = [](const std::string& line) {
     std::fprintf(stderr, "%s\n", line.c_str());
   };
@@ -42,11 +44,10 @@ void add_train_command(CLI::App& app) {
   train->add_option("--seed", args->options.seed, "Seed of the held-out split")
       ->capture_default_str();
   train
-      ->add_option("--iterations", t.clustered_iterations,
-                   "EM iterations of the clustered models (the monophones get as many)")
+      ->add_option("--iterations", args->iterations,
+                   "EM iterations of the monophones, and again of the clustered models")
       ->capture_default_str()
-      ->check(CLI::Range(0, 100))
-      ->each([&t](const std::string&) { t.monophone_iterations = t.clustered_iterations; });
+      ->check(CLI::Range(0, 100));
   train
       ->add_option("--mdl-factor", t.mdl_factor, "MDL penalty factor (HHEd -m): > 1, smaller trees")
       ->capture_default_str()

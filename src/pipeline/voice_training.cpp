@@ -102,7 +102,7 @@ void write_voice_dir(const fs::path& dir, const VoiceData& data,
     for (const Label& l : data.mono[u]) mono_list.push_back(l.name);
   }
   for (const TrainingUtterance& utt : training.utterances)
-    scp.push_back((data.dir / "cmp" / (utt.name + ".cmp")).string());
+    scp.push_back("cmp/" + utt.name + ".cmp");  // relative to WORK/<modality>
   for (auto* list : {&full_list, &mono_list}) {
     std::sort(list->begin(), list->end());
     list->erase(std::unique(list->begin(), list->end()), list->end());

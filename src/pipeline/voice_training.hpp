@@ -5,7 +5,8 @@
 //   voice.htsvoice       the trained voice, for lasyn synth and for hts_engine
 //   questions.hed        the questions the trees were grown with (HHEd format)
 //   full/NAME.lab        every utterance's full-context labels (formats/laughter_context.hpp)
-//   lists/mono.list, lists/full.list, train.scp   HTS's model and file lists
+//   lists/mono.list, lists/full.list, train.scp   HTS's model and file lists (train.scp: the
+//                        training utterances' observation files, relative to WORK/<modality>)
 //   split.csv            which utterances trained the voice and which were held out
 //   training.csv         log-likelihood per frame of every EM iteration
 //   log_likelihood.svg   the same, plotted

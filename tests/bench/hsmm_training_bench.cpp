@@ -318,16 +318,19 @@ void BM_GenerateVisual(benchmark::State& state) {
 constexpr int kPercents[] = {25, 50, 100};
 constexpr int kEmIterations = 3;
 
-// Registered once the data are loaded: the corpus sizes are counts of utterances.
+// Registered once the data are loaded: the corpus sizes are counts of utterances. CPU time is
+// the whole process's, so CPU / real time says how many cores the trainer kept busy (the figure
+// that still means something when other jobs share the machine and the real-time ratio does not).
 void register_benchmarks() {
   auto* em = benchmark::RegisterBenchmark("BM_EmIteration", BM_EmIteration);
   em->ArgNames({"threads", "utterances"});
   for (int threads : {1, 2})
     for (int percent : kPercents) em->Args({threads, static_cast<long>(subset_size(percent))});
-  em->Iterations(kEmIterations)->Unit(benchmark::kSecond)->UseRealTime();
+  em->Iterations(kEmIterations)->Unit(benchmark::kSecond)->MeasureProcessCPUTime()->UseRealTime();
   benchmark::RegisterBenchmark("BM_TrainVoice", BM_TrainVoice)
       ->Iterations(1)
       ->Unit(benchmark::kSecond)
+      ->MeasureProcessCPUTime()
       ->UseRealTime();
   benchmark::RegisterBenchmark("BM_GenerateVisual", BM_GenerateVisual)
       ->Iterations(2)
@@ -335,43 +338,52 @@ void register_benchmarks() {
       ->UseRealTime();
 }
 
-// Remembers the wall-clock seconds per iteration of each benchmark run.
+// Remembers the real and CPU seconds per iteration of each benchmark run.
 class TimingReporter : public benchmark::ConsoleReporter {
  public:
+  struct Seconds {
+    double real = NAN, cpu = NAN;
+  };
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& run : runs)
-      if (run.run_type == Run::RT_Iteration && run.iterations > 0)
-        seconds_[run.run_name.str()] =
-            run.real_accumulated_time / static_cast<double>(run.iterations);
+      if (run.run_type == Run::RT_Iteration && run.iterations > 0) {
+        const double n = static_cast<double>(run.iterations);
+        seconds_[run.run_name.str()] = {run.real_accumulated_time / n,
+                                        run.cpu_accumulated_time / n};
+      }
   }
-  std::optional<double> seconds(const std::string& name) const {
+  Seconds seconds(const std::string& name) const {
     const auto found = seconds_.find(name);
-    if (found == seconds_.end()) return std::nullopt;
-    return found->second;
+    return found == seconds_.end() ? Seconds{} : found->second;
   }
 
  private:
-  std::map<std::string, double> seconds_;
+  std::map<std::string, Seconds> seconds_;
 };
 
 void print_em_summary(const TimingReporter& reporter) {
   const auto em = [&](int threads, int percent) {
     return reporter.seconds("BM_EmIteration/threads:" + std::to_string(threads) +
-                            "/utterances:" + std::to_string(subset_size(percent)) +
-                            "/iterations:" + std::to_string(kEmIterations) + "/real_time");
+                            "/utterances:" + std::to_string(subset_size(percent)) + "/iterations:" +
+                            std::to_string(kEmIterations) + "/process_time/real_time");
   };
-  std::printf("\none monophone EM iteration (E-step + M-step), %zu trainable utterances:\n",
-              trainable_count());
-  std::printf("  %%   utts    frames   1 thread   2 threads  ratio   ms per 1000 frames (2 thr)\n");
+  bool header = false;
   for (int percent : kPercents) {
-    const auto one = em(1, percent), two = em(2, percent);
-    if (!one && !two) continue;
+    const TimingReporter::Seconds one = em(1, percent), two = em(2, percent);
+    if (std::isnan(one.real) && std::isnan(two.real)) continue;
+    if (!header) {
+      std::printf("\none monophone EM iteration (E-step + M-step), real s; cores = CPU / real\n");
+      std::printf(
+          "   %%  utts   frames    1 thread (cores)   2 threads (cores)  1/2 ratio  "
+          "us/frame (2 thr)\n");
+      header = true;
+    }
     const std::size_t count = subset_size(percent);
     const double frames = frames_of(training_subset(count));
-    std::printf("  %3d %4zu %9.0f %9.3f s %9.3f s  %5.2f   %.3f\n", percent, count, frames,
-                one.value_or(NAN), two.value_or(NAN), one.value_or(NAN) / two.value_or(NAN),
-                1e6 * two.value_or(NAN) / frames);
+    std::printf("  %3d  %4zu %8.0f  %8.3f s (%4.2f)   %8.3f s (%4.2f)   %8.2f   %8.2f\n", percent,
+                count, frames, one.real, one.cpu / one.real, two.real, two.cpu / two.real,
+                one.real / two.real, 1e6 * two.real / frames);
   }
 }
 

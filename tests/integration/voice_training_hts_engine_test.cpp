@@ -199,11 +199,7 @@ struct Trained {
 const Trained& trained() {
   static const Trained t = [] {
     Trained out{make_corpus(30, 2024), {}, {}};
-    TrainingOptions options;
-    options.monophone_iterations = 3;
-    options.clustered_iterations = 3;
-    out.trained =
-        train_voice(out.corpus.data, laughter_questions(out.corpus.data.contexts), options);
+    out.trained = train_voice(out.corpus.data, laughter_questions(out.corpus.data.contexts), {});
     VoiceSettings settings;
     settings.sampling_frequency = kSamplingFrequency;
     settings.frame_period = kFramePeriod;
@@ -240,8 +236,8 @@ struct Oracle {
 Oracle run_hts_engine(const TempDir& dir, const std::filesystem::path& voice,
                       const std::vector<Label>& labels) {
   write_labels(dir / "in.lab", labels);
-  const auto r = run(std::string(kHtsEngine) + " -vp -s " + std::to_string(kSamplingFrequency) +
-                     " -p " + std::to_string(kFramePeriod) + " -m " + voice.string() + " -om " +
+  // No -s or -p: hts_engine must take 16 kHz and 5 ms frames from the voice's [GLOBAL].
+  const auto r = run(std::string(kHtsEngine) + " -vp -m " + voice.string() + " -om " +
                      (dir / "mcp.out").string() + " -of " + (dir / "lf0.out").string() + " -od " +
                      (dir / "dur.lab").string() + " -ow " + (dir / "out.wav").string() + " " +
                      (dir / "in.lab").string());
@@ -337,6 +333,11 @@ TEST(VoiceTrainingHtsEngine, TrainedVoiceIsNotTrivialAndRoundTrips) {
   for (const HtsStream& s : voice.streams)
     for (const HtsTree& tree : s.model.trees) split_trees += tree.nodes.empty() ? 0 : 1;
   EXPECT_GT(split_trees, 5);
+  std::cout << split_trees << " of 10 state trees split; PDFs per state, MCP:";
+  for (const auto& pdfs : voice.streams[0].model.pdfs) std::cout << " " << pdfs.size();
+  std::cout << ", LF0:";
+  for (const auto& pdfs : voice.streams[1].model.pdfs) std::cout << " " << pdfs.size();
+  std::cout << "; durations: " << voice.duration.pdfs[0].size() << "\n";
   EXPECT_FALSE(voice.duration.trees.at(0).nodes.empty());
 
   // Every training context: voiced states in vowels, unvoiced ones elsewhere.
@@ -389,6 +390,9 @@ TEST(VoiceTrainingHtsEngine, HtsEngineMatchesWithoutGv) {
     if (with.voiced[1][t])
       lf0_change = std::max(lf0_change, std::abs(with.streams[1](t, 0) - without.streams[1](t, 0)));
   EXPECT_GT(lf0_change, 0.001);
+  std::cout << "GV changes mcp by up to "
+            << (with.streams[0] - without.streams[0]).cwiseAbs().maxCoeff()
+            << ", voiced lf0 by up to " << lf0_change << "\n";
 }
 
 }  // namespace

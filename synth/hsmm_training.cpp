@@ -1,12 +1,12 @@
 #include "synth/hsmm_training.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <map>
 #include <set>
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "core/stopwatch.hpp"
 
 namespace lasyn {
 namespace {
@@ -99,10 +99,9 @@ ModelSetStatistics run_em(ModelSet& set, const TrainingData& data,
                           const VarianceFloors& floors, const TrainingOptions& options,
                           StageLog& log) {
   for (int i = 0;; ++i) {
-    const auto start = std::chrono::steady_clock::now();
+    const Stopwatch clock;
     ModelSetStatistics stats = accumulate_statistics(set, data.utterances, refs, options.estep);
-    log.seconds.push_back(
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    log.seconds.push_back(clock.seconds());
     log.log_likelihood.push_back(stats.log_likelihood_per_frame());
     say(options, "  " + log.name + " iteration " + std::to_string(i) + ": log-likelihood " +
                      fixed(log.log_likelihood.back()) + " per frame (" +

@@ -3,13 +3,13 @@
 #include <fmt/core.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <set>
 
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/parallel.hpp"
+#include "core/stopwatch.hpp"
 #include "core/svg_plot.hpp"
 #include "face/head_pose_features.hpp"
 #include "face/marker_set.hpp"
@@ -27,12 +27,6 @@
 namespace lasyn {
 namespace fs = std::filesystem;
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // Every frame of the corpus, utterance after utterance.
 struct StackedFrames {
@@ -255,16 +249,16 @@ VisualPrepareResult prepare_visual(const fs::path& corpus_dir, const fs::path& w
   r.corpus_dir = corpus_dir;
   r.visual_dir = work_dir / "visual";
 
-  auto start = Clock::now();
+  Stopwatch clock;
   const FaceCorpus corpus = read_face_corpus(corpus_dir, options.threads);
   r.warnings = corpus.warnings;
   const StackedFrames frames = stack_frames(corpus, options.threads);
   r.frames = frames.offsets.back();
-  r.seconds_reading = seconds_since(start);
+  r.seconds_reading = clock.seconds();
 
   // PCA does not depend on the neutral face (it centres the data), so it can run on the
   // head-frame markers before the clustering has found the neutral face.
-  start = Clock::now();
+  clock.restart();
   const Pca pca = Pca::fit(frames.markers, options.threads);
   r.components = choose_components(pca, options);
   r.eigenvalues = pca.eigenvalues();
@@ -274,9 +268,9 @@ VisualPrepareResult prepare_visual(const fs::path& corpus_dir, const fs::path& w
   r.cumulative_contribution = cumulative.head(reported);
   r.rmse = reconstruction_rmse(pca, frames.markers, reported, options.threads);
   const Eigen::MatrixXd scores = pca.project(frames.markers, r.components);
-  r.seconds_pca = seconds_since(start);
+  r.seconds_pca = clock.seconds();
 
-  start = Clock::now();
+  clock.restart();
   GmmOptions gmm_options;
   gmm_options.restarts = options.gmm_restarts;
   gmm_options.seed = options.seed;
@@ -289,13 +283,13 @@ VisualPrepareResult prepare_visual(const fs::path& corpus_dir, const fs::path& w
   const Eigen::MatrixXd component_posteriors = fit.model.posteriors(scores);
   r.classes = name_visual_classes(fit.model, component_posteriors, frames.markers);
   const Eigen::MatrixXd posteriors = r.classes.class_posteriors(component_posteriors);
-  r.seconds_gmm = seconds_since(start);
+  r.seconds_gmm = clock.seconds();
 
-  start = Clock::now();
+  clock.restart();
   write_directory_atomically(r.visual_dir, [&](const fs::path& staging) {
     write_visual_dir(staging, corpus, frames, pca, scores, fit.model, posteriors, options, r);
   });
-  r.seconds_writing = seconds_since(start);
+  r.seconds_writing = clock.seconds();
   return r;
 }
 

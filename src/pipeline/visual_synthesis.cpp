@@ -1,7 +1,6 @@
 #include "pipeline/visual_synthesis.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <map>
 
@@ -9,6 +8,7 @@
 #include "core/files.hpp"
 #include "core/parallel.hpp"
 #include "core/progress.hpp"
+#include "core/stopwatch.hpp"
 #include "face/face_bvh.hpp"
 #include "formats/corpus_manifest.hpp"
 #include "formats/htsvoice.hpp"
@@ -24,12 +24,6 @@ namespace lasyn {
 namespace fs = std::filesystem;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // Utterance -> "train" / "held-out" from the voice's summary.json; the rest are untrainable.
 std::map<std::string, std::string> voice_split(const fs::path& voice_dir) {
@@ -133,7 +127,7 @@ std::vector<SetScores> pool_scores(const std::vector<UtteranceSynthesis>& uttera
 
 VisualSynthesisResult synthesize_visual(const fs::path& work, const fs::path& out,
                                         const VisualSynthesisOptions& options) {
-  const auto start = Clock::now();
+  const Stopwatch clock;
   const VoiceData data = read_voice_data(work, "visual");
   const VisualModel model = read_visual_model(data.dir / "model.json");
   const HtsVoice voice = read_htsvoice(data.dir / "voice" / "voice.htsvoice");
@@ -162,9 +156,9 @@ VisualSynthesisResult synthesize_visual(const fs::path& work, const fs::path& ou
         s.name = data.names[u];
         const auto it = split.find(s.name);
         s.set = it == split.end() ? "untrainable" : it->second;
-        const auto begin = Clock::now();
+        const Stopwatch generation;
         const FaceMotion motion = generate_motion(voice, model, data, u, options.use_gv);
-        seconds[i] = seconds_since(begin);
+        seconds[i] = generation.seconds();
         s.frames = motion.frames();
         write_face_motion(out / (s.name + ".bvh"), motion);
         if (options.corpus)
@@ -177,7 +171,7 @@ VisualSynthesisResult synthesize_visual(const fs::path& work, const fs::path& ou
     r.seconds_generating += seconds[i];
   }
   r.scores = pool_scores(r.utterances);
-  r.seconds_total = seconds_since(start);
+  r.seconds_total = clock.seconds();
   return r;
 }
 

@@ -1,13 +1,13 @@
 #include "pipeline/voice_training.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/parallel.hpp"
 #include "core/rng.hpp"
+#include "core/stopwatch.hpp"
 #include "core/svg_plot.hpp"
 #include "formats/question_file.hpp"
 #include "pipeline/voice_data.hpp"
@@ -30,10 +30,6 @@ std::vector<std::string> held_out_names(const std::vector<std::string>& names, d
 }
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 std::string lines(const std::vector<std::string>& items) {
   std::string out;
@@ -119,7 +115,7 @@ void write_voice_dir(const fs::path& dir, const VoiceData& data,
 }  // namespace
 
 VoiceTrainingResult train_modality(const fs::path& work, const VoiceTrainingOptions& options) {
-  auto start = std::chrono::steady_clock::now();
+  Stopwatch clock;
   const VoiceData data = read_voice_data(work, options.modality);
   VoiceTrainingResult r;
   r.voice_dir = data.dir / "voice";
@@ -162,11 +158,11 @@ VoiceTrainingResult train_modality(const fs::path& work, const VoiceTrainingOpti
                                                  ? read_question_file(*options.questions)
                                                  : laughter_questions(training.contexts);
   r.questions = static_cast<int>(questions.size());
-  r.seconds_loading = seconds_since(start);
+  r.seconds_loading = clock.seconds();
 
-  start = std::chrono::steady_clock::now();
+  clock.restart();
   r.voice = train_voice(training, questions, options.training);
-  r.seconds_training = seconds_since(start);
+  r.seconds_training = clock.seconds();
   write_directory_atomically(r.voice_dir, [&](const fs::path& staging) {
     write_voice_dir(staging, data, full, training, questions, r);
   });

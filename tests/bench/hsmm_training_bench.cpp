@@ -9,6 +9,7 @@
 // visual corpus the paper's criterion lets train.
 
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -267,10 +268,15 @@ void BM_TrainVoice(benchmark::State& state) {
   state.counters["questions"] = static_cast<double>(questions().size());
   state.counters["duration_leaves"] = static_cast<double>(voice.models.durations.size());
   state.counters["total_s"] = benchmark::Counter(seconds, benchmark::Counter::kAvgIterations);
+  // What is not an embedded-training E-step: initialisation, the full-context E-step, the
+  // trees, global variance.
+  double other = seconds / static_cast<double>(state.iterations());
   for (const lasyn::StageLog& stage : voice.stages) {
     state.counters[stage.name + "_estep_s"] = mean(stage.seconds);
     state.counters[stage.name + "_estep_count"] = static_cast<double>(stage.seconds.size());
+    for (double s : stage.seconds) other -= s;
   }
+  state.counters["other_s"] = other;
 }
 
 const lasyn::TrainedVoice& trained_voice() {
@@ -341,6 +347,8 @@ void register_benchmarks() {
 // Remembers the real and CPU seconds per iteration of each benchmark run.
 class TimingReporter : public benchmark::ConsoleReporter {
  public:
+  // Colour only on a terminal, so that a captured run reads as plain text.
+  TimingReporter() : ConsoleReporter(isatty(fileno(stdout)) ? OO_ColorTabular : OO_Tabular) {}
   struct Seconds {
     double real = NAN, cpu = NAN;
   };

@@ -5,24 +5,23 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <set>
 #include <sstream>
 #include <vector>
 
 #include "core/files.hpp"
 #include "formats/htsvoice.hpp"
+#include "tests/integration/hts_engine_oracle.hpp"
 #include "tests/integration/test_support.hpp"
 
 namespace lasyn {
 namespace {
 
-using testing_support::run;
+using testing_support::kHtsEngine;
+using testing_support::kSlt;
+using testing_support::read_float32;
+using testing_support::run_hts_engine_into;
 using testing_support::TempDir;
-
-const char* kHtsEngine = "/usr/bin/hts_engine";
-const char* kSlt =
-    "/usr/share/festival/voices/us/cmu_us_slt_arctic_hts/hts/cmu_us_slt_arctic_hts.htsvoice";
 
 HtsPdf constant_pdf(const std::vector<float>& statics, std::size_t windows, float weight) {
   HtsPdf p;
@@ -68,15 +67,8 @@ HtsVoice oracle_voice(bool use_gv) {
   return v;
 }
 
-std::vector<float> floats(const std::string& path) {
-  const std::string bytes = read_file(path);
-  std::vector<float> values(bytes.size() / 4);
-  std::memcpy(values.data(), bytes.data(), values.size() * 4);
-  return values;
-}
-
 // Phone durations in frames from hts_engine's -od label ("start end name", 100 ns units).
-std::vector<long> label_frames(const std::string& path, double frame_100ns) {
+std::vector<long> label_frames(const std::filesystem::path& path, double frame_100ns) {
   std::istringstream in(read_file(path));
   std::vector<long> frames;
   long start, end;
@@ -101,28 +93,22 @@ std::string write_labels(const TempDir& dir, const std::vector<std::string>& lab
   return (dir / "in.lab").string();
 }
 
-testing_support::RunResult synthesise(const TempDir& dir, const std::string& voice,
-                                      const std::string& labels) {
-  return run(std::string(kHtsEngine) + " -m " + voice + " -od " + (dir / "out.lab").string() +
-             " -om " + (dir / "out.mcp").string() + " -of " + (dir / "out.lf0").string() + " " +
-             labels);
-}
-
 TEST(HtsVoiceHtsEngine, SynthesisesFromAVoiceLasynWrote) {
   if (!std::filesystem::exists(kHtsEngine)) GTEST_SKIP() << "no " << kHtsEngine;
   TempDir dir("htsvoice_oracle");
   const HtsVoice v = oracle_voice(false);
   write_htsvoice(dir / "v.htsvoice", v);
   const std::vector<std::string> labels = {"x^x-a+b", "a^b-c+d", "b^c-a+x"};
-  const auto r = synthesise(dir, (dir / "v.htsvoice").string(), write_labels(dir, labels));
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto out =
+      run_hts_engine_into(dir, (dir / "v.htsvoice").string(), write_labels(dir, labels));
+  ASSERT_EQ(out.run.exit_code, 0) << out.run.err;
   const double frame_100ns = 80 * 1e7 / 16000;
-  const std::vector<long> frames = label_frames((dir / "out.lab").string(), frame_100ns);
-  ASSERT_EQ(frames.size(), 3u) << read_file(dir / "out.lab");
+  const std::vector<long> frames = label_frames(out.phones, frame_100ns);
+  ASSERT_EQ(frames.size(), 3u) << read_file(out.phones);
   EXPECT_EQ(frames, (std::vector<long>{17, 19, 17}));  // 2+3+1+4+7, 2+4+10+1+2
   for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(frames[i], expected_frames(v, labels[i]));
-  const std::vector<float> mcp = floats((dir / "out.mcp").string());
-  const std::vector<float> lf0 = floats((dir / "out.lf0").string());
+  const std::vector<float> mcp = read_float32(out.spectrum);
+  const std::vector<float> lf0 = read_float32(out.lf0);
   ASSERT_EQ(mcp.size(), 53u * 3);
   ASSERT_EQ(lf0.size(), 53u);
   for (std::size_t f = 0; f < 53; ++f) {
@@ -142,11 +128,11 @@ TEST(HtsVoiceHtsEngine, LoadsAVoiceWithGlobalVariance) {
   TempDir dir("htsvoice_oracle_gv");
   const HtsVoice v = oracle_voice(true);
   write_htsvoice(dir / "v.htsvoice", v);
-  const auto r =
-      synthesise(dir, (dir / "v.htsvoice").string(), write_labels(dir, {"x^x-a+b", "a^b-c+d"}));
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(label_frames((dir / "out.lab").string(), 50000), (std::vector<long>{17, 19}));
-  EXPECT_EQ(floats((dir / "out.mcp").string()).size(), 36u * 3);
+  const auto out = run_hts_engine_into(dir, (dir / "v.htsvoice").string(),
+                                       write_labels(dir, {"x^x-a+b", "a^b-c+d"}));
+  ASSERT_EQ(out.run.exit_code, 0) << out.run.err;
+  EXPECT_EQ(label_frames(out.phones, 50000), (std::vector<long>{17, 19}));
+  EXPECT_EQ(read_float32(out.spectrum).size(), 36u * 3);
 }
 
 // Full-context labels in the slt voice's HTS_TTS_ENG format, varying the phones and positions so
@@ -167,10 +153,10 @@ TEST(HtsVoiceHtsEngine, WalksTheSltDurationTreeLikeHtsEngine) {
   TempDir dir("htsvoice_slt");
   const HtsVoice v = read_htsvoice(kSlt);
   const std::vector<std::string> labels = slt_labels();
-  const auto r = synthesise(dir, kSlt, write_labels(dir, labels));
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::vector<long> frames = label_frames((dir / "out.lab").string(), 160 * 1e7 / 32000);
-  ASSERT_EQ(frames.size(), labels.size()) << read_file(dir / "out.lab");
+  const auto out = run_hts_engine_into(dir, kSlt, write_labels(dir, labels));
+  ASSERT_EQ(out.run.exit_code, 0) << out.run.err;
+  const std::vector<long> frames = label_frames(out.phones, 160 * 1e7 / 32000);
+  ASSERT_EQ(frames.size(), labels.size()) << read_file(out.phones);
   std::set<std::size_t> leaves;
   for (std::size_t i = 0; i < labels.size(); ++i) {
     EXPECT_EQ(frames[i], expected_frames(v, labels[i])) << labels[i];

@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
-#include <cstring>
 #include <iostream>
 #include <regex>
 #include <sstream>
@@ -15,17 +14,16 @@
 #include "formats/htk_label.hpp"
 #include "formats/htsvoice.hpp"
 #include "synth/voice_generation.hpp"
+#include "tests/integration/hts_engine_oracle.hpp"
 #include "tests/integration/test_support.hpp"
 
 namespace lasyn {
 namespace {
 
-using testing_support::run;
+using testing_support::kHtsEngine;
+using testing_support::kSlt;
+using testing_support::read_float32;
 using testing_support::TempDir;
-
-const char* kHtsEngine = "/usr/bin/hts_engine";
-const char* kSlt =
-    "/usr/share/festival/voices/us/cmu_us_slt_arctic_hts/hts/cmu_us_slt_arctic_hts.htsvoice";
 
 bool oracle_present() {
   return std::filesystem::exists(kHtsEngine) && std::filesystem::exists(kSlt);
@@ -82,13 +80,6 @@ std::vector<Label> timed(const std::vector<std::string>& names) {
   return labels;
 }
 
-std::vector<float> floats(const std::filesystem::path& path) {
-  const std::string bytes = read_file(path);
-  std::vector<float> values(bytes.size() / 4);
-  std::memcpy(values.data(), bytes.data(), values.size() * 4);
-  return values;
-}
-
 // Per-state durations from hts_engine's trace: "    Length  ->  N(frames)" under each state.
 std::vector<int> traced_durations(const std::filesystem::path& path) {
   static const std::regex line(R"(^\s+Length\s+->\s+(\d+)\(frames\))");
@@ -110,13 +101,11 @@ struct Oracle {
 Oracle run_hts_engine(const TempDir& dir, const std::string& voice,
                       const std::vector<Label>& labels, const std::string& options) {
   write_labels(dir / "in.lab", labels);
-  const auto r = run(std::string(kHtsEngine) + " " + options + " -m " + voice + " -om " +
-                     (dir / "mgc.out").string() + " -of " + (dir / "lf0.out").string() + " -od " +
-                     (dir / "dur.lab").string() + " -ot " + (dir / "trace.txt").string() + " " +
-                     (dir / "in.lab").string());
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  return {traced_durations(dir / "trace.txt"), read_labels(dir / "dur.lab"),
-          floats(dir / "mgc.out"), floats(dir / "lf0.out")};
+  const auto out = testing_support::run_hts_engine_into(
+      dir, voice, dir / "in.lab", options + " -ot " + (dir / "trace.txt").string());
+  EXPECT_EQ(out.run.exit_code, 0) << out.run.err;
+  return {traced_durations(dir / "trace.txt"), read_labels(out.phones),
+          read_float32(out.spectrum), read_float32(out.lf0)};
 }
 
 // Durations identical (per state, and per phone in -od), every spectrum value and every voiced
@@ -130,37 +119,7 @@ int expect_matches(const Oracle& o, const GeneratedParameters& g, std::size_t la
     for (std::size_t s = 0; s < 5; ++s) frame += g.state_durations[i * 5 + s];
     EXPECT_EQ(o.phones[i].end, frame * frame_units) << i;
   }
-  const Eigen::MatrixXd& mgc = g.streams.at(0);
-  const Eigen::MatrixXd& lf0 = g.streams.at(1);
-  EXPECT_EQ(mgc.cols(), 45);
-  EXPECT_EQ(static_cast<std::size_t>(mgc.size()), o.mgc.size());
-  EXPECT_EQ(static_cast<std::size_t>(lf0.size()), o.lf0.size());
-  if (static_cast<std::size_t>(mgc.size()) != o.mgc.size() ||
-      static_cast<std::size_t>(lf0.size()) != o.lf0.size())
-    return 0;
-  double worst_mgc = 0.0, worst_lf0 = 0.0;
-  int voiced = 0, voicing_mismatches = 0;
-  for (Eigen::Index t = 0; t < mgc.rows(); ++t) {
-    for (Eigen::Index d = 0; d < 45; ++d)
-      worst_mgc = std::max(worst_mgc, std::abs(mgc(t, d) - o.mgc[t * 45 + d]));
-    const bool hts_voiced = o.lf0[t] > -1e9f;
-    if (hts_voiced != g.voiced[1][t]) {
-      ++voicing_mismatches;
-      continue;
-    }
-    if (!hts_voiced) {
-      EXPECT_EQ(lf0(t, 0), kHtsUnvoiced);
-      continue;
-    }
-    ++voiced;
-    worst_lf0 = std::max(worst_lf0, std::abs(lf0(t, 0) - o.lf0[t]));
-  }
-  EXPECT_EQ(voicing_mismatches, 0);
-  EXPECT_LT(worst_mgc, 1e-4);
-  EXPECT_LT(worst_lf0, 1e-4);
-  std::cout << "  " << mgc.rows() << " frames, " << voiced << " voiced; largest differences: mgc "
-            << worst_mgc << ", lf0 " << worst_lf0 << "\n";
-  return voiced;
+  return testing_support::expect_parameters_match(g, o.mgc, o.lf0, 45, "mgc");
 }
 
 double largest_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
+#include "label_sequences.hpp"
 
 namespace lasyn {
 namespace {
@@ -11,16 +12,6 @@ namespace {
 using ::testing::HasSubstr;
 
 // Labels one after the other, durations in seconds.
-std::vector<Label> transcription(const std::vector<std::pair<std::string, double>>& units) {
-  std::vector<Label> labels;
-  std::int64_t t = 0;
-  for (const auto& [name, seconds] : units) {
-    const std::int64_t end = t + to_htk_units(seconds);
-    labels.push_back({t, end, name, std::nullopt});
-    t = end;
-  }
-  return labels;
-}
 
 const ContextOptions kVisual{{"N"}, 0.0};
 const ContextOptions kAudio{{"sil"}, 0.2};
@@ -36,7 +27,7 @@ std::string error_of(const std::vector<Label>& mono, const ContextOptions& optio
 }
 
 TEST(LaughterContext, VisualSequence) {
-  const auto mono = transcription({{"N", 1}, {"B", 1}, {"L", 1}, {"B", 1}, {"N", 1}});
+  const auto mono = consecutive_labels({{"N", 1}, {"B", 1}, {"L", 1}, {"B", 1}, {"N", 1}});
   EXPECT_EQ(full_context_names(mono, kVisual, "t.lab"), (std::vector<std::string>{
                                                             "x^x-N+B=L@x_x/A:1_5/B:x_x&x/C:5_1",
                                                             "x^N-B+L=B@1_3/A:2_4/B:1_1&3/C:5_1",
@@ -48,7 +39,7 @@ TEST(LaughterContext, VisualSequence) {
 
 TEST(LaughterContext, VisualTwoBoutsAndNoPauseAtEdges) {
   // B L N L: two bouts, the first starting the utterance and the second ending it.
-  const auto mono = transcription({{"B", 1}, {"L", 1}, {"N", 0.01}, {"L", 1}});
+  const auto mono = consecutive_labels({{"B", 1}, {"L", 1}, {"N", 0.01}, {"L", 1}});
   EXPECT_EQ(full_context_names(mono, kVisual, "t.lab"), (std::vector<std::string>{
                                                             "x^x-B+L=N@1_2/A:1_4/B:1_2&2/C:4_2",
                                                             "x^B-L+N=L@2_1/A:2_3/B:1_2&2/C:4_2",
@@ -60,17 +51,17 @@ TEST(LaughterContext, VisualTwoBoutsAndNoPauseAtEdges) {
 TEST(LaughterContext, AudioShortSilenceJoinsItsBoutOnlyBetweenUnits) {
   // A long sil, a bout with a 0.1 s sil inside, a 0.5 s sil, a bout, a 0.1 s sil at the end
   // (which touches no following unit, so it is a pause).
-  const auto mono = transcription({{"sil", 0.5},
-                                   {"h", 0.1},
-                                   {"a", 0.15},
-                                   {"sil", 0.1},
-                                   {"h", 0.1},
-                                   {"a", 0.15},
-                                   {"hin", 0.4},
-                                   {"sil", 0.5},
-                                   {"h", 0.1},
-                                   {"a", 0.1},
-                                   {"sil", 0.1}});
+  const auto mono = consecutive_labels({{"sil", 0.5},
+                                        {"h", 0.1},
+                                        {"a", 0.15},
+                                        {"sil", 0.1},
+                                        {"h", 0.1},
+                                        {"a", 0.15},
+                                        {"hin", 0.4},
+                                        {"sil", 0.5},
+                                        {"h", 0.1},
+                                        {"a", 0.1},
+                                        {"sil", 0.1}});
   EXPECT_EQ(full_context_names(mono, kAudio, "t.lab"),
             (std::vector<std::string>{
                 "x^x-sil+h=a@x_x/A:1_11/B:x_x&x/C:11_2",
@@ -89,12 +80,12 @@ TEST(LaughterContext, AudioShortSilenceJoinsItsBoutOnlyBetweenUnits) {
 
 TEST(LaughterContext, PauseOfExactlyTheMinimumSplitsBouts) {
   const auto split =
-      full_contexts(transcription({{"a", 0.1}, {"sil", 0.2}, {"a", 0.1}}), kAudio, "t.lab");
+      full_contexts(consecutive_labels({{"a", 0.1}, {"sil", 0.2}, {"a", 0.1}}), kAudio, "t.lab");
   EXPECT_FALSE(split[1].bout);
   EXPECT_EQ(split[2].utterance_bouts, 2);
   EXPECT_EQ(split[2].bout->bout_fw, 2);
   const auto joined =
-      full_contexts(transcription({{"a", 0.1}, {"sil", 0.1999}, {"a", 0.1}}), kAudio, "t.lab");
+      full_contexts(consecutive_labels({{"a", 0.1}, {"sil", 0.1999}, {"a", 0.1}}), kAudio, "t.lab");
   ASSERT_TRUE(joined[1].bout);
   EXPECT_EQ(joined[1].bout->position_fw, 2);
   EXPECT_EQ(joined[2].bout->bout_units, 3);
@@ -103,13 +94,13 @@ TEST(LaughterContext, PauseOfExactlyTheMinimumSplitsBouts) {
 
 TEST(LaughterContext, OnlyPausesGiveNoBout) {
   const auto names =
-      full_context_names(transcription({{"sil", 0.1}, {"sil", 0.05}}), kAudio, "t.lab");
+      full_context_names(consecutive_labels({{"sil", 0.1}, {"sil", 0.05}}), kAudio, "t.lab");
   EXPECT_EQ(names, (std::vector<std::string>{"x^x-sil+sil=x@x_x/A:1_2/B:x_x&x/C:2_0",
                                              "x^sil-sil+x=x@x_x/A:2_1/B:x_x&x/C:2_0"}));
 }
 
 TEST(LaughterContext, LabelsKeepTimesAndScores) {
-  auto mono = transcription({{"B", 0.3}, {"L", 0.7}});
+  auto mono = consecutive_labels({{"B", 0.3}, {"L", 0.7}});
   mono[1].score = -12.5;
   const auto labels = full_context_labels(mono, kVisual, "t.lab");
   ASSERT_EQ(labels.size(), 2u);
@@ -123,29 +114,30 @@ TEST(LaughterContext, LabelsKeepTimesAndScores) {
 TEST(LaughterContext, LongUtteranceHasMultiDigitFieldsThatRoundTrip) {
   std::vector<std::pair<std::string, double>> units;
   for (int i = 0; i < 23; ++i) units.push_back({i % 2 ? "a" : "h", 0.1});
-  const auto names = full_context_names(transcription(units), kAudio, "t.lab");
+  const auto names = full_context_names(consecutive_labels(units), kAudio, "t.lab");
   EXPECT_EQ(names[11], "a^h-a+h=a@12_12/A:12_12/B:1_1&23/C:23_1");
   for (const std::string& name : names)
     EXPECT_EQ(format_full_context(parse_full_context(name)), name);
 }
 
 TEST(LaughterContext, RejectsBadUnitNamesWithTheirLine) {
-  EXPECT_EQ(error_of(transcription({{"B", 1}, {"a-b", 1}}), kVisual),
+  EXPECT_EQ(error_of(consecutive_labels({{"B", 1}, {"a-b", 1}}), kVisual),
             "t.lab:2: unit 'a-b' contains '-', which full-context names and questions reserve");
   for (const char* bad : {"^", "+", "=", "@", "_", "/", ":", "&", ",", "{", "}", "\"", "*", "?"}) {
-    EXPECT_THAT(error_of(transcription({{std::string("a") + bad, 1}}), kVisual),
+    EXPECT_THAT(error_of(consecutive_labels({{std::string("a") + bad, 1}}), kVisual),
                 HasSubstr("t.lab:1: unit"))
         << bad;
   }
-  EXPECT_THAT(error_of(transcription({{"N", 1}, {"a b", 1}}), kVisual),
+  EXPECT_THAT(error_of(consecutive_labels({{"N", 1}, {"a b", 1}}), kVisual),
               HasSubstr("t.lab:2: unit 'a b' contains whitespace"));
-  EXPECT_THAT(error_of(transcription({{"N", 1}, {"N", 1}, {"x", 1}}), kVisual),
+  EXPECT_THAT(error_of(consecutive_labels({{"N", 1}, {"N", 1}, {"x", 1}}), kVisual),
               HasSubstr("t.lab:3: unit 'x' is reserved"));
   EXPECT_THAT(error_of({{0, 1, "", std::nullopt}}, kVisual),
               HasSubstr("t.lab:1: unit '' is empty"));
   EXPECT_THAT(error_of({}, kVisual), HasSubstr("t.lab: empty transcription"));
   EXPECT_THAT(error_of({{5, 1, "a", std::nullopt}}, kVisual), HasSubstr("t.lab:1: label ends"));
-  EXPECT_THAT(error_of(transcription({{"a", 1}}), {{"sil"}, -1.0}), HasSubstr("t.lab: minimum"));
+  EXPECT_THAT(error_of(consecutive_labels({{"a", 1}}), {{"sil"}, -1.0}),
+              HasSubstr("t.lab: minimum"));
 }
 
 TEST(LaughterContext, ParseRejectsMalformedNames) {

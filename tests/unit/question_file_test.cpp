@@ -13,6 +13,7 @@
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "formats/laughter_context.hpp"
+#include "label_sequences.hpp"
 
 namespace lasyn {
 namespace {
@@ -111,28 +112,18 @@ TEST(QuestionFile, WritesAtomicallyAndReadsBack) {
 
 // ---- laughter_questions -------------------------------------------------------------------
 
-std::vector<Label> labels_of(const std::vector<std::pair<std::string, double>>& units) {
-  std::vector<Label> labels;
-  std::int64_t t = 0;
-  for (const auto& [name, seconds] : units) {
-    const std::int64_t end = t + to_htk_units(seconds);
-    labels.push_back({t, end, name, std::nullopt});
-    t = end;
-  }
-  return labels;
-}
-
 // Visual and audio utterances: the hand-made ones of laughter_context_test, then pseudo-random
 // ones (mt19937's output is fixed by the standard) long enough for multi-digit counts.
 std::vector<std::vector<std::string>> training_names() {
   const ContextOptions visual{{"N"}, 0.0}, audio{{"sil"}, 0.2};
   std::vector<std::vector<std::string>> names;
-  names.push_back(full_context_names(labels_of({{"N", 1}, {"B", 1}, {"L", 1}, {"B", 1}, {"N", 1}}),
-                                     visual, "v"));
   names.push_back(full_context_names(
-      labels_of({{"sil", 0.5}, {"h", 0.1}, {"a", 0.15}, {"sil", 0.1}, {"h", 0.1}, {"hin", 0.4}}),
+      consecutive_labels({{"N", 1}, {"B", 1}, {"L", 1}, {"B", 1}, {"N", 1}}), visual, "v"));
+  names.push_back(full_context_names(
+      consecutive_labels(
+          {{"sil", 0.5}, {"h", 0.1}, {"a", 0.15}, {"sil", 0.1}, {"h", 0.1}, {"hin", 0.4}}),
       audio, "a"));
-  names.push_back(full_context_names(labels_of({{"sil", 0.1}}), audio, "s"));
+  names.push_back(full_context_names(consecutive_labels({{"sil", 0.1}}), audio, "s"));
   std::mt19937 rng(7);
   const std::vector<std::string> phones = {"sil", "h", "a", "e", "ax", "hin", "m"};
   const std::vector<std::string> classes = {"N", "B", "L"};
@@ -144,7 +135,7 @@ std::vector<std::vector<std::string>> training_names() {
     for (std::size_t i = 0; i < length; ++i) {
       units.push_back({alphabet[rng() % alphabet.size()], 0.05 * (1 + rng() % 8)});
     }
-    names.push_back(full_context_names(labels_of(units), is_audio ? audio : visual, "r"));
+    names.push_back(full_context_names(consecutive_labels(units), is_audio ? audio : visual, "r"));
   }
   return names;
 }
@@ -241,7 +232,7 @@ TEST(LaughterQuestions, CoversSeenValuesAndCapsTheRanges) {
 
 TEST(LaughterQuestions, SmallSetIsExactlyAsDocumented) {
   const auto names =
-      full_context_names(labels_of({{"B", 1}, {"N", 1}}), ContextOptions{{"N"}, 0}, "t");
+      full_context_names(consecutive_labels({{"B", 1}, {"N", 1}}), ContextOptions{{"N"}, 0}, "t");
   std::vector<std::string> got;
   for (const auto& q : laughter_questions({names})) got.push_back(q.name);
   EXPECT_EQ(got, (std::vector<std::string>{"LL-B",

@@ -1,0 +1,93 @@
+#pragma once
+
+// hts_engine 1.10 as the independent reference for the integration tests: running it, reading the
+// float32 parameter files it writes, and comparing them with generate_from_voice.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "core/files.hpp"
+#include "synth/voice_generation.hpp"
+#include "tests/integration/test_support.hpp"
+
+namespace lasyn::testing_support {
+
+inline const char* const kHtsEngine = "/usr/bin/hts_engine";
+inline const char* const kSlt =
+    "/usr/share/festival/voices/us/cmu_us_slt_arctic_hts/hts/cmu_us_slt_arctic_hts.htsvoice";
+
+// hts_engine's -om and -of files: raw native-endian float32, no header.
+inline std::vector<float> read_float32(const fs::path& path) {
+  const std::string bytes = read_file(path);
+  std::vector<float> values(bytes.size() / 4);
+  std::memcpy(values.data(), bytes.data(), values.size() * 4);
+  return values;
+}
+
+// One hts_engine run: its exit status and where it wrote its -od phone labels, -om spectrum and
+// -of log F0.
+struct HtsEngineOutputs {
+  RunResult run;
+  fs::path phones, spectrum, lf0;
+};
+
+// `options` carries the switches that differ between tests (-vp, -ot FILE, -ow FILE, ...).
+inline HtsEngineOutputs run_hts_engine_into(const TempDir& dir, const std::string& voice,
+                                            const fs::path& label_file,
+                                            const std::string& options = "") {
+  HtsEngineOutputs out{{}, dir / "out.lab", dir / "out.mcp", dir / "out.lf0"};
+  out.run = run(std::string(kHtsEngine) + " " + options + " -m " + voice + " -od " +
+                out.phones.string() + " -om " + out.spectrum.string() + " -of " +
+                out.lf0.string() + " " + label_file.string());
+  return out;
+}
+
+// Stream 0 of `g` (spectrum_size columns) against hts_engine's -om values and stream 1 (MSD log
+// F0) against its -of values: every spectrum value and every voiced log F0 within 1e-4, the
+// voicing identical, unvoiced frames holding kHtsUnvoiced on both sides. Prints the largest
+// differences, naming the spectrum `spectrum_name`. Returns the number of voiced frames.
+inline int expect_parameters_match(const GeneratedParameters& g, const std::vector<float>& om,
+                                   const std::vector<float>& of, Eigen::Index spectrum_size,
+                                   const std::string& spectrum_name) {
+  const Eigen::MatrixXd& spectrum = g.streams.at(0);
+  const Eigen::MatrixXd& lf0 = g.streams.at(1);
+  EXPECT_EQ(spectrum.cols(), spectrum_size);
+  EXPECT_EQ(static_cast<std::size_t>(spectrum.size()), om.size());
+  EXPECT_EQ(static_cast<std::size_t>(lf0.size()), of.size());
+  if (static_cast<std::size_t>(spectrum.size()) != om.size() ||
+      static_cast<std::size_t>(lf0.size()) != of.size() || spectrum.cols() != spectrum_size)
+    return 0;
+  double worst_spectrum = 0.0, worst_lf0 = 0.0;
+  int voiced = 0, voicing_mismatches = 0;
+  for (Eigen::Index t = 0; t < spectrum.rows(); ++t) {
+    for (Eigen::Index d = 0; d < spectrum_size; ++d)
+      worst_spectrum =
+          std::max(worst_spectrum, std::abs(spectrum(t, d) - om[t * spectrum_size + d]));
+    const bool hts_voiced = of[t] > -1e9f;
+    if (hts_voiced != g.voiced[1][t]) {
+      ++voicing_mismatches;
+      continue;
+    }
+    if (!hts_voiced) {
+      EXPECT_EQ(of[t], static_cast<float>(kHtsUnvoiced)) << t;
+      EXPECT_EQ(lf0(t, 0), kHtsUnvoiced) << t;
+      continue;
+    }
+    ++voiced;
+    worst_lf0 = std::max(worst_lf0, std::abs(lf0(t, 0) - of[t]));
+  }
+  EXPECT_EQ(voicing_mismatches, 0);
+  EXPECT_LT(worst_spectrum, 1e-4);
+  EXPECT_LT(worst_lf0, 1e-4);
+  std::cout << "  " << spectrum.rows() << " frames, " << voiced << " voiced; largest differences: "
+            << spectrum_name << " " << worst_spectrum << ", lf0 " << worst_lf0 << "\n";
+  return voiced;
+}
+
+}  // namespace lasyn::testing_support

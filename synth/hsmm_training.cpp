@@ -145,6 +145,132 @@ std::vector<int> leaf_ranks(const ContextTree& tree) {
   return rank;
 }
 
+std::vector<std::string> unit_names(const TrainingData& data) {
+  std::set<std::string> names;
+  for (const auto& u : data.units) names.insert(u.begin(), u.end());
+  return {names.begin(), names.end()};
+}
+
+std::vector<std::string> context_names(const TrainingData& data) {
+  std::set<std::string> names;
+  for (const auto& c : data.contexts) names.insert(c.begin(), c.end());
+  return {names.begin(), names.end()};
+}
+
+int rank_of(const std::vector<std::string>& sorted, const std::string& name) {
+  return static_cast<int>(std::lower_bound(sorted.begin(), sorted.end(), name) - sorted.begin());
+}
+
+// Per utterance and label, the model: models[index(u, l)].
+template <typename Index>
+std::vector<std::vector<ModelRef>> refs_by_label(const TrainingData& data, Index index,
+                                                 const std::vector<ModelRef>& models) {
+  std::vector<std::vector<ModelRef>> refs(data.utterances.size());
+  for (std::size_t u = 0; u < refs.size(); ++u)
+    for (std::size_t l = 0; l < data.units[u].size(); ++l) refs[u].push_back(models[index(u, l)]);
+  return refs;
+}
+
+// The same with untied models: model i uses entry i of every pool.
+template <typename Index>
+std::vector<std::vector<ModelRef>> refs_by_label(const TrainingData& data, Index index,
+                                                 std::size_t streams, int states) {
+  std::vector<std::vector<ModelRef>> refs(data.utterances.size());
+  for (std::size_t u = 0; u < refs.size(); ++u)
+    for (std::size_t l = 0; l < data.units[u].size(); ++l)
+      refs[u].push_back(uniform_ref(streams, states, index(u, l)));
+  return refs;
+}
+
+// HHEd CL: every full context starts as a copy of its unit's model.
+ModelSet clone_units(const ModelSet& mono, const TrainingData& data,
+                     const std::vector<std::vector<ModelRef>>& unit_refs,
+                     const std::vector<std::vector<ModelRef>>& context_refs, std::size_t contexts) {
+  std::vector<int> unit_of(contexts, 0);
+  for (std::size_t u = 0; u < data.utterances.size(); ++u)
+    for (std::size_t l = 0; l < unit_refs[u].size(); ++l)
+      unit_of[context_refs[u][l].duration] = unit_refs[u][l].duration;
+  ModelSet full = ModelSet::empty(mono.layout, mono.states);
+  for (int unit : unit_of) {
+    for (std::size_t s = 0; s < mono.pdfs.size(); ++s)
+      for (int k = 0; k < mono.states; ++k) full.pdfs[s][k].push_back(mono.pdfs[s][k][unit]);
+    full.durations.push_back(mono.durations[unit]);
+  }
+  return full;
+}
+
+// yes[q][c]: whether context c answers question q.
+std::vector<std::vector<bool>> question_answers(const std::vector<HtsQuestion>& questions,
+                                                const std::vector<std::string>& contexts) {
+  std::vector<std::vector<bool>> yes(questions.size(), std::vector<bool>(contexts.size()));
+  for (std::size_t q = 0; q < questions.size(); ++q)
+    for (std::size_t c = 0; c < contexts.size(); ++c)
+      yes[q][c] = hts_question_match(questions[q], contexts[c]);
+  return yes;
+}
+
+std::vector<double> as_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+
+void grow_state_trees(const ModelSetStatistics& stats, const std::vector<std::vector<bool>>& yes,
+                      const VarianceFloors& floors, const TrainingOptions& options,
+                      TrainedVoice& voice, ModelSet& tied) {
+  const ObservationLayout& layout = tied.layout;
+  voice.trees.assign(layout.streams.size(), std::vector<ContextTree>(options.states));
+  for (std::size_t s = 0; s < layout.streams.size(); ++s) {
+    const bool msd = layout.streams[s].msd;
+    const ClusteringOptions clustering{options.mdl_factor, options.min_leaf_occupancy,
+                                       as_vector(floors.streams[s]), options.estep.threads};
+    for (int k = 0; k < options.states; ++k) {
+      std::vector<ClusterItem> items;
+      for (const GaussianStatistics& g : stats.pdfs[s][k]) items.push_back(cluster_item(g, msd));
+      ContextTree& tree = voice.trees[s][k] = grow_context_tree(items, yes, clustering);
+      for (int leaf : tree.leaves())
+        tied.pdfs[s][k].push_back(leaf_pdf(tree.nodes[leaf], msd, floors.space_weight));
+      say(options, "  tree " + layout.streams[s].name + " state " + std::to_string(k + 2) + ": " +
+                       std::to_string(tree.leaves().size()) + " leaves");
+    }
+  }
+}
+
+void grow_duration_tree(const ModelSetStatistics& stats, const std::vector<std::vector<bool>>& yes,
+                        const VarianceFloors& floors, const TrainingOptions& options,
+                        TrainedVoice& voice, ModelSet& tied) {
+  std::vector<ClusterItem> items;
+  for (const auto& states : stats.durations) items.push_back(duration_item(states));
+  const ClusteringOptions clustering{options.mdl_factor, options.min_duration_leaf_occupancy,
+                                     std::vector<double>(options.states, floors.duration),
+                                     options.estep.threads};
+  voice.duration_tree = grow_context_tree(items, yes, clustering);
+  for (int leaf : voice.duration_tree.leaves()) {
+    const ClusterNode& node = voice.duration_tree.nodes[leaf];
+    tied.durations.push_back(
+        {Eigen::Map<const Eigen::VectorXd>(node.mean.data(), options.states),
+         Eigen::Map<const Eigen::VectorXd>(node.variance.data(), options.states)});
+  }
+  say(options, "  tree duration: " + std::to_string(tied.durations.size()) + " leaves");
+}
+
+// Each context's leaf (as a pool index) in every tree.
+std::vector<ModelRef> context_leaves(const TrainedVoice& voice,
+                                     const std::vector<std::vector<bool>>& yes,
+                                     std::size_t contexts) {
+  std::vector<std::vector<std::vector<int>>> ranks(voice.trees.size());
+  for (std::size_t s = 0; s < voice.trees.size(); ++s)
+    for (const ContextTree& tree : voice.trees[s]) ranks[s].push_back(leaf_ranks(tree));
+  const std::vector<int> duration_ranks = leaf_ranks(voice.duration_tree);
+  std::vector<ModelRef> refs(contexts);
+  for (std::size_t c = 0; c < contexts; ++c) {
+    std::vector<bool> answers(yes.size());
+    for (std::size_t q = 0; q < yes.size(); ++q) answers[q] = yes[q][c];
+    refs[c].pdf.resize(voice.trees.size());
+    for (std::size_t s = 0; s < voice.trees.size(); ++s)
+      for (std::size_t k = 0; k < voice.trees[s].size(); ++k)
+        refs[c].pdf[s].push_back(ranks[s][k][find_leaf(voice.trees[s][k], answers)]);
+    refs[c].duration = duration_ranks[find_leaf(voice.duration_tree, answers)];
+  }
+  return refs;
+}
+
 }  // namespace
 
 VarianceFloors variance_floors(const TrainingData& data, double fraction, int states) {
@@ -219,121 +345,46 @@ std::vector<StreamPdf> global_variance_statistics(const ObservationLayout& layou
 TrainedVoice train_voice(const TrainingData& data, const std::vector<HtsQuestion>& questions,
                          const TrainingOptions& options) {
   validate(data, options.states);
-  const std::size_t streams = data.layout.streams.size();
   TrainedVoice voice;
   voice.questions = questions;
   const VarianceFloors floors = variance_floors(data, options.variance_floor, options.states);
 
-  // Step 2: units.
-  std::set<std::string> unit_set;
-  for (const auto& u : data.units) unit_set.insert(u.begin(), u.end());
-  const std::vector<std::string> units(unit_set.begin(), unit_set.end());
+  // Step 2: monophones.
+  const std::vector<std::string> units = unit_names(data);
   say(options, "monophones: " + std::to_string(units.size()) + " units");
   ModelSet mono = initialise_units(data, units, floors, options, voice.units);
-  std::vector<std::vector<ModelRef>> refs(data.utterances.size());
-  for (std::size_t u = 0; u < refs.size(); ++u)
-    for (const std::string& unit : data.units[u])
-      refs[u].push_back(uniform_ref(
-          streams, options.states,
-          static_cast<int>(std::lower_bound(units.begin(), units.end(), unit) - units.begin())));
+  const std::vector<std::vector<ModelRef>> unit_refs = refs_by_label(
+      data, [&](std::size_t u, std::size_t l) { return rank_of(units, data.units[u][l]); },
+      data.layout.streams.size(), options.states);
   voice.stages.push_back({"monophone", {}, {}});
-  run_em(mono, data, refs, options.monophone_iterations, floors, options, voice.stages.back());
+  run_em(mono, data, unit_refs, options.monophone_iterations, floors, options, voice.stages.back());
 
   // Step 3: full contexts cloned from their units, one E-step for their statistics.
-  std::map<std::string, int> context_index;
-  for (const auto& c : data.contexts)
-    for (const std::string& name : c) context_index.emplace(name, 0);
-  std::vector<std::string> contexts;
-  std::vector<int> context_unit;
-  for (auto& [name, index] : context_index) {
-    index = static_cast<int>(contexts.size());
-    contexts.push_back(name);
-  }
-  context_unit.assign(contexts.size(), 0);
-  std::vector<std::vector<ModelRef>> full_refs(data.utterances.size());
-  for (std::size_t u = 0; u < data.utterances.size(); ++u)
-    for (std::size_t l = 0; l < data.contexts[u].size(); ++l) {
-      const int c = context_index[data.contexts[u][l]];
-      context_unit[c] = refs[u][l].duration;
-      full_refs[u].push_back(uniform_ref(streams, options.states, c));
-    }
+  const std::vector<std::string> contexts = context_names(data);
   voice.contexts = static_cast<int>(contexts.size());
-  ModelSet full = ModelSet::empty(data.layout, options.states);
-  for (int c : context_unit) {
-    for (std::size_t s = 0; s < streams; ++s)
-      for (int k = 0; k < options.states; ++k) full.pdfs[s][k].push_back(mono.pdfs[s][k][c]);
-    full.durations.push_back(mono.durations[c]);
-  }
   say(options, "full contexts: " + std::to_string(contexts.size()) + " distinct");
-  const ModelSetStatistics full_stats =
-      accumulate_statistics(full, data.utterances, full_refs, options.estep);
+  const std::vector<std::vector<ModelRef>> context_refs = refs_by_label(
+      data, [&](std::size_t u, std::size_t l) { return rank_of(contexts, data.contexts[u][l]); },
+      data.layout.streams.size(), options.states);
+  const ModelSet full = clone_units(mono, data, unit_refs, context_refs, contexts.size());
+  const ModelSetStatistics stats =
+      accumulate_statistics(full, data.utterances, context_refs, options.estep);
 
-  // Step 4: trees.
-  std::vector<std::vector<bool>> yes(questions.size(), std::vector<bool>(contexts.size()));
-  for (std::size_t q = 0; q < questions.size(); ++q)
-    for (std::size_t c = 0; c < contexts.size(); ++c)
-      yes[q][c] = hts_question_match(questions[q], contexts[c]);
+  // Step 4: trees, and the tied model set of their leaves.
+  const std::vector<std::vector<bool>> yes = question_answers(questions, contexts);
   ModelSet tied = ModelSet::empty(data.layout, options.states);
-  voice.trees.assign(streams, std::vector<ContextTree>(options.states));
-  for (std::size_t s = 0; s < streams; ++s) {
-    const bool msd = data.layout.streams[s].msd;
-    const ClusteringOptions clustering{
-        options.mdl_factor, options.min_leaf_occupancy,
-        std::vector<double>(floors.streams[s].data(),
-                            floors.streams[s].data() + floors.streams[s].size()),
-        options.estep.threads};
-    for (int k = 0; k < options.states; ++k) {
-      std::vector<ClusterItem> items;
-      for (std::size_t c = 0; c < contexts.size(); ++c)
-        items.push_back(cluster_item(full_stats.pdfs[s][k][c], msd));
-      ContextTree& tree = voice.trees[s][k] = grow_context_tree(items, yes, clustering);
-      for (int leaf : tree.leaves())
-        tied.pdfs[s][k].push_back(leaf_pdf(tree.nodes[leaf], msd, floors.space_weight));
-      say(options, "  tree " + data.layout.streams[s].name + " state " + std::to_string(k + 2) +
-                       ": " + std::to_string(tree.leaves().size()) + " leaves");
-    }
-  }
-  {
-    std::vector<ClusterItem> items;
-    for (std::size_t c = 0; c < contexts.size(); ++c)
-      items.push_back(duration_item(full_stats.durations[c]));
-    const ClusteringOptions clustering{options.mdl_factor, options.min_duration_leaf_occupancy,
-                                       std::vector<double>(options.states, floors.duration),
-                                       options.estep.threads};
-    voice.duration_tree = grow_context_tree(items, yes, clustering);
-    for (int leaf : voice.duration_tree.leaves()) {
-      const ClusterNode& node = voice.duration_tree.nodes[leaf];
-      tied.durations.push_back(
-          {Eigen::Map<const Eigen::VectorXd>(node.mean.data(), options.states),
-           Eigen::Map<const Eigen::VectorXd>(node.variance.data(), options.states)});
-    }
-    say(options, "  tree duration: " + std::to_string(tied.durations.size()) + " leaves");
-  }
+  grow_state_trees(stats, yes, floors, options, voice, tied);
+  grow_duration_tree(stats, yes, floors, options, voice, tied);
 
   // Step 5: the tied models, re-estimated.
-  std::vector<std::vector<std::vector<int>>> ranks(streams);
-  for (std::size_t s = 0; s < streams; ++s)
-    for (const ContextTree& tree : voice.trees[s]) ranks[s].push_back(leaf_ranks(tree));
-  const std::vector<int> duration_ranks = leaf_ranks(voice.duration_tree);
-  std::vector<ModelRef> context_refs(contexts.size());
-  for (std::size_t c = 0; c < contexts.size(); ++c) {
-    std::vector<bool> answers(questions.size());
-    for (std::size_t q = 0; q < questions.size(); ++q) answers[q] = yes[q][c];
-    ModelRef& ref = context_refs[c];
-    ref.pdf.assign(streams, std::vector<int>(options.states));
-    for (std::size_t s = 0; s < streams; ++s)
-      for (int k = 0; k < options.states; ++k)
-        ref.pdf[s][k] = ranks[s][k][find_leaf(voice.trees[s][k], answers)];
-    ref.duration = duration_ranks[find_leaf(voice.duration_tree, answers)];
-  }
-  std::vector<std::vector<ModelRef>> tied_refs(data.utterances.size());
-  for (std::size_t u = 0; u < data.utterances.size(); ++u)
-    for (const std::string& name : data.contexts[u])
-      tied_refs[u].push_back(context_refs[context_index[name]]);
+  const std::vector<ModelRef> leaves = context_leaves(voice, yes, contexts.size());
+  const std::vector<std::vector<ModelRef>> tied_refs = refs_by_label(
+      data, [&](std::size_t u, std::size_t l) { return rank_of(contexts, data.contexts[u][l]); },
+      leaves);
   voice.stages.push_back({"clustered", {}, {}});
-  const ModelSetStatistics last = run_em(tied, data, tied_refs, options.clustered_iterations,
-                                         floors, options, voice.stages.back());
-  voice.failed = last.failed;
+  voice.failed = run_em(tied, data, tied_refs, options.clustered_iterations, floors, options,
+                        voice.stages.back())
+                     .failed;
   voice.models = std::move(tied);
 
   // Step 6.

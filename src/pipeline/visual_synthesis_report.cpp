@@ -9,8 +9,9 @@ namespace {
 
 std::string row(const char* name, const MotionError& e) {
   char buffer[256];
-  std::snprintf(buffer, sizeof buffer, "    %-22s %8.4f %10.4f %10.3f %12.4f\n", name,
+  std::snprintf(buffer, sizeof buffer, "    %-20s %8.4f %8.3f %8.3f %9.3f %9.3f %8.4f\n", name,
                 e.marker_rmse_cm, e.head_translation_rmse_cm, e.head_rotation_rmse_deg,
+                e.head_movement_translation_rmse_cm, e.head_movement_rotation_rmse_deg,
                 e.largest_marker_jump_cm);
   return buffer;
 }
@@ -18,8 +19,10 @@ std::string row(const char* name, const MotionError& e) {
 std::string csv_values(const ScoreTotals& t) {
   const MotionError e = t.finish();
   char buffer[256];
-  std::snprintf(buffer, sizeof buffer, ",%.6f,%.6f,%.6f,%.6f", e.marker_rmse_cm,
-                e.head_translation_rmse_cm, e.head_rotation_rmse_deg, e.largest_marker_jump_cm);
+  std::snprintf(buffer, sizeof buffer, ",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f", e.marker_rmse_cm,
+                e.head_translation_rmse_cm, e.head_rotation_rmse_deg,
+                e.head_movement_translation_rmse_cm, e.head_movement_rotation_rmse_deg,
+                e.largest_marker_jump_cm);
   return buffer;
 }
 
@@ -35,18 +38,18 @@ std::string format_visual_synthesis_report(const VisualSynthesisResult& r) {
   for (const SetScores& s : r.scores) {
     std::snprintf(buffer, sizeof buffer,
                   "  against the originals, %s (%zu utterances, %zu frames):\n"
-                  "    %-22s %8s %10s %10s %12s\n",
+                  "    %-20s %8s %8s %8s %9s %9s %8s\n",
                   s.set.c_str(), s.utterances, s.synthesized.frames, "", "markers", "head", "head",
-                  "largest jump");
+                  "movement", "movement", "largest");
     out += buffer;
-    std::snprintf(buffer, sizeof buffer, "    %-22s %8s %10s %10s %12s\n", "", "RMSE cm",
-                  "trans. cm", "rot. deg", "cm");
+    std::snprintf(buffer, sizeof buffer, "    %-20s %8s %8s %8s %9s %9s %8s\n", "", "RMSE cm", "cm",
+                  "deg", "cm", "deg", "jump cm");
     out += buffer;
     out += row("synthesized (HSMM)", s.synthesized.finish());
     out += row("neutral face", s.neutral.finish());
     out += row("class mean", s.class_mean.finish());
-    std::snprintf(buffer, sizeof buffer, "    %-22s %8s %10s %10s %12.4f\n", "original", "", "", "",
-                  s.original_jump_cm);
+    std::snprintf(buffer, sizeof buffer, "    %-20s %8s %8s %8s %9s %9s %8.4f\n", "original", "",
+                  "", "", "", "", s.original_jump_cm);
     out += buffer;
   }
   std::snprintf(buffer, sizeof buffer,

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "core/error.hpp"
+#include "face/head_pose_features.hpp"
 #include "face/marker_set.hpp"
 #include "pipeline/visual_motion_synthesis.hpp"
 #include "pipeline/visual_segments.hpp"
@@ -59,12 +60,28 @@ FaceMotion still_motion(const VisualModel& model, std::size_t frames, const Head
   return motion;
 }
 
+// The mean translation and the chordal mean orientation of a motion's head.
+struct MeanPose {
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rotation;
+};
+
+MeanPose mean_pose(const FaceMotion& motion) {
+  MeanPose mean;
+  for (const HeadPose& pose : motion.head) mean.translation += pose.translation;
+  mean.translation /= static_cast<double>(motion.frames());
+  mean.rotation = mean_rotation(motion.head);
+  return mean;
+}
+
 }  // namespace
 
 void ScoreTotals::add(const ScoreTotals& other) {
   marker_squares += other.marker_squares;
   translation_squares += other.translation_squares;
   rotation_squares += other.rotation_squares;
+  movement_translation_squares += other.movement_translation_squares;
+  movement_rotation_squares += other.movement_rotation_squares;
   frames += other.frames;
   largest_marker_jump_cm = std::max(largest_marker_jump_cm, other.largest_marker_jump_cm);
 }
@@ -77,6 +94,8 @@ MotionError ScoreTotals::finish() const {
   e.head_translation_rmse_cm = std::sqrt(translation_squares / (3 * n));
   e.head_rotation_rmse_deg = std::sqrt(rotation_squares / n);
   e.largest_marker_jump_cm = largest_marker_jump_cm;
+  e.head_movement_translation_rmse_cm = std::sqrt(movement_translation_squares / (3 * n));
+  e.head_movement_rotation_rmse_deg = std::sqrt(movement_rotation_squares / n);
   return e;
 }
 
@@ -115,6 +134,7 @@ ScoreTotals motion_error_sums(const FaceMotion& synthesized, const FaceMotion& o
   }
   ScoreTotals sums;
   sums.frames = original.frames();
+  const MeanPose synthesized_mean = mean_pose(synthesized), original_mean = mean_pose(original);
   sums.marker_squares = (synthesized.markers - original.markers).squaredNorm();
   for (std::size_t t = 0; t < sums.frames; ++t) {
     const HeadPose& s = synthesized.head[t];
@@ -122,6 +142,12 @@ ScoreTotals motion_error_sums(const FaceMotion& synthesized, const FaceMotion& o
     sums.translation_squares += (s.translation - o.translation).squaredNorm();
     const double angle = rotation_angle_deg(s.rotation(), o.rotation());
     sums.rotation_squares += angle * angle;
+    sums.movement_translation_squares += ((s.translation - synthesized_mean.translation) -
+                                          (o.translation - original_mean.translation))
+                                             .squaredNorm();
+    const double movement = rotation_angle_deg(synthesized_mean.rotation.transpose() * s.rotation(),
+                                               original_mean.rotation.transpose() * o.rotation());
+    sums.movement_rotation_squares += movement * movement;
   }
   sums.largest_marker_jump_cm = largest_marker_jump(synthesized);
   return sums;

@@ -18,6 +18,12 @@ struct MotionError {
   double head_translation_rmse_cm = 0;  // over frames and the 3 translation values
   double head_rotation_rmse_deg = 0;    // RMS over frames of the geodesic angle between poses
   double largest_marker_jump_cm = 0;    // of the scored motion: largest_marker_jump
+  // The head's movement within the utterance: the same two RMSEs once each motion's own mean
+  // pose (mean translation, chordal mean orientation) is taken out of it. A subject's posture
+  // differs from one recording to the next, and no transcription can tell it; this is what
+  // remains for a model to get right.
+  double head_movement_translation_rmse_cm = 0;
+  double head_movement_rotation_rmse_deg = 0;
 };
 
 // Squared errors summed with their frame count, so that a corpus-level score is the RMSE over
@@ -27,6 +33,7 @@ struct ScoreTotals {
   double marker_squares = 0;       // cm^2, summed over frames x 99 coordinates
   double translation_squares = 0;  // cm^2, summed over frames x 3 values
   double rotation_squares = 0;     // deg^2, summed over frames
+  double movement_translation_squares = 0, movement_rotation_squares = 0;  // posture removed
   std::size_t frames = 0;
   double largest_marker_jump_cm = 0;  // the largest of any utterance added
 

@@ -42,9 +42,9 @@ inline HtsEngineOutputs run_hts_engine_into(const TempDir& dir, const std::strin
                                             const fs::path& label_file,
                                             const std::string& options = "") {
   HtsEngineOutputs out{{}, dir / "out.lab", dir / "out.mcp", dir / "out.lf0"};
-  out.run = run(std::string(kHtsEngine) + " " + options + " -m " + voice + " -od " +
-                out.phones.string() + " -om " + out.spectrum.string() + " -of " +
-                out.lf0.string() + " " + label_file.string());
+  out.run =
+      run(std::string(kHtsEngine) + " " + options + " -m " + voice + " -od " + out.phones.string() +
+          " -om " + out.spectrum.string() + " -of " + out.lf0.string() + " " + label_file.string());
   return out;
 }
 
@@ -85,8 +85,9 @@ inline int expect_parameters_match(const GeneratedParameters& g, const std::vect
   EXPECT_EQ(voicing_mismatches, 0);
   EXPECT_LT(worst_spectrum, 1e-4);
   EXPECT_LT(worst_lf0, 1e-4);
-  std::cout << "  " << spectrum.rows() << " frames, " << voiced << " voiced; largest differences: "
-            << spectrum_name << " " << worst_spectrum << ", lf0 " << worst_lf0 << "\n";
+  std::cout << "  " << spectrum.rows() << " frames, " << voiced
+            << " voiced; largest differences: " << spectrum_name << " " << worst_spectrum
+            << ", lf0 " << worst_lf0 << "\n";
   return voiced;
 }
 

@@ -110,7 +110,7 @@ TEST_F(TrainSynthCli, SynthesizesBvhForEveryUtteranceAndScoresIt) {
   EXPECT_EQ(scene->mAnimations[0]->mNumChannels, 34u);  // the head and 33 markers
 
   // Per held-out utterance the synthesis is far closer to the original face than the neutral
-  // face is (scores.csv columns: synth marker RMSE 4th, neutral marker RMSE 8th).
+  // face is (scores.csv columns: synth marker RMSE 4th, neutral marker RMSE 10th).
   const std::string csv = read_file(out / "scores.csv");
   int held_out = 0;
   std::size_t pos = csv.find('\n') + 1;
@@ -123,10 +123,10 @@ TEST_F(TrainSynthCli, SynthesizesBvhForEveryUtteranceAndScoresIt) {
       if (b == std::string::npos) b = line.size();
       cells.push_back(line.substr(a, b - a));
     }
-    ASSERT_EQ(cells.size(), 16u) << line;
+    ASSERT_EQ(cells.size(), 22u) << line;
     if (cells[1] != "held-out") continue;
     ++held_out;
-    EXPECT_LT(std::stod(cells[3]), 0.6 * std::stod(cells[7])) << line;
+    EXPECT_LT(std::stod(cells[3]), 0.6 * std::stod(cells[9])) << line;
   }
   EXPECT_GT(held_out, 0);
 }

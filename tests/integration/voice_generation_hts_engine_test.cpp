@@ -104,8 +104,8 @@ Oracle run_hts_engine(const TempDir& dir, const std::string& voice,
   const auto out = testing_support::run_hts_engine_into(
       dir, voice, dir / "in.lab", options + " -ot " + (dir / "trace.txt").string());
   EXPECT_EQ(out.run.exit_code, 0) << out.run.err;
-  return {traced_durations(dir / "trace.txt"), read_labels(out.phones),
-          read_float32(out.spectrum), read_float32(out.lf0)};
+  return {traced_durations(dir / "trace.txt"), read_labels(out.phones), read_float32(out.spectrum),
+          read_float32(out.lf0)};
 }
 
 // Durations identical (per state, and per phone in -od), every spectrum value and every voiced

@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <iostream>
 #include <numbers>
 #include <optional>
@@ -22,15 +21,15 @@
 #include "synth/hsmm_training.hpp"
 #include "synth/voice_export.hpp"
 #include "synth/voice_generation.hpp"
+#include "tests/integration/hts_engine_oracle.hpp"
 #include "tests/integration/test_support.hpp"
 
 namespace lasyn {
 namespace {
 
-using testing_support::run;
+using testing_support::kHtsEngine;
+using testing_support::read_float32;
 using testing_support::TempDir;
-
-const char* kHtsEngine = "/usr/bin/hts_engine";
 
 // 5 ms frames at 16 kHz: label times in 100 ns units are whole frames of 50000.
 constexpr int kSamplingFrequency = 16000;
@@ -220,13 +219,6 @@ Transcription unseen_sequence() {
           {14, 22, 18, 12, 7, 25, 6, 9, 30, 11, 8, 20}};
 }
 
-std::vector<float> floats(const std::filesystem::path& path) {
-  const std::string bytes = read_file(path);
-  std::vector<float> values(bytes.size() / 4);
-  std::memcpy(values.data(), bytes.data(), values.size() * 4);
-  return values;
-}
-
 struct Oracle {
   std::vector<Label> durations;  // -od
   std::vector<float> mcp, lf0;
@@ -237,13 +229,11 @@ Oracle run_hts_engine(const TempDir& dir, const std::filesystem::path& voice,
                       const std::vector<Label>& labels) {
   write_labels(dir / "in.lab", labels);
   // No -s or -p: hts_engine must take 16 kHz and 5 ms frames from the voice's [GLOBAL].
-  const auto r = run(std::string(kHtsEngine) + " -vp -m " + voice.string() + " -om " +
-                     (dir / "mcp.out").string() + " -of " + (dir / "lf0.out").string() + " -od " +
-                     (dir / "dur.lab").string() + " -ow " + (dir / "out.wav").string() + " " +
-                     (dir / "in.lab").string());
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  if (r.exit_code != 0) return {};
-  return {read_labels(dir / "dur.lab"), floats(dir / "mcp.out"), floats(dir / "lf0.out"),
+  const auto out = testing_support::run_hts_engine_into(dir, voice.string(), dir / "in.lab",
+                                                        "-vp -ow " + (dir / "out.wav").string());
+  EXPECT_EQ(out.run.exit_code, 0) << out.run.err;
+  if (out.run.exit_code != 0) return {};
+  return {read_labels(out.phones), read_float32(out.spectrum), read_float32(out.lf0),
           static_cast<std::size_t>(std::filesystem::file_size(dir / "out.wav"))};
 }
 
@@ -254,7 +244,6 @@ int expect_matches(const Oracle& o, const GeneratedParameters& g, const std::vec
   const Eigen::MatrixXd& lf0 = g.streams.at(1);
   const std::int64_t frames = in.back().end / kFrameUnits;
   EXPECT_EQ(mcp.rows(), frames);
-  EXPECT_EQ(mcp.cols(), kSpectrumSize);
   EXPECT_EQ(lf0.rows(), frames);
   EXPECT_EQ(o.mcp.size(), static_cast<std::size_t>(frames * kSpectrumSize));
   EXPECT_EQ(o.lf0.size(), static_cast<std::size_t>(frames));
@@ -262,33 +251,7 @@ int expect_matches(const Oracle& o, const GeneratedParameters& g, const std::vec
   EXPECT_EQ(o.durations.size(), in.size());
   for (std::size_t i = 0; i < o.durations.size() && i < in.size(); ++i)
     EXPECT_EQ(o.durations[i].end, in[i].end) << i;
-  if (o.mcp.size() != static_cast<std::size_t>(mcp.size()) ||
-      o.lf0.size() != static_cast<std::size_t>(lf0.rows()))
-    return 0;
-  double worst_mcp = 0, worst_lf0 = 0;
-  int voiced = 0, voicing_mismatches = 0;
-  for (Eigen::Index t = 0; t < mcp.rows(); ++t) {
-    for (Eigen::Index d = 0; d < kSpectrumSize; ++d)
-      worst_mcp = std::max(worst_mcp, std::abs(mcp(t, d) - o.mcp[t * kSpectrumSize + d]));
-    const bool hts_voiced = o.lf0[t] > -1e9f;
-    if (hts_voiced != g.voiced[1][t]) {
-      ++voicing_mismatches;
-      continue;
-    }
-    if (!hts_voiced) {
-      EXPECT_EQ(o.lf0[t], static_cast<float>(kHtsUnvoiced)) << t;
-      EXPECT_EQ(lf0(t, 0), kHtsUnvoiced) << t;
-      continue;
-    }
-    ++voiced;
-    worst_lf0 = std::max(worst_lf0, std::abs(lf0(t, 0) - o.lf0[t]));
-  }
-  EXPECT_EQ(voicing_mismatches, 0);
-  EXPECT_LT(worst_mcp, 1e-4);
-  EXPECT_LT(worst_lf0, 1e-4);
-  std::cout << "  " << mcp.rows() << " frames, " << voiced << " voiced; largest differences: mcp "
-            << worst_mcp << ", lf0 " << worst_lf0 << "\n";
-  return voiced;
+  return testing_support::expect_parameters_match(g, o.mcp, o.lf0, kSpectrumSize, "mcp");
 }
 
 std::vector<Label> test_labels(const Transcription& t, const std::string& name) {

@@ -98,6 +98,32 @@ TEST(VisualSynthesisScore, HeadRotationRmseIsTheGeodesicAngle) {
               std::sqrt((9.0 + 16 + 144) / 3), 1e-9);
 }
 
+TEST(VisualSynthesisScore, HeadMovementLeavesThePostureOut) {
+  // Another posture (the whole head moved and turned in the world) changes the pose RMSEs but
+  // not the movement.
+  FaceMotion original = motion_of({0, 2, 4});
+  original.head[1].rotation_deg << 2, 7, -3;
+  FaceMotion synthesized = original;
+  const Eigen::Matrix3d posture =
+      Eigen::AngleAxisd(3 / kDegrees, Eigen::Vector3d(1, 2, -2).normalized()).toRotationMatrix();
+  for (HeadPose& pose : synthesized.head) {
+    pose.translation += Eigen::Vector3d(1, -2, 0.5);
+    pose.rotation_deg = zxy_euler_degrees(posture * pose.rotation());
+  }
+  const MotionError moved = score_motion(synthesized, original);
+  EXPECT_NEAR(moved.head_rotation_rmse_deg, 3, 1e-9);
+  EXPECT_GT(moved.head_translation_rmse_cm, 1);
+  EXPECT_NEAR(moved.head_movement_rotation_rmse_deg, 0, 1e-9);
+  EXPECT_NEAR(moved.head_movement_translation_rmse_cm, 0, 1e-12);
+  // A still head against one pitching 0, 2, 4 degrees and moving 0, 2, 4 cm: movements of
+  // -2, 0, 2 about the means are all missed.
+  const FaceMotion nodding = motion_of({0, 2, 4});
+  const FaceMotion still = motion_of({7, 7, 7});
+  const MotionError e = score_motion(still, nodding);
+  EXPECT_NEAR(e.head_movement_rotation_rmse_deg, std::sqrt(8.0 / 3), 1e-9);
+  EXPECT_NEAR(e.head_movement_translation_rmse_cm, std::sqrt(8.0 / 9), 1e-12);
+}
+
 TEST(VisualSynthesisScore, RotationAngleIsPreciseForTinyAnglesAndHalfTurns) {
   const Eigen::Matrix3d a = Eigen::AngleAxisd(0.7, Eigen::Vector3d(0, 0.6, 0.8)).toRotationMatrix();
   for (const double degrees : {1e-6, 0.01, 90.0, 179.9}) {

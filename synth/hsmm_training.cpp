@@ -63,18 +63,19 @@ ModelSet initialise_units(const TrainingData& data, const std::vector<std::strin
       segments[data.units[u][l]].push_back(
           {&utt.frames, utt.label_starts[l], label_end(utt, l) - utt.label_starts[l]});
   }
+  // Units one after the other, each aligning its segments on all threads: a corpus has few
+  // units of very different sizes.
+  SegmentalKMeansOptions initialisation = options.initialisation;
+  initialisation.threads = options.estep.threads;
   std::vector<UnitInitialisation> init(units.size());
-  parallel_for(
-      units.size(),
-      [&](std::size_t i) {
-        try {
-          init[i] = initialise_unit(data.layout, options.states, segments[units[i]], floors,
-                                    options.initialisation);
-        } catch (const Error& e) {
-          throw Error("unit " + units[i] + ": " + e.what());
-        }
-      },
-      options.estep.threads);
+  for (std::size_t i = 0; i < units.size(); ++i) {
+    try {
+      init[i] =
+          initialise_unit(data.layout, options.states, segments[units[i]], floors, initialisation);
+    } catch (const Error& e) {
+      throw Error("unit " + units[i] + ": " + e.what());
+    }
+  }
   ModelSet set = ModelSet::empty(data.layout, options.states);
   for (std::size_t i = 0; i < units.size(); ++i) {
     for (std::size_t s = 0; s < set.pdfs.size(); ++s)

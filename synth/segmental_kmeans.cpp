@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "synth/hsmm_viterbi.hpp"
 
 namespace lasyn {
@@ -94,8 +95,12 @@ UnitInitialisation initialise_unit(const ObservationLayout& layout, int states,
   double previous = -std::numeric_limits<double>::infinity();
   for (int iteration = 0; iteration < options.max_iterations; ++iteration) {
     set = estimate(layout, states, usable, alignments, floors);
+    std::vector<double> scores(usable.size());
+    parallel_for(
+        usable.size(), [&](std::size_t i) { scores[i] = align(set, usable[i], alignments[i]); },
+        options.threads);
     double total = 0;
-    for (std::size_t i = 0; i < usable.size(); ++i) total += align(set, usable[i], alignments[i]);
+    for (double score : scores) total += score;
     const double per_frame = total / result.frames;
     result.log_likelihood.push_back(per_frame);
     if (per_frame - previous < options.tolerance) break;

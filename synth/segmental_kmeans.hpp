@@ -24,6 +24,7 @@ struct SegmentRef {
 struct SegmentalKMeansOptions {
   int max_iterations = 10;
   double tolerance = 1e-4;  // stop when the log-likelihood per frame gains less
+  unsigned threads = 0;     // segments are aligned in parallel; results do not depend on it
 };
 
 struct UnitInitialisation {

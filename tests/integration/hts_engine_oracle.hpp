@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/files.hpp"
+#include "formats/htsvoice.hpp"
 #include "synth/voice_generation.hpp"
 #include "tests/integration/test_support.hpp"
 
@@ -28,6 +29,16 @@ inline std::vector<float> read_float32(const fs::path& path) {
   std::vector<float> values(bytes.size() / 4);
   std::memcpy(values.data(), bytes.data(), values.size() * 4);
   return values;
+}
+
+// hts_engine has no switch for GV, so runs without it use a copy of the voice with USE_GV off.
+inline HtsVoice without_gv(const HtsVoice& voice) {
+  HtsVoice copy = voice;
+  for (HtsStream& s : copy.streams) {
+    s.use_gv = false;
+    s.gv = {};
+  }
+  return copy;
 }
 
 // One hts_engine run: its exit status and where it wrote its -od phone labels, -om spectrum and

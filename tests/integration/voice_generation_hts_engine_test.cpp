@@ -162,12 +162,7 @@ TEST(VoiceGenerationHtsEngine, AlignedWithGvWeightsAndThreshold) {
 TEST(VoiceGenerationHtsEngine, AlignedWithoutGv) {
   if (!oracle_present()) GTEST_SKIP() << "no hts_engine or slt voice";
   TempDir dir("voice_generation_nogv_voice");
-  HtsVoice copy = slt();
-  for (HtsStream& s : copy.streams) {
-    s.use_gv = false;
-    s.gv = {};
-  }
-  write_htsvoice(dir / "nogv.htsvoice", copy);
+  write_htsvoice(dir / "nogv.htsvoice", testing_support::without_gv(slt()));
   GenerationOptions o;
   o.use_gv = false;
   compare("aligned_no_gv", timed(hello_world()), "-vp", o, (dir / "nogv.htsvoice").string());

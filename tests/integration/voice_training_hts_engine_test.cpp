@@ -334,11 +334,7 @@ TEST(VoiceTrainingHtsEngine, HtsEngineMatchesWithGv) {
 TEST(VoiceTrainingHtsEngine, HtsEngineMatchesWithoutGv) {
   if (!oracle_present()) GTEST_SKIP() << "no " << kHtsEngine;
   TempDir dir("voice_training_nogv_voice");
-  HtsVoice copy = trained().voice;
-  for (HtsStream& s : copy.streams) {
-    s.use_gv = false;
-    s.gv = {};
-  }
+  const HtsVoice copy = testing_support::without_gv(trained().voice);
   write_htsvoice(dir / "nogv.htsvoice", copy);
   GenerationOptions options;
   options.use_gv = false;

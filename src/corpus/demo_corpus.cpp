@@ -53,18 +53,6 @@ std::string f0_truth(const LaughPlan& plan) {
   return text;
 }
 
-// Values as a motion-capture export stores them: to 1e-4 cm (1 micrometre) and 1e-4 degree,
-// far below the markers' noise; full double precision would triple the size of the BVH files.
-FaceMotion as_exported(FaceMotion motion) {
-  const auto quantize = [](double x) { return std::round(x * 1e4) / 1e4; };
-  motion.markers = motion.markers.unaryExpr(quantize);
-  for (HeadPose& pose : motion.head) {
-    pose.translation = pose.translation.unaryExpr(quantize);
-    pose.rotation_deg = pose.rotation_deg.unaryExpr(quantize);
-  }
-  return motion;
-}
-
 // Everything about one utterance that is written to disk.
 void write_utterance(const fs::path& dir, const std::string& name, const LaughPlan& plan,
                      double audio_rate, Rng voice_rng, Rng face_rng) {
@@ -72,7 +60,8 @@ void write_utterance(const fs::path& dir, const std::string& name, const LaughPl
   audio.sample_rate = audio_rate;
   audio.samples = synthesize_laugh_voice(plan, audio_rate, voice_rng);
   write_wav16(dir / "wav" / (name + ".wav"), audio);
-  write_face_motion(dir / "bvh" / (name + ".bvh"), as_exported(synthesize_laugh_face(plan, face_rng)));
+  write_face_motion(dir / "bvh" / (name + ".bvh"),
+                    as_exported(synthesize_laugh_face(plan, face_rng)));
   write_labels(dir / "lab" / (name + ".lab"), labels_of(plan.phones, [](const PlannedPhone& p) {
                  return std::string(phone_name(p.phone));
                }));

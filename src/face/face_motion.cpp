@@ -1,5 +1,6 @@
 #include "face/face_motion.hpp"
 
+#include <cmath>
 #include <numbers>
 
 namespace lasyn {
@@ -10,6 +11,16 @@ Eigen::Matrix3d HeadPose::rotation() const {
           Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()) *
           Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()))
       .toRotationMatrix();
+}
+
+FaceMotion as_exported(FaceMotion motion) {
+  const auto quantize = [](double x) { return std::round(x * 1e4) / 1e4; };
+  motion.markers = motion.markers.unaryExpr(quantize);
+  for (HeadPose& pose : motion.head) {
+    pose.translation = pose.translation.unaryExpr(quantize);
+    pose.rotation_deg = pose.rotation_deg.unaryExpr(quantize);
+  }
+  return motion;
 }
 
 }  // namespace lasyn

@@ -30,4 +30,9 @@ struct FaceMotion {
   double duration() const { return static_cast<double>(frames()) / frame_rate; }
 };
 
+// The motion as a motion-capture export stores it: every value rounded to 1e-4 (cm, degrees),
+// a micrometre, far below any marker's noise, where full double precision would triple the size
+// of a BVH file.
+FaceMotion as_exported(FaceMotion motion);
+
 }  // namespace lasyn

@@ -25,7 +25,15 @@ std::optional<BvhChannel> parse_channel(std::string_view name) {
 bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 bool is_brace(char c) { return c == '{' || c == '}'; }
 
-std::string in_quotes(std::string_view token) { return "'" + std::string(token) + "'"; }
+// Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on "'" + std::string.
+std::string in_quotes(std::string_view token) {
+  std::string out;
+  out.reserve(token.size() + 2);
+  out += '\'';
+  out += token;
+  out += '\'';
+  return out;
+}
 
 std::string describe(std::string_view token) {
   return token.empty() ? std::string("the end of the file") : in_quotes(token);

@@ -157,7 +157,8 @@ VisualSynthesisResult synthesize_visual(const fs::path& work, const fs::path& ou
         const auto it = split.find(s.name);
         s.set = it == split.end() ? "untrainable" : it->second;
         const Stopwatch generation;
-        const FaceMotion motion = generate_motion(voice, model, data, u, options.use_gv);
+        const FaceMotion motion =
+            as_exported(generate_motion(voice, model, data, u, options.use_gv));
         seconds[i] = generation.seconds();
         s.frames = motion.frames();
         write_face_motion(out / (s.name + ".bvh"), motion);

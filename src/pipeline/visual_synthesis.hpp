@@ -4,7 +4,8 @@
 // /lab) becomes full-context labels whose times force the durations, the trained voice
 // (WORK/visual/voice/voice.htsvoice) generates PCA scores and head pose at 100 Hz the way
 // hts_engine does (synth/voice_generation.hpp), and they become 99 marker coordinates plus the
-// head pose, written as OUT/NAME.bvh in the corpus's BVH layout.
+// head pose, written as OUT/NAME.bvh in the corpus's BVH layout (values to 1e-4 cm and degree,
+// as the corpus stores them; the scores are of what is written).
 //
 // With the corpus, every synthesized motion is also scored against the original one, next to
 // two baselines (visual_synthesis_score.hpp): the neutral face throughout, and each frame its

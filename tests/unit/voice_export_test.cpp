@@ -65,9 +65,10 @@ TEST(VoiceExport, HtsTreeWalksReachTheTrainersLeaves) {
   const HtsVoice voice = export_voice(trained, {});
   ASSERT_EQ(voice.streams.size(), 2u);
   std::size_t deepest = 0;
-  for (const std::string& l : {"p", "q", "r"})
-    for (const std::string& c : {"p", "q", "r"})
-      for (const std::string& r : {"p", "q", "r"}) {
+  const std::vector<std::string> units = {"p", "q", "r"};
+  for (const std::string& l : units)
+    for (const std::string& c : units)
+      for (const std::string& r : units) {
         const std::string context = l + "-" + c + "+" + r;
         for (std::size_t s = 0; s < 2; ++s)
           for (int k = 0; k < 5; ++k) {

@@ -16,6 +16,7 @@
 #include "formats/audio_file.hpp"
 #include "formats/htk_label.hpp"
 #include "pipeline/face_corpus.hpp"
+#include "pipeline/visual_segments.hpp"
 #include "synth/f0_estimator.hpp"
 
 namespace lasyn {
@@ -44,13 +45,6 @@ std::vector<double> read_f0_track(const fs::path& path) {
     values.push_back(*value);
   }
   return values;
-}
-
-int class_index(const Label& label, const fs::path& file) {
-  if (label.name == "N") return 0;
-  if (label.name == "B") return 1;
-  if (label.name == "L") return 2;
-  throw Error(file.string(), "visual class \"" + label.name + "\" is not N, B or L");
 }
 
 class UtteranceMeter {
@@ -159,7 +153,7 @@ class UtteranceMeter {
     std::vector<int> classes(motion.frames(), -1);
     std::string previous;
     for (const Label& label : labels) {
-      const int c = class_index(label, path);
+      const int c = visual_class_index(label, path.string());
       if (label.name != previous)
         s_.class_sequence += (s_.class_sequence.empty() ? "" : " ") + label.name;
       previous = label.name;

@@ -4,11 +4,10 @@
 #include <numeric>
 
 #include "pipeline/corpus_stats.hpp"
+#include "pipeline/visual_segments.hpp"
 
 namespace lasyn {
 namespace {
-
-constexpr std::array<const char*, 3> kClassNames{"N", "B", "L"};
 
 struct Summary {
   std::size_t utterances = 0, silent = 0, fewer_than_three_classes = 0, duration_mismatches = 0,
@@ -154,7 +153,7 @@ void format_classes(std::string& out, const CorpusStats& stats, const Summary& s
   }
   out += "\n  lip gap (cm)    upper to lower lip centre, by class\n";
   for (int c = 0; c < 3; ++c)
-    out += fmt::format("    {}             {}\n", kClassNames[c], spread(s.lip_gap[c], "cm"));
+    out += fmt::format("    {}             {}\n", kVisualClassNames[c], spread(s.lip_gap[c], "cm"));
 }
 
 void format_phonetics(std::string& out, const Summary& s) {
@@ -240,9 +239,9 @@ nlohmann::json corpus_stats_json(const CorpusStats& stats) {
     nlohmann::json classes = {{"source", stats.visual_source},
                               {"fewer_than_three_classes", s.fewer_than_three_classes}};
     for (int c = 0; c < 3; ++c) {
-      classes["frame_fraction"][kClassNames[c]] =
+      classes["frame_fraction"][kVisualClassNames[c]] =
           frames > 0 ? static_cast<double>(s.class_frames[c]) / frames : 0.0;
-      classes["lip_gap_cm"][kClassNames[c]] = to_json(s.lip_gap[c]);
+      classes["lip_gap_cm"][kVisualClassNames[c]] = to_json(s.lip_gap[c]);
     }
     classes["sequences"] = s.sequences;
     j["visual_classes"] = classes;

@@ -82,21 +82,26 @@ std::vector<Label> segment_labels(const std::vector<ClassSegment>& segments, dou
   return labels;
 }
 
+int visual_class_index(const Label& label, const std::string& file) {
+  const auto name = std::find(kVisualClassNames.begin(), kVisualClassNames.end(), label.name);
+  if (name == kVisualClassNames.end()) {
+    throw Error(file, "visual class \"" + label.name + "\" is not N, B or L");
+  }
+  return static_cast<int>(name - kVisualClassNames.begin());
+}
+
 std::vector<int> frame_classes(const std::vector<Label>& labels, int frames, double frame_rate,
                                const std::string& file) {
   std::vector<int> classes(frames, -1);
   for (const Label& label : labels) {
-    const auto name = std::find(kVisualClassNames.begin(), kVisualClassNames.end(), label.name);
-    if (name == kVisualClassNames.end()) {
-      throw Error(file, "visual class \"" + label.name + "\" is not N, B or L");
-    }
+    const int visual_class = visual_class_index(label, file);
     // Frames whose centre (i + 0.5) / rate lies in [start, end).
     const auto frame_at = [&](std::int64_t t) {
       return static_cast<int>(std::clamp(std::ceil(to_seconds(t) * frame_rate - 0.5), 0.0,
                                          static_cast<double>(frames)));
     };
     std::fill(classes.begin() + frame_at(label.start), classes.begin() + frame_at(label.end),
-              static_cast<int>(name - kVisualClassNames.begin()));
+              visual_class);
   }
   return classes;
 }

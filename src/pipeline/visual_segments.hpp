@@ -31,6 +31,9 @@ std::vector<ClassSegment> class_segments(const std::vector<int>& classes,
 // One label per segment, frame i spanning [i, i + 1) / frame_rate seconds.
 std::vector<Label> segment_labels(const std::vector<ClassSegment>& segments, double frame_rate);
 
+// kVisualClassNames index of a label's class; throws Error(file, ...) unless it is N, B or L.
+int visual_class_index(const Label& label, const std::string& file);
+
 // The class of every frame under labels named N, B or L (the class at the frame's centre;
 // frames outside every label get -1). Throws Error(file, ...) for other names.
 std::vector<int> frame_classes(const std::vector<Label>& labels, int frames, double frame_rate,

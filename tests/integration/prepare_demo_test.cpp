@@ -5,9 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-#include <nlohmann/json.hpp>
 
 #include "face/face_bvh.hpp"
 #include "face/head_pose_features.hpp"
@@ -148,7 +148,9 @@ print(json.dumps({'eigenvalues': values.tolist(),
   ASSERT_EQ(ours.size(), 15u);
   for (int k = 0; k < 15; ++k) {
     EXPECT_NEAR(ours[k], rmse[k], 1e-6 * rmse[k]) << k + 1;
-    if (k > 0) EXPECT_LT(ours[k], ours[k - 1]) << k + 1;
+    if (k > 0) {
+      EXPECT_LT(ours[k], ours[k - 1]) << k + 1;
+    }
   }
   // The paper keeps 4 components, which there explain more than 97% of the variance.
   EXPECT_EQ(model.components(), 4);

@@ -112,6 +112,27 @@ void write_voice_dir(const fs::path& dir, const VoiceData& data,
   write_file(dir / "summary.json", voice_training_json(r).dump(2) + "\n");
 }
 
+// The training utterances' observations, units and full contexts.
+TrainingData load_training_data(const VoiceData& data, const std::vector<std::vector<Label>>& full,
+                                const std::vector<std::size_t>& index, unsigned threads) {
+  TrainingData training;
+  training.layout = data.layout;
+  training.utterances.resize(index.size());
+  parallel_for(
+      index.size(),
+      [&](std::size_t i) { training.utterances[i] = load_training_utterance(data, index[i]); },
+      threads);
+  for (std::size_t u : index) {
+    training.units.emplace_back();
+    training.contexts.emplace_back();
+    for (std::size_t l = 0; l < full[u].size(); ++l) {
+      training.units.back().push_back(data.mono[u][l].name);
+      training.contexts.back().push_back(full[u][l].name);
+    }
+  }
+  return training;
+}
+
 }  // namespace
 
 VoiceTrainingResult train_modality(const fs::path& work, const VoiceTrainingOptions& options) {
@@ -134,24 +155,9 @@ VoiceTrainingResult train_modality(const fs::path& work, const VoiceTrainingOpti
   }
   if (train_index.empty()) throw Error(data.dir.string() + ": no trainable utterance to train on");
 
-  TrainingData training;
-  training.layout = data.layout;
-  training.utterances.resize(train_index.size());
-  parallel_for(
-      train_index.size(),
-      [&](std::size_t i) {
-        training.utterances[i] = load_training_utterance(data, train_index[i]);
-      },
-      options.training.estep.threads);
-  for (std::size_t u : train_index) {
-    r.training.push_back(data.names[u]);
-    training.units.emplace_back();
-    training.contexts.emplace_back();
-    for (std::size_t l = 0; l < full[u].size(); ++l) {
-      training.units.back().push_back(data.mono[u][l].name);
-      training.contexts.back().push_back(full[u][l].name);
-    }
-  }
+  const TrainingData training =
+      load_training_data(data, full, train_index, options.training.estep.threads);
+  for (std::size_t u : train_index) r.training.push_back(data.names[u]);
   for (const TrainingUtterance& utt : training.utterances) r.training_frames += utt.frames.rows();
   r.default_questions = !options.questions.has_value();
   const std::vector<HtsQuestion> questions = options.questions

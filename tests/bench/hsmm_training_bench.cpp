@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
+#include "bench_corpus.hpp"
 #include "core/files.hpp"
 #include "core/parallel.hpp"
-#include "corpus/demo_corpus.hpp"
 #include "formats/laughter_context.hpp"
 #include "formats/question_file.hpp"
 #include "pipeline/visual_prepare.hpp"
@@ -50,12 +50,7 @@ const fs::path& scratch() {
 }
 
 const fs::path& corpus() {
-  static const fs::path dir = [] {
-    if (const char* given = std::getenv("LASYN_BENCH_CORPUS")) return fs::path(given);
-    const fs::path generated = scratch() / "corpus";
-    if (!fs::exists(generated / "corpus.json")) lasyn::write_demo_corpus(generated, {});
-    return generated;
-  }();
+  static const fs::path dir = lasyn::bench_corpus(scratch());
   return dir;
 }
 

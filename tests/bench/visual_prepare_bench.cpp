@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <string>
 
-#include "corpus/demo_corpus.hpp"
+#include "bench_corpus.hpp"
 #include "pipeline/visual_prepare.hpp"
 
 namespace {
@@ -23,12 +23,7 @@ const fs::path& scratch() {
 }
 
 const fs::path& corpus() {
-  static const fs::path dir = [] {
-    if (const char* given = std::getenv("LASYN_BENCH_CORPUS")) return fs::path(given);
-    const fs::path generated = scratch() / "corpus";
-    if (!fs::exists(generated / "corpus.json")) lasyn::write_demo_corpus(generated, {});
-    return generated;
-  }();
+  static const fs::path dir = lasyn::bench_corpus(scratch());
   return dir;
 }
 
@@ -48,12 +43,7 @@ void BM_PrepareVisual(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(r.frames), benchmark::Counter::kIsRate);
 }
 
-BENCHMARK(BM_PrepareVisual)
-    ->Arg(1)
-    ->Arg(2)
-    ->Iterations(2)
-    ->Unit(benchmark::kSecond)
-    ->UseRealTime();
+BENCHMARK(BM_PrepareVisual)->Arg(1)->Arg(2)->Iterations(2)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
 

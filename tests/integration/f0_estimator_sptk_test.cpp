@@ -37,6 +37,9 @@
 namespace lasyn {
 namespace {
 
+using testing_support::read_floats;
+using testing_support::run_checked;
+
 namespace fs = std::filesystem;
 
 // SPTK's RAPT starts each analysis window on its frame's sample, so its frame i describes the
@@ -63,22 +66,6 @@ const std::vector<Utterance> kUtterances = {
     {"female_high", "-v en+f3 -p 99", "-L 200 -H 600",
      "Oh really? That is wonderful news! Ha ha, I can hardly believe it happened today."},
 };
-
-// Runs a shell command; a non-zero exit throws with the command's output.
-void run(const std::string& command) {
-  const testing_support::RunResult r = testing_support::run(command);
-  if (r.exit_code != 0) {
-    throw std::runtime_error(command + " failed (status " + std::to_string(r.exit_code) +
-                             "): " + r.out + r.err);
-  }
-}
-
-std::vector<double> read_floats(const fs::path& path) {
-  const std::string bytes = read_file(path);
-  std::vector<float> values(bytes.size() / sizeof(float));
-  std::memcpy(values.data(), bytes.data(), values.size() * sizeof(float));
-  return {values.begin(), values.end()};
-}
 
 bool gross_error(double a, double b) { return std::abs(a / b - 1) > 0.2; }
 
@@ -168,15 +155,16 @@ class F0AgainstSptk : public ::testing::Test {
 
   static Tracks analyse(const Utterance& u) {
     const std::string base = (dir_ / u.name).string();
-    run("espeak-ng " + u.voice + " -w '" + base + "_22k.wav' '" + u.text + "'");
+    run_checked("espeak-ng " + u.voice + " -w '" + base + "_22k.wav' '" + u.text + "'");
     // -D: no dither, so the file and every figure below are reproducible.
-    run("sox -D '" + base + "_22k.wav' -r 16000 -b 16 -e signed-integer -c 1 '" + base + ".wav'");
-    run("sox '" + base + ".wav' -t raw '" + base + ".raw'");
+    run_checked("sox -D '" + base + "_22k.wav' -r 16000 -b 16 -e signed-integer -c 1 '" + base +
+                ".wav'");
+    run_checked("sox '" + base + ".wav' -t raw '" + base + ".raw'");
     Tracks t;
-    run("sptk x2x +sf '" + base + ".raw' | sptk pitch -a 0 -s 16 -p 80 " + u.sptk_range +
-        " -o 1 > '" + base + ".rapt'");
-    run("sptk x2x +sf '" + base + ".raw' | sptk pitch -a 1 -t 0.2 -s 16 -p 80 " + u.sptk_range +
-        " -o 1 > '" + base + ".swipe'");
+    run_checked("sptk x2x +sf '" + base + ".raw' | sptk pitch -a 0 -s 16 -p 80 " + u.sptk_range +
+                " -o 1 > '" + base + ".rapt'");
+    run_checked("sptk x2x +sf '" + base + ".raw' | sptk pitch -a 1 -t 0.2 -s 16 -p 80 " +
+                u.sptk_range + " -o 1 > '" + base + ".swipe'");
     t.rapt = read_floats(base + ".rapt");
     t.swipe = read_floats(base + ".swipe");
     const Audio audio = read_audio(base + ".wav", 16000.0);

@@ -28,6 +28,9 @@
 namespace lasyn {
 namespace {
 
+using testing_support::read_floats;
+using testing_support::run_checked;
+
 namespace fs = std::filesystem;
 
 struct Recipe {
@@ -53,21 +56,6 @@ const std::vector<Utterance> kUtterances = {
     {"female", "-v en+f3 -p 99",
      "Oh really? That is wonderful news! Ha ha, I can hardly believe it."},
 };
-
-void run(const std::string& command) {
-  const testing_support::RunResult r = testing_support::run(command);
-  if (r.exit_code != 0) {
-    throw std::runtime_error(command + " failed (status " + std::to_string(r.exit_code) +
-                             "): " + r.out + r.err);
-  }
-}
-
-std::vector<double> read_floats(const fs::path& path) {
-  const std::string bytes = read_file(path);
-  std::vector<float> values(bytes.size() / sizeof(float));
-  std::memcpy(values.data(), bytes.data(), values.size() * sizeof(float));
-  return {values.begin(), values.end()};
-}
 
 std::vector<double> read_shorts(const fs::path& path) {
   const std::string bytes = read_file(path);
@@ -111,17 +99,17 @@ struct Comparison {
 
 Comparison compare(const Recipe& recipe, const Utterance& u, const fs::path& dir) {
   const std::string base = (dir / (u.name + "_" + recipe.name)).string();
-  run("espeak-ng " + u.voice + " -w '" + base + ".wav' '" + u.text + "'");
+  run_checked("espeak-ng " + u.voice + " -w '" + base + ".wav' '" + u.text + "'");
   // -D: no dither, so every figure below is reproducible.
-  run("sox -D '" + base + ".wav' -r " + std::to_string(recipe.rate) +
-      " -b 16 -e signed-integer -c 1 -t raw '" + base + ".raw'");
+  run_checked("sox -D '" + base + ".wav' -r " + std::to_string(recipe.rate) +
+              " -b 16 -e signed-integer -c 1 -t raw '" + base + ".raw'");
   const std::string l = std::to_string(recipe.frame_length);
   const std::string n = std::to_string(recipe.fft_length);
-  run("sptk x2x +sf '" + base + ".raw' | sptk frame -l " + l + " -p " +
-      std::to_string(recipe.frame_period) + " | sptk window -l " + l + " -L " + n + " -w " +
-      std::to_string(static_cast<int>(recipe.window)) + " -n 1 > '" + base + ".win'");
-  run("sptk mcep -a " + std::to_string(recipe.alpha) + " -m 34 -l " + n + " -e 1.0E-08 '" + base +
-      ".win' > '" + base + ".mcep'");
+  run_checked("sptk x2x +sf '" + base + ".raw' | sptk frame -l " + l + " -p " +
+              std::to_string(recipe.frame_period) + " | sptk window -l " + l + " -L " + n + " -w " +
+              std::to_string(static_cast<int>(recipe.window)) + " -n 1 > '" + base + ".win'");
+  run_checked("sptk mcep -a " + std::to_string(recipe.alpha) + " -m 34 -l " + n + " -e 1.0E-08 '" +
+              base + ".win' > '" + base + ".mcep'");
   const std::vector<double> samples = read_shorts(base + ".raw");
   const std::vector<double> windowed = read_floats(base + ".win");
   const std::vector<double> theirs = read_floats(base + ".mcep");

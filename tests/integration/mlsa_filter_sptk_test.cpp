@@ -26,25 +26,13 @@
 namespace lasyn {
 namespace {
 
+using testing_support::read_floats;
+using testing_support::run_checked;
+
 namespace fs = std::filesystem;
 
 constexpr int kFramePeriod = 80;
 constexpr int kFrames = 200;
-
-void run(const std::string& command) {
-  const testing_support::RunResult r = testing_support::run(command);
-  if (r.exit_code != 0) {
-    throw std::runtime_error(command + " failed (status " + std::to_string(r.exit_code) +
-                             "): " + r.out + r.err);
-  }
-}
-
-std::vector<double> read_floats(const fs::path& path) {
-  const std::string bytes = read_file(path);
-  std::vector<float> values(bytes.size() / sizeof(float));
-  std::memcpy(values.data(), bytes.data(), values.size() * sizeof(float));
-  return {values.begin(), values.end()};
-}
 
 // Writes the values as float and rounds them in place to what SPTK will read.
 void write_floats(const fs::path& path, std::vector<double>& values) {
@@ -110,10 +98,10 @@ class MlsaAgainstSptk : public ::testing::Test {
       pitch[t] = unvoiced ? 0.0 : 90.0 + 90.0 * t / kFrames;
     }
     write_floats(dir_ / "pitch.f", pitch);
-    run("sptk excite -p " + std::to_string(kFramePeriod) + " '" + (dir_ / "pitch.f").string() +
-        "' > '" + (dir_ / "pulse.f").string() + "'");
-    run("sptk nrand -s 7 -l " + std::to_string(kFrames * kFramePeriod) + " > '" +
-        (dir_ / "noise.f").string() + "'");
+    run_checked("sptk excite -p " + std::to_string(kFramePeriod) + " '" +
+                (dir_ / "pitch.f").string() + "' > '" + (dir_ / "pulse.f").string() + "'");
+    run_checked("sptk nrand -s 7 -l " + std::to_string(kFrames * kFramePeriod) + " > '" +
+                (dir_ / "noise.f").string() + "'");
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 
@@ -177,8 +165,8 @@ TEST_F(MlsaAgainstSptk, SynthesisEqualsMlsadf) {
     const fs::path mc_file = dir_ / ("mc" + std::to_string(i) + ".f");
     const fs::path out_file = dir_ / ("out" + std::to_string(i) + ".f");
     write_frames(mc_file, mc);
-    run("sptk mlsadf " + mlsadf_options(c) + " '" + mc_file.string() + "' '" +
-        (dir_ / (c.excitation + ".f")).string() + "' > '" + out_file.string() + "'");
+    run_checked("sptk mlsadf " + mlsadf_options(c) + " '" + mc_file.string() + "' '" +
+                (dir_ / (c.excitation + ".f")).string() + "' > '" + out_file.string() + "'");
     const std::vector<double> theirs = read_floats(out_file);
     const std::vector<double> ours =
         mlsa_synthesis(excitation(c.excitation), mc, c.alpha, our_options(c));
@@ -215,8 +203,8 @@ TEST_F(MlsaAgainstSptk, InverseEqualsMlsadfV) {
     const std::vector<double> source = excitation(c.excitation);
     std::vector<double> speech = mlsa_synthesis(source, mc, c.alpha, our_options(c));
     write_floats(dir_ / "speech.f", speech);
-    run("sptk mlsadf -v " + mlsadf_options(c) + " '" + mc_file.string() + "' '" +
-        (dir_ / "speech.f").string() + "' > '" + (dir_ / "residual.f").string() + "'");
+    run_checked("sptk mlsadf -v " + mlsadf_options(c) + " '" + mc_file.string() + "' '" +
+                (dir_ / "speech.f").string() + "' > '" + (dir_ / "residual.f").string() + "'");
     const std::vector<double> theirs = read_floats(dir_ / "residual.f");
     const std::vector<double> ours = mlsa_inverse_filtering(speech, mc, c.alpha, our_options(c));
     ASSERT_EQ(ours.size(), theirs.size()) << describe(c);

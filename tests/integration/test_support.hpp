@@ -10,9 +10,12 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <map>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "core/files.hpp"
 
@@ -59,6 +62,23 @@ inline RunResult run(const std::string& command) {
   if (fs::exists(err_file)) result.err = read_file(err_file);
   fs::remove(err_file);
   return result;
+}
+
+// Runs a shell command that must succeed: a non-zero exit throws with the command's output.
+inline void run_checked(const std::string& command) {
+  const RunResult r = run(command);
+  if (r.exit_code != 0) {
+    throw std::runtime_error(command + " failed (status " + std::to_string(r.exit_code) +
+                             "): " + r.out + r.err);
+  }
+}
+
+// A file of native float32 values (what SPTK's tools write), as doubles.
+inline std::vector<double> read_floats(const fs::path& path) {
+  const std::string bytes = read_file(path);
+  std::vector<float> values(bytes.size() / sizeof(float));
+  std::memcpy(values.data(), bytes.data(), values.size() * sizeof(float));
+  return {values.begin(), values.end()};
 }
 
 inline std::string lasyn_command(const std::string& arguments) {

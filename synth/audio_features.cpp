@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -34,12 +35,6 @@ std::size_t integer_hop(double frame_period, double rate) {
   return hop;
 }
 
-std::size_t next_power_of_two(std::size_t n) {
-  std::size_t p = 1;
-  while (p < n) p *= 2;
-  return p;
-}
-
 MelCepstrumOptions mcep_options(const AudioFeatureOptions& options, double rate,
                                 std::size_t length) {
   if (options.order < 0)
@@ -47,24 +42,17 @@ MelCepstrumOptions mcep_options(const AudioFeatureOptions& options, double rate,
   MelCepstrumOptions m;
   m.order = options.order;
   m.alpha = options.alpha == 0 ? default_alpha(rate) : options.alpha;
-  m.fft_length = static_cast<int>(next_power_of_two(length));
+  m.fft_length = static_cast<int>(std::bit_ceil(length));
   m.small_value = 1e-8;  // the HTS demo's `mcep -e 1.0E-08`: silence stays finite
   return m;
 }
 
-// Frame f as sptk_frames cuts it, times the window; cut here one at a time so that a long
-// recording never holds all its frames at once.
+// Frame f as sptk_frames cuts it, times the window; cut one at a time so that a long recording
+// never holds all its frames at once.
 void windowed_frame(std::span<const double> signal, std::size_t f, std::size_t period,
                     const std::vector<double>& window, std::vector<double>& out) {
-  const std::size_t length = window.size();
-  const auto start =
-      static_cast<std::ptrdiff_t>(f * period) - static_cast<std::ptrdiff_t>(length / 2);
-  const auto total = static_cast<std::ptrdiff_t>(signal.size());
-  out.assign(length, 0.0);
-  for (std::size_t i = 0; i < length; ++i) {
-    const std::ptrdiff_t s = start + static_cast<std::ptrdiff_t>(i);
-    if (s >= 0 && s < total) out[i] = signal[static_cast<std::size_t>(s)] * window[i];
-  }
+  sptk_frame(signal, f, window.size(), period, out);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] *= window[i];
 }
 
 void analyse_block(std::span<const double> signal, std::size_t block, std::size_t period,

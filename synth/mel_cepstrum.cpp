@@ -240,17 +240,21 @@ std::vector<std::vector<double>> sptk_frames(std::span<const double> samples, st
     throw Error("sptk_frames",
                 fmt::format("frame length {} and period {} must be >= 1", length, period));
   const std::size_t count = (samples.size() + period - 1) / period;
-  std::vector<std::vector<double>> frames(count, std::vector<double>(length, 0.0));
-  const auto total = static_cast<std::ptrdiff_t>(samples.size());
-  for (std::size_t f = 0; f < count; ++f) {
-    const auto start =
-        static_cast<std::ptrdiff_t>(f * period) - static_cast<std::ptrdiff_t>(length / 2);
-    for (std::size_t i = 0; i < length; ++i) {
-      const std::ptrdiff_t s = start + static_cast<std::ptrdiff_t>(i);
-      if (s >= 0 && s < total) frames[f][i] = samples[static_cast<std::size_t>(s)];
-    }
-  }
+  std::vector<std::vector<double>> frames(count);
+  for (std::size_t f = 0; f < count; ++f) sptk_frame(samples, f, length, period, frames[f]);
   return frames;
+}
+
+void sptk_frame(std::span<const double> samples, std::size_t index, std::size_t length,
+                std::size_t period, std::vector<double>& out) {
+  const auto start =
+      static_cast<std::ptrdiff_t>(index * period) - static_cast<std::ptrdiff_t>(length / 2);
+  const auto total = static_cast<std::ptrdiff_t>(samples.size());
+  out.assign(length, 0.0);
+  for (std::size_t i = 0; i < length; ++i) {
+    const std::ptrdiff_t s = start + static_cast<std::ptrdiff_t>(i);
+    if (s >= 0 && s < total) out[i] = samples[static_cast<std::size_t>(s)];
+  }
 }
 
 double default_alpha(double sample_rate) {

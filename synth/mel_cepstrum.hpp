@@ -82,6 +82,10 @@ std::vector<double> sptk_window(std::size_t length, SptkWindow type = SptkWindow
 // so frame i is centred on sample i * period. Throws lasyn::Error unless length, period >= 1.
 std::vector<std::vector<double>> sptk_frames(std::span<const double> samples, std::size_t length,
                                              std::size_t period);
+// Frame `index` of those alone, into `out` (resized to `length`): for analysing a long signal
+// without holding all of its frames.
+void sptk_frame(std::span<const double> samples, std::size_t index, std::size_t length,
+                std::size_t period, std::vector<double>& out);
 
 // The all-pass constant HTS recipes pair with a sample rate, the one that makes the warped
 // frequency axis follow the mel scale best: 8 kHz 0.31, 10 kHz 0.35, 12 kHz 0.37, 16 kHz 0.42,

@@ -16,6 +16,17 @@ GaussianStatistics& GaussianStatistics::operator+=(const GaussianStatistics& oth
   return *this;
 }
 
+void GaussianStatistics::add(const Eigen::Ref<const Eigen::RowVectorXd>& x, double gamma,
+                             bool present) {
+  if (!present) {
+    absent += gamma;
+    return;
+  }
+  occupancy += gamma;
+  sum += gamma * x.transpose();
+  sum_squares += gamma * x.transpose().cwiseAbs2();
+}
+
 ModelSetStatistics ModelSetStatistics::zero(const ModelSet& set) {
   ModelSetStatistics stats;
   stats.pdfs.resize(set.pdfs.size());
@@ -63,17 +74,6 @@ namespace {
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
 constexpr std::size_t kBlocks = 8;  // fixed, so that sums never depend on the thread count
 
-void add_frame(GaussianStatistics& stats, const Eigen::Ref<const Eigen::RowVectorXd>& x,
-               double gamma, bool present) {
-  if (!present) {
-    stats.absent += gamma;
-    return;
-  }
-  stats.occupancy += gamma;
-  stats.sum += gamma * x.transpose();
-  stats.sum_squares += gamma * x.transpose().cwiseAbs2();
-}
-
 void accumulate_utterance(const ModelSet& set, const TrainingUtterance& utterance,
                           const std::vector<ModelRef>& models, const EStepOptions& options,
                           ModelSetStatistics& stats) {
@@ -105,9 +105,9 @@ void accumulate_utterance(const ModelSet& set, const TrainingUtterance& utteranc
       if (gamma <= 0) continue;
       const auto frame = utterance.frames.row(t);
       for (std::size_t st = 0; st < set.layout.streams.size(); ++st) {
-        add_frame(stats.pdfs[st][k][model.pdf[st][k]],
-                  frame.segment(set.layout.offset(st), set.layout.stream_width(st)), gamma,
-                  frame_present(set.layout, st, frame));
+        stats.pdfs[st][k][model.pdf[st][k]].add(
+            frame.segment(set.layout.offset(st), set.layout.stream_width(st)), gamma,
+            frame_present(set.layout, st, frame));
       }
     }
   }

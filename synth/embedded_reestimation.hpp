@@ -36,6 +36,9 @@ struct GaussianStatistics {
   double absent = 0;     // MSD: frames in the zero-dimensional space
   Eigen::VectorXd sum, sum_squares;
   GaussianStatistics& operator+=(const GaussianStatistics& other);
+  // One frame with occupancy `gamma`: into the Gaussian's space when `present`, else into the
+  // zero-dimensional one (x unused).
+  void add(const Eigen::Ref<const Eigen::RowVectorXd>& x, double gamma, bool present);
 };
 
 struct ModelSetStatistics {

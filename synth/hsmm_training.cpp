@@ -272,27 +272,35 @@ std::vector<ModelRef> context_leaves(const TrainedVoice& voice,
   return refs;
 }
 
+GaussianStatistics empty_statistics(int width) {
+  return {0, 0, Eigen::VectorXd::Zero(width), Eigen::VectorXd::Zero(width)};
+}
+
+// The frames present in stream s, the first `width` of its values each, with occupancy 1.
+void add_present_frames(GaussianStatistics& stats, const ObservationLayout& layout, std::size_t s,
+                        const Eigen::MatrixXd& frames, int width) {
+  for (Eigen::Index t = 0; t < frames.rows(); ++t)
+    if (frame_present(layout, s, frames.row(t)))
+      stats.add(frames.row(t).segment(layout.offset(s), width), 1, true);
+}
+
+// The ML variance of the sums (unfloored).
+Eigen::VectorXd variance_of(const GaussianStatistics& g) {
+  return g.sum_squares / g.occupancy - (g.sum / g.occupancy).cwiseAbs2();
+}
+
 }  // namespace
 
 VarianceFloors variance_floors(const TrainingData& data, double fraction, int states) {
   VarianceFloors floors;
   for (std::size_t s = 0; s < data.layout.streams.size(); ++s) {
     const int width = data.layout.stream_width(s);
-    Eigen::VectorXd sum = Eigen::VectorXd::Zero(width), squares = Eigen::VectorXd::Zero(width);
-    double count = 0;
-    for (const TrainingUtterance& utt : data.utterances) {
-      for (Eigen::Index t = 0; t < utt.frames.rows(); ++t) {
-        if (!frame_present(data.layout, s, utt.frames.row(t))) continue;
-        const auto x = utt.frames.row(t).segment(data.layout.offset(s), width).transpose();
-        sum += x;
-        squares += x.cwiseAbs2();
-        count += 1;
-      }
-    }
-    if (count == 0)
+    GaussianStatistics stats = empty_statistics(width);
+    for (const TrainingUtterance& utt : data.utterances)
+      add_present_frames(stats, data.layout, s, utt.frames, width);
+    if (stats.occupancy == 0)
       throw Error("training data: stream " + data.layout.streams[s].name + " is never present");
-    const Eigen::VectorXd mean = sum / count;
-    floors.streams.push_back((fraction * (squares / count - mean.cwiseAbs2())).cwiseMax(1e-10));
+    floors.streams.push_back((fraction * variance_of(stats)).cwiseMax(1e-10));
   }
   // Durations: the same fraction of the variance of label length / states over all labels.
   double sum = 0, squares = 0, count = 0;
@@ -316,26 +324,15 @@ std::vector<StreamPdf> global_variance_statistics(const ObservationLayout& layou
     const int size = layout.streams[s].static_size;
     std::vector<Eigen::VectorXd> variances;
     for (const TrainingUtterance& utt : utterances) {
-      Eigen::VectorXd sum = Eigen::VectorXd::Zero(size), squares = Eigen::VectorXd::Zero(size);
-      double count = 0;
-      for (Eigen::Index t = 0; t < utt.frames.rows(); ++t) {
-        if (!frame_present(layout, s, utt.frames.row(t))) continue;
-        const auto x = utt.frames.row(t).segment(layout.offset(s), size).transpose();
-        sum += x;
-        squares += x.cwiseAbs2();
-        count += 1;
-      }
-      if (count >= 2) variances.push_back(squares / count - (sum / count).cwiseAbs2());
+      GaussianStatistics stats = empty_statistics(size);
+      add_present_frames(stats, layout, s, utt.frames, size);
+      if (stats.occupancy >= 2) variances.push_back(variance_of(stats));
     }
     if (variances.empty())
       throw Error("global variance: stream " + layout.streams[s].name +
                   " has no utterance with two frames");
-    GaussianStatistics stats{0, 0, Eigen::VectorXd::Zero(size), Eigen::VectorXd::Zero(size)};
-    for (const Eigen::VectorXd& v : variances) {
-      stats.occupancy += 1;
-      stats.sum += v;
-      stats.sum_squares += v.cwiseAbs2();
-    }
+    GaussianStatistics stats = empty_statistics(size);
+    for (const Eigen::VectorXd& v : variances) stats.add(v.transpose(), 1, true);
     // The floor scales with the square of the static value's floor: both are squared units.
     const Eigen::VectorXd floor = floors.streams[s].head(size).cwiseAbs2().cwiseMax(1e-20);
     gv.push_back(gaussian_from_statistics(stats, floor, 0, false));

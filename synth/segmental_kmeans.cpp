@@ -33,17 +33,9 @@ ModelSet estimate(const ObservationLayout& layout, int states,
       stats.durations[0][k] += DurationStatistics{1, double(d), double(d) * d};
       for (int e = t + d; t < e; ++t) {
         const auto frame = segments[i].frames->row(t);
-        for (std::size_t s = 0; s < layout.streams.size(); ++s) {
-          GaussianStatistics& g = stats.pdfs[s][k][0];
-          if (!frame_present(layout, s, frame)) {
-            g.absent += 1;
-            continue;
-          }
-          const auto x = frame.segment(layout.offset(s), layout.stream_width(s)).transpose();
-          g.occupancy += 1;
-          g.sum += x;
-          g.sum_squares += x.cwiseAbs2();
-        }
+        for (std::size_t s = 0; s < layout.streams.size(); ++s)
+          stats.pdfs[s][k][0].add(frame.segment(layout.offset(s), layout.stream_width(s)), 1,
+                                  frame_present(layout, s, frame));
       }
     }
   }

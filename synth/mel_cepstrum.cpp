@@ -9,6 +9,7 @@
 #include <bit>
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <utility>
 
 #include "core/error.hpp"
@@ -131,21 +132,52 @@ MelCepstrumResult MelCepstrumAnalyzer::analyse(std::span<const double> frame) {
     if (!std::isfinite(frame[i]))
       throw Error(kWhere, fmt::format("frame sample {} is not finite", i));
   prepare(n);
-  const auto m = static_cast<std::size_t>(options_.order);
-  const double alpha = options_.alpha;
-  const std::size_t half = n / 2;
 
   // Periodogram, plus mcep's small value.
   std::fill(buffer_.begin(), buffer_.end(), 0.0);
   std::copy(frame.begin(), frame.end(), buffer_.begin());
   fft(buffer_, twiddles_, bit_reversed_);
-  std::vector<double> periodogram(n), cepstrum(half + 1);
-  for (std::size_t k = 0; k < n; ++k) {
-    periodogram[k] = std::norm(buffer_[k]) + options_.small_value;
+  std::vector<double> periodogram(n);
+  for (std::size_t k = 0; k < n; ++k) periodogram[k] = std::norm(buffer_[k]) + options_.small_value;
+  return fit(periodogram);
+}
+
+MelCepstrumResult MelCepstrumAnalyzer::analyse_power_spectrum(std::span<const double> power) {
+  if (power.size() < 2)
+    throw Error(kWhere, fmt::format("power spectrum of {} bins (at least 2)", power.size()));
+  const std::size_t n = 2 * (power.size() - 1);
+  if (!std::has_single_bit(n) ||
+      (options_.fft_length != 0 && n != static_cast<std::size_t>(options_.fft_length)))
+    throw Error(kWhere,
+                fmt::format("power spectrum of {} bins is not FFT length / 2 + 1 for a "
+                            "power-of-two FFT length{}",
+                            power.size(),
+                            options_.fft_length == 0 ? std::string()
+                                                     : fmt::format(" of {}", options_.fft_length)));
+  if (static_cast<std::size_t>(options_.order) >= n / 2)
+    throw Error(kWhere,
+                fmt::format("order {} is not below half the FFT length {}", options_.order, n));
+  for (std::size_t k = 0; k < power.size(); ++k)
+    if (!std::isfinite(power[k]) || power[k] < 0)
+      throw Error(kWhere, fmt::format("power spectrum bin {} is {}", k, power[k]));
+  prepare(n);
+  // The negative frequencies mirror the positive ones, as mcep -q 4 fills them.
+  std::vector<double> periodogram(n);
+  for (std::size_t k = 0; k <= n / 2; ++k) periodogram[k] = power[k] + options_.small_value;
+  for (std::size_t k = 1; k < n / 2; ++k) periodogram[n - k] = periodogram[k];
+  return fit(periodogram);
+}
+
+MelCepstrumResult MelCepstrumAnalyzer::fit(const std::vector<double>& periodogram) {
+  const std::size_t n = fft_length_;
+  const auto m = static_cast<std::size_t>(options_.order);
+  const double alpha = options_.alpha;
+  const std::size_t half = n / 2;
+  for (std::size_t k = 0; k < n; ++k)
     if (!(periodogram[k] > 0) || !std::isfinite(periodogram[k]))
       throw Error(kWhere, fmt::format("periodogram bin {} is {} (a small value > 0 floors it)", k,
                                       periodogram[k]));
-  }
+  std::vector<double> cepstrum(half + 1);
 
   // Start: the frame's own cepstrum, halved at 0 and N/2 to make it the minimum-phase one of
   // |X| (from the real cepstrum of |X|^2), warped to the mel axis.

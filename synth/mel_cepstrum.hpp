@@ -50,10 +50,30 @@ class MelCepstrumAnalyzer {
   // matrix that is not positive definite or a non-finite result.
   MelCepstrumResult analyse(std::span<const double> windowed_frame);
 
+  // The mel-cepstrum of a power spectrum given on bins 0 .. N / 2 of an N-point DFT, as
+  // `mcep -q 4 -l N` reads it: the bins stand in for the periodogram (small_value added, the
+  // negative frequencies their mirror image), so a spectrum on the periodogram's scale (for
+  // instance a SpectralEnvelopeAnalyzer envelope) gives a mel-cepstrum on the frame path's
+  // scale. N must be a power of two above 2 M and equal fft_length when that is not 0. Throws
+  // lasyn::Error on a bin count that does not fit, a negative or non-finite bin, a zero bin
+  // (small_value 0) or a failed iteration as analyse() does.
+  //
+  // The full UELS iteration suits an envelope: UELS is the Itakura-Saito divergence between
+  // spectrum and model, which an envelope without the periodogram's zeros between harmonics
+  // makes smooth and quickly minimised (a few Newton steps), and it keeps the arithmetic mean
+  // power, so c~(0) agrees with the frame path's on stationary sounds. max_iterations 0 (mcep
+  // -j 0, the HTS STRAIGHT recipe's choice) stops at the warped cepstrum of the log spectrum,
+  // a least-squares fit of the log spectrum that weights valleys as much as peaks and keeps
+  // the geometric mean (on speech envelopes 0.5 dB of distortion from the full fit, c~(0)
+  // 0.03 lower; the full fit costs about 3 Newton steps, 4 times the work).
+  MelCepstrumResult analyse_power_spectrum(std::span<const double> power);
+
   const MelCepstrumOptions& options() const { return options_; }
 
  private:
   void prepare(std::size_t fft_length);
+  // The Newton-Raphson fit to a periodogram on all fft_length_ bins (prepared).
+  MelCepstrumResult fit(const std::vector<double>& periodogram);
 
   MelCepstrumOptions options_;
   std::size_t fft_length_ = 0;

@@ -8,10 +8,11 @@
 #include <complex>
 #include <limits>
 #include <numbers>
-#include <unsupported/Eigen/FFT>
+#include <optional>
 #include <vector>
 
 #include "core/error.hpp"
+#include "synth/fft.hpp"
 
 namespace lasyn {
 namespace {
@@ -45,17 +46,15 @@ void check_samples(std::span<const float> samples, std::size_t begin, std::size_
   }
 }
 
-// Measures frames of one signal with one set of options, keeping the FFT's plans and buffers
-// between frames.
+// Measures frames of one signal with one set of options, keeping the FFT's tables (rebuilt when
+// F0 moves the window across a power of two) and its buffers between frames.
 class FrameMeter {
  public:
   FrameMeter(std::span<const float> samples, double rate, const HarmonicNoiseOptions& options)
       : samples_(samples),
         rate_(rate),
         options_(options),
-        upper_(options.upper == 0 ? rate / 2 : options.upper) {
-    fft_.SetFlag(Eigen::FFT<double>::HalfSpectrum);
-  }
+        upper_(options.upper == 0 ? rate / 2 : options.upper) {}
 
   std::size_t window_length(double f0) const {
     return static_cast<std::size_t>(std::lround(options_.periods * rate_ / f0));
@@ -68,7 +67,7 @@ class FrameMeter {
 
   std::optional<double> measure(std::size_t centre, double f0) {
     windowed_frame(centre, window_length(f0));
-    fft_.fwd(spectrum_, frame_);
+    fft_->forward_real(frame_, spectrum_);
     const double bin_hz = rate_ / static_cast<double>(frame_.size());
     double harmonic = 0, noise = 0;
     for (std::size_t k = 0; k < spectrum_.size(); ++k) {
@@ -84,7 +83,10 @@ class FrameMeter {
 
  private:
   void windowed_frame(std::size_t centre, std::size_t length) {
-    frame_.assign(std::bit_ceil(kZeroPadding * length), 0.0);
+    const std::size_t points = std::bit_ceil(kZeroPadding * length);
+    if (!fft_ || fft_->size() != points) fft_.emplace(points);
+    frame_.assign(points, 0.0);
+    spectrum_.resize(points / 2 + 1);
     const std::ptrdiff_t start = window_start(centre, length);
     const double step = 2 * std::numbers::pi / static_cast<double>(length + 1);
     for (std::size_t n = 0; n < length; ++n) {
@@ -99,7 +101,7 @@ class FrameMeter {
   double rate_;
   HarmonicNoiseOptions options_;
   double upper_;
-  Eigen::FFT<double> fft_;
+  std::optional<Fft> fft_;
   std::vector<double> frame_;
   std::vector<std::complex<double>> spectrum_;
 };

@@ -79,44 +79,10 @@ MelCepstrumAnalyzer::MelCepstrumAnalyzer(MelCepstrumOptions options) : options_(
 }
 
 void MelCepstrumAnalyzer::prepare(std::size_t n) {
-  if (n == fft_length_) return;
-  fft_length_ = n;
-  twiddles_.resize(n / 2);
-  for (std::size_t k = 0; k < n / 2; ++k) {
-    const double angle = -2 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(n);
-    twiddles_[k] = {std::cos(angle), std::sin(angle)};
-  }
-  const int bits = std::countr_zero(n);
-  bit_reversed_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::size_t r = 0;
-    for (int b = 0; b < bits; ++b) r |= ((i >> b) & 1u) << (bits - 1 - b);
-    bit_reversed_[i] = r;
-  }
+  if (fft_ && fft_->size() == n) return;
+  fft_.emplace(n);
   buffer_.resize(n);
 }
-
-namespace {
-
-// In-place radix-2 decimation-in-time DFT, X(k) = sum x(n) exp(-2 pi i k n / N).
-void fft(std::vector<std::complex<double>>& x, const std::vector<std::complex<double>>& twiddles,
-         const std::vector<std::size_t>& bit_reversed) {
-  const std::size_t n = x.size();
-  for (std::size_t i = 0; i < n; ++i)
-    if (i < bit_reversed[i]) std::swap(x[i], x[bit_reversed[i]]);
-  for (std::size_t half = 1; half < n; half *= 2) {
-    const std::size_t stride = n / (2 * half);
-    for (std::size_t start = 0; start < n; start += 2 * half) {
-      for (std::size_t k = 0; k < half; ++k) {
-        const std::complex<double> t = twiddles[k * stride] * x[start + k + half];
-        x[start + k + half] = x[start + k] - t;
-        x[start + k] += t;
-      }
-    }
-  }
-}
-
-}  // namespace
 
 MelCepstrumResult MelCepstrumAnalyzer::analyse(std::span<const double> frame) {
   if (frame.empty()) throw Error(kWhere, "empty frame");
@@ -136,7 +102,7 @@ MelCepstrumResult MelCepstrumAnalyzer::analyse(std::span<const double> frame) {
   // Periodogram, plus mcep's small value.
   std::fill(buffer_.begin(), buffer_.end(), 0.0);
   std::copy(frame.begin(), frame.end(), buffer_.begin());
-  fft(buffer_, twiddles_, bit_reversed_);
+  fft_->forward(buffer_);
   std::vector<double> periodogram(n);
   for (std::size_t k = 0; k < n; ++k) periodogram[k] = std::norm(buffer_[k]) + options_.small_value;
   return fit(periodogram);
@@ -169,7 +135,7 @@ MelCepstrumResult MelCepstrumAnalyzer::analyse_power_spectrum(std::span<const do
 }
 
 MelCepstrumResult MelCepstrumAnalyzer::fit(const std::vector<double>& periodogram) {
-  const std::size_t n = fft_length_;
+  const std::size_t n = fft_->size();
   const auto m = static_cast<std::size_t>(options_.order);
   const double alpha = options_.alpha;
   const std::size_t half = n / 2;
@@ -182,7 +148,7 @@ MelCepstrumResult MelCepstrumAnalyzer::fit(const std::vector<double>& periodogra
   // Start: the frame's own cepstrum, halved at 0 and N/2 to make it the minimum-phase one of
   // |X| (from the real cepstrum of |X|^2), warped to the mel axis.
   for (std::size_t k = 0; k < n; ++k) buffer_[k] = std::log(periodogram[k]);
-  fft(buffer_, twiddles_, bit_reversed_);
+  fft_->forward(buffer_);
   for (std::size_t i = 0; i <= half; ++i) cepstrum[i] = buffer_[i].real() / static_cast<double>(n);
   cepstrum[0] /= 2;
   cepstrum[half] /= 2;
@@ -202,10 +168,10 @@ MelCepstrumResult MelCepstrumAnalyzer::fit(const std::vector<double>& periodogra
     const std::vector<double> linear = frequency_transform(result.coefficients, half, -alpha);
     std::fill(buffer_.begin(), buffer_.end(), 0.0);
     std::copy(linear.begin(), linear.end(), buffer_.begin());
-    fft(buffer_, twiddles_, bit_reversed_);
+    fft_->forward(buffer_);
     for (std::size_t k = 0; k < n; ++k)
       buffer_[k] = periodogram[k] / std::exp(2 * buffer_[k].real());
-    fft(buffer_, twiddles_, bit_reversed_);
+    fft_->forward(buffer_);
     for (std::size_t i = 0; i <= half; ++i)
       autocorrelation[i] = buffer_[i].real() / static_cast<double>(n);
     const std::vector<double> r = warped_autocorrelation(autocorrelation, 2 * m, alpha);

@@ -2,8 +2,11 @@
 
 #include <complex>
 #include <cstddef>
+#include <optional>
 #include <span>
 #include <vector>
+
+#include "synth/fft.hpp"
 
 namespace lasyn {
 
@@ -72,13 +75,11 @@ class MelCepstrumAnalyzer {
 
  private:
   void prepare(std::size_t fft_length);
-  // The Newton-Raphson fit to a periodogram on all fft_length_ bins (prepared).
+  // The Newton-Raphson fit to a periodogram on all of fft_'s bins (prepared).
   MelCepstrumResult fit(const std::vector<double>& periodogram);
 
   MelCepstrumOptions options_;
-  std::size_t fft_length_ = 0;
-  std::vector<std::complex<double>> twiddles_;  // exp(-2 pi i k / N), k < N / 2
-  std::vector<std::size_t> bit_reversed_;
+  std::optional<Fft> fft_;  // for the last frame's FFT length
   std::vector<std::complex<double>> buffer_;
 };
 

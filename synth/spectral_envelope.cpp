@@ -6,7 +6,6 @@
 #include <bit>
 #include <cmath>
 #include <numbers>
-#include <utility>
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -49,7 +48,7 @@ std::size_t checked_fft_length(const SpectralEnvelopeOptions& o) {
   return n;
 }
 
-void check_options(const SpectralEnvelopeOptions& o) {
+const SpectralEnvelopeOptions& checked(const SpectralEnvelopeOptions& o) {
   if (!finite_at_least(o.sample_rate, 1000))
     throw Error(kWhere, fmt::format("sample rate {} Hz is below 1000", o.sample_rate));
   if (!std::isfinite(o.min_f0) || o.min_f0 <= 0)
@@ -59,6 +58,7 @@ void check_options(const SpectralEnvelopeOptions& o) {
                                     o.unvoiced_f0, o.min_f0));
   if (!std::isfinite(o.small_value) || o.small_value <= 0)
     throw Error(kWhere, fmt::format("small value {} is not a positive number", o.small_value));
+  return o;
 }
 
 // Linear interpolation of v at fractional index x, 0 <= x <= v.size() - 1.
@@ -71,38 +71,9 @@ double interpolate(const std::vector<double>& v, double x) {
 }  // namespace
 
 SpectralEnvelopeAnalyzer::SpectralEnvelopeAnalyzer(SpectralEnvelopeOptions options)
-    : options_(options) {
-  check_options(options_);
-  const std::size_t n = fft_length_ = checked_fft_length(options_);
-  twiddles_.resize(n / 2);
-  for (std::size_t k = 0; k < n / 2; ++k)
-    twiddles_[k] = std::polar(1.0, -2 * kPi * static_cast<double>(k) / static_cast<double>(n));
-  const int bits = std::countr_zero(n);
-  bit_reversed_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::size_t r = 0;
-    for (int b = 0; b < bits; ++b) r |= ((i >> b) & 1u) << (bits - 1 - b);
-    bit_reversed_[i] = r;
-  }
-  buffer_.resize(n);
-  power_.resize(n / 2 + 1);
-}
-
-// In-place radix-2 decimation-in-time DFT, X(k) = sum x(n) exp(-2 pi i k n / N).
-void SpectralEnvelopeAnalyzer::fft(std::vector<std::complex<double>>& x) const {
-  const std::size_t n = x.size();
-  for (std::size_t i = 0; i < n; ++i)
-    if (i < bit_reversed_[i]) std::swap(x[i], x[bit_reversed_[i]]);
-  for (std::size_t half = 1; half < n; half *= 2) {
-    const std::size_t stride = n / (2 * half);
-    for (std::size_t start = 0; start < n; start += 2 * half) {
-      for (std::size_t k = 0; k < half; ++k) {
-        const std::complex<double> t = twiddles_[k * stride] * x[start + k + half];
-        x[start + k + half] = x[start + k] - t;
-        x[start + k] += t;
-      }
-    }
-  }
+    : options_(checked(options)), fft_(checked_fft_length(options_)) {
+  buffer_.resize(fft_.size());
+  power_.resize(fft_.size() / 2 + 1);
 }
 
 void SpectralEnvelopeAnalyzer::periodogram(std::span<const double> samples, std::size_t centre,
@@ -125,20 +96,20 @@ void SpectralEnvelopeAnalyzer::periodogram(std::span<const double> samples, std:
     if (!std::isfinite(x)) throw Error(kWhere, fmt::format("sample {} is not finite", s));
     buffer_[j] = x * window_[j] * gain;
   }
-  fft(buffer_);
+  fft_.forward(buffer_);
   for (std::size_t k = 0; k < power_.size(); ++k) power_[k] = std::norm(buffer_[k]);
 }
 
 void SpectralEnvelopeAnalyzer::mirror_below_f0(double f0) {
-  const double f0_bin = f0 * static_cast<double>(fft_length_) / options_.sample_rate;
+  const double f0_bin = f0 * static_cast<double>(fft_.size()) / options_.sample_rate;
   scratch_ = power_;
   for (std::size_t k = 0; static_cast<double>(k) < f0_bin; ++k)
     power_[k] = interpolate(scratch_, 2 * f0_bin - static_cast<double>(k));
 }
 
 void SpectralEnvelopeAnalyzer::smooth(double f0) {
-  const double width = 2 * f0 / 3 * static_cast<double>(fft_length_) / options_.sample_rate;
-  const std::size_t last = fft_length_ / 2;
+  const double width = 2 * f0 / 3 * static_cast<double>(fft_.size()) / options_.sample_rate;
+  const std::size_t last = fft_.size() / 2;
   const auto margin = static_cast<std::size_t>(std::ceil(width / 2)) + 1;
   // scratch_[i]: the integral of the reflected spectrum from the left edge of bin -margin to
   // the left edge of bin i - margin, each bin constant over its width.
@@ -167,19 +138,19 @@ void SpectralEnvelopeAnalyzer::smooth(double f0) {
 }
 
 void SpectralEnvelopeAnalyzer::lifter(double f0, std::vector<double>& envelope) {
-  const std::size_t n = fft_length_, last = n / 2;
+  const std::size_t n = fft_.size(), last = n / 2;
   for (std::size_t k = 0; k <= last; ++k) {
     buffer_[k] = std::log(power_[k] + options_.small_value);
     if (k > 0 && k < last) buffer_[n - k] = buffer_[k];
   }
-  fft(buffer_);
+  fft_.forward(buffer_);
   for (std::size_t q = 0; q < n; ++q) {
     const double x = f0 * static_cast<double>(std::min(q, n - q)) / options_.sample_rate;
     const double smoothing = q == 0 ? 1 : std::sin(kPi * x) / (kPi * x);
     const double compensation = kQ0 + 2 * kQ1 * std::cos(2 * kPi * x);
     buffer_[q] = buffer_[q].real() / static_cast<double>(n) * smoothing * compensation;
   }
-  fft(buffer_);
+  fft_.forward(buffer_);
   envelope.resize(last + 1);
   for (std::size_t k = 0; k <= last; ++k) {
     envelope[k] = std::exp(buffer_[k].real());

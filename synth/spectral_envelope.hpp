@@ -37,6 +37,8 @@
 #include <span>
 #include <vector>
 
+#include "synth/fft.hpp"
+
 namespace lasyn {
 
 struct SpectralEnvelopeOptions {
@@ -69,20 +71,17 @@ class SpectralEnvelopeAnalyzer {
                std::vector<double>& envelope);
   std::vector<double> analyse(std::span<const double> samples, std::size_t centre, double f0);
 
-  std::size_t fft_length() const { return fft_length_; }
+  std::size_t fft_length() const { return fft_.size(); }
   const SpectralEnvelopeOptions& options() const { return options_; }
 
  private:
-  void fft(std::vector<std::complex<double>>& x) const;
   void periodogram(std::span<const double> samples, std::size_t centre, double f0);
   void mirror_below_f0(double f0);
   void smooth(double f0);
   void lifter(double f0, std::vector<double>& envelope);
 
   SpectralEnvelopeOptions options_;
-  std::size_t fft_length_ = 0;
-  std::vector<std::complex<double>> twiddles_;  // exp(-2 pi i k / N), k < N / 2
-  std::vector<std::size_t> bit_reversed_;
+  Fft fft_;
   std::vector<std::complex<double>> buffer_;
   std::vector<double> window_, power_, scratch_, smoothed_;
 };

@@ -5,11 +5,13 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <optional>
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "synth/dynamic_features.hpp"
 #include "synth/mel_cepstrum.hpp"
+#include "synth/spectral_envelope.hpp"
 
 namespace lasyn {
 namespace {
@@ -55,20 +57,60 @@ void windowed_frame(std::span<const double> signal, std::size_t f, std::size_t p
   for (std::size_t i = 0; i < out.size(); ++i) out[i] *= window[i];
 }
 
-void analyse_block(std::span<const double> signal, std::size_t block, std::size_t period,
-                   const std::vector<double>& window, const MelCepstrumOptions& m,
-                   Eigen::MatrixXd& out) {
-  MelCepstrumAnalyzer analyzer(m);
-  std::vector<double> frame;
-  const auto frames = static_cast<std::size_t>(out.rows());
-  const std::size_t end = std::min(frames, (block + 1) * kFramesPerBlock);
-  for (std::size_t f = block * kFramesPerBlock; f < end; ++f) {
-    windowed_frame(signal, f, period, window, frame);
-    const std::vector<double> c = analyzer.analyse(frame).coefficients;
-    for (std::size_t j = 0; j < c.size(); ++j)
-      out(static_cast<Eigen::Index>(f), static_cast<Eigen::Index>(j)) = c[j];
-  }
+// The bins 0 .. n / 2 of an n-point DFT grid out of a spectrum on a finer one (n a power of two
+// no longer than that spectrum's DFT).
+std::vector<double> every_kth_bin(const std::vector<double>& spectrum, std::size_t n) {
+  const std::size_t k = (spectrum.size() - 1) * 2 / n;
+  if (k <= 1) return spectrum;
+  std::vector<double> out(n / 2 + 1);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = spectrum[i * k];
+  return out;
 }
+
+// One block of frames' spectra, by either method, into rows of `out`.
+class BlockAnalysis {
+ public:
+  BlockAnalysis(const AudioFeatureOptions& options, double rate, std::size_t period,
+                const std::vector<double>& window)
+      : options_(options), rate_(rate), period_(period), window_(window) {}
+
+  void run(std::span<const double> signal, std::span<const double> f0, std::size_t block,
+           const MelCepstrumOptions& m, Eigen::MatrixXd& out) const {
+    const auto frames = static_cast<std::size_t>(out.rows());
+    const std::size_t end = std::min(frames, (block + 1) * kFramesPerBlock);
+    MelCepstrumAnalyzer mcep(m);
+    std::vector<double> frame;
+    std::optional<SpectralEnvelopeAnalyzer> envelope;
+    if (options_.spectrum == SpectrumMethod::CheapTrick)
+      envelope.emplace(envelope_options(options_, rate_));
+    for (std::size_t f = block * kFramesPerBlock; f < end; ++f) {
+      std::vector<double> c;
+      if (envelope) {
+        envelope->analyse(signal, f * period_, f0[f], frame);
+        c = mcep.analyse_power_spectrum(every_kth_bin(frame, std::size_t(m.fft_length)))
+                .coefficients;
+      } else {
+        windowed_frame(signal, f, period_, window_, frame);
+        c = mcep.analyse(frame).coefficients;
+      }
+      for (std::size_t j = 0; j < c.size(); ++j)
+        out(static_cast<Eigen::Index>(f), static_cast<Eigen::Index>(j)) = c[j];
+    }
+  }
+
+  static SpectralEnvelopeOptions envelope_options(const AudioFeatureOptions& options, double rate) {
+    SpectralEnvelopeOptions e;
+    e.sample_rate = rate;
+    e.min_f0 = options.f0.min_f0;
+    return e;
+  }
+
+ private:
+  const AudioFeatureOptions& options_;
+  double rate_;
+  std::size_t period_;
+  const std::vector<double>& window_;
+};
 
 std::vector<double> to_double(std::span<const float> samples) {
   std::vector<double> out(samples.size());
@@ -82,6 +124,16 @@ std::vector<double> to_double(std::span<const float> samples) {
 
 }  // namespace
 
+const char* spectrum_method_name(SpectrumMethod method) {
+  return method == SpectrumMethod::CheapTrick ? "cheaptrick" : "mcep";
+}
+
+SpectrumMethod spectrum_method_from_name(const std::string& name) {
+  if (name == "cheaptrick") return SpectrumMethod::CheapTrick;
+  if (name == "mcep") return SpectrumMethod::Mcep;
+  throw Error("unknown spectrum method '" + name + "' (cheaptrick or mcep)");
+}
+
 AudioFeatures analyse_audio(std::span<const float> samples, double sample_rate,
                             const AudioFeatureOptions& options) {
   if (!std::isfinite(sample_rate) || sample_rate < 1000)
@@ -90,6 +142,9 @@ AudioFeatures analyse_audio(std::span<const float> samples, double sample_rate,
   const std::size_t period = integer_hop(options.frame_period, sample_rate);
   const std::size_t length = samples_of(options.window_length, sample_rate, "window_length");
   const std::vector<double> window = sptk_window(length);
+  // Both methods fit the mel-cepstrum on the same DFT grid: the pitch-adaptive envelope needs a
+  // longer DFT to hold 3 periods of the lowest F0, but is smooth, so every k-th of its bins
+  // samples it as finely as the fixed window's own periodogram would.
   const MelCepstrumOptions m = mcep_options(options, sample_rate, length);
   { const MelCepstrumAnalyzer check(m); }  // rejects bad options before any thread starts
   F0Options f0_options = options.f0;
@@ -102,6 +157,16 @@ AudioFeatures analyse_audio(std::span<const float> samples, double sample_rate,
   result.frame_rate = sample_rate / static_cast<double>(period);
   result.mel_cepstrum.resize(static_cast<Eigen::Index>(frames), options.order + 1);
   const std::size_t blocks = (frames + kFramesPerBlock - 1) / kFramesPerBlock;
+  const BlockAnalysis analysis(options, sample_rate, period, window);
+  if (options.spectrum == SpectrumMethod::CheapTrick) {
+    // The pitch-adaptive window needs each frame's F0 first.
+    result.f0 = estimator.Run(samples);
+    result.f0.resize(frames, 0.0);
+    parallel_for(
+        blocks, [&](std::size_t b) { analysis.run(signal, result.f0, b, m, result.mel_cepstrum); },
+        options.threads);
+    return result;
+  }
   // Item 0 tracks F0 (one sequential pass) while the others analyse blocks of frames.
   parallel_for(
       blocks + 1,
@@ -109,7 +174,7 @@ AudioFeatures analyse_audio(std::span<const float> samples, double sample_rate,
         if (item == 0)
           result.f0 = estimator.Run(samples);
         else
-          analyse_block(signal, item - 1, period, window, m, result.mel_cepstrum);
+          analysis.run(signal, {}, item - 1, m, result.mel_cepstrum);
       },
       options.threads);
   // Both count ceil(samples / hop) frames with an integer hop, so this only guards against a

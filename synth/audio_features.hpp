@@ -1,12 +1,13 @@
 #pragma once
 
 // The acoustic features an HTS voice is trained on, from a recording: per 5 ms frame the
-// mel-cepstrum (the spectrum stream, "MCP") and F0 (the MSD stream "LF0"), extracted the way the
-// HTS demo's recipe does with SPTK (`frame | window | mcep`), and assembled into observation
-// frames with their dynamic features.
+// mel-cepstrum (the spectrum stream, "MCP") and F0 (the MSD stream "LF0"), framed as the HTS
+// demo's recipe frames with SPTK (`frame -p`), and assembled into observation frames with their
+// dynamic features.
 
 #include <Eigen/Core>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "synth/f0_estimator.hpp"
@@ -14,7 +15,19 @@
 
 namespace lasyn {
 
+// How each frame's spectral envelope is found before it becomes a mel-cepstrum.
+//   CheapTrick: pitch-adaptive (synth/spectral_envelope.hpp), the envelope between the
+//     harmonics whatever the F0: what laughter at 300-500 Hz needs, and the default.
+//   Mcep: SPTK's `mcep` on the fixed 25 ms Blackman frame, as the HTS demo recipe does; at high
+//     F0 its mel-cepstrum follows the harmonics.
+enum class SpectrumMethod { CheapTrick, Mcep };
+
+const char* spectrum_method_name(SpectrumMethod method);  // "cheaptrick", "mcep"
+// Throws lasyn::Error for any other name.
+SpectrumMethod spectrum_method_from_name(const std::string& name);
+
 struct AudioFeatureOptions {
+  SpectrumMethod spectrum = SpectrumMethod::CheapTrick;
   double frame_period = 0.005;   // s; must be a whole number of samples (HTS frames are hops)
   double window_length = 0.025;  // s; rounded to samples, at least 2
   int order = 34;                // mel-cepstral order M
@@ -31,8 +44,11 @@ struct AudioFeatures {
 };
 
 // Frames as SPTK's `frame -l L -p P` cuts them (frame i centred on sample i * P, T =
-// ceil(samples / P)), each Blackman-windowed with power normalisation and analysed by `mcep`
-// with an FFT of the next power of two >= L and -e 1e-8; F0 by F0Estimator on the same frames.
+// ceil(samples / P)); F0 by F0Estimator on the same frames. The spectrum, by `spectrum`:
+//   Mcep: each frame Blackman-windowed (power normalisation) and analysed by `mcep` with an FFT
+//     of the next power of two >= L and -e 1e-8;
+//   CheapTrick: the pitch-adaptive envelope at the frame's centre for its F0 (500 Hz analysis
+//     where unvoiced), then the same mel-cepstral fit applied to that envelope (`mcep -q 4`).
 // Throws lasyn::Error on no samples, a non-finite sample, a rate or options out of range, or a
 // frame period that is not a whole number of samples (within 1e-9).
 AudioFeatures analyse_audio(std::span<const float> samples, double sample_rate,

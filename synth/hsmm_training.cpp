@@ -340,6 +340,23 @@ std::vector<StreamPdf> global_variance_statistics(const ObservationLayout& layou
   return gv;
 }
 
+std::vector<TrainingUtterance> without_units(const TrainingData& data,
+                                             const std::set<std::string>& units) {
+  std::vector<TrainingUtterance> out;
+  for (std::size_t u = 0; u < data.utterances.size(); ++u) {
+    const TrainingUtterance& utt = data.utterances[u];
+    const std::vector<int>& starts = utt.label_starts;
+    std::vector<Eigen::Index> rows;
+    for (std::size_t l = 0; l < starts.size(); ++l) {
+      if (units.count(data.units[u][l])) continue;
+      const int end = l + 1 < starts.size() ? starts[l + 1] : int(utt.frames.rows());
+      for (int t = starts[l]; t < end; ++t) rows.push_back(t);
+    }
+    out.push_back({utt.name, utt.frames(rows, Eigen::all), {}});
+  }
+  return out;
+}
+
 TrainedVoice train_voice(const TrainingData& data, const std::vector<HtsQuestion>& questions,
                          const TrainingOptions& options) {
   validate(data, options.states);
@@ -386,7 +403,10 @@ TrainedVoice train_voice(const TrainingData& data, const std::vector<HtsQuestion
   voice.models = std::move(tied);
 
   // Step 6.
-  voice.gv = global_variance_statistics(data.layout, data.utterances, floors);
+  voice.gv = options.gv_excluded_units.empty()
+                 ? global_variance_statistics(data.layout, data.utterances, floors)
+                 : global_variance_statistics(
+                       data.layout, without_units(data, options.gv_excluded_units), floors);
   return voice;
 }
 

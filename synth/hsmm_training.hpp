@@ -16,6 +16,7 @@
 // Nothing is random: the same data give the same voice, whatever the thread count.
 
 #include <functional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,9 @@ struct TrainingOptions {
   double min_leaf_occupancy = 10;          // frames, state trees
   double min_duration_leaf_occupancy = 3;  // state visits, the duration tree
   EStepOptions estep;
+  // Units whose frames the global variance leaves out (HTS's "nosilgv": the variance of an
+  // utterance's laughter, not of the silence around it).
+  std::set<std::string> gv_excluded_units;
   std::function<void(const std::string&)> progress;  // one line per step; may be empty
 };
 
@@ -83,6 +87,11 @@ TrainedVoice train_voice(const TrainingData& data, const std::vector<HtsQuestion
 std::vector<StreamPdf> global_variance_statistics(const ObservationLayout& layout,
                                                   const std::vector<TrainingUtterance>& utterances,
                                                   const VarianceFloors& floors);
+
+// The utterances with the frames of the labels whose unit is in `units` removed (the rest
+// concatenated, label starts dropped), for global_variance_statistics.
+std::vector<TrainingUtterance> without_units(const TrainingData& data,
+                                             const std::set<std::string>& units);
 
 // Step 1 alone.
 VarianceFloors variance_floors(const TrainingData& data, double fraction, int states);

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <span>
@@ -14,11 +13,13 @@
 #include "core/files.hpp"
 #include "core/text_lines.hpp"
 #include "formats/json_document.hpp"
+#include "formats/json_node.hpp"
 
 namespace lasyn {
 namespace {
 
 using nlohmann::json;
+using Node = JsonNode;
 
 // Tolerances for values computed in floating point before they were written.
 constexpr double kWeightSumTolerance = 1e-9;
@@ -35,68 +36,6 @@ constexpr double kStaticWindow[] = {1}, kDeltaWindow[] = {-0.5, 0, 0.5},
                  kAccelerationWindow[] = {1, -2, 1};
 constexpr std::array<std::span<const double>, 3> kWindows = {kStaticWindow, kDeltaWindow,
                                                              kAccelerationWindow};
-
-// One JSON value and its JSON pointer, so that every error names the exact field.
-class Node {
- public:
-  Node(const json& value, std::string pointer, const std::string& file)
-      : value_(value), pointer_(std::move(pointer)), file_(file) {}
-
-  Node operator[](const char* key) const {
-    if (!value_.is_object()) fail("must be an object");
-    const auto it = value_.find(key);
-    if (it == value_.end()) throw Error(file_, pointer_ + "/" + key + ": is missing");
-    return Node(*it, pointer_ + "/" + key, file_);
-  }
-
-  // Refuses members other than `keys`: a misspelt field would otherwise go unnoticed.
-  void only(std::initializer_list<const char*> keys) const {
-    if (!value_.is_object()) fail("must be an object");
-    for (auto it = value_.begin(); it != value_.end(); ++it) {
-      const std::string& key = it.key();
-      if (std::none_of(keys.begin(), keys.end(), [&](const char* k) { return key == k; })) {
-        throw Error(file_, pointer_ + "/" + key + ": is not a field of a visual model");
-      }
-    }
-  }
-
-  // The elements of an array, which must number `size` unless size is negative.
-  std::vector<Node> elements(std::ptrdiff_t size, const std::string& why) const {
-    if (!value_.is_array()) fail("must be an array");
-    if (size >= 0 && value_.size() != static_cast<std::size_t>(size)) {
-      fail("has " + std::to_string(value_.size()) + " elements, expected " + std::to_string(size) +
-           " " + why);
-    }
-    std::vector<Node> nodes;
-    for (std::size_t i = 0; i < value_.size(); ++i) {
-      nodes.emplace_back(value_[i], pointer_ + "/" + std::to_string(i), file_);
-    }
-    return nodes;
-  }
-
-  double number() const {
-    if (!value_.is_number() || !std::isfinite(value_.get<double>())) {
-      fail("must be a finite number");
-    }
-    return value_.get<double>();
-  }
-
-  std::string text() const {
-    if (!value_.is_string() || value_.get_ref<const std::string&>().empty()) {
-      fail("must be a non-empty string");
-    }
-    return value_.get<std::string>();
-  }
-
-  [[noreturn]] void fail(const std::string& message) const {
-    throw Error(file_, (pointer_.empty() ? "top level" : pointer_) + ": " + message);
-  }
-
- private:
-  const json& value_;
-  std::string pointer_;
-  const std::string& file_;
-};
 
 Eigen::VectorXd vector(const Node& node, std::ptrdiff_t size, const std::string& why) {
   const std::vector<Node> items = node.elements(size, why);
@@ -129,12 +68,6 @@ std::vector<std::string> unique_names(const Node& node) {
   }
   if (names.empty()) node.fail("must not be empty");
   return names;
-}
-
-double positive(const Node& node) {
-  const double value = node.number();
-  if (!(value > 0)) node.fail("must be positive");
-  return value;
 }
 
 std::string number_text(double value) {
@@ -259,7 +192,7 @@ VisualModel parse_root(const Node& root) {
                          std::to_string(kVisualModelVersion) + ")");
   }
   VisualModel m;
-  m.frame_rate = positive(root["frame_rate"]);
+  m.frame_rate = root["frame_rate"].positive();
   m.units = root["units"].text();
   if (m.units != "cm" && m.units != "mm" && m.units != "m") {
     root["units"].fail("must be cm, mm or m");
@@ -334,7 +267,7 @@ std::string windows_text() {
 
 VisualModel parse_visual_model(std::string_view text, const std::string& file) {
   const json root = parse_json_document(text, file);
-  return parse_root(Node(root, "", file));
+  return parse_root(Node(root, "", file, "a visual model"));
 }
 
 VisualModel read_visual_model(const std::filesystem::path& path) {

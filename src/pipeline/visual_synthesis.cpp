@@ -12,9 +12,9 @@
 #include "face/face_bvh.hpp"
 #include "formats/corpus_manifest.hpp"
 #include "formats/htsvoice.hpp"
-#include "formats/json_document.hpp"
 #include "formats/visual_model.hpp"
 #include "pipeline/face_corpus.hpp"
+#include "pipeline/synthesis_selection.hpp"
 #include "pipeline/visual_motion_synthesis.hpp"
 #include "pipeline/voice_data.hpp"
 #include "synth/voice_generation.hpp"
@@ -24,37 +24,6 @@ namespace lasyn {
 namespace fs = std::filesystem;
 
 namespace {
-
-// Utterance -> "train" / "held-out" from the voice's summary.json; the rest are untrainable.
-std::map<std::string, std::string> voice_split(const fs::path& voice_dir) {
-  const fs::path file = voice_dir / "summary.json";
-  const nlohmann::json j = parse_json_document(read_file(file), file.string());
-  std::map<std::string, std::string> split;
-  for (const char* set : {"training", "held_out"}) {
-    if (!j.contains(set) || !j[set].is_array())
-      throw Error(file.string() + ": no " + set + " list");
-    for (const auto& name : j[set]) {
-      if (!name.is_string()) throw Error(file.string() + ": " + set + ": not a name");
-      split[name.get<std::string>()] = set == std::string("training") ? "train" : "held-out";
-    }
-  }
-  return split;
-}
-
-std::vector<std::size_t> chosen(const VoiceData& data, const std::vector<std::string>& names) {
-  std::vector<std::size_t> out;
-  if (names.empty()) {
-    for (std::size_t u = 0; u < data.names.size(); ++u) out.push_back(u);
-    return out;
-  }
-  for (const std::string& name : names) {
-    const auto it = std::lower_bound(data.names.begin(), data.names.end(), name);
-    if (it == data.names.end() || *it != name)
-      throw Error((data.dir / "lab").string() + ": no transcription of utterance '" + name + "'");
-    out.push_back(static_cast<std::size_t>(it - data.names.begin()));
-  }
-  return out;
-}
 
 FaceMotion generate_motion(const HtsVoice& voice, const VisualModel& model, const VoiceData& data,
                            std::size_t u, bool use_gv) {
@@ -85,8 +54,7 @@ ClassMeans training_class_means(const VisualModel& model, const VoiceData& data,
                                 unsigned threads) {
   std::vector<std::size_t> train;
   for (std::size_t u = 0; u < data.names.size(); ++u) {
-    const auto it = split.find(data.names[u]);
-    if (it != split.end() && it->second == "train") train.push_back(u);
+    if (utterance_set(split, data.names[u]) == "train") train.push_back(u);
   }
   std::vector<FaceMotion> motions(train.size());
   std::vector<std::vector<Label>> labels;
@@ -132,7 +100,7 @@ VisualSynthesisResult synthesize_visual(const fs::path& work, const fs::path& ou
   const VisualModel model = read_visual_model(data.dir / "model.json");
   const HtsVoice voice = read_htsvoice(data.dir / "voice" / "voice.htsvoice");
   const std::map<std::string, std::string> split = voice_split(data.dir / "voice");
-  const std::vector<std::size_t> which = chosen(data, options.utterances);
+  const std::vector<std::size_t> which = chosen_utterances(data, options.utterances);
 
   Originals originals;
   ClassMeans means;
@@ -154,8 +122,7 @@ VisualSynthesisResult synthesize_visual(const fs::path& work, const fs::path& ou
         const std::size_t u = which[i];
         UtteranceSynthesis& s = r.utterances[i];
         s.name = data.names[u];
-        const auto it = split.find(s.name);
-        s.set = it == split.end() ? "untrainable" : it->second;
+        s.set = utterance_set(split, s.name);
         const Stopwatch generation;
         const FaceMotion motion =
             as_exported(generate_motion(voice, model, data, u, options.use_gv));

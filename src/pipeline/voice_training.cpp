@@ -9,8 +9,10 @@
 #include "core/rng.hpp"
 #include "core/stopwatch.hpp"
 #include "core/svg_plot.hpp"
+#include "formats/audio_model.hpp"
 #include "formats/question_file.hpp"
 #include "pipeline/voice_data.hpp"
+#include "pipeline/voice_eigenresidual.hpp"
 #include "synth/voice_export.hpp"
 
 namespace lasyn {
@@ -86,8 +88,12 @@ void write_voice_dir(const fs::path& dir, const VoiceData& data,
                      const std::vector<std::vector<Label>>& full, const TrainingData& training,
                      const std::vector<HtsQuestion>& questions, const VoiceTrainingResult& r) {
   VoiceSettings settings;
-  settings.frame_period =
-      static_cast<int>(std::lround(settings.sampling_frequency / data.frame_rate));
+  settings.sampling_frequency = data.sampling_rate;
+  settings.frame_period = data.frame_period;
+  settings.stream_options = data.stream_options;
+  if (data.gv_without_pauses)
+    for (const std::string& unit : data.context.pause_units)
+      settings.gv_off_context.push_back("*-" + unit + "+*");
   settings.comment = "lasyn " + data.modality + " voice";
   write_htsvoice(dir / "voice.htsvoice", export_voice(r.voice, settings));
   write_question_file(dir / "questions.hed", questions);
@@ -110,6 +116,8 @@ void write_voice_dir(const fs::path& dir, const VoiceData& data,
   write_file(dir / "training.csv", training_csv(r.voice));
   write_file(dir / "log_likelihood.svg", format_svg_plot(likelihood_plot(r.voice)));
   write_file(dir / "summary.json", voice_training_json(r).dump(2) + "\n");
+  if (r.eigenresidual)
+    write_eigenresidual(dir / "eigenresidual.txt", r.eigenresidual->eigenresidual);
 }
 
 // The training utterances' observations, units and full contexts.
@@ -167,8 +175,16 @@ VoiceTrainingResult train_modality(const fs::path& work, const VoiceTrainingOpti
   r.seconds_loading = clock.seconds();
 
   clock.restart();
-  r.voice = train_voice(training, questions, options.training);
+  TrainingOptions training_options = options.training;
+  if (data.gv_without_pauses) training_options.gv_excluded_units = data.context.pause_units;
+  r.voice = train_voice(training, questions, training_options);
   r.seconds_training = clock.seconds();
+  if (data.modality == "audio") {
+    clock.restart();
+    r.eigenresidual = learn_voice_eigenresidual(data, read_audio_model(data.dir / "model.json"),
+                                                train_index, options.training.estep.threads);
+    r.seconds_eigenresidual = clock.seconds();
+  }
   write_directory_atomically(r.voice_dir, [&](const fs::path& staging) {
     write_voice_dir(staging, data, full, training, questions, r);
   });

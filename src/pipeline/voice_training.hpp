@@ -11,6 +11,7 @@
 //   training.csv         log-likelihood per frame of every EM iteration
 //   log_likelihood.svg   the same, plotted
 //   summary.json         what the report prints, timings excepted
+//   eigenresidual.txt    audio only: the DSM excitation's eigenresidual (voice_eigenresidual.hpp)
 // The directory is written aside and moved into place at the end.
 
 #include <cstdint>
@@ -20,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "synth/eigenresidual.hpp"
 #include "synth/hsmm_training.hpp"
 
 namespace lasyn {
@@ -42,7 +44,8 @@ struct VoiceTrainingResult {
   int questions = 0;
   bool default_questions = true;
   TrainedVoice voice;
-  double seconds_loading = 0, seconds_training = 0;
+  std::optional<EigenresidualFit> eigenresidual;  // audio only
+  double seconds_loading = 0, seconds_training = 0, seconds_eigenresidual = 0;
 };
 
 VoiceTrainingResult train_modality(const std::filesystem::path& work,

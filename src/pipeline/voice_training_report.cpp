@@ -55,7 +55,15 @@ std::string format_voice_training_report(const VoiceTrainingResult& r) {
     out += "  left out of embedded training: " + std::to_string(v.failed.size()) + "\n";
     for (const std::string& f : v.failed) out += "    " + f + "\n";
   }
-  out += format("  time: loading %.2f s, training %.2f s\n", r.seconds_loading, r.seconds_training);
+  if (r.eigenresidual) {
+    const EigenresidualFit& e = *r.eigenresidual;
+    out += format("  DSM eigenresidual: %.0f pitch-synchronous frames of %.0f glottal closures, ",
+                  double(e.frames), double(e.gcis)) +
+           format("first component %.1f%% of their energy (eigenresidual.txt)\n",
+                  100 * e.explained_variance);
+  }
+  out += format("  time: loading %.2f s, training %.2f s", r.seconds_loading, r.seconds_training);
+  out += r.eigenresidual ? format(", eigenresidual %.2f s\n", r.seconds_eigenresidual) : "\n";
   return out;
 }
 
@@ -66,6 +74,10 @@ nlohmann::json voice_training_json(const VoiceTrainingResult& r) {
   j["held_out"] = r.held_out;
   j["untrainable"] = r.untrainable;
   j["training_frames"] = r.training_frames;
+  if (r.eigenresidual)
+    j["eigenresidual"] = {{"frames", r.eigenresidual->frames},
+                          {"glottal_closures", r.eigenresidual->gcis},
+                          {"explained_variance", r.eigenresidual->explained_variance}};
   j["questions"] = r.questions;
   j["default_questions"] = r.default_questions;
   j["full_contexts"] = v.contexts;

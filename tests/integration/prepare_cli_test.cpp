@@ -75,8 +75,8 @@ class PrepareCli : public testing::Test {
 
   static testing_support::RunResult prepare(const fs::path& corpus, const fs::path& work,
                                             const std::string& extra = "") {
-    return run(lasyn_command("prepare --corpus " + corpus.string() + " --work " + work.string() +
-                             " " + extra));
+    return run(lasyn_command("prepare --modality visual --corpus " + corpus.string() + " --work " +
+                             work.string() + " " + extra));
   }
 
   static TempDir* dir_;

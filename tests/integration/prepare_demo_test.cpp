@@ -34,8 +34,8 @@ class PrepareDemo : public testing::Test {
     const auto corpus = run(lasyn_command("corpus --out " + corpus_dir().string()));
     ASSERT_EQ(corpus.exit_code, 0) << corpus.err;
     const auto prepare =
-        run(lasyn_command("prepare --corpus " + corpus_dir().string() + " --work " +
-                          work_dir().string() + " --dump " + dump_dir().string()));
+        run(lasyn_command("prepare --modality visual --corpus " + corpus_dir().string() +
+                          " --work " + work_dir().string() + " --dump " + dump_dir().string()));
     ASSERT_EQ(prepare.exit_code, 0) << prepare.err;
     report_ = new std::string(prepare.out);
     summary_ = new nlohmann::json(nlohmann::json::parse(read_file(visual() / "summary.json")));

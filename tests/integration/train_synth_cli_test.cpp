@@ -32,8 +32,8 @@ class TrainSynthCli : public testing::Test {
     const auto c =
         run(lasyn_command("corpus --out " + corpus().string() + " --utterances 24 --seed 5"));
     ASSERT_EQ(c.exit_code, 0) << c.err;
-    const auto p = run(lasyn_command("prepare --corpus " + corpus().string() + " --work " +
-                                     work("base").string()));
+    const auto p = run(lasyn_command("prepare --modality visual --corpus " + corpus().string() +
+                                     " --work " + work("base").string()));
     ASSERT_EQ(p.exit_code, 0) << p.err;
     const auto t = train(work("base"), "--hold-out 0.2 --iterations 3 --threads 2");
     ASSERT_EQ(t.exit_code, 0) << t.err;
@@ -153,7 +153,7 @@ TEST_F(TrainSynthCli, BadInputNamesTheFileAndKeepsThePreviousVoice) {
   EXPECT_TRUE(tree_contents(voice_dir("bad")) == before);
   EXPECT_FALSE(fs::exists(voice_dir("bad").string() + ".partial"));
 
-  expect_one_line_error(train(w, "--modality audio"), "audio");
+  expect_one_line_error(train(w, "--modality audio"), (w / "audio" / "model.json").string());
   const fs::path unprepared = dir_->path() / "unprepared";
   fs::create_directories(unprepared);
   expect_one_line_error(train(unprepared, ""), (unprepared / "visual" / "model.json").string());

@@ -1,5 +1,7 @@
 // Audio feature extraction: SPTK's framing and mcep recipe frame by frame, F0 on a synthetic
 // vowel, and the HTS observation layout with MSD log F0 whose deltas stay inside voiced runs.
+// Both spectrum methods: bitwise independent of the thread count, their names, and CheapTrick's
+// envelope at 400 Hz staying near the filter's where the fixed window's follows the harmonics.
 
 #include "synth/audio_features.hpp"
 
@@ -7,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
+#include <numbers>
 #include <vector>
 
 #include "core/error.hpp"
@@ -73,6 +77,7 @@ TEST(AudioFeatures, FrameCentredOnItsSample) {
   std::vector<float> x(2000, 0.0f);
   x[800] = 1.0f;
   AudioFeatureOptions o = small_options();
+  o.spectrum = SpectrumMethod::Mcep;  // the fixed window is the one centred on the frame
   o.window_length = 401 / kRate;
   const AudioFeatures f = analyse_audio(x, kRate, o);
   const auto c0 = f.mel_cepstrum.col(0);
@@ -84,7 +89,8 @@ TEST(AudioFeatures, FrameCentredOnItsSample) {
 
 TEST(AudioFeatures, RowsAreMcepOfSptkFrames) {
   const std::vector<float> x = noise(3000, 2);
-  const AudioFeatureOptions o = small_options();
+  AudioFeatureOptions o = small_options();
+  o.spectrum = SpectrumMethod::Mcep;
   const AudioFeatures f = analyse_audio(x, kRate, o);
   const std::vector<double> signal(x.begin(), x.end());
   const auto frames = sptk_frames(signal, 400, 80);
@@ -106,19 +112,25 @@ TEST(AudioFeatures, RowsAreMcepOfSptkFrames) {
 }
 
 TEST(AudioFeatures, VowelVoicedAtItsF0SilenceUnvoiced) {
-  const AudioFeatures f = analyse_audio(vowel_then_silence(), kRate, small_options());
-  ASSERT_EQ(f.f0.size(), 100u);
-  // The vowel covers frames 0-59 (0-0.3 s); keep clear of its onset and offset.
-  for (std::size_t t = 4; t < 56; ++t) {
-    ASSERT_GT(f.f0[t], 0) << t;
-    EXPECT_NEAR(f.f0[t], 200, 4) << t;
+  for (SpectrumMethod method : {SpectrumMethod::Mcep, SpectrumMethod::CheapTrick}) {
+    AudioFeatureOptions o = small_options();
+    o.spectrum = method;
+    const AudioFeatures f = analyse_audio(vowel_then_silence(), kRate, o);
+    ASSERT_EQ(f.f0.size(), 100u);
+    // The vowel covers frames 0-59 (0-0.3 s); keep clear of its onset and offset.
+    for (std::size_t t = 4; t < 56; ++t) {
+      ASSERT_GT(f.f0[t], 0) << t;
+      EXPECT_NEAR(f.f0[t], 200, 4) << t;
+    }
+    for (std::size_t t = 64; t < 100; ++t) EXPECT_EQ(f.f0[t], 0) << t;
+    // Silence has the flat periodogram 1e-8 (mcep -e), whose mel-cepstrum is c0 = ln(1e-8) / 2
+    // alone; CheapTrick's envelope of silence is its own floor 1e-12, to which the fit adds
+    // that 1e-8. The vowel is far louder.
+    const double floor = method == SpectrumMethod::Mcep ? 1e-8 : 1e-8 + 1e-12;
+    EXPECT_NEAR(f.mel_cepstrum(80, 0), 0.5 * std::log(floor), 1e-9);
+    EXPECT_NEAR(f.mel_cepstrum.row(80).tail(12).cwiseAbs().maxCoeff(), 0, 1e-9);
+    EXPECT_GT(f.mel_cepstrum(30, 0), f.mel_cepstrum(80, 0) + 3);
   }
-  for (std::size_t t = 64; t < 100; ++t) EXPECT_EQ(f.f0[t], 0) << t;
-  // Silence has the flat periodogram 1e-8 (mcep -e), whose mel-cepstrum is c0 = ln(1e-8) / 2
-  // alone; the vowel is far louder.
-  EXPECT_NEAR(f.mel_cepstrum(80, 0), 0.5 * std::log(1e-8), 1e-9);
-  EXPECT_NEAR(f.mel_cepstrum.row(80).tail(12).cwiseAbs().maxCoeff(), 0, 1e-9);
-  EXPECT_GT(f.mel_cepstrum(30, 0), f.mel_cepstrum(80, 0) + 3);
 }
 
 TEST(AudioFeatures, ObservationsLayoutAndMsd) {
@@ -181,6 +193,108 @@ TEST(AudioFeatures, ThreadCountDoesNotChangeResults) {
   ASSERT_EQ(one.mel_cepstrum.rows(), 200);  // several blocks of frames
   EXPECT_TRUE(one.mel_cepstrum == three.mel_cepstrum);
   EXPECT_EQ(one.f0, three.f0);
+}
+
+TEST(AudioFeatures, BothMethodsBitwiseEqualForOneAndTwoThreads) {
+  std::vector<float> x = vowel_then_silence();
+  const std::vector<float> tail = noise(8000, 6);
+  x.insert(x.end(), tail.begin(), tail.end());
+  for (SpectrumMethod method : {SpectrumMethod::CheapTrick, SpectrumMethod::Mcep}) {
+    AudioFeatureOptions o;
+    o.spectrum = method;
+    o.threads = 1;
+    const AudioFeatures one = analyse_audio(x, kRate, o);
+    o.threads = 2;
+    const AudioFeatures two = analyse_audio(x, kRate, o);
+    ASSERT_EQ(one.mel_cepstrum.rows(), 200) << spectrum_method_name(method);  // 4 blocks
+    EXPECT_TRUE(one.mel_cepstrum == two.mel_cepstrum) << spectrum_method_name(method);
+    EXPECT_EQ(one.f0, two.f0) << spectrum_method_name(method);
+  }
+}
+
+TEST(AudioFeatures, SpectrumMethodNamesRoundTrip) {
+  for (SpectrumMethod method : {SpectrumMethod::CheapTrick, SpectrumMethod::Mcep})
+    EXPECT_EQ(spectrum_method_from_name(spectrum_method_name(method)), method);
+  EXPECT_STREQ(spectrum_method_name(SpectrumMethod::CheapTrick), "cheaptrick");
+  EXPECT_STREQ(spectrum_method_name(SpectrumMethod::Mcep), "mcep");
+  EXPECT_EQ(AudioFeatureOptions{}.spectrum, SpectrumMethod::CheapTrick);
+  for (const char* name : {"", "CheapTrick", "world", "mcep "})
+    EXPECT_THROW(spectrum_method_from_name(name), Error) << name;
+}
+
+// Equal-amplitude harmonics of f0 (a pulse train's, amplitude 2 / T0) through /a/-like formants,
+// 0.1 s of warm-up dropped, 0.5 s kept.
+std::vector<float> harmonics_through_formants(double f0) {
+  Resonator f1(700, 130, kRate), f2(1220, 70, kRate), f3(2600, 160, kRate);
+  const double amplitude = 2 * f0 / kRate;
+  std::vector<float> out;
+  for (int n = 0; n < 9600; ++n) {
+    double x = 0;
+    for (int k = 1; k * f0 < kRate / 2; ++k)
+      x += amplitude * std::cos(2 * std::numbers::pi * k * f0 * n / kRate);
+    const double y = f3.process(f2.process(f1.process(x)));
+    if (n >= 1600) out.push_back(static_cast<float>(y));
+  }
+  return out;
+}
+
+// Mean MCD (dB, c(0) left out) between the rows of a and b over frames [first, end).
+double mean_mcd(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, int first, int end) {
+  double sum = 0;
+  for (int t = first; t < end; ++t) {
+    const auto d = a.row(t).tail(a.cols() - 1) - b.row(t).tail(b.cols() - 1);
+    sum += 10 / std::log(10.0) * std::sqrt(2 * d.squaredNorm());
+  }
+  return sum / (end - first);
+}
+
+TEST(AudioFeatures, CheapTrickKeepsTheEnvelopeAtHighF0) {
+  // The 400 Hz voice's mel-cepstrum against the 120 Hz one of the same filter, by each method;
+  // and both against the filter's own: the mel-cepstral fit of its |H|^2 on the same 512 bins.
+  AudioFeatureOptions o;
+  o.threads = 1;
+  Resonator f1(700, 130, kRate), f2(1220, 70, kRate), f3(2600, 160, kRate);
+  std::vector<double> envelope(257);
+  for (std::size_t k = 0; k < envelope.size(); ++k) {
+    const double f = k * kRate / 512;
+    envelope[k] = std::pow(f1.gain_at(f, kRate) * f2.gain_at(f, kRate) * f3.gain_at(f, kRate), 2);
+  }
+  MelCepstrumOptions m;
+  m.alpha = default_alpha(kRate);
+  m.fft_length = 512;
+  const std::vector<double> truth =
+      MelCepstrumAnalyzer(m).analyse_power_spectrum(envelope).coefficients;
+  const int first = 10, end = 90;  // clear of the edges' zero padding
+  Eigen::MatrixXd truth_rows(end, static_cast<Eigen::Index>(truth.size()));
+  for (int t = 0; t < end; ++t)
+    truth_rows.row(t) =
+        Eigen::RowVectorXd::Map(truth.data(), static_cast<Eigen::Index>(truth.size()));
+
+  double to_low[2], to_truth_high[2], to_truth_low[2];
+  for (int i = 0; i < 2; ++i) {
+    o.spectrum = i == 0 ? SpectrumMethod::CheapTrick : SpectrumMethod::Mcep;
+    const AudioFeatures high = analyse_audio(harmonics_through_formants(400), kRate, o);
+    const AudioFeatures low = analyse_audio(harmonics_through_formants(120), kRate, o);
+    ASSERT_EQ(high.mel_cepstrum.rows(), 100);
+    for (int t = first; t < end; ++t) {
+      ASSERT_NEAR(high.f0[t], 400, 4) << t;
+      ASSERT_NEAR(low.f0[t], 120, 2) << t;
+    }
+    to_low[i] = mean_mcd(high.mel_cepstrum, low.mel_cepstrum, first, end);
+    to_truth_high[i] = mean_mcd(high.mel_cepstrum, truth_rows, first, end);
+    to_truth_low[i] = mean_mcd(low.mel_cepstrum, truth_rows, first, end);
+  }
+  std::cout << "MCD 400 Hz vs 120 Hz: cheaptrick " << to_low[0] << " dB, mcep " << to_low[1]
+            << " dB; vs the filter at 400 Hz: " << to_truth_high[0] << ", " << to_truth_high[1]
+            << "; at 120 Hz: " << to_truth_low[0] << ", " << to_truth_low[1] << "\n";
+  // Measured: 4.9 against 21.9 dB to the 120 Hz analysis, 4.5 against 23.4 dB to the filter
+  // (at 120 Hz itself 2.9 and 4.0 dB): the fixed window's fit follows the 400 Hz harmonics.
+  EXPECT_LT(to_low[0], 6.5);
+  EXPECT_GT(to_low[1], 15);
+  EXPECT_LT(to_truth_high[0], 6);
+  EXPECT_GT(to_truth_high[1], 15);
+  EXPECT_LT(to_truth_low[0], 4);
+  EXPECT_LT(to_truth_low[1], 5.5);
 }
 
 TEST(AudioFeatures, Errors) {

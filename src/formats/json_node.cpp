@@ -1,0 +1,70 @@
+#include "formats/json_node.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.hpp"
+
+namespace lasyn {
+
+JsonNode JsonNode::operator[](const char* key) const {
+  if (!value_.is_object()) fail("must be an object");
+  const auto it = value_.find(key);
+  if (it == value_.end()) throw Error(file_, pointer_ + "/" + key + ": is missing");
+  return JsonNode(*it, pointer_ + "/" + key, file_, document_);
+}
+
+void JsonNode::only(std::initializer_list<const char*> keys) const {
+  if (!value_.is_object()) fail("must be an object");
+  for (auto it = value_.begin(); it != value_.end(); ++it) {
+    const std::string& key = it.key();
+    if (std::none_of(keys.begin(), keys.end(), [&](const char* k) { return key == k; })) {
+      throw Error(file_, pointer_ + "/" + key + ": is not a field of " + document_);
+    }
+  }
+}
+
+std::vector<JsonNode> JsonNode::elements(std::ptrdiff_t size, const std::string& why) const {
+  if (!value_.is_array()) fail("must be an array");
+  if (size >= 0 && value_.size() != static_cast<std::size_t>(size)) {
+    fail("has " + std::to_string(value_.size()) + " elements, expected " + std::to_string(size) +
+         " " + why);
+  }
+  std::vector<JsonNode> nodes;
+  for (std::size_t i = 0; i < value_.size(); ++i) {
+    nodes.emplace_back(value_[i], pointer_ + "/" + std::to_string(i), file_, document_);
+  }
+  return nodes;
+}
+
+double JsonNode::number() const {
+  if (!value_.is_number() || !std::isfinite(value_.get<double>())) fail("must be a finite number");
+  return value_.get<double>();
+}
+
+double JsonNode::positive() const {
+  const double value = number();
+  if (!(value > 0)) fail("must be positive");
+  return value;
+}
+
+int JsonNode::integer() const {
+  const double value = number();
+  if (value != std::floor(value) || std::abs(value) > std::numeric_limits<int>::max())
+    fail("must be a whole number");
+  return static_cast<int>(value);
+}
+
+std::string JsonNode::text() const {
+  if (!value_.is_string() || value_.get_ref<const std::string&>().empty()) {
+    fail("must be a non-empty string");
+  }
+  return value_.get<std::string>();
+}
+
+void JsonNode::fail(const std::string& message) const {
+  throw Error(file_, (pointer_.empty() ? "top level" : pointer_) + ": " + message);
+}
+
+}  // namespace lasyn

@@ -27,6 +27,7 @@ namespace lasyn {
 namespace {
 
 using testing_support::read_floats;
+using testing_support::relative_rms;
 using testing_support::run_checked;
 
 namespace fs = std::filesystem;
@@ -36,10 +37,8 @@ constexpr int kFrames = 200;
 
 // Writes the values as float and rounds them in place to what SPTK will read.
 void write_floats(const fs::path& path, std::vector<double>& values) {
-  std::vector<float> rounded(values.begin(), values.end());
-  std::string bytes(rounded.size() * sizeof(float), '\0');
-  std::memcpy(bytes.data(), rounded.data(), bytes.size());
-  write_file(path, bytes);
+  const std::vector<float> rounded(values.begin(), values.end());
+  testing_support::write_float32(path, rounded);
   values.assign(rounded.begin(), rounded.end());
 }
 
@@ -72,15 +71,6 @@ std::vector<std::vector<double>> smooth_mel_cepstra(int order, std::uint64_t see
     for (int t = 0; t < kFrames; ++t) frames[t][m] += mean;
   }
   return frames;
-}
-
-double relative_rms(const std::vector<double>& ours, const std::vector<double>& theirs) {
-  double difference = 0, energy = 0;
-  for (std::size_t n = 0; n < theirs.size(); ++n) {
-    difference += (ours[n] - theirs[n]) * (ours[n] - theirs[n]);
-    energy += theirs[n] * theirs[n];
-  }
-  return std::sqrt(difference / energy);
 }
 
 class MlsaAgainstSptk : public ::testing::Test {

@@ -24,6 +24,7 @@
 namespace lasyn {
 namespace {
 
+using testing_support::exact_period;
 using testing_support::read_floats;
 using testing_support::run_checked;
 using testing_support::TempDir;
@@ -32,20 +33,9 @@ namespace fs = std::filesystem;
 
 constexpr double kRate = 16000;
 
-// A float period whose F0 in double converts back to the same period, so excite and lasyn
-// start each frame from the same value.
-float exact_period(float period) {
-  while (kRate / (kRate / period) != period) {
-    period = std::nextafter(period, std::numeric_limits<float>::infinity());
-  }
-  return period;
-}
-
 std::vector<double> excite(const std::vector<float>& periods, int frame_period,
                            const TempDir& dir) {
-  std::string bytes(periods.size() * sizeof(float), '\0');
-  std::memcpy(bytes.data(), periods.data(), bytes.size());
-  write_file(dir / "pitch.f", bytes);
+  testing_support::write_float32(dir / "pitch.f", periods);
   run_checked("sptk excite -p " + std::to_string(frame_period) + " '" + (dir / "pitch.f").string() +
               "' > '" + (dir / "excite.f").string() + "'");
   return read_floats(dir / "excite.f");
@@ -75,7 +65,7 @@ std::vector<float> voiced_periods() {
   periods.push_back(57.25f);
   for (int t = 1; t <= 25; ++t) periods.push_back(57.25f + 104.05f * std::pow(t / 25.0f, 1.5f));
   for (float p : {90.0f, 141.7f, 33.3f, 33.3f, 250.9f, 120.0f}) periods.push_back(p);
-  for (float& p : periods) p = exact_period(p);
+  for (float& p : periods) p = exact_period(kRate, p);
   return periods;
 }
 
@@ -99,9 +89,10 @@ TEST_F(PulseNoiseAgainstExcite, VoicedOnlyEqualsExcite) {
 TEST_F(PulseNoiseAgainstExcite, VoicedStretchesAroundUnvoicedMatchExcite) {
   constexpr int kFrame = 80;
   std::vector<float> periods;
-  for (int t = 0; t < 30; ++t) periods.push_back(exact_period(40 + 0.9f * t));
+  for (int t = 0; t < 30; ++t) periods.push_back(exact_period(kRate, 40 + 0.9f * t));
   for (int t = 0; t < 100; ++t) periods.push_back(0);
-  for (int t = 0; t < 30; ++t) periods.push_back(exact_period(t < 10 ? 128 : 128 - 2.9f * t));
+  for (int t = 0; t < 30; ++t)
+    periods.push_back(exact_period(kRate, t < 10 ? 128 : 128 - 2.9f * t));
   const std::vector<double> ours = pulse_noise_excitation(to_f0(periods), {kRate, kFrame, 8});
   periods.push_back(periods.back());
   const std::vector<double> theirs = excite(periods, kFrame, dir_);

@@ -9,9 +9,11 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -79,6 +81,32 @@ inline std::vector<double> read_floats(const fs::path& path) {
   std::vector<float> values(bytes.size() / sizeof(float));
   std::memcpy(values.data(), bytes.data(), values.size() * sizeof(float));
   return {values.begin(), values.end()};
+}
+
+// Native float32 values, as SPTK's tools read them.
+inline void write_float32(const fs::path& path, const std::vector<float>& values) {
+  std::string bytes(values.size() * sizeof(float), '\0');
+  std::memcpy(bytes.data(), values.data(), bytes.size());
+  write_file(path, bytes);
+}
+
+// ||ours - theirs|| / ||theirs|| over theirs' samples.
+inline double relative_rms(const std::vector<double>& ours, const std::vector<double>& theirs) {
+  double difference = 0, energy = 0;
+  for (std::size_t n = 0; n < theirs.size(); ++n) {
+    difference += (ours[n] - theirs[n]) * (ours[n] - theirs[n]);
+    energy += theirs[n] * theirs[n];
+  }
+  return std::sqrt(difference / energy);
+}
+
+// The nearest float pitch period (samples) at or above `period` whose F0, rate / period in
+// double, converts back to the same period, so that SPTK's `excite` (reading periods) and lasyn
+// (reading F0) start each frame from the same value.
+inline float exact_period(double rate, float period) {
+  while (rate / (rate / period) != period)
+    period = std::nextafter(period, std::numeric_limits<float>::infinity());
+  return period;
 }
 
 inline std::string lasyn_command(const std::string& arguments) {

@@ -30,35 +30,17 @@
 namespace lasyn {
 namespace {
 
+using testing_support::exact_period;
 using testing_support::read_floats;
+using testing_support::relative_rms;
 using testing_support::run_checked;
 using testing_support::TempDir;
+using testing_support::write_float32;
 
 namespace fs = std::filesystem;
 
 constexpr double kRate = 16000;
 constexpr int kFramePeriod = 80;
-
-void write_floats(const fs::path& path, const std::vector<float>& values) {
-  std::string bytes(values.size() * sizeof(float), '\0');
-  std::memcpy(bytes.data(), values.data(), bytes.size());
-  write_file(path, bytes);
-}
-
-float exact_period(float period) {
-  while (kRate / (kRate / period) != period)
-    period = std::nextafter(period, std::numeric_limits<float>::infinity());
-  return period;
-}
-
-double relative_rms(const std::vector<double>& ours, const std::vector<double>& theirs) {
-  double difference = 0, energy = 0;
-  for (std::size_t n = 0; n < theirs.size(); ++n) {
-    difference += (ours[n] - theirs[n]) * (ours[n] - theirs[n]);
-    energy += theirs[n] * theirs[n];
-  }
-  return std::sqrt(difference / energy);
-}
 
 class VocoderAgainstSptk : public ::testing::Test {
  protected:
@@ -91,7 +73,7 @@ class VocoderAgainstSptk : public ::testing::Test {
         mc(t, m) = flat.back();
       }
     }
-    write_floats(file, flat);
+    write_float32(file, flat);
     return mc;
   }
 
@@ -114,7 +96,7 @@ std::vector<float> periods(const std::string& kind, std::size_t frames) {
                ? 133.33f
                : static_cast<float>(100 + 45 * std::sin(2 * std::numbers::pi * 1.5 * x) +
                                     4 * std::sin(2 * std::numbers::pi * t / 40.0));
-    p[t] = exact_period(p[t]);
+    p[t] = exact_period(kRate, p[t]);
   }
   return p;
 }
@@ -132,7 +114,7 @@ TEST_F(VocoderAgainstSptk, PulseVocoderEqualsExciteThroughMlsadf) {
     std::vector<double> f0;
     for (float p : pitch) f0.push_back(kRate / p);
     pitch.push_back(pitch.back());  // excite's last frame is not written
-    write_floats(pitch_file, pitch);
+    write_float32(pitch_file, pitch);
     const auto sptk_pipeline = [&](int pade) {
       run_checked("sptk excite -p " + std::to_string(kFramePeriod) + " '" + pitch_file.string() +
                   "' | sptk mlsadf -P " + std::to_string(pade) + " -m " + std::to_string(c.order) +

@@ -3,9 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <set>
 #include <stdexcept>
+#include <thread>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/files.hpp"
@@ -73,6 +77,44 @@ TEST(Parallel, RunsEveryIndexOnceAndRethrowsTheLowestFailure) {
             2);
       },
       testing::ThrowsMessage<std::runtime_error>(testing::StrEq("item 7")));
+}
+
+// Whether a two-item loop on two threads runs its items at the same time: each item waits (up
+// to 2 s) for the other to arrive, which only happens when they run concurrently.
+bool runs_concurrently() {
+  std::atomic<int> arrived{0}, met{0};
+  parallel_for(
+      2,
+      [&](std::size_t) {
+        ++arrived;
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+        while (arrived < 2 && std::chrono::steady_clock::now() < deadline)
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        if (arrived == 2) ++met;
+      },
+      2);
+  return met == 2;
+}
+
+// A loop inside a loop spread over threads stays on its caller's thread; one inside a loop of a
+// single item, and one at the top, spread.
+TEST(Parallel, NestedLoopsRunOnTheirCallersThread) {
+  std::vector<std::thread::id> outer(4);
+  std::vector<std::set<std::thread::id>> inner(4);
+  parallel_for(
+      4,
+      [&](std::size_t i) {
+        outer[i] = std::this_thread::get_id();
+        parallel_for(
+            20, [&](std::size_t) { inner[i].insert(std::this_thread::get_id()); }, 2);
+      },
+      2);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(inner[i], std::set{outer[i]}) << i;
+  bool nested_in_single = false;
+  parallel_for(
+      1, [&](std::size_t) { nested_in_single = runs_concurrently(); }, 2);
+  EXPECT_TRUE(nested_in_single);
+  EXPECT_TRUE(runs_concurrently());
 }
 
 TEST(Files, WriteAtomicallyLeavesNothingBehindOnFailure) {

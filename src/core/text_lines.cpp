@@ -54,4 +54,13 @@ std::string format_double(double value) {
   return std::string(buffer, end);
 }
 
+std::string quoted_token(std::string_view token) {
+  constexpr std::size_t kShown = 40;
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, a known false positive) on "'" + string.
+  std::string quoted(1, '\'');
+  quoted.append(token.substr(0, kShown));
+  quoted.append(token.size() <= kShown ? "'" : "...'");
+  return quoted;
+}
+
 }  // namespace lasyn

@@ -39,6 +39,10 @@ std::string_view next_token(std::string_view& rest);
 std::optional<double> parse_finite_double(std::string_view token);
 std::optional<std::int64_t> parse_int64(std::string_view token);
 
+// A token for an error message between single quotes, cut to its first 40 characters (then
+// "...") so that garbage input still gives a readable line.
+std::string quoted_token(std::string_view token);
+
 // Shortest text that reads back to exactly the same double (std::to_chars), so that
 // write -> read round-trips bit for bit.
 std::string format_double(double value);

@@ -19,14 +19,6 @@ namespace {
 // header cannot ask for absurd sizes.
 constexpr double kMaxPeriod = 1e7;
 
-std::string quote(std::string_view token) {
-  constexpr std::size_t kShown = 40;
-  std::string quoted(1, '\'');
-  quoted.append(token.substr(0, kShown));
-  quoted.append(token.size() <= kShown ? "'" : "...'");
-  return quoted;
-}
-
 // Why these fields cannot describe an eigenresidual of `length` values; empty when they can.
 std::string header_problem(double sample_rate, double normalised_f0, std::size_t length) {
   if (!(std::isfinite(sample_rate) && sample_rate > 0)) {
@@ -58,7 +50,7 @@ Header parse_header(std::optional<std::string_view> line, const TextLines& lines
   if (!line) throw Error(lines.file(), 1, "empty file, " + expected);
   std::string_view rest = *line;
   const std::string_view magic = next_token(rest);
-  if (magic != kEigenresidualMagic) throw lines.error(expected + ", found " + quote(magic));
+  if (magic != kEigenresidualMagic) throw lines.error(expected + ", found " + quoted_token(magic));
   std::array<std::string_view, 3> fields;
   for (auto& field : fields) {
     field = next_token(rest);
@@ -66,12 +58,14 @@ Header parse_header(std::optional<std::string_view> line, const TextLines& lines
   }
   if (!next_token(rest).empty()) throw lines.error("header: extra fields, " + expected);
   const auto rate = parse_finite_double(fields[0]);
-  if (!rate) throw lines.error("sample rate " + quote(fields[0]) + " is not a finite number");
+  if (!rate)
+    throw lines.error("sample rate " + quoted_token(fields[0]) + " is not a finite number");
   const auto f0 = parse_finite_double(fields[1]);
-  if (!f0) throw lines.error("normalised F0 " + quote(fields[1]) + " is not a finite number");
+  if (!f0)
+    throw lines.error("normalised F0 " + quoted_token(fields[1]) + " is not a finite number");
   const auto length = parse_int64(fields[2]);
   if (!length || *length < 0) {
-    throw lines.error("length " + quote(fields[2]) + " is not a non-negative integer");
+    throw lines.error("length " + quoted_token(fields[2]) + " is not a non-negative integer");
   }
   Header header{*rate, *f0, static_cast<std::size_t>(*length)};
   if (const std::string problem = header_problem(*rate, *f0, header.length); !problem.empty()) {
@@ -86,7 +80,7 @@ double parse_value(std::string_view line, const TextLines& lines) {
   if (token.empty()) throw lines.error("empty line, expected one value");
   if (!next_token(rest).empty()) throw lines.error("more than one value on the line");
   const auto value = parse_finite_double(token);
-  if (!value) throw lines.error(quote(token) + " is not a finite number");
+  if (!value) throw lines.error(quoted_token(token) + " is not a finite number");
   return *value;
 }
 

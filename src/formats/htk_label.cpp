@@ -14,16 +14,6 @@ namespace {
 // Enough to tell a valid line (at most 4 fields) from one with auxiliary levels.
 constexpr std::size_t kMaxFieldsSeen = 5;
 
-// A token for an error message, cut short so that garbage input gives a readable line.
-std::string quote(std::string_view token) {
-  constexpr std::size_t kShown = 40;
-  // Appended piece by piece: GCC 12 warns (-Wrestrict, a known false positive) on "'" + string.
-  std::string quoted(1, '\'');
-  quoted.append(token.substr(0, kShown));
-  quoted.append(token.size() <= kShown ? "'" : "...'");
-  return quoted;
-}
-
 bool is_decimal_integer(std::string_view token) {
   if (!token.empty() && (token[0] == '-' || token[0] == '+')) token.remove_prefix(1);
   return !token.empty() &&
@@ -33,7 +23,7 @@ bool is_decimal_integer(std::string_view token) {
 std::int64_t parse_time(std::string_view token, const char* what, const TextLines& lines) {
   const auto value = parse_int64(token);
   if (value && *value >= 0) return *value;
-  const std::string subject = std::string(what) + " time " + quote(token);
+  const std::string subject = std::string(what) + " time " + quoted_token(token);
   if (value) throw lines.error(subject + " is negative");
   if (is_decimal_integer(token)) throw lines.error(subject + " does not fit in 64 bits");
   throw lines.error(subject + " is not an integer (HTK times are whole 100 ns units)");
@@ -86,7 +76,7 @@ Label parse_label_line(std::string_view line, const TextLines& lines) {
   if (count == 4) {
     label.score = parse_finite_double(fields[3]);
     if (!label.score) {
-      throw lines.error("fourth field " + quote(fields[3]) +
+      throw lines.error("fourth field " + quoted_token(fields[3]) +
                         " is not a finite score (auxiliary label levels are not supported)");
     }
   }

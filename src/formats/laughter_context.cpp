@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "core/error.hpp"
+#include "core/text_lines.hpp"
 
 namespace lasyn {
 namespace {
@@ -20,21 +21,13 @@ constexpr std::size_t kFields = kDelimiters.size() + 1;
 // Keeps every count an int (and every name a sane length) whatever the input.
 constexpr std::size_t kMaxLabels = 1'000'000;
 
-// A name for an error message, cut short so that garbage input gives a readable line.
-std::string quote(std::string_view name) {
-  constexpr std::size_t kShown = 40;
-  std::string quoted(1, '\'');
-  quoted.append(name.substr(0, kShown));
-  quoted.append(name.size() <= kShown ? "'" : "...'");
-  return quoted;
-}
-
 std::string units_problem(const std::array<std::string, 5>& units) {
   static constexpr std::array<const char*, 5> kWhat = {"LL", "L", "C", "R", "RR"};
   for (std::size_t k = 0; k < units.size(); ++k) {
     if (units[k] == kNone && k != 2) continue;
     const std::string problem = unit_name_problem(units[k]);
-    if (!problem.empty()) return std::string(kWhat[k]) + " unit " + quote(units[k]) + " " + problem;
+    if (!problem.empty())
+      return std::string(kWhat[k]) + " unit " + quoted_token(units[k]) + " " + problem;
   }
   return {};
 }
@@ -76,7 +69,7 @@ std::array<std::string_view, kFields> split_fields(std::string_view name) {
   for (std::size_t k = 0; k < kDelimiters.size(); ++k) {
     const std::size_t found = name.find(kDelimiters[k], pos);
     if (found == std::string_view::npos) {
-      throw Error("full-context name " + quote(name) + ": expected '" +
+      throw Error("full-context name " + quoted_token(name) + ": expected '" +
                   std::string(kDelimiters[k]) + "' after field " + std::to_string(k + 1) +
                   " (format LL^L-C+R=RR@P1_P2/A:U1_U2/B:B1_B2&B3/C:N1_N2)");
     }
@@ -90,8 +83,8 @@ std::array<std::string_view, kFields> split_fields(std::string_view name) {
 int count_field(std::string_view name, std::string_view field, const char* what) {
   const auto value = parse_count(field);
   if (!value) {
-    throw Error("full-context name " + quote(name) + ": " + what + " " + quote(field) +
-                " is not a count");
+    throw Error("full-context name " + quoted_token(name) + ": " + what + " " +
+                quoted_token(field) + " is not a count");
   }
   return *value;
 }
@@ -102,7 +95,7 @@ std::optional<BoutPlace> parse_bout_place(std::string_view name,
   const bool pause = fields[0] == kNone;
   for (std::string_view field : fields) {
     if ((field == kNone) != pause) {
-      throw Error("full-context name " + quote(name) +
+      throw Error("full-context name " + quoted_token(name) +
                   ": P1 P2 B1 B2 B3 must be all 'x' (a pause) or all counts");
     }
   }
@@ -121,7 +114,8 @@ void check_transcription(const std::vector<Label>& mono, const ContextOptions& o
   }
   for (std::size_t i = 0; i < mono.size(); ++i) {
     const std::string problem = unit_name_problem(mono[i].name);
-    if (!problem.empty()) throw Error(file, i + 1, "unit " + quote(mono[i].name) + " " + problem);
+    if (!problem.empty())
+      throw Error(file, i + 1, "unit " + quoted_token(mono[i].name) + " " + problem);
     if (mono[i].end < mono[i].start) throw Error(file, i + 1, "label ends before it starts");
   }
 }
@@ -219,7 +213,7 @@ std::vector<Label> full_context_labels(const std::vector<Label>& mono,
 std::string format_full_context(const FullContext& c) {
   const std::string problem = context_problem(c);
   if (!problem.empty())
-    throw Error("full-context label of unit " + quote(c.units[2]) + ": " + problem);
+    throw Error("full-context label of unit " + quoted_token(c.units[2]) + ": " + problem);
   const auto bout_field = [&](int BoutPlace::*field) {
     return c.bout ? std::to_string((*c.bout).*field) : std::string(kNone);
   };
@@ -255,7 +249,7 @@ FullContext parse_full_context(std::string_view name) {
   c.utterance_units = count_field(name, f[12], "N1");
   c.utterance_bouts = count_field(name, f[13], "N2");
   const std::string problem = context_problem(c);
-  if (!problem.empty()) throw Error("full-context name " + quote(name) + ": " + problem);
+  if (!problem.empty()) throw Error("full-context name " + quoted_token(name) + ": " + problem);
   return c;
 }
 

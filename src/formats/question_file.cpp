@@ -19,21 +19,12 @@ bool is_control(char c) {
   return byte <= ' ' || byte == 0x7f;  // space counts: neither names nor patterns hold one
 }
 
-// A name or pattern for an error message, cut short so that garbage input stays readable.
-std::string quote(std::string_view text) {
-  constexpr std::size_t kShown = 40;
-  std::string quoted(1, '\'');
-  quoted.append(text.substr(0, kShown));
-  quoted.append(text.size() <= kShown ? "'" : "...'");
-  return quoted;
-}
-
 std::string name_problem(std::string_view name) {
   if (name.empty()) return "question name is empty";
   for (char c : name) {
     if (is_control(c))
-      return "question name " + quote(name) + " holds whitespace or a control character";
-    if (c == '"') return "question name " + quote(name) + " holds a '\"'";
+      return "question name " + quoted_token(name) + " holds whitespace or a control character";
+    if (c == '"') return "question name " + quoted_token(name) + " holds a '\"'";
   }
   return {};
 }
@@ -42,9 +33,9 @@ std::string pattern_problem(std::string_view pattern) {
   if (pattern.empty()) return "empty pattern";
   for (char c : pattern) {
     if (is_control(c))
-      return "pattern " + quote(pattern) + " holds whitespace or a control character";
+      return "pattern " + quoted_token(pattern) + " holds whitespace or a control character";
     if (c == ',' || c == '{' || c == '}' || c == '"') {
-      return "pattern " + quote(pattern) + " holds a '" + std::string(1, c) + "'";
+      return "pattern " + quoted_token(pattern) + " holds a '" + std::string(1, c) + "'";
     }
   }
   return {};
@@ -72,11 +63,11 @@ class QuestionLine {
         rest_.remove_prefix(1);
         continue;
       }
-      expect('}', "or ',' after pattern " + quote(question.patterns.back()));
+      expect('}', "or ',' after pattern " + quoted_token(question.patterns.back()));
       break;
     }
     skip_blanks();
-    if (!rest_.empty()) throw lines_.error("unexpected " + quote(rest_) + " after '}'");
+    if (!rest_.empty()) throw lines_.error("unexpected " + quoted_token(rest_) + " after '}'");
     return question;
   }
 
@@ -195,18 +186,21 @@ void check_groups(const std::map<std::string, std::vector<std::string>>& groups,
                   const std::set<std::string>& units) {
   for (const auto& [group, members] : groups) {
     std::string problem = unit_name_problem(group);
-    if (!problem.empty()) throw Error("unit group " + quote(group) + ": name " + problem);
+    if (!problem.empty()) throw Error("unit group " + quoted_token(group) + ": name " + problem);
     if (units.count(group)) {
-      throw Error("unit group " + quote(group) + " is named like a unit, so their questions clash");
+      throw Error("unit group " + quoted_token(group) +
+                  " is named like a unit, so their questions clash");
     }
-    if (members.empty()) throw Error("unit group " + quote(group) + " has no member");
+    if (members.empty()) throw Error("unit group " + quoted_token(group) + " has no member");
     std::set<std::string_view> distinct;
     for (const std::string& member : members) {
       problem = unit_name_problem(member);
       if (!problem.empty())
-        throw Error("unit group " + quote(group) + ": member " + quote(member) + " " + problem);
+        throw Error("unit group " + quoted_token(group) + ": member " + quoted_token(member) + " " +
+                    problem);
       if (!distinct.insert(member).second) {
-        throw Error("unit group " + quote(group) + " lists " + quote(member) + " twice");
+        throw Error("unit group " + quoted_token(group) + " lists " + quoted_token(member) +
+                    " twice");
       }
     }
   }
@@ -267,7 +261,7 @@ std::vector<HtsQuestion> parse_question_file(std::string_view text, const std::s
     HtsQuestion question = QuestionLine(rest, lines).parse();
     const auto [it, inserted] = first_line.emplace(question.name, lines.line_number());
     if (!inserted) {
-      throw lines.error("question " + quote(question.name) + " is already defined on line " +
+      throw lines.error("question " + quoted_token(question.name) + " is already defined on line " +
                         std::to_string(it->second));
     }
     questions.push_back(std::move(question));
@@ -285,12 +279,12 @@ std::string format_question_file(const std::vector<HtsQuestion>& questions) {
   for (const HtsQuestion& q : questions) {
     std::string problem = name_problem(q.name);
     if (problem.empty() && q.patterns.empty())
-      problem = "question " + quote(q.name) + " has no pattern";
+      problem = "question " + quoted_token(q.name) + " has no pattern";
     for (const std::string& p : q.patterns) {
       if (problem.empty()) problem = pattern_problem(p);
     }
     if (problem.empty() && !names.insert(q.name).second) {
-      problem = "question " + quote(q.name) + " is defined twice";
+      problem = "question " + quoted_token(q.name) + " is defined twice";
     }
     if (!problem.empty()) throw Error("cannot write question file: " + problem);
     text += "QS \"" + q.name + "\" {";

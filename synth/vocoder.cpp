@@ -13,6 +13,15 @@ const char* excitation_name(Excitation excitation) {
   return excitation == Excitation::Pulse ? "pulse" : "dsm";
 }
 
+std::vector<std::vector<double>> mlsa_frames(const Eigen::MatrixXd& mel_cepstra) {
+  if (mel_cepstra.rows() == 0) throw Error("mlsa_frames", "no mel-cepstral frames");
+  std::vector<std::vector<double>> frames(static_cast<std::size_t>(mel_cepstra.rows()) + 1);
+  for (Eigen::Index t = 0; t < mel_cepstra.rows(); ++t)
+    frames[std::size_t(t)].assign(mel_cepstra.row(t).begin(), mel_cepstra.row(t).end());
+  frames.back() = frames[frames.size() - 2];
+  return frames;
+}
+
 std::vector<double> vocode(const Eigen::MatrixXd& mel_cepstra, std::span<const double> f0,
                            const VocoderOptions& options, std::span<const double> eigenresidual) {
   if (mel_cepstra.rows() == 0 || mel_cepstra.cols() == 0)
@@ -25,15 +34,9 @@ std::vector<double> vocode(const Eigen::MatrixXd& mel_cepstra, std::span<const d
       options.excitation == Excitation::Pulse
           ? pulse_noise_excitation(f0, excitation)
           : dsm_excitation(f0, eigenresidual, excitation, options.max_voiced_frequency);
-  std::vector<std::vector<double>> frames(static_cast<std::size_t>(mel_cepstra.rows()) + 1);
-  for (Eigen::Index t = 0; t < mel_cepstra.rows(); ++t) {
-    frames[t].resize(static_cast<std::size_t>(mel_cepstra.cols()));
-    for (Eigen::Index m = 0; m < mel_cepstra.cols(); ++m) frames[t][m] = mel_cepstra(t, m);
-  }
-  frames.back() = frames[frames.size() - 2];
   MlsaSynthesisOptions filter;
   filter.frame_period = options.frame_period;
-  return mlsa_synthesis(source, frames, options.alpha, filter);
+  return mlsa_synthesis(source, mlsa_frames(mel_cepstra), options.alpha, filter);
 }
 
 }  // namespace lasyn

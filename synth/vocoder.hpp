@@ -29,6 +29,11 @@ struct VocoderOptions {
   std::uint64_t seed = 1;              // of the excitation's noise
 };
 
+// The mel-cepstra as mlsa_synthesis and mlsa_inverse_filtering take them, one vector per
+// frame, with the last frame repeated: they interpolate each frame towards the next, so the
+// repeat lets the last frame filter its whole period with its own coefficients.
+std::vector<std::vector<double>> mlsa_frames(const Eigen::MatrixXd& mel_cepstra);
+
 // frames x frame_period samples for frames = f0.size() = mel_cepstra.rows(): the whole last
 // frame is filtered with its own coefficients (mlsa_synthesis interpolates towards a next
 // frame, so the last one is repeated). `eigenresidual` is needed for Dsm only. Throws

@@ -10,6 +10,7 @@
 #include "pipeline/audio_synthesis_score.hpp"
 #include "synth/glottal_closure.hpp"
 #include "synth/mlsa_filter.hpp"
+#include "synth/vocoder.hpp"
 
 namespace lasyn {
 
@@ -25,14 +26,6 @@ struct ResidualExcerpt {
   std::vector<double> f0;
 };
 
-std::vector<std::vector<double>> frames_of(const Eigen::MatrixXd& mel_cepstrum) {
-  std::vector<std::vector<double>> frames(std::size_t(mel_cepstrum.rows()) + 1);
-  for (Eigen::Index t = 0; t < mel_cepstrum.rows(); ++t)
-    frames[std::size_t(t)].assign(mel_cepstrum.row(t).begin(), mel_cepstrum.row(t).end());
-  frames.back() = frames[frames.size() - 2];  // the last frame filters its whole period too
-  return frames;
-}
-
 ResidualExcerpt excerpt(const VoiceData& data, const AudioModel& model, const fs::path& wav,
                         std::size_t u) {
   const Audio audio = read_audio(wav, model.sample_rate);
@@ -47,7 +40,7 @@ ResidualExcerpt excerpt(const VoiceData& data, const AudioModel& model, const fs
   MlsaSynthesisOptions filter;
   filter.frame_period = model.frame_period;
   std::vector<double> residual =
-      mlsa_inverse_filtering(speech, frames_of(track.mel_cepstrum), model.alpha, filter);
+      mlsa_inverse_filtering(speech, mlsa_frames(track.mel_cepstrum), model.alpha, filter);
   residual.resize(speech.size());
   const std::vector<std::size_t> gcis =
       detect_glottal_closures(speech, residual, model.sample_rate, track.f0, model.frame_period);

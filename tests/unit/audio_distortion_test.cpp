@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
+#include "error_text.hpp"
 
 namespace lasyn {
 namespace {
@@ -21,16 +22,6 @@ Eigen::MatrixXd random_mel_cepstra(Rng& rng, int frames, int order) {
   Eigen::MatrixXd c(frames, order + 1);
   for (Eigen::Index i = 0; i < c.size(); ++i) c(i) = rng.normal(0, 0.5);
   return c;
-}
-
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
 }
 
 TEST(AudioDistortion, ConstantOffsetGivesTheKnownMcd) {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "residual_pulse.hpp"
 #include "synth/pulse_noise_excitation.hpp"
 
 namespace lasyn {
@@ -23,19 +24,6 @@ namespace {
 
 constexpr double kRate = 16000;
 constexpr int kFrame = 80;
-
-// A two-period residual frame with N = 100 samples per period, Hann-windowed: a sharp negative
-// peak at the glottal closure (index N) after a slow positive lobe of the open phase.
-std::vector<double> eigenresidual() {
-  constexpr int kHalf = 100;
-  std::vector<double> e(2 * kHalf);
-  for (int j = 0; j < 2 * kHalf; ++j) {
-    const double x = j - kHalf;
-    const double window = 0.5 - 0.5 * std::cos(std::numbers::pi * j / kHalf);
-    e[j] = window * (0.4 * std::exp(-std::pow((x + 15) / 10, 2)) - std::exp(-std::pow(x / 1.5, 2)));
-  }
-  return e;
-}
 
 double power(const std::vector<double>& x, std::size_t begin, std::size_t end) {
   double sum = 0;
@@ -92,7 +80,7 @@ Hnr harmonic_to_noise(const std::vector<double>& x, double fm) {
 TEST(DsmExcitation, HarmonicBelowFmNoiseAbove) {
   const std::vector<double> f0(400, 250.0);
   const ExcitationOptions options{kRate, kFrame, 3};
-  const Hnr dsm = harmonic_to_noise(dsm_excitation(f0, eigenresidual(), options, 4000), 4000);
+  const Hnr dsm = harmonic_to_noise(dsm_excitation(f0, residual_pulse(), options, 4000), 4000);
   const Hnr pulse = harmonic_to_noise(pulse_noise_excitation(f0, options), 4000);
   std::cout << "HNR below/above Fm: DSM " << dsm.below << " / " << dsm.above << " dB, pulse "
             << pulse.below << " / " << pulse.above << " dB\n";
@@ -110,7 +98,7 @@ TEST(DsmExcitation, UnitPowerPerSample) {
   std::vector<double> f0(300, 0.0);
   for (int t = 0; t < 100; ++t) f0[t] = 250;
   for (int t = 100; t < 250; ++t) f0[t] = 80 + 1.6 * (t - 100);
-  const std::vector<double> x = dsm_excitation(f0, eigenresidual(), {kRate, kFrame, 9});
+  const std::vector<double> x = dsm_excitation(f0, residual_pulse(), {kRate, kFrame, 9});
   const double constant = power(x, 800, 8000), glide = power(x, 8000, 20000),
                unvoiced = power(x, 20000, 24000);
   std::cout << "power per sample: constant " << constant << ", glide " << glide << ", unvoiced "
@@ -124,7 +112,7 @@ TEST(DsmExcitation, AtTheEigenresidualsPeriodFramesAreItsCopies) {
   // F0 160 Hz: T = N = 100, so each frame is e itself, scaled to energy T; with Fm near
   // Nyquist (e has almost nothing above 7.7 kHz) the low-pass and the noise change little.
   // Marks at 0, 99, 199, ...: in between, the sum of the two overlapping copies.
-  const std::vector<double> e = eigenresidual();
+  const std::vector<double> e = residual_pulse();
   double energy = 0;
   for (double v : e) energy += v * v;
   const double gain = std::sqrt(100 / energy);
@@ -148,7 +136,7 @@ TEST(DsmExcitation, GlottalPulsesAtPitchMarks) {
   // A high Fm leaves little noise, so each pulse's negative peak stands out.
   std::vector<double> f0(200, 0.0);
   for (int t = 0; t < 200; ++t) f0[t] = t % 60 < 50 ? 110 + 1.2 * t : 0.0;
-  const std::vector<double> x = dsm_excitation(f0, eigenresidual(), {kRate, kFrame, 2}, 6500);
+  const std::vector<double> x = dsm_excitation(f0, residual_pulse(), {kRate, kFrame, 2}, 6500);
   const std::vector<double> pulses = pulse_noise_excitation(f0, {kRate, kFrame, 2});
   const std::vector<PitchMark> marks = pitch_marks(f0, kRate, kFrame);
   ASSERT_GT(marks.size(), 100u);
@@ -167,7 +155,7 @@ TEST(DsmExcitation, GlottalPulsesAtPitchMarks) {
 TEST(DsmExcitation, UnvoicedSamplesAreThePulseNoiseOnes) {
   const std::vector<double> f0 = {0, 0, 150, 150, 150, 0, 0, 200, 0};
   const ExcitationOptions options{kRate, kFrame, 4};
-  const auto dsm = dsm_excitation(f0, eigenresidual(), options);
+  const auto dsm = dsm_excitation(f0, residual_pulse(), options);
   const auto baseline = pulse_noise_excitation(f0, options);
   ASSERT_EQ(dsm.size(), f0.size() * kFrame);
   for (std::size_t n = 0; n < dsm.size(); ++n) {
@@ -179,9 +167,9 @@ TEST(DsmExcitation, UnvoicedSamplesAreThePulseNoiseOnes) {
 
 TEST(DsmExcitation, SeededNoise) {
   const std::vector<double> f0 = {0, 0, 150, 150, 150, 0};
-  const auto a = dsm_excitation(f0, eigenresidual(), {kRate, kFrame, 4});
-  EXPECT_EQ(a, dsm_excitation(f0, eigenresidual(), {kRate, kFrame, 4}));
-  const auto b = dsm_excitation(f0, eigenresidual(), {kRate, kFrame, 5});
+  const auto a = dsm_excitation(f0, residual_pulse(), {kRate, kFrame, 4});
+  EXPECT_EQ(a, dsm_excitation(f0, residual_pulse(), {kRate, kFrame, 4}));
+  const auto b = dsm_excitation(f0, residual_pulse(), {kRate, kFrame, 5});
   std::size_t voiced_differing = 0, unvoiced_differing = 0;
   for (std::size_t n = 0; n < a.size(); ++n) {
     (f0[n / kFrame] > 0 ? voiced_differing : unvoiced_differing) += a[n] != b[n];
@@ -193,7 +181,7 @@ TEST(DsmExcitation, SeededNoise) {
 TEST(DsmExcitation, RejectsBadInput) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::vector<double> f0 = {100, 120, 0};
-  const std::vector<double> e = eigenresidual();
+  const std::vector<double> e = residual_pulse();
   EXPECT_THROW(dsm_excitation(f0, std::vector<double>{}), Error);
   EXPECT_THROW(dsm_excitation(f0, std::vector<double>{0.5, -1, 0.2}), Error);  // odd
   EXPECT_THROW(dsm_excitation(f0, std::vector<double>(8, 0.0)), Error);

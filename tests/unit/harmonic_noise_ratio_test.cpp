@@ -14,6 +14,7 @@
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
+#include "error_text.hpp"
 
 namespace lasyn {
 namespace {
@@ -68,16 +69,6 @@ HarmonicNoiseSummary constant_track(const std::vector<float>& x, double f0,
                                     const HarmonicNoiseOptions& options = {}) {
   return harmonic_noise_ratio_track(x, kRate, std::vector<double>(x.size() / kHop, f0), kHop,
                                     options);
-}
-
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
 }
 
 TEST(HarmonicNoiseRatio, PureHarmonicsReadHigh) {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "residual_pulse.hpp"
 #include "synth/pulse_noise_excitation.hpp"
 
 namespace lasyn {
@@ -32,19 +33,6 @@ VocoderOptions pulse_options(std::uint64_t seed = 1) {
   o.excitation = Excitation::Pulse;
   o.seed = seed;
   return o;
-}
-
-// The two-period residual of dsm_excitation_test: a slow positive lobe, then a sharp negative
-// peak at the glottal closure (index N = 100), Hann-windowed.
-std::vector<double> eigenresidual() {
-  constexpr int kHalf = 100;
-  std::vector<double> e(2 * kHalf);
-  for (int j = 0; j < 2 * kHalf; ++j) {
-    const double x = j - kHalf;
-    const double window = 0.5 - 0.5 * std::cos(std::numbers::pi * j / kHalf);
-    e[j] = window * (0.4 * std::exp(-std::pow((x + 15) / 10, 2)) - std::exp(-std::pow(x / 1.5, 2)));
-  }
-  return e;
 }
 
 Eigen::MatrixXd constant_frames(int frames, const std::vector<double>& c) {
@@ -68,7 +56,7 @@ TEST(Vocoder, OutputIsFramesTimesFramePeriod) {
     const Eigen::MatrixXd mc = constant_frames(7, {-2, 0.3, 0.1});
     EXPECT_EQ(vocode(mc, f0, o).size(), 7u * period);
     o.excitation = Excitation::Dsm;
-    EXPECT_EQ(vocode(mc, f0, o, eigenresidual()).size(), 7u * period);
+    EXPECT_EQ(vocode(mc, f0, o, residual_pulse()).size(), 7u * period);
   }
   // One frame: nothing to interpolate towards, still a whole frame.
   EXPECT_EQ(vocode(constant_frames(1, {0}), std::vector<double>{100.0}, pulse_options()).size(),
@@ -150,7 +138,7 @@ TEST(Vocoder, Errors) {
   VocoderOptions dsm = pulse_options();
   dsm.excitation = Excitation::Dsm;
   EXPECT_THROW(vocode(mc, f0, dsm), Error);
-  EXPECT_NO_THROW(vocode(mc, f0, dsm, eigenresidual()));
+  EXPECT_NO_THROW(vocode(mc, f0, dsm, residual_pulse()));
   VocoderOptions bad = pulse_options();
   bad.frame_period = 0;
   EXPECT_THROW(vocode(mc, f0, bad), Error);
@@ -172,7 +160,7 @@ TEST(Vocoder, SeedReachesOnlyTheNoise) {
   for (Excitation excitation : {Excitation::Pulse, Excitation::Dsm}) {
     VocoderOptions one = pulse_options(1), two = pulse_options(2);
     one.excitation = two.excitation = excitation;
-    const auto e = eigenresidual();
+    const auto e = residual_pulse();
     EXPECT_EQ(vocode(mc, mixed, one, e), vocode(mc, mixed, one, e)) << excitation_name(excitation);
     const std::vector<double> y1 = vocode(mc, mixed, one, e), y2 = vocode(mc, mixed, two, e);
     // The unvoiced frames are seeded noise in both excitations.

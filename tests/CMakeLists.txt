@@ -47,6 +47,21 @@ endfunction()
 lasyn_add_tests(unit)
 lasyn_add_tests(integration)
 
+# The render library's tests link it alone, as it depends on nothing but the core:
+# unit/render/mesh_test.cpp -> unit_render_mesh_test.
+file(GLOB RENDER_TEST_SOURCES CONFIGURE_DEPENDS unit/render/*_test.cpp)
+foreach(source ${RENDER_TEST_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  set(target unit_render_${name})
+  add_executable(${target} ${source})
+  target_link_libraries(${target} PRIVATE lasyn_render GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${target} PRIVATE
+    LASYN_TEST_DATA="${LASYN_TEST_DATA}"
+    LASYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    LASYN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  gtest_discover_tests(${target} TEST_PREFIX ${target}. PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endforeach()
+
 # Benchmarks: measure and print; never part of the pass/fail suite.
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS bench/*_bench.cpp)
 foreach(source ${BENCH_SOURCES})

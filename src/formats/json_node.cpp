@@ -15,6 +15,22 @@ JsonNode JsonNode::operator[](const char* key) const {
   return JsonNode(*it, pointer_ + "/" + key, file_, document_);
 }
 
+std::optional<JsonNode> JsonNode::find(const char* key) const {
+  if (!value_.is_object()) fail("must be an object");
+  const auto it = value_.find(key);
+  if (it == value_.end()) return std::nullopt;
+  return JsonNode(*it, pointer_ + "/" + key, file_, document_);
+}
+
+std::vector<std::pair<std::string, JsonNode>> JsonNode::members() const {
+  if (!value_.is_object()) fail("must be an object");
+  std::vector<std::pair<std::string, JsonNode>> members;
+  for (auto it = value_.begin(); it != value_.end(); ++it) {
+    members.emplace_back(it.key(), JsonNode(*it, pointer_ + "/" + it.key(), file_, document_));
+  }
+  return members;
+}
+
 void JsonNode::only(std::initializer_list<const char*> keys) const {
   if (!value_.is_object()) fail("must be an object");
   for (auto it = value_.begin(); it != value_.end(); ++it) {
@@ -61,6 +77,11 @@ std::string JsonNode::text() const {
     fail("must be a non-empty string");
   }
   return value_.get<std::string>();
+}
+
+bool JsonNode::boolean() const {
+  if (!value_.is_boolean()) fail("must be true or false");
+  return value_.get<bool>();
 }
 
 void JsonNode::fail(const std::string& message) const {

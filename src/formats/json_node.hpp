@@ -8,7 +8,9 @@
 #include <cstddef>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace lasyn {
@@ -22,6 +24,8 @@ class JsonNode {
 
   // The member `key`; Error if this is not an object or the member is missing.
   JsonNode operator[](const char* key) const;
+  // The member `key` if present (Error if this is not an object), for fields with defaults.
+  std::optional<JsonNode> find(const char* key) const;
   // Refuses members other than `keys`: a misspelt field would otherwise go unnoticed.
   void only(std::initializer_list<const char*> keys) const;
   // The elements of an array, which must number `size` unless size is negative; `why` ends the
@@ -31,6 +35,10 @@ class JsonNode {
   double positive() const;   // a finite number > 0
   int integer() const;       // a whole number that fits an int
   std::string text() const;  // a non-empty string
+  bool boolean() const;      // true or false
+  bool is_object() const { return value_.is_object(); }
+  // The members of an object, by name.
+  std::vector<std::pair<std::string, JsonNode>> members() const;
   [[noreturn]] void fail(const std::string& message) const;
 
  private:

@@ -1,0 +1,87 @@
+#include "avatar/avatar_mesh.hpp"
+
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+
+namespace lasyn {
+
+std::string_view material_name(Material material) {
+  switch (material) {
+    case Material::Skin: return "skin";
+    case Material::Lips: return "lips";
+    case Material::Hair: return "hair";
+    case Material::Eye: return "eye";
+    case Material::Teeth: return "teeth";
+    case Material::Gums: return "gums";
+    case Material::Tongue: return "tongue";
+    case Material::MouthCavity: return "mouth_cavity";
+    case Material::Cloth: return "cloth";
+  }
+  return "?";
+}
+
+namespace {
+
+void check_size(std::size_t size, std::size_t expected, const char* what,
+                const std::string& source) {
+  if (size != expected) {
+    throw Error(source, fmt::format("{} has {} entries, expected {}", what, size, expected));
+  }
+}
+
+}  // namespace
+
+void validate_avatar_mesh(const AvatarMesh& mesh, const std::string& source) {
+  const std::size_t vertices = mesh.vertex_count();
+  if (vertices == 0 || mesh.triangle_count() == 0) throw Error(source, "the mesh is empty");
+  check_size(mesh.albedo.size(), vertices, "albedo", source);
+  check_size(mesh.parts.size(), vertices, "parts", source);
+  check_size(mesh.head_weight.size(), vertices, "head_weight", source);
+  check_size(mesh.materials.size(), mesh.triangle_count(), "materials", source);
+  for (const auto* blink : {&mesh.blink_left, &mesh.blink_right}) {
+    if (!blink->empty()) check_size(blink->size(), vertices, "a blink pose", source);
+  }
+  for (std::size_t v = 0; v < vertices; ++v) {
+    if (!mesh.positions[v].allFinite() || !mesh.albedo[v].allFinite()) {
+      throw Error(source, fmt::format("vertex {} is not finite", v));
+    }
+  }
+  for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+    const Eigen::Vector3i& tri = mesh.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      if (tri[k] < 0 || static_cast<std::size_t>(tri[k]) >= vertices) {
+        throw Error(source, fmt::format("triangle {} refers to vertex {} of {}", t, tri[k],
+                                        vertices));
+      }
+    }
+    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) {
+      throw Error(source, fmt::format("triangle {} repeats a vertex", t));
+    }
+  }
+  for (int m = 0; m < kMarkerCount; ++m) {
+    const int v = mesh.marker_vertices[m];
+    if (v < 0 || static_cast<std::size_t>(v) >= vertices) {
+      throw Error(source, fmt::format("marker {} is bound to vertex {} of {}",
+                                      marker_set()[m].name, v, vertices));
+    }
+  }
+}
+
+std::vector<Eigen::Vector3f> vertex_normals(const std::vector<Eigen::Vector3f>& positions,
+                                            const std::vector<Eigen::Vector3i>& triangles) {
+  std::vector<Eigen::Vector3f> normals(positions.size(), Eigen::Vector3f::Zero());
+  for (const Eigen::Vector3i& tri : triangles) {
+    // The cross product's length is twice the area: the sum weights triangles by area.
+    const Eigen::Vector3f n =
+        (positions[tri[1]] - positions[tri[0]]).cross(positions[tri[2]] - positions[tri[0]]);
+    for (int k = 0; k < 3; ++k) normals[tri[k]] += n;
+  }
+  for (Eigen::Vector3f& n : normals) {
+    const float length = n.norm();
+    n = length > 0 ? Eigen::Vector3f(n / length) : Eigen::Vector3f::UnitZ();
+  }
+  return normals;
+}
+
+}  // namespace lasyn

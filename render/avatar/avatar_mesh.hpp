@@ -1,0 +1,79 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "face/marker_set.hpp"
+
+namespace lasyn {
+
+// What a surface is made of: the integrator picks its shading model from it.
+enum class Material : std::uint8_t {
+  Skin,         // diffuse softened by subsurface scattering, dual-lobe specular
+  Lips,         // skin with a redder albedo and a glossier specular
+  Hair,         // scalp hair and brows: dark, rough
+  Eye,          // eyeball: sclera, iris and pupil by albedo, under a glossy cornea
+  Teeth,        // enamel: bright, slightly glossy
+  Gums,         // wet pink tissue
+  Tongue,       // wet, rougher than gums
+  MouthCavity,  // the dark inside of the mouth
+  Cloth,        // shoulders' garment: matte
+};
+inline constexpr int kMaterialCount = 9;
+std::string_view material_name(Material material);
+
+// How the rig moves a vertex.
+enum class RigPart : std::uint8_t {
+  Face,      // skin driven by the marker displacements (includes the eyelids)
+  Skull,     // rigid with the head: scalp, ears, nose bridge, upper teeth, palate
+  Jaw,       // rigid with the mandible: lower teeth, tongue
+  EyeLeft,   // rigid eyeball, subject's left
+  EyeRight,  // rigid eyeball, subject's right
+  Body,      // neck base and shoulders: no head pose
+};
+
+// An avatar at rest: a triangle mesh in the head frame (marker_set.hpp conventions: cm, origin
+// between the ears, x to the subject's left, y up, z forward), with everything the rig and the
+// renderer need per vertex and per triangle. The topology never changes; a frame is a new set
+// of positions for the same vertices.
+struct AvatarMesh {
+  std::vector<Eigen::Vector3f> positions;  // per vertex, neutral pose
+  std::vector<Eigen::Vector3f> albedo;     // per vertex, linear RGB in [0, 1]
+  std::vector<RigPart> parts;              // per vertex
+  // Per vertex, the share of the head pose it follows: 1 on the head, 0 on the shoulders,
+  // blending along the neck.
+  std::vector<float> head_weight;
+  std::vector<Eigen::Vector3i> triangles;  // counter-clockwise seen from outside
+  std::vector<Material> materials;         // per triangle
+
+  // The closed-eyelid pose of each eye: per vertex the position when that eye's lids are shut
+  // (equal to `positions` wherever the lids do not move). Empty when the avatar cannot blink.
+  std::vector<Eigen::Vector3f> blink_left, blink_right;
+
+  // The marker binding: the vertex carrying each marker of marker_set() (same order). Their
+  // neutral positions are the avatar's own marker layout, onto which an actor's is retargeted.
+  std::array<int, kMarkerCount> marker_vertices{};
+
+  // The mandible's hinge: a point on the axis through both temporomandibular joints; the axis
+  // runs along x.
+  Eigen::Vector3f jaw_pivot = Eigen::Vector3f::Zero();
+
+  std::size_t vertex_count() const { return positions.size(); }
+  std::size_t triangle_count() const { return triangles.size(); }
+  Eigen::Vector3f marker_position(int marker) const { return positions[marker_vertices[marker]]; }
+};
+
+// Throws Error (naming `source`) unless every per-vertex and per-triangle array has the right
+// size, every index is in range, every position and albedo is finite, and no triangle is
+// degenerate in its indices.
+void validate_avatar_mesh(const AvatarMesh& mesh, const std::string& source);
+
+// Smooth shading normals of `positions` on the mesh's triangles: per vertex the normalised sum
+// of the adjacent triangles' area-weighted normals.
+std::vector<Eigen::Vector3f> vertex_normals(const std::vector<Eigen::Vector3f>& positions,
+                                            const std::vector<Eigen::Vector3i>& triangles);
+
+}  // namespace lasyn

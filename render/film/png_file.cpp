@@ -1,0 +1,80 @@
+#include "film/png_file.hpp"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/files.hpp"
+
+namespace lasyn {
+namespace {
+
+namespace fs = std::filesystem;
+
+// OpenImageIO's messages may span lines; ours are one line.
+std::string one_line(std::string message) {
+  std::replace(message.begin(), message.end(), '\n', ' ');
+  while (!message.empty() && message.back() == ' ') message.pop_back();
+  return message.empty() ? "unknown OpenImageIO error" : message;
+}
+
+void check_image(const fs::path& path, const Image8& image) {
+  if (image.width <= 0 || image.height <= 0) {
+    throw Error(path.string(), "cannot write an empty " + std::to_string(image.width) + "x" +
+                                   std::to_string(image.height) + " image");
+  }
+  if (image.rgb.size() != 3 * static_cast<std::size_t>(image.width) * image.height) {
+    throw Error(path.string(), "a " + std::to_string(image.width) + "x" +
+                                   std::to_string(image.height) + " image holds " +
+                                   std::to_string(image.rgb.size()) + " bytes");
+  }
+}
+
+void write_png_file(const fs::path& path, const fs::path& temporary, const Image8& image) {
+  // The temporary name does not end in .png, so the format is named, not guessed.
+  auto out = OIIO::ImageOutput::create("png");
+  if (!out) throw Error(path.string(), one_line(OIIO::geterror()));
+  const OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
+  if (!out->open(temporary.string(), spec) ||
+      !out->write_image(OIIO::TypeDesc::UINT8, image.rgb.data()) || !out->close()) {
+    throw Error(path.string(), one_line(out->geterror()));
+  }
+}
+
+}  // namespace
+
+void write_png(const fs::path& path, const Image8& image) {
+  check_image(path, image);
+  try {
+    write_atomically(path,
+                     [&](const fs::path& temporary) { write_png_file(path, temporary, image); });
+  } catch (const fs::filesystem_error& e) {
+    throw Error(path.string(), one_line(e.code().message()));
+  }
+}
+
+Image8 read_png(const fs::path& path) {
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in) throw Error(path.string(), one_line(OIIO::geterror()));
+  if (std::string(in->format_name()) != "png") {
+    throw Error(path.string(),
+                std::string("not a PNG (OpenImageIO reads it as ") + in->format_name() + ")");
+  }
+  const OIIO::ImageSpec& spec = in->spec();
+  const int channels = spec.nchannels >= 3 ? 3 : 1;
+  std::vector<std::uint8_t> data(static_cast<std::size_t>(spec.width) * spec.height * channels);
+  if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, data.data())) {
+    throw Error(path.string(), one_line(in->geterror()));
+  }
+  if (channels == 3) return Image8{spec.width, spec.height, std::move(data)};
+  Image8 image{spec.width, spec.height, std::vector<std::uint8_t>(3 * data.size())};
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    std::fill_n(image.rgb.begin() + static_cast<std::ptrdiff_t>(3 * i), 3, data[i]);
+  }
+  return image;
+}
+
+}  // namespace lasyn

@@ -1,0 +1,62 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "avatar/avatar_mesh.hpp"
+#include "raytracer/area_light.hpp"
+#include "raytracer/embree_scene.hpp"
+#include "raytracer/ray_counts.hpp"
+#include "raytracer/sampler.hpp"
+
+namespace lasyn {
+
+// Radiance along one camera ray: direct lighting plus an ambient term, no further bounces.
+//
+//   L = sum over lights k of  integral f cos L_k V  +  L_env (rho_d + F(o)) V_ao(d_ao)
+//
+// Each light's integral is estimated by multiple importance sampling (power heuristic)
+// between one point sampled uniformly on the light and, for the glossy lobes only, one
+// direction sampled from the BSDF's specular lobes; the diffuse part uses the light sample
+// alone. Visibility V comes from shadow rays (soft shadows: the light point varies per sample).
+// The environment is a uniform sky of radiance L_env, occluded by whatever geometry a
+// cosine-weighted ray meets within kAmbientDistance (ambient occlusion of limited length, so
+// that the shoulders do not darken the face's sky while the eye sockets and the mouth do).
+// Lights are not seen by camera rays; camera rays that miss show the background colour.
+//
+// Sample dimensions of the pixel sampler: 0 the image position (the renderer's), then one per
+// use below, so that each is stratified across the pixel's samples.
+inline constexpr int kPixelDimension = 0;
+inline constexpr float kAmbientDistance = 10.0f;  // cm
+
+// The scene as the integrator sees it: geometry, per-vertex shading data and the lights.
+struct ShadingScene {
+  const EmbreeScene* geometry = nullptr;
+  const std::vector<Eigen::Vector3i>* triangles = nullptr;
+  const std::vector<Eigen::Vector3f>* normals = nullptr;  // per vertex, unit
+  const std::vector<Eigen::Vector3f>* albedo = nullptr;   // per vertex
+  const std::vector<Material>* materials = nullptr;       // per triangle
+  const std::vector<std::int8_t>* regions = nullptr;      // per vertex
+  const std::vector<AreaLight>* lights = nullptr;
+  Eigen::Vector3f environment = Eigen::Vector3f::Zero();
+  Eigen::Vector3f background = Eigen::Vector3f::Zero();
+};
+
+// What one camera ray brings back: its radiance and the first hit's AOV values.
+struct CameraSample {
+  Eigen::Vector3f radiance = Eigen::Vector3f::Zero();
+  bool hit = false;
+  float distance = 0.0f;  // along the ray
+  Eigen::Vector3f albedo = Eigen::Vector3f::Zero();
+  Eigen::Vector3f normal = Eigen::Vector3f::Zero();  // shading normal, facing the camera
+  std::int8_t region = -1;
+};
+
+// Traces the camera ray (origin, unit dir) for sample `sample` of `sampler`'s pixel, adding
+// the rays it casts to `counts`.
+CameraSample trace_camera_ray(const ShadingScene& scene, const Eigen::Vector3f& origin,
+                              const Eigen::Vector3f& dir, const PixelSampler& sampler, int sample,
+                              RayCounts& counts);
+
+}  // namespace lasyn

@@ -1,0 +1,179 @@
+#include "raytracer/renderer.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "core/error.hpp"
+#include "raytracer/area_light.hpp"
+#include "raytracer/camera.hpp"
+#include "raytracer/integrator.hpp"
+#include "raytracer/sampler.hpp"
+#include "raytracer/tile_film.hpp"
+
+namespace lasyn {
+namespace {
+
+constexpr int kTileSize = 16;
+constexpr int kMaxSpp = 1 << 16;
+
+Eigen::Vector3f checked_colour(const Eigen::Vector3d& colour, const char* what) {
+  if (!colour.allFinite() || (colour.array() < 0.0).any()) {
+    throw Error(std::string("scene: ") + what + " must be finite and non-negative");
+  }
+  return colour.cast<float>();
+}
+
+void check_positions(const std::vector<Eigen::Vector3f>& positions, std::size_t expected) {
+  if (positions.size() != expected) {
+    throw Error("renderer: " + std::to_string(positions.size()) + " positions for a mesh of " +
+                std::to_string(expected) + " vertices");
+  }
+  for (std::size_t v = 0; v < positions.size(); ++v) {
+    if (!positions[v].allFinite()) {
+      throw Error("renderer: position of vertex " + std::to_string(v) + " is not finite");
+    }
+  }
+}
+
+}  // namespace
+
+struct Renderer::Tile {
+  int x0, y0, x1, y1;
+};
+
+Renderer::Renderer(const SceneDescription& scene, const AvatarMesh& mesh,
+                   std::vector<std::int8_t> vertex_regions, GeometryUpdate update)
+    : width_(scene.render.width),
+      height_(scene.render.height),
+      seed_(scene.render.seed),
+      background_(checked_colour(scene.background, "background")),
+      environment_(checked_colour(scene.environment, "environment")),
+      camera_(std::make_unique<PinholeCamera>(scene.camera, width_, height_)),
+      triangles_(mesh.triangles),
+      albedo_(mesh.albedo),
+      materials_(mesh.materials),
+      regions_(std::move(vertex_regions)) {
+  validate_avatar_mesh(mesh, "renderer");
+  if (regions_.size() != mesh.vertex_count()) {
+    throw Error("renderer: " + std::to_string(regions_.size()) + " vertex regions for " +
+                std::to_string(mesh.vertex_count()) + " vertices");
+  }
+  for (const SceneLight& light : scene.lights) lights_.emplace_back(light);
+  normals_ = vertex_normals(mesh.positions, triangles_);
+  geometry_ = std::make_unique<EmbreeScene>(mesh.positions, triangles_, update);
+}
+
+Renderer::~Renderer() = default;
+
+void Renderer::set_positions(const std::vector<Eigen::Vector3f>& positions) {
+  check_positions(positions, albedo_.size());
+  normals_ = vertex_normals(positions, triangles_);
+  geometry_->update(positions);
+}
+
+void Renderer::render_tile(const Tile& tile, int spp, std::uint64_t frame, FrameBuffers& buffers,
+                           TileFilm& film, RayCounts& counts) const {
+  const ShadingScene scene{geometry_.get(), &triangles_, &normals_,    &albedo_,   &materials_,
+                           &regions_,       &lights_,    environment_, background_};
+  for (int y = tile.y0; y < tile.y1; ++y) {
+    for (int x = tile.x0; x < tile.x1; ++x) {
+      const PixelSampler sampler(seed_, frame, static_cast<std::uint32_t>(x),
+                                 static_cast<std::uint32_t>(y), spp);
+      Eigen::Vector3f albedo = Eigen::Vector3f::Zero(), normal = Eigen::Vector3f::Zero();
+      float nearest_centre = std::numeric_limits<float>::infinity();
+      const std::size_t index = buffers.index(x, y);
+      for (int s = 0; s < spp; ++s) {
+        const Eigen::Vector2f u = sampler.get_2d(s, kPixelDimension);
+        const float px = static_cast<float>(x) + u.x(), py = static_cast<float>(y) + u.y();
+        const Eigen::Vector3f dir = camera_->direction(px, py);
+        const CameraSample sample =
+            trace_camera_ray(scene, camera_->origin(), dir, sampler, s, counts);
+        film.splat(x, y, u, sample.radiance);
+        albedo += sample.albedo;
+        normal += sample.normal;
+        const float centre = (u - Eigen::Vector2f::Constant(0.5f)).squaredNorm();
+        if (centre < nearest_centre) {
+          nearest_centre = centre;
+          buffers.depth[index] = sample.hit ? sample.distance * dir.dot(camera_->forward())
+                                            : std::numeric_limits<float>::infinity();
+          buffers.region[index] = sample.region;
+        }
+      }
+      buffers.albedo[index] = albedo / static_cast<float>(spp);
+      const float length = normal.norm();
+      buffers.normal[index] = length > 0.0f ? Eigen::Vector3f(normal / length) : normal;
+    }
+  }
+}
+
+FrameBuffers Renderer::render(int spp, std::uint64_t frame) const {
+  if (spp < 1 || spp > kMaxSpp) {
+    throw Error("renderer: samples per pixel must be in [1, " + std::to_string(kMaxSpp) + "]");
+  }
+  if (width_ <= 0 || height_ <= 0) throw Error("renderer: the image size must be positive");
+  FrameBuffers buffers(width_, height_);
+  const int tiles_x = (width_ + kTileSize - 1) / kTileSize;
+  const int tiles_y = (height_ + kTileSize - 1) / kTileSize;
+  std::vector<Tile> tiles;
+  std::vector<TileFilm> films;
+  for (int ty = 0; ty < tiles_y; ++ty) {
+    for (int tx = 0; tx < tiles_x; ++tx) {
+      const Tile tile{tx * kTileSize, ty * kTileSize, std::min(width_, (tx + 1) * kTileSize),
+                      std::min(height_, (ty + 1) * kTileSize)};
+      tiles.push_back(tile);
+      films.emplace_back(tile.x0, tile.y0, tile.x1, tile.y1);
+    }
+  }
+  std::vector<RayCounts> counts(tiles.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tiles.size(), 1),
+                    [&](const tbb::blocked_range<std::size_t>& range) {
+                      for (std::size_t t = range.begin(); t != range.end(); ++t) {
+                        render_tile(tiles[t], spp, frame, buffers, films[t], counts[t]);
+                      }
+                    });
+  std::vector<Eigen::Vector3f> weighted(buffers.pixels(), Eigen::Vector3f::Zero());
+  std::vector<float> weights(buffers.pixels(), 0.0f);
+  RayCounts total;
+  for (std::size_t t = 0; t < tiles.size(); ++t) {
+    films[t].merge_into(width_, height_, weighted, weights);
+    total += counts[t];
+  }
+  for (std::size_t i = 0; i < buffers.pixels(); ++i) {
+    // Every pixel holds its own samples, whose weights are positive: the sum never vanishes.
+    buffers.beauty[i] = weighted[i] / weights[i];
+  }
+  {
+    const std::lock_guard lock(counts_mutex_);
+    last_counts_ = total;
+  }
+  return buffers;
+}
+
+RayCounts Renderer::last_ray_counts() const {
+  const std::lock_guard lock(counts_mutex_);
+  return last_counts_;
+}
+
+std::uint64_t Renderer::cast_rays(const std::vector<Eigen::Vector3f>& origins,
+                                  const std::vector<Eigen::Vector3f>& directions) const {
+  if (origins.size() != directions.size()) {
+    throw Error("cast_rays: " + std::to_string(origins.size()) + " origins for " +
+                std::to_string(directions.size()) + " directions");
+  }
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, origins.size(), 1024), std::uint64_t{0},
+      [&](const tbb::blocked_range<std::size_t>& range, std::uint64_t hits) {
+        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+          hits += geometry_->intersect_raw(origins[i], directions[i]) ? 1 : 0;
+        }
+        return hits;
+      },
+      [](std::uint64_t a, std::uint64_t b) { return a + b; });
+}
+
+}  // namespace lasyn

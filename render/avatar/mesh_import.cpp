@@ -1,0 +1,411 @@
+#include "avatar/mesh_import.hpp"
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <assimp/Importer.hpp>
+#include <bit>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <optional>
+#include <unordered_map>
+
+#include "core/error.hpp"
+#include "face/face_motion.hpp"
+
+namespace lasyn {
+namespace {
+
+// Lower values win where materials of different parts share a vertex.
+enum class PartCode { Skull, Jaw, Teeth, EyeLeft, EyeRight, Body, Face };
+
+struct Context {
+  std::string scene, mesh;
+  Error error(const std::string& message) const { return Error(scene, mesh + ": " + message); }
+};
+
+struct Placement {
+  Eigen::Matrix3f linear;
+  Eigen::Vector3f translation;
+  Eigen::Vector3f operator()(const Eigen::Vector3f& p) const { return linear * p + translation; }
+  Eigen::Vector3f operator()(const aiVector3D& p) const {
+    return (*this)(Eigen::Vector3f(p.x, p.y, p.z));
+  }
+};
+
+Placement placement(const SceneAvatar& avatar, const Context& context) {
+  if (!(std::isfinite(avatar.scale) && avatar.scale > 0) || !avatar.rotation_deg.allFinite() ||
+      !avatar.translation.allFinite()) {
+    throw context.error("the avatar transform (scale, rotation_deg, translation) is not valid");
+  }
+  HeadPose pose;
+  pose.rotation_deg = avatar.rotation_deg;
+  return {(avatar.scale * pose.rotation()).cast<float>(), avatar.translation.cast<float>()};
+}
+
+const aiScene* read_mesh_file(Assimp::Importer& importer, const std::filesystem::path& file,
+                              const Context& context) {
+  const aiScene* scene =
+      importer.ReadFile(file.string(), aiProcess_Triangulate | aiProcess_PreTransformVertices);
+  if (scene == nullptr || scene->mNumMeshes == 0) {
+    const std::string why = scene == nullptr ? importer.GetErrorString() : "no meshes";
+    throw context.error(fmt::format("cannot import: {}", why));
+  }
+  return scene;
+}
+
+std::string material_of(const aiScene* scene, const aiMesh* mesh) {
+  return scene->mMaterials[mesh->mMaterialIndex]->GetName().C_Str();
+}
+
+std::optional<Material> parse_material(const std::string& name, const Context& context) {
+  if (name == "hidden") return std::nullopt;
+  for (int m = 0; m < kMaterialCount; ++m) {
+    if (material_name(static_cast<Material>(m)) == name) return static_cast<Material>(m);
+  }
+  throw context.error(fmt::format("unknown lasyn material \"{}\"", name));
+}
+
+PartCode parse_part(const std::string& name, const Context& context) {
+  static const std::map<std::string, PartCode> kParts{
+      {"face", PartCode::Face},        {"skull", PartCode::Skull},
+      {"jaw", PartCode::Jaw},          {"teeth", PartCode::Teeth},
+      {"eye_left", PartCode::EyeLeft}, {"eye_right", PartCode::EyeRight},
+      {"body", PartCode::Body}};
+  const auto found = kParts.find(name);
+  if (found == kParts.end()) throw context.error(fmt::format("unknown rig part \"{}\"", name));
+  return found->second;
+}
+
+// Every key of a scene map must name a material of the mesh: a typo would otherwise pass
+// silently as skin.
+void check_map_keys(const std::map<std::string, std::string>& map, const char* what,
+                    const aiScene* scene, const Context& context) {
+  for (const auto& [name, value] : map) {
+    bool found = false;
+    for (unsigned m = 0; m < scene->mNumMaterials; ++m) {
+      found |= name == scene->mMaterials[m]->GetName().C_Str();
+    }
+    if (!found)
+      throw context.error(fmt::format("{}: \"{}\" is not a material of the mesh", what, name));
+  }
+}
+
+template <typename T>
+T mapped(const std::map<std::string, std::string>& map, const std::string& key, T fallback,
+         T (*parse)(const std::string&, const Context&), const Context& context) {
+  const auto found = map.find(key);
+  return found == map.end() ? fallback : parse(found->second, context);
+}
+
+struct PositionKey {
+  std::uint32_t x, y, z;
+  bool operator==(const PositionKey&) const = default;
+};
+struct PositionHash {
+  std::size_t operator()(const PositionKey& k) const {
+    return (std::size_t{k.x} * 73856093u) ^ (std::size_t{k.y} * 19349663u) ^
+           (std::size_t{k.z} * 83492791u);
+  }
+};
+
+// Welds bit-identical positions; returns the corner -> vertex map and fills the positions.
+std::vector<std::vector<int>> weld(const aiScene* scene, const Placement& place,
+                                   std::vector<Eigen::Vector3f>& positions) {
+  std::unordered_map<PositionKey, int, PositionHash> index;
+  std::vector<std::vector<int>> corner_vertex(scene->mNumMeshes);
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    corner_vertex[m].resize(mesh->mNumVertices);
+    for (unsigned k = 0; k < mesh->mNumVertices; ++k) {
+      const aiVector3D& p = mesh->mVertices[k];
+      // +0.0f folds -0 into 0, which compare equal but differ in bits.
+      const PositionKey key{std::bit_cast<std::uint32_t>(p.x + 0.0f),
+                            std::bit_cast<std::uint32_t>(p.y + 0.0f),
+                            std::bit_cast<std::uint32_t>(p.z + 0.0f)};
+      const auto [it, added] = index.try_emplace(key, static_cast<int>(positions.size()));
+      if (added) positions.push_back(place(p));
+      corner_vertex[m][k] = it->second;
+    }
+  }
+  return corner_vertex;
+}
+
+int find_root(std::vector<int>& parent, int v) {
+  while (parent[v] != v) v = parent[v] = parent[parent[v]];
+  return v;
+}
+
+// Two-means in one dimension, started at the extremes: the boundary between the two groups.
+float split_height(std::vector<float> heights) {
+  std::sort(heights.begin(), heights.end());
+  float low = heights.front(), high = heights.back();
+  for (int iteration = 0; iteration < 50; ++iteration) {
+    const float boundary = (low + high) / 2;
+    const auto middle = std::upper_bound(heights.begin(), heights.end(), boundary);
+    if (middle == heights.begin() || middle == heights.end()) break;
+    low = std::accumulate(heights.begin(), middle, 0.0f) / (middle - heights.begin());
+    high = std::accumulate(middle, heights.end(), 0.0f) / (heights.end() - middle);
+  }
+  return (low + high) / 2;
+}
+
+struct ImportBuilder {
+  const aiScene* scene;
+  const SceneAvatar& avatar;
+  const Context& context;
+  const std::vector<std::vector<int>>& corner_vertex;
+  AvatarMesh& mesh;
+  std::vector<PartCode> codes;
+  std::vector<bool> visible;  // on a triangle that is not hidden
+};
+
+void build_triangles(ImportBuilder& b) {
+  b.visible.assign(b.mesh.vertex_count(), false);
+  for (unsigned m = 0; m < b.scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = b.scene->mMeshes[m];
+    const auto material = mapped<std::optional<Material>>(
+        b.avatar.materials, material_of(b.scene, mesh), Material::Skin, parse_material, b.context);
+    if (!material) continue;
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines
+      Eigen::Vector3i t;
+      for (int k = 0; k < 3; ++k) t[k] = b.corner_vertex[m][face.mIndices[k]];
+      if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+      b.mesh.triangles.push_back(t);
+      b.mesh.materials.push_back(*material);
+      for (int k = 0; k < 3; ++k) b.visible[t[k]] = true;
+    }
+  }
+  if (b.mesh.triangles.empty()) throw b.context.error("no visible triangles");
+}
+
+void assign_parts_and_albedo(ImportBuilder& b) {
+  b.codes.assign(b.mesh.vertex_count(), PartCode::Face);
+  b.mesh.albedo.assign(b.mesh.vertex_count(), Eigen::Vector3f::Constant(-1));
+  for (unsigned m = 0; m < b.scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = b.scene->mMeshes[m];
+    const std::string name = material_of(b.scene, mesh);
+    const PartCode code = mapped(b.avatar.parts, name, PartCode::Face, parse_part, b.context);
+    aiColor3D diffuse(0.6f, 0.6f, 0.6f);
+    b.scene->mMaterials[mesh->mMaterialIndex]->Get(AI_MATKEY_COLOR_DIFFUSE, diffuse);
+    for (unsigned k = 0; k < mesh->mNumVertices; ++k) {
+      const int v = b.corner_vertex[m][k];
+      b.codes[v] = std::min(b.codes[v], code);
+      if (b.mesh.albedo[v].x() >= 0) continue;
+      Eigen::Vector3f colour(diffuse.r, diffuse.g, diffuse.b);
+      if (mesh->HasVertexColors(0)) {
+        const aiColor4D& c = mesh->mColors[0][k];
+        colour = {c.r, c.g, c.b};
+      }
+      b.mesh.albedo[v] = colour.cwiseMax(0.0f).cwiseMin(1.0f);
+    }
+  }
+  for (Eigen::Vector3f& a : b.mesh.albedo) {
+    if (!a.allFinite()) a.setConstant(0.6f);  // NaN colours fail the min/max test above
+  }
+}
+
+// Teeth vertices: the upper row goes with the skull, the lower with the jaw.
+void split_teeth(ImportBuilder& b) {
+  const std::size_t n = b.mesh.vertex_count();
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  for (unsigned m = 0; m < b.scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = b.scene->mMeshes[m];
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      for (unsigned k = 1; k < face.mNumIndices; ++k) {
+        const int a = b.corner_vertex[m][face.mIndices[0]],
+                  c = b.corner_vertex[m][face.mIndices[k]];
+        if (b.codes[a] == PartCode::Teeth && b.codes[c] == PartCode::Teeth) {
+          parent[find_root(parent, a)] = find_root(parent, c);
+        }
+      }
+    }
+  }
+  std::map<int, std::pair<double, int>> pieces;  // root -> (sum of heights, count)
+  for (std::size_t v = 0; v < n; ++v) {
+    if (b.codes[v] != PartCode::Teeth) continue;
+    auto& [sum, count] = pieces[find_root(parent, static_cast<int>(v))];
+    sum += b.mesh.positions[v].y(), ++count;
+  }
+  if (pieces.empty()) return;
+  const bool by_piece = pieces.size() > 1;
+  std::vector<float> heights;
+  for (std::size_t v = 0; v < n; ++v) {
+    if (b.codes[v] == PartCode::Teeth && !by_piece) heights.push_back(b.mesh.positions[v].y());
+  }
+  for (const auto& [root, piece] : pieces) {
+    if (by_piece) heights.push_back(static_cast<float>(piece.first / piece.second));
+  }
+  const float boundary = split_height(heights);
+  for (std::size_t v = 0; v < n; ++v) {
+    if (b.codes[v] != PartCode::Teeth) continue;
+    const auto& piece = pieces[find_root(parent, static_cast<int>(v))];
+    const float height =
+        by_piece ? static_cast<float>(piece.first / piece.second) : b.mesh.positions[v].y();
+    b.codes[v] = height > boundary ? PartCode::Skull : PartCode::Jaw;
+  }
+}
+
+RigPart rig_part(PartCode code) {
+  switch (code) {
+    case PartCode::Skull: return RigPart::Skull;
+    case PartCode::Jaw: return RigPart::Jaw;
+    case PartCode::Teeth: return RigPart::Skull;  // resolved by split_teeth before
+    case PartCode::EyeLeft: return RigPart::EyeLeft;
+    case PartCode::EyeRight: return RigPart::EyeRight;
+    case PartCode::Body: return RigPart::Body;
+    case PartCode::Face: return RigPart::Face;
+  }
+  return RigPart::Face;
+}
+
+void assign_head_weights(AvatarMesh& mesh) {
+  float lowest_head = std::numeric_limits<float>::infinity();
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+    if (mesh.parts[v] != RigPart::Body) lowest_head = std::min(lowest_head, mesh.positions[v].y());
+  }
+  mesh.head_weight.assign(mesh.vertex_count(), 1.0f);
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+    if (mesh.parts[v] != RigPart::Body) continue;
+    if (!std::isfinite(lowest_head)) {
+      mesh.head_weight[v] = 0;
+      continue;
+    }
+    const float x = std::clamp((mesh.positions[v].y() - lowest_head) / kNeckBlend + 1, 0.0f, 1.0f);
+    mesh.head_weight[v] = x * x * (3 - 2 * x);
+  }
+}
+
+int nearest_face_vertex(const ImportBuilder& b, const Eigen::Vector3f& point) {
+  int best = -1;
+  float best_distance = std::numeric_limits<float>::infinity();
+  for (std::size_t v = 0; v < b.mesh.vertex_count(); ++v) {
+    if (b.mesh.parts[v] != RigPart::Face || !b.visible[v]) continue;
+    const float d = (b.mesh.positions[v] - point).squaredNorm();
+    if (d < best_distance) best_distance = d, best = static_cast<int>(v);
+  }
+  if (best < 0) throw b.context.error("no visible face vertex to bind a marker to");
+  return best;
+}
+
+void bind_markers(const ImportBuilder& b, const Placement& place) {
+  std::array<bool, kMarkerCount> bound{};
+  for (const MarkerAnchor& anchor : b.avatar.markers) {
+    const auto index = marker_index(anchor.marker);
+    if (!index) throw b.context.error(fmt::format("\"{}\" is not a marker", anchor.marker));
+    if (bound[*index])
+      throw b.context.error(fmt::format("marker {} is bound twice", anchor.marker));
+    if (anchor.vertex.has_value() == anchor.point.has_value()) {
+      throw b.context.error(
+          fmt::format("marker {} needs exactly one of vertex and point", anchor.marker));
+    }
+    int v = 0;
+    if (anchor.vertex) {
+      v = *anchor.vertex;
+      if (v < 0 || static_cast<std::size_t>(v) >= b.mesh.vertex_count()) {
+        throw b.context.error(
+            fmt::format("marker {}: vertex {} of {}", anchor.marker, v, b.mesh.vertex_count()));
+      }
+      if (b.mesh.parts[v] != RigPart::Face) {
+        throw b.context.error(
+            fmt::format("marker {}: vertex {} is not on the face", anchor.marker, v));
+      }
+    } else {
+      if (!anchor.point->allFinite()) {
+        throw b.context.error(fmt::format("marker {}: the point is not finite", anchor.marker));
+      }
+      v = nearest_face_vertex(b, place(anchor.point->cast<float>()));
+    }
+    b.mesh.marker_vertices[*index] = v;
+    bound[*index] = true;
+  }
+  for (int m = 0; m < kMarkerCount; ++m) {
+    if (!bound[m])
+      throw b.context.error(fmt::format("marker {} is not bound", marker_set()[m].name));
+  }
+}
+
+Eigen::Vector3f estimate_jaw_pivot(const AvatarMesh& mesh) {
+  Eigen::Matrix3Xd from(3, kMarkerCount), to(3, kMarkerCount);
+  const Eigen::VectorXd neutral = neutral_template();
+  for (int m = 0; m < kMarkerCount; ++m) {
+    from.col(m) = neutral.segment<3>(3 * m);
+    to.col(m) = mesh.marker_position(m).cast<double>();
+  }
+  const Eigen::Matrix4d similarity = Eigen::umeyama(from, to, true);
+  return (similarity.topLeftCorner<3, 3>() * kTemplateJawPivot + similarity.topRightCorner<3, 1>())
+      .cast<float>();
+}
+
+}  // namespace
+
+AvatarImport::AvatarImport(const SceneAvatar& avatar, const std::string& scene_file)
+    : avatar_(avatar), scene_file_(scene_file) {
+  const Context context{scene_file, avatar.mesh.string()};
+  const Placement place = placement(avatar, context);
+  Assimp::Importer importer;
+  const aiScene* scene = read_mesh_file(importer, avatar.mesh, context);
+  check_map_keys(avatar.materials, "materials", scene, context);
+  check_map_keys(avatar.parts, "parts", scene, context);
+
+  layout_.corner_vertex = weld(scene, place, mesh_.positions);
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    layout_.face_counts.push_back(scene->mMeshes[m]->mNumFaces);
+  }
+  ImportBuilder builder{scene, avatar, context, layout_.corner_vertex, mesh_, {}, {}};
+  build_triangles(builder);
+  assign_parts_and_albedo(builder);
+  split_teeth(builder);
+  for (const PartCode code : builder.codes) mesh_.parts.push_back(rig_part(code));
+  assign_head_weights(mesh_);
+  bind_markers(builder, place);
+  mesh_.jaw_pivot =
+      avatar.jaw_pivot ? place(avatar.jaw_pivot->cast<float>()) : estimate_jaw_pivot(mesh_);
+  if (!mesh_.jaw_pivot.allFinite()) throw context.error("the jaw pivot is not finite");
+  if (!avatar.blink_left.empty()) mesh_.blink_left = shape(avatar.blink_left);
+  if (!avatar.blink_right.empty()) mesh_.blink_right = shape(avatar.blink_right);
+  validate_avatar_mesh(mesh_, scene_file + ": " + avatar.mesh.string());
+}
+
+std::vector<Eigen::Vector3f> AvatarImport::shape(const std::filesystem::path& file) const {
+  const Context context{scene_file_, file.string()};
+  Assimp::Importer importer;
+  const aiScene* scene = read_mesh_file(importer, file, context);
+  const auto& corners = layout_.corner_vertex;
+  if (scene->mNumMeshes != corners.size()) {
+    throw context.error(fmt::format("{} meshes, the avatar's {} has {}", scene->mNumMeshes,
+                                    avatar_.mesh.string(), corners.size()));
+  }
+  const Placement place = placement(avatar_, context);
+  std::vector<Eigen::Vector3f> positions(mesh_.vertex_count());
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    if (mesh->mNumVertices != corners[m].size() || mesh->mNumFaces != layout_.face_counts[m]) {
+      throw context.error(
+          fmt::format("mesh {} has {} vertices and {} faces, the avatar's {} has {} and {}", m,
+                      mesh->mNumVertices, mesh->mNumFaces, avatar_.mesh.string(), corners[m].size(),
+                      layout_.face_counts[m]));
+    }
+    for (unsigned k = 0; k < mesh->mNumVertices; ++k) {
+      positions[corners[m][k]] = place(mesh->mVertices[k]);
+    }
+  }
+  for (const Eigen::Vector3f& p : positions) {
+    if (!p.allFinite()) throw context.error("a vertex is not finite");
+  }
+  return positions;
+}
+
+AvatarMesh import_avatar(const SceneAvatar& avatar, const std::string& scene_file) {
+  return AvatarImport(avatar, scene_file).mesh();
+}
+
+}  // namespace lasyn

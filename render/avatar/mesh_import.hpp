@@ -1,0 +1,71 @@
+#pragma once
+
+// Imported avatars: a head mesh read through assimp (OBJ, PLY, glTF, FBX) and bound to the rig
+// by the scene file's avatar entry (scene_file.hpp: SceneAvatar).
+//
+// Vertices. assimp is asked to triangulate and to bake node transforms; it hands out one
+// vertex per face corner for most formats, so corners with bit-identical positions are welded
+// into one vertex, which also joins the skin across UV seams and material borders. Vertex i is
+// the i-th distinct position met walking assimp's meshes (for OBJ: one per material, in order
+// of first use) and each mesh's vertices in order: for an OBJ whose faces list their vertices
+// in file order this is the file's vertex order; it is the order a marker anchor's "vertex"
+// index refers to. Corners of one vertex that faces of a single mesh reuse become one
+// triangle index; triangles whose corners weld together are dropped.
+//
+// Materials and parts. The scene maps each mesh material name to a lasyn material (or
+// "hidden": those triangles are left out, their vertices stay) and to a rig part; unmapped
+// materials are skin and face, and a map entry naming no material of the mesh is an error. A
+// vertex shared by materials of different parts takes the most rigid (skull, jaw, teeth, eyes,
+// body, then face), so the face skin's border is pinned. "teeth" splits into an upper row with
+// the skull and a lower row with the jaw: connected pieces are grouped by the height of their
+// centroid (two-means), or single vertices by their height when the material is one piece.
+// Albedo is the vertex colour when the mesh has one, else the material's diffuse colour.
+// head_weight is 1 except on the body, where it eases from 1 at the lowest head vertex to 0
+// kNeckBlend below it.
+//
+// Geometry. Every mesh coordinate (vertices, marker points, jaw pivot) maps to the head frame
+// by p_head = scale R(rotation_deg) p + translation (R as HeadPose). A marker point binds the
+// nearest face vertex. Without a jaw pivot, the template's (kTemplateJawPivot) is carried by
+// the similarity that best maps the template markers onto the bound ones.
+#include <Eigen/Core>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "avatar/avatar_mesh.hpp"
+#include "formats/scene_file.hpp"
+
+namespace lasyn {
+
+inline constexpr float kNeckBlend = 8.0f;  // cm
+// The temporomandibular hinge in the marker template's head frame: just in front of and
+// below the ear line.
+inline const Eigen::Vector3d kTemplateJawPivot{0.0, -1.0, 1.0};
+
+class AvatarImport {
+ public:
+  // Reads avatar.mesh (and the blink shapes). Errors name the scene file and the mesh file.
+  AvatarImport(const SceneAvatar& avatar, const std::string& scene_file);
+
+  const AvatarMesh& mesh() const { return mesh_; }
+
+  // Another shape of the same mesh (a blend shape file with the same meshes, vertex counts
+  // and faces), as head-frame positions in mesh()'s vertex order. Throws Error naming the file
+  // when the topology differs.
+  std::vector<Eigen::Vector3f> shape(const std::filesystem::path& file) const;
+
+ private:
+  struct Layout {
+    std::vector<std::vector<int>> corner_vertex;  // per assimp mesh, per corner: our vertex
+    std::vector<std::size_t> face_counts;         // per assimp mesh
+  };
+
+  SceneAvatar avatar_;
+  std::string scene_file_;
+  Layout layout_;
+  AvatarMesh mesh_;
+};
+
+AvatarMesh import_avatar(const SceneAvatar& avatar, const std::string& scene_file);
+
+}  // namespace lasyn

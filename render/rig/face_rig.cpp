@@ -1,0 +1,120 @@
+#include "rig/face_rig.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "rig/jaw_motion.hpp"
+
+namespace lasyn {
+namespace {
+
+// Vertices per parallel task: large enough that scheduling costs nothing next to the work.
+constexpr std::size_t kChunk = 4096;
+
+void for_chunks(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body) {
+  parallel_for((count + kChunk - 1) / kChunk, [&](std::size_t chunk) {
+    body(chunk * kChunk, std::min(count, (chunk + 1) * kChunk));
+  });
+}
+
+void check_frame(const RigFrame& frame) {
+  if (frame.marker_offsets.cols() != kMarkerCount || !frame.marker_offsets.allFinite()) {
+    throw Error(fmt::format("face rig: marker offsets must be 3 x {} finite values, got 3 x {}",
+                            kMarkerCount, frame.marker_offsets.cols()));
+  }
+  for (const double closure : {frame.blink_left, frame.blink_right}) {
+    if (!(closure >= 0.0 && closure <= 1.0)) {
+      throw Error(fmt::format("face rig: eyelid closure {} is outside [0, 1]", closure));
+    }
+  }
+  if (!frame.head.translation.allFinite() || !frame.head.rotation_deg.allFinite()) {
+    throw Error("face rig: the head pose is not finite");
+  }
+}
+
+}  // namespace
+
+FaceRig::FaceRig(const AvatarMesh& mesh) : mesh_(mesh) {
+  validate_avatar_mesh(mesh_, "face rig");
+  weights_ = marker_weights(mesh_);
+  for (std::size_t v = 0; v < mesh_.vertex_count(); ++v) {
+    if (mesh_.parts[v] == RigPart::Jaw) jaw_vertices_.push_back(static_cast<int>(v));
+  }
+  blink_left_ = blink_delta(mesh_, mesh_.blink_left);
+  blink_right_ = blink_delta(mesh_, mesh_.blink_right);
+}
+
+FaceRig::BlinkDelta FaceRig::blink_delta(const AvatarMesh& mesh,
+                                         const std::vector<Eigen::Vector3f>& shut) {
+  BlinkDelta blink;
+  for (std::size_t v = 0; v < shut.size(); ++v) {
+    const Eigen::Vector3f delta = shut[v] - mesh.positions[v];
+    if (delta.squaredNorm() > 0) {
+      blink.vertices.push_back(static_cast<int>(v));
+      blink.deltas.push_back(delta);
+    }
+  }
+  if (!shut.empty()) {
+    for (int m = 0; m < kMarkerCount; ++m) {
+      const int v = mesh.marker_vertices[m];
+      blink.at_markers.col(m) = (shut[v] - mesh.positions[v]).cast<double>();
+    }
+  }
+  return blink;
+}
+
+void FaceRig::deform(const RigFrame& frame, std::vector<Eigen::Vector3f>& positions) const {
+  check_frame(frame);
+  positions = mesh_.positions;
+  const Eigen::Matrix3Xd offsets = frame.marker_offsets -
+                                   frame.blink_left * blink_left_.at_markers -
+                                   frame.blink_right * blink_right_.at_markers;
+  move_face(offsets.cast<float>(), positions);
+  move_jaw(offsets, positions);
+  close_lids(blink_left_, frame.blink_left, positions);
+  close_lids(blink_right_, frame.blink_right, positions);
+  apply_head_pose(frame.head, positions);
+}
+
+void FaceRig::move_face(const Eigen::Matrix3Xf& offsets,
+                        std::vector<Eigen::Vector3f>& positions) const {
+  for_chunks(weights_.vertices.size(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      positions[weights_.vertices[i]] += offsets * weights_.weights.row(i).transpose();
+    }
+  });
+}
+
+void FaceRig::move_jaw(const Eigen::Matrix3Xd& offsets,
+                       std::vector<Eigen::Vector3f>& positions) const {
+  if (jaw_vertices_.empty()) return;
+  const Eigen::Isometry3f jaw = jaw_motion(mesh_, offsets).cast<float>();
+  for (const int v : jaw_vertices_) positions[v] = jaw * positions[v];
+}
+
+void FaceRig::close_lids(const BlinkDelta& blink, double closure,
+                         std::vector<Eigen::Vector3f>& positions) {
+  if (closure == 0) return;
+  const float c = static_cast<float>(closure);
+  for (std::size_t k = 0; k < blink.vertices.size(); ++k) {
+    positions[blink.vertices[k]] += c * blink.deltas[k];
+  }
+}
+
+void FaceRig::apply_head_pose(const HeadPose& head, std::vector<Eigen::Vector3f>& positions) const {
+  const Eigen::Matrix3f rotation = head.rotation().cast<float>();
+  const Eigen::Vector3f translation = head.translation.cast<float>();
+  for_chunks(positions.size(), [&](std::size_t begin, std::size_t end) {
+    for (std::size_t v = begin; v < end; ++v) {
+      const Eigen::Vector3f p = positions[v];
+      const float w = mesh_.head_weight[v];
+      positions[v] = p + w * (rotation * p + translation - p);
+    }
+  });
+}
+
+}  // namespace lasyn

@@ -1,0 +1,72 @@
+#pragma once
+
+// The face rig: turns one frame of marker motion into the avatar's vertex positions.
+//
+// Per vertex p (neutral, head frame) by rig part:
+//   Face:   p + sum_j W[v][j] d_j          (marker_weights.hpp: geodesic RBF of the offsets d)
+//   Jaw:    J p                            (jaw_motion.hpp: hinge fitted to the chin markers)
+//   Skull, EyeLeft, EyeRight, Body: p      (rigid in the head frame)
+// then the eyelids close: p += c_left (blink_left - neutral) + c_right (blink_right - neutral)
+// (the mesh's closed-eye poses, only where they differ from the neutral); the lid shapes' own
+// displacement of the markers, c (blink - neutral) at each marker vertex, is taken off the
+// offsets before they are interpolated, so a blink the markers do see is not applied twice.
+// Last the head
+// pose is blended in by the vertex's head weight w:
+//   world = (1 - w) p + w (R p + t),
+// R and t from RigFrame::head (face_motion.hpp), so the shoulders (w = 0) stay put.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "avatar/avatar_mesh.hpp"
+#include "face/face_motion.hpp"
+#include "rig/marker_weights.hpp"
+
+namespace lasyn {
+
+struct RigFrame {
+  Eigen::Matrix3Xd marker_offsets;         // 3 x 33: each marker's displacement from the avatar's
+                                           // neutral marker position, avatar head frame, cm
+  double blink_left = 0, blink_right = 0;  // 0 open .. 1 shut
+  HeadPose head;                           // rigid head pose applied last (translation already
+                                           // relative: the caller subtracts the mean position)
+};
+
+class FaceRig {
+ public:
+  // Validates the mesh and precomputes the weights. Throws Error on a mesh the rig cannot
+  // drive (see validate_avatar_mesh and marker_weights).
+  explicit FaceRig(const AvatarMesh& mesh);
+
+  std::size_t vertex_count() const { return mesh_.vertex_count(); }
+
+  // World positions of every vertex for this frame (resized to vertex_count()). Throws Error
+  // when the offsets are not 3 x 33 and finite, a closure is outside [0, 1], or the pose is
+  // not finite.
+  void deform(const RigFrame& frame, std::vector<Eigen::Vector3f>& positions) const;
+
+  // Per vertex: FaceRegion index of the geodesically nearest marker on Face vertices, -1
+  // elsewhere (the renderer's marker-region AOV).
+  const std::vector<std::int8_t>& vertex_regions() const { return weights_.regions; }
+
+ private:
+  struct BlinkDelta {
+    std::vector<int> vertices;
+    std::vector<Eigen::Vector3f> deltas;
+    Eigen::Matrix3Xd at_markers = Eigen::Matrix3Xd::Zero(3, kMarkerCount);
+  };
+  static BlinkDelta blink_delta(const AvatarMesh& mesh, const std::vector<Eigen::Vector3f>& shut);
+
+  void move_face(const Eigen::Matrix3Xf& offsets, std::vector<Eigen::Vector3f>& positions) const;
+  void move_jaw(const Eigen::Matrix3Xd& offsets, std::vector<Eigen::Vector3f>& positions) const;
+  static void close_lids(const BlinkDelta& blink, double closure,
+                         std::vector<Eigen::Vector3f>& positions);
+  void apply_head_pose(const HeadPose& head, std::vector<Eigen::Vector3f>& positions) const;
+
+  AvatarMesh mesh_;
+  MarkerWeights weights_;
+  std::vector<int> jaw_vertices_;
+  BlinkDelta blink_left_, blink_right_;
+};
+
+}  // namespace lasyn

@@ -1,0 +1,149 @@
+// The rig on the ICT FaceKit head (../shared/assets/ict-facekit, skipped when absent): each
+// provided expression is sampled at the 33 marker anchors of scenes/ict-facekit.json, the
+// neutral is driven by those 33 displacements alone, and the result is compared with the
+// true expression.
+//
+// Face region: the vertices of the M_Face skin that the rig drives (RigPart::Face vertices
+// on skin triangles; the border shared with M_BackHead belongs to the rigid skull). Error:
+//   relative RMSE = sqrt(mean |rig - truth|^2) / sqrt(mean |truth - neutral|^2)
+// over that region, 0 for a perfect rig and 1 for leaving the face at rest.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "avatar/mesh_import.hpp"
+#include "formats/scene_file.hpp"
+#include "rig/face_rig.hpp"
+
+namespace lasyn {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kAssets = fs::path(LASYN_SHARED_DIR) / "assets" / "ict-facekit";
+const fs::path kScene = fs::path(LASYN_SOURCE_DIR) / "scenes" / "ict-facekit.json";
+
+class IctFacekit : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!fs::exists(kAssets / "generic_neutral_mesh.obj")) return;
+    import_ = std::make_unique<AvatarImport>(read_scene(kScene).avatar, kScene.string());
+    rig_ = std::make_unique<FaceRig>(import_->mesh());
+    const AvatarMesh& mesh = import_->mesh();
+    region_.assign(mesh.vertex_count(), false);
+    for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+      if (mesh.materials[t] != Material::Skin) continue;
+      for (int k = 0; k < 3; ++k) {
+        const int v = mesh.triangles[t][k];
+        region_[v] = mesh.parts[v] == RigPart::Face;
+      }
+    }
+  }
+  static void TearDownTestSuite() { rig_.reset(), import_.reset(); }
+
+  void SetUp() override {
+    if (!import_) GTEST_SKIP() << kAssets << " is absent";
+  }
+
+  // The expression's marker offsets.
+  static Eigen::Matrix3Xd sample(const std::vector<Eigen::Vector3f>& truth) {
+    const AvatarMesh& mesh = import_->mesh();
+    Eigen::Matrix3Xd offsets(3, kMarkerCount);
+    for (int m = 0; m < kMarkerCount; ++m) {
+      const int v = mesh.marker_vertices[m];
+      offsets.col(m) = (truth[v] - mesh.positions[v]).cast<double>();
+    }
+    return offsets;
+  }
+
+  static double relative_rmse(const RigFrame& frame, const std::vector<Eigen::Vector3f>& truth) {
+    const AvatarMesh& mesh = import_->mesh();
+    std::vector<Eigen::Vector3f> deformed;
+    rig_->deform(frame, deformed);
+    double error = 0, motion = 0;
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+      if (!region_[v]) continue;
+      error += (deformed[v] - truth[v]).cast<double>().squaredNorm();
+      motion += (truth[v] - mesh.positions[v]).cast<double>().squaredNorm();
+    }
+    return std::sqrt(error / motion);
+  }
+
+  static double from_markers(const std::string& expression, double blink_left = 0,
+                             double blink_right = 0) {
+    const auto truth = import_->shape(kAssets / (expression + ".obj"));
+    RigFrame frame;
+    frame.marker_offsets = sample(truth);
+    frame.blink_left = blink_left;
+    frame.blink_right = blink_right;
+    const double rmse = relative_rmse(frame, truth);
+    std::printf("%-16s relative RMSE %5.1f%%%s\n", expression.c_str(), 100 * rmse,
+                blink_left + blink_right > 0 ? " (with the blink channel shut)" : "");
+    return rmse;
+  }
+
+  static inline std::unique_ptr<AvatarImport> import_;
+  static inline std::unique_ptr<FaceRig> rig_;
+  static inline std::vector<bool> region_;
+};
+
+TEST_F(IctFacekit, ImportsTheHeadWithItsParts) {
+  const AvatarMesh& mesh = import_->mesh();
+  EXPECT_EQ(mesh.vertex_count(), 26374u);  // 26719 OBJ vertices, coincident ones welded
+  int jaw = 0, eyes = 0;
+  for (const RigPart part : mesh.parts) {
+    jaw += part == RigPart::Jaw;
+    eyes += part == RigPart::EyeLeft || part == RigPart::EyeRight;
+  }
+  EXPECT_GT(jaw, 1000);  // lower teeth, lower gums and tongue
+  EXPECT_EQ(eyes, 2 * (770 + 800));
+  ASSERT_EQ(mesh.blink_left.size(), mesh.vertex_count());
+  // The upper-lip marker binds to a vertex above the lower-lip one.
+  EXPECT_GT(mesh.marker_position(*marker_index("UPPER_LIP_C")).y(),
+            mesh.marker_position(*marker_index("LOWER_LIP_C")).y() + 0.5f);
+}
+
+// Limits: the figures this rig reaches (printed by each test) plus 3-4 points, so a regression
+// shows. The aim of 25% is met by mouthClose alone (20.6%); measured: jawOpen 38.6%,
+// mouthSmile 29.4%, mouthStretch 35.5%, cheekSquint 65.8%, browInnerUp 47.4 / 47.1%. Most of
+// the remaining error lies more than 3 cm of skin from every marker (inside the lips, the
+// back of the cheeks, the upper forehead), which 33 markers do not sample.
+struct Expression {
+  const char* name;
+  double limit;
+};
+
+class IctExpression : public IctFacekit, public ::testing::WithParamInterface<Expression> {};
+
+TEST_P(IctExpression, MarkersAloneReproduceTheExpression) {
+  EXPECT_LT(from_markers(GetParam().name), GetParam().limit);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Shapes, IctExpression,
+    ::testing::Values(Expression{"jawOpen", 0.42}, Expression{"mouthClose", 0.24},
+                      Expression{"mouthSmile_L", 0.33}, Expression{"mouthSmile_R", 0.33},
+                      Expression{"mouthStretch_L", 0.39}, Expression{"mouthStretch_R", 0.39},
+                      Expression{"cheekSquint_L", 0.69}, Expression{"cheekSquint_R", 0.69},
+                      Expression{"browInnerUp_L", 0.51}, Expression{"browInnerUp_R", 0.51}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+// The markers see almost nothing of a blink (none sits on an eyelid): 99% from the markers
+// alone. With the blink channel shut the lids take the blink shape and the rig removes the
+// shape's own marker displacement before interpolating, so the result is the shape itself
+// (0% by construction; the test guards against applying it twice).
+TEST_F(IctFacekit, BlinksNeedTheBlinkChannel) {
+  for (const auto& [name, left, right] :
+       {std::tuple{"eyeBlink_L", 1.0, 0.0}, std::tuple{"eyeBlink_R", 0.0, 1.0}}) {
+    const double markers_alone = from_markers(name);
+    const double with_channel = from_markers(name, left, right);
+    EXPECT_GT(markers_alone, 0.8) << name;
+    EXPECT_LT(with_channel, 0.01) << name;
+  }
+}
+
+}  // namespace
+}  // namespace lasyn

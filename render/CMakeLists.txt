@@ -15,12 +15,6 @@ pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET
 
 function(lasyn_render_part name)
   file(GLOB sources CONFIGURE_DEPENDS ${name}/*.cpp)
-  if(NOT sources)  # TEMPORARY while the parts are being written
-    add_library(lasyn_${name} INTERFACE)
-    target_include_directories(lasyn_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(lasyn_${name} INTERFACE lasyn_core)
-    return()
-  endif()
   add_library(lasyn_${name} STATIC ${sources})
   target_include_directories(lasyn_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(lasyn_${name} PUBLIC lasyn_core ${ARGN})

@@ -1,5 +1,6 @@
 #include "avatar/avatar_mesh.hpp"
 
+#include <Eigen/Geometry>
 #include <fmt/format.h>
 
 #include "core/error.hpp"

@@ -1,0 +1,57 @@
+#pragma once
+
+// The skin of the procedural head as an implicit surface: a field that is negative inside,
+// roughly a signed distance in cm near the surface, and zero on the skin.
+//
+// Construction: smooth unions (polynomial smooth minimum, blend radius k) of ellipsoids,
+// capsules and round cones for the cranium, forehead, brow ridges, eye lids, cheekbones,
+// cheeks, nose, lips, chin, jaw, ears, neck, shoulders and a hair cap, then a correction
+//   f(p) = s(p) - sum_j c_j exp(-|p - m_j|^2 / (2 sigma^2))
+// whose coefficients make f vanish at the 33 template markers m_j (a 33 x 33 Gaussian system),
+// and finally the cuts, which leave the markers alone: the mouth slit and cavity behind it, so
+// that the lips are separate surfaces joined only through the cavity wall, and the palpebral
+// fissures, inside which the skin sinks behind the eyeball's surface so that the eye shows.
+#include <Eigen/Core>
+#include <array>
+
+#include "avatar/head_parameters.hpp"
+#include "face/marker_set.hpp"
+
+namespace lasyn {
+
+class HeadShapeField {
+ public:
+  explicit HeadShapeField(const HeadParameters& p);
+
+  float operator()(const Eigen::Vector3f& q) const;
+
+  // Region fields (negative inside) the surface classification uses.
+  float lip(const Eigen::Vector3f& q, bool upper) const;
+  float cavity(const Eigen::Vector3f& q) const;
+  float slit(const Eigen::Vector3f& q) const;
+  // How far above the hairline q is (cm, positive on the scalp).
+  float above_hairline(const Eigen::Vector3f& q) const;
+  // The palpebral fissure of one eye in its own plane: negative inside the opening.
+  float fissure(const Eigen::Vector3f& q, int side) const;
+
+  // The marker correction's size, cm: how far the uncorrected shape missed the template.
+  float largest_marker_residual() const { return largest_residual_; }
+
+ private:
+  float uncorrected(const Eigen::Vector3f& q) const;
+  float face(const Eigen::Vector3f& q) const;
+  float nose(const Eigen::Vector3f& q) const;
+  float mouth_and_jaw(const Eigen::Vector3f& q) const;
+  float ears(const Eigen::Vector3f& q) const;
+  float body(const Eigen::Vector3f& q) const;
+  float hair(const Eigen::Vector3f& q, float scalp) const;
+  float eye_cuts(const Eigen::Vector3f& q, float skin) const;
+
+  HeadParameters p_;
+  std::array<Eigen::Vector3f, 2> eyes_;
+  std::array<Eigen::Vector3f, kMarkerCount> markers_;
+  std::array<float, kMarkerCount> coefficients_{};
+  float largest_residual_ = 0;
+};
+
+}  // namespace lasyn

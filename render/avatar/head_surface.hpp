@@ -1,0 +1,29 @@
+#pragma once
+
+// What each part of the procedural skin is: materials per triangle, rig parts, head weights
+// and albedo per vertex.
+//
+// Regions come from the shape field's own features: the lip tubes give the vermilion (and
+// the slit's walls in front of the cavity), the cavity the mouth's inside, the hairline the
+// hair cap, a band along y = 5.6 - 0.16 (|x| - 3.5)^2 the eyebrows, a neckline the garment.
+// head_weight = smoothstep from y = -19 (0) to y = -9 (1); below 0.5 the part is Body. The
+// face (Face) is the front inside the ellipse (x/6.5)^2 + ((y+2.5)/9)^2 < 1 below the hairline,
+// the chin's underside and the lips' inner walls; the cavity's deeper wall follows the upper
+// jaw (Skull) above the lip line and the mandible (Jaw) below; the rest of the head is Skull.
+// Albedo: a linear-RGB skin tone from skin_tone, multiplied by seeded low-frequency noise
+// (random plane waves of 2-7 cm wavelength), reddened on the cheeks, nose and ears, darkened
+// around the eyes, lightened on the forehead, shadowed by stubble on the beard area.
+#include <cstdint>
+
+#include "avatar/avatar_mesh.hpp"
+#include "avatar/head_parameters.hpp"
+#include "avatar/head_shape_field.hpp"
+
+namespace lasyn {
+
+// Fills albedo, parts, head_weight (per vertex) and materials (per triangle) of `mesh`, whose
+// positions and triangles are the skin alone.
+void paint_skin(AvatarMesh& mesh, const HeadShapeField& field, const HeadParameters& p,
+                std::uint64_t seed);
+
+}  // namespace lasyn

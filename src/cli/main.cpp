@@ -5,6 +5,7 @@
 
 #include "cli/corpus_command.hpp"
 #include "cli/prepare_command.hpp"
+#include "cli/render_command.hpp"
 #include "cli/synth_command.hpp"
 #include "cli/train_command.hpp"
 
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
   lasyn::add_prepare_command(app);
   lasyn::add_train_command(app);
   lasyn::add_synth_command(app);
+  lasyn::add_render_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,78 @@
+#include "cli/render_command.hpp"
+
+#include <cstdio>
+#include <memory>
+#include <regex>
+
+#include "pipeline/render_job.hpp"
+
+namespace lasyn {
+namespace {
+
+struct RenderArguments {
+  RenderJob job;
+  std::string frames;
+  int width = 0, height = 0, spp = 0;
+  double fps = 0;
+};
+
+// "A:B" (inclusive), "A:" (to the end) or "A" (one frame).
+void parse_frames(const std::string& text, RenderJob& job) {
+  static const std::regex pattern(R"((\d+)(:(\d*))?)");
+  std::smatch match;
+  if (!std::regex_match(text, match, pattern)) {
+    throw CLI::ValidationError("--frames",
+                               "expected A:B, A: or A (video frame numbers), not " + text);
+  }
+  job.first_frame = std::stoull(match[1]);
+  if (!match[2].matched) {
+    job.last_frame = job.first_frame;
+  } else if (match[3].length() > 0) {
+    job.last_frame = std::stoull(match[3]);
+  }
+}
+
+void run(RenderArguments& a) {
+  if (a.job.out.empty() && a.job.png_dir.empty() && a.job.exr_dir.empty()) {
+    throw CLI::ValidationError("render", "give --out V.mp4, --png DIR or --exr DIR");
+  }
+  if (!a.frames.empty()) parse_frames(a.frames, a.job);
+  if (a.width) a.job.width = a.width;
+  if (a.height) a.job.height = a.height;
+  if (a.spp) a.job.spp = a.spp;
+  if (a.fps) a.job.fps = a.fps;
+  const RenderReport report = render_video(a.job);
+  std::fputs(format_render_report(report).c_str(), stdout);
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app) {
+  auto args = std::make_shared<RenderArguments>();
+  RenderJob& job = args->job;
+  CLI::App* render = app.add_subcommand(
+      "render", "Render the avatar performing a facial motion, with its audio, into an MP4 video");
+  render->add_option("--motion", job.motion, "Facial motion capture (corpus BVH layout)")
+      ->required();
+  render->add_option("--audio", job.audio, "Audio track (WAV or any format libsndfile reads)")
+      ->required();
+  render->add_option("--scene", job.scene,
+                     "Scene file (default: the built-in scene, as scenes/default.json)");
+  render->add_option("--out", job.out, "MP4 file to write (H.264 + AAC)");
+  render->add_option("--png", job.png_dir, "Also write every frame as DIR/frame_NNNNN.png");
+  render->add_option("--exr", job.exr_dir,
+                     "Also write every frame's AOVs (beauty, albedo, normal, depth, region) as "
+                     "DIR/frame_NNNNN.exr");
+  render->add_option("--neutral", job.neutral,
+                     "The actor's neutral face: WORK/visual/model.json or a BVH (first frame); "
+                     "default: the motion's first frame");
+  render->add_option("--width", args->width, "Picture width in pixels (even)");
+  render->add_option("--height", args->height, "Picture height in pixels (even)");
+  render->add_option("--fps", args->fps, "Video frame rate")->check(CLI::Range(1.0, 240.0));
+  render->add_option("--spp", args->spp, "Samples per pixel")->check(CLI::Range(1, 65536));
+  render->add_option("--frames", args->frames,
+                     "Only video frames A to B (inclusive), e.g. 0:24, 100: or 50");
+  render->callback([args] { run(*args); });
+}
+
+}  // namespace lasyn

@@ -1,0 +1,53 @@
+#pragma once
+
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace lasyn {
+
+// `lasyn render`: a facial motion (corpus BVH, original or synthesized) and an audio track
+// become a video of the scene's avatar laughing, with sound.
+//
+// Per video frame k (shown from t = k / fps): the motion is sampled at t (markers interpolated
+// between the 100 Hz frames, head rotation slerped), the markers' displacements from the
+// actor's neutral face are retargeted onto the avatar, the rig deforms the mesh (blinks from the
+// scene's blink model), the ray tracer renders it, the denoiser and the filmic tone map make an
+// sRGB picture, and the encoder muxes it with the audio. The video lasts as long as the audio.
+//
+// The actor's neutral face is `neutral`: a visual model (WORK/visual/model.json, whose neutral
+// face and mean head orientation the synthesized motions share) or a BVH (its first frame);
+// without it, the motion's first frame (laughs in the corpus start at rest). The head's
+// rotation is rendered relative to the reference orientation (the model's, else the motion's
+// mean) and its translation relative to the motion's mean position, so the head stays framed.
+struct RenderJob {
+  std::filesystem::path motion, audio;
+  std::filesystem::path scene;             // empty: the built-in defaults (scenes/default.json)
+  std::filesystem::path out;               // MP4; empty: no video (PNG/EXR frames only)
+  std::filesystem::path png_dir, exr_dir;  // empty: none
+  std::filesystem::path neutral;           // empty: the motion's first frame
+  // Overrides of the scene's render settings.
+  std::optional<int> width, height, spp;
+  std::optional<double> fps;
+  // Only frames first..last (inclusive, video frame numbers); the video then holds those
+  // frames and the matching stretch of audio.
+  std::optional<std::size_t> first_frame, last_frame;
+};
+
+struct RenderReport {
+  std::size_t frames = 0;
+  int width = 0, height = 0, spp = 0;
+  double fps = 0;
+  std::size_t triangles = 0;
+  double seconds_setup = 0;   // avatar, rig weights, scene
+  double seconds_render = 0;  // deformation and ray tracing
+  double seconds_film = 0;    // denoising and tone mapping
+  double seconds_encode = 0;  // video encoding and image files
+  std::uint64_t rays = 0;
+};
+
+RenderReport render_video(const RenderJob& job);
+std::string format_render_report(const RenderReport& report);
+
+}  // namespace lasyn

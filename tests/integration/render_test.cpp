@@ -1,0 +1,196 @@
+// `lasyn render` end to end: a motion and an audio track become a playable MP4 whose picture is
+// in sync with its sound, checked from the decoded file with FFmpeg's own tools.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "face/face_bvh.hpp"
+#include "face/marker_set.hpp"
+#include "formats/audio_file.hpp"
+#include "test_support.hpp"
+
+namespace lasyn {
+namespace {
+
+using namespace testing_support;
+
+constexpr int kWidth = 96, kHeight = 72;
+constexpr double kEventSeconds = 1.0;
+
+// Two seconds at rest, except that the jaw drops 2 cm at exactly kEventSeconds, while a click
+// sounds at the same instant: the picture and the sound each have one known event.
+FaceMotion jaw_drop_motion() {
+  FaceMotion motion;
+  const int frames = 200;
+  motion.head.assign(frames, HeadPose{{0.0, 160.0, 0.0}, Eigen::Vector3d::Zero()});
+  motion.markers = neutral_template().transpose().replicate(frames, 1);
+  for (int f = static_cast<int>(kEventSeconds * motion.frame_rate); f < frames; ++f) {
+    for (int m = 0; m < kMarkerCount; ++m) {
+      const FaceRegion region = marker_set()[m].region;
+      const bool lower = region == FaceRegion::Chin || region == FaceRegion::Jaw ||
+                         marker_set()[m].name.starts_with("LOWER_LIP");
+      if (lower) motion.markers(f, 3 * m + 1) -= 2.0;
+    }
+  }
+  return motion;
+}
+
+Audio click_audio() {
+  Audio audio;
+  audio.sample_rate = 16000;
+  audio.samples.assign(32000, 0.0f);
+  for (int n = 0; n < 80; ++n) audio.samples[16000 + n] = n % 2 ? -0.8f : 0.8f;
+  return audio;
+}
+
+struct Probe {
+  nlohmann::json video, audio, format;
+};
+
+Probe probe(const fs::path& file) {
+  const RunResult r = run("ffprobe -v error -show_streams -show_format -of json " + file.string());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  Probe p;
+  for (const auto& stream : j["streams"]) {
+    (stream["codec_type"] == "video" ? p.video : p.audio) = stream;
+  }
+  p.format = j["format"];
+  return p;
+}
+
+// The decoded pictures as 8-bit grey frames.
+std::vector<std::vector<std::uint8_t>> decoded_frames(const fs::path& file, int w, int h) {
+  const fs::path raw = file.string() + ".gray";
+  run_checked("ffmpeg -v error -y -i " + file.string() + " -f rawvideo -pix_fmt gray " +
+              raw.string());
+  const std::string bytes = read_file(raw);
+  std::vector<std::vector<std::uint8_t>> frames;
+  const std::size_t size = static_cast<std::size_t>(w) * h;
+  for (std::size_t at = 0; at + size <= bytes.size(); at += size)
+    frames.emplace_back(bytes.begin() + at, bytes.begin() + at + size);
+  return frames;
+}
+
+// The decoded sound at 48 kHz, mono.
+std::vector<float> decoded_audio(const fs::path& file) {
+  const fs::path raw = file.string() + ".f32";
+  run_checked("ffmpeg -v error -y -i " + file.string() + " -f f32le -ac 1 -ar 48000 " +
+              raw.string());
+  const std::string bytes = read_file(raw);
+  std::vector<float> samples(bytes.size() / sizeof(float));
+  std::memcpy(samples.data(), bytes.data(), samples.size() * sizeof(float));
+  return samples;
+}
+
+double mean_difference(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+  double sum = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) sum += std::abs(int(a[i]) - int(b[i]));
+  return sum / a.size();
+}
+
+class Render : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir("render");
+    write_face_motion(*dir_ / "jaw.bvh", jaw_drop_motion());
+    write_wav16(*dir_ / "click.wav", click_audio());
+    // No blinks: the only change in the picture must be the jaw's.
+    write_file(*dir_ / "scene.json", R"({"blinks": {"enabled": false}})");
+  }
+  static void TearDownTestSuite() { delete dir_; }
+
+  static std::string render_args(const std::string& extra,
+                                 const std::string& scene = "scene.json") {
+    return "render --motion " + (*dir_ / "jaw.bvh").string() + " --audio " +
+           (*dir_ / "click.wav").string() + " --scene " + (*dir_ / scene).string() + " --width " +
+           std::to_string(kWidth) + " --height " + std::to_string(kHeight) + " --spp 16 " + extra;
+  }
+
+  static TempDir* dir_;
+};
+TempDir* Render::dir_ = nullptr;
+
+TEST_F(Render, WritesAPlayableH264AacMp4AsLongAsTheAudioInSync) {
+  const fs::path video = *dir_ / "jaw.mp4";
+  const RunResult r = run(lasyn_command(render_args("--out " + video.string())));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, ::testing::HasSubstr("rendered 50 frames"));
+
+  const Probe p = probe(video);
+  EXPECT_EQ(p.video["codec_name"], "h264");
+  EXPECT_EQ(p.video["pix_fmt"], "yuv420p");
+  EXPECT_EQ(p.video["color_space"], "bt709");
+  EXPECT_EQ(p.video["color_primaries"], "bt709");
+  EXPECT_EQ(p.video["color_transfer"], "bt709");
+  EXPECT_EQ(p.video["width"], kWidth);
+  EXPECT_EQ(p.video["r_frame_rate"], "25/1");
+  EXPECT_EQ(p.audio["codec_name"], "aac");
+  // The picture lasts as long as the sound, to within a frame.
+  const double video_seconds = std::stod(p.video["duration"].get<std::string>());
+  EXPECT_NEAR(video_seconds, 2.0, 1.0 / 25);
+  EXPECT_NEAR(std::stod(p.audio["duration"].get<std::string>()), 2.0, 1.0 / 25);
+
+  // Sync, from the decoded file: the biggest change from one frame to the next (the rest is
+  // sampling noise) is the jaw drop, and it is the frame shown at the click.
+  const auto frames = decoded_frames(video, kWidth, kHeight);
+  ASSERT_EQ(frames.size(), 50u);
+  std::vector<double> change(frames.size(), 0.0);
+  for (std::size_t k = 1; k < frames.size(); ++k)
+    change[k] = mean_difference(frames[k], frames[k - 1]);
+  const std::size_t changed = std::max_element(change.begin(), change.end()) - change.begin();
+  EXPECT_EQ(changed, 25u) << "the jaw drop should first show at t = 1.00 s";
+  std::sort(change.begin(), change.end());
+  EXPECT_GT(change.back(), 3 * change[change.size() - 2]) << "the jaw drop should stand out";
+  const std::vector<float> sound = decoded_audio(video);
+  std::size_t click = 0;
+  while (click < sound.size() && std::abs(sound[click]) < 0.2f) ++click;
+  const double click_seconds = click / 48000.0;
+  EXPECT_NEAR(click_seconds, kEventSeconds, 0.005);
+  EXPECT_LT(std::abs(changed / 25.0 - click_seconds), 1.0 / 25);
+}
+
+TEST_F(Render, FramesAndAovsGoToPngAndExrFiles) {
+  const fs::path png = *dir_ / "png", exr = *dir_ / "exr";
+  const RunResult r = run(lasyn_command(
+      render_args("--frames 24:25 --png " + png.string() + " --exr " + exr.string())));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(png / "frame_00024.png"));
+  EXPECT_TRUE(fs::exists(png / "frame_00025.png"));
+  EXPECT_FALSE(fs::exists(png / "frame_00026.png"));
+  const RunResult channels =
+      run("ffprobe -v error -show_streams -of json " + (exr / "frame_00025.exr").string());
+  EXPECT_EQ(channels.exit_code, 0) << channels.err;
+  // The same frame rendered twice is the same picture.
+  const fs::path again = *dir_ / "again";
+  ASSERT_EQ(run(lasyn_command(render_args("--frames 25 --png " + again.string()))).exit_code, 0);
+  EXPECT_EQ(read_file(png / "frame_00025.png"), read_file(again / "frame_00025.png"));
+}
+
+TEST_F(Render, BadInputGivesOneLineErrorAndNoVideo) {
+  const fs::path video = *dir_ / "bad.mp4";
+  expect_one_line_error(
+      run(lasyn_command("render --motion /nonexistent.bvh --audio " +
+                        (*dir_ / "click.wav").string() + " --out " + video.string())),
+      "/nonexistent.bvh");
+  write_file(*dir_ / "odd.json", R"({"render": {"width": 95}})");
+  expect_one_line_error(
+      run(lasyn_command("render --motion " + (*dir_ / "jaw.bvh").string() + " --audio " +
+                        (*dir_ / "click.wav").string() + " --scene " +
+                        (*dir_ / "odd.json").string() + " --out " + video.string())),
+      "odd.json: /render/width: must be even");
+  expect_one_line_error(
+      run(lasyn_command("render --motion " + (*dir_ / "jaw.bvh").string() + " --audio " +
+                        (*dir_ / "click.wav").string() + " --width 95 --out " + video.string())),
+      "--width and --height must be even");
+  write_file(*dir_ / "broken.json", R"({"render": {"spp": "many"}})");
+  expect_one_line_error(run(lasyn_command(render_args("--out " + video.string(), "broken.json"))),
+                        "broken.json: /render/spp: must be a finite number");
+  expect_one_line_error(run(lasyn_command(render_args("--frames 60:70 --out " + video.string()))),
+                        "--frames 60:70 is outside the video's frames 0:49");
+  EXPECT_FALSE(fs::exists(video));
+}
+
+}  // namespace
+}  // namespace lasyn

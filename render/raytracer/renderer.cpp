@@ -160,7 +160,8 @@ RayCounts Renderer::last_ray_counts() const {
 }
 
 std::uint64_t Renderer::cast_rays(const std::vector<Eigen::Vector3f>& origins,
-                                  const std::vector<Eigen::Vector3f>& directions) const {
+                                  const std::vector<Eigen::Vector3f>& directions,
+                                  std::optional<float> occlusion_length) const {
   if (origins.size() != directions.size()) {
     throw Error("cast_rays: " + std::to_string(origins.size()) + " origins for " +
                 std::to_string(directions.size()) + " directions");
@@ -169,7 +170,10 @@ std::uint64_t Renderer::cast_rays(const std::vector<Eigen::Vector3f>& origins,
       tbb::blocked_range<std::size_t>(0, origins.size(), 1024), std::uint64_t{0},
       [&](const tbb::blocked_range<std::size_t>& range, std::uint64_t hits) {
         for (std::size_t i = range.begin(); i != range.end(); ++i) {
-          hits += geometry_->intersect_raw(origins[i], directions[i]) ? 1 : 0;
+          const bool hit = occlusion_length ? geometry_->occluded(origins[i], directions[i], 0.0f,
+                                                                  *occlusion_length)
+                                            : geometry_->intersect_raw(origins[i], directions[i]);
+          hits += hit ? 1 : 0;
         }
         return hits;
       },

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "avatar/avatar_mesh.hpp"
@@ -50,10 +51,12 @@ class Renderer {
   RayCounts last_ray_counts() const;
 
   // For the benchmark: casts every (origin, direction) ray through the same Embree scene with
-  // Embree's nearest-hit query alone and returns how many hit, so that raw throughput is
-  // measured on the renderer's own BVH.
+  // Embree's nearest-hit query alone, or with its occlusion query up to `occlusion_length` (as
+  // shadow and ambient rays are cast) when given, and returns how many hit, so that raw
+  // throughput is measured on the renderer's own BVH.
   std::uint64_t cast_rays(const std::vector<Eigen::Vector3f>& origins,
-                          const std::vector<Eigen::Vector3f>& directions) const;
+                          const std::vector<Eigen::Vector3f>& directions,
+                          std::optional<float> occlusion_length = std::nullopt) const;
 
  private:
   struct Tile;

@@ -79,7 +79,7 @@ struct SceneBlinks {
 struct SceneRender {
   int width = 640, height = 480;
   double fps = 25.0;
-  int spp = 16;  // samples per pixel
+  int spp = 4;  // samples per pixel, denoised (render_bench measures the quality)
   bool denoise = true;
   double exposure = 0.0;          // stops, before the filmic tone map
   int crf = 18;                   // libx264 constant rate factor

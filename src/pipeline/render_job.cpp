@@ -5,59 +5,22 @@
 #include <algorithm>
 #include <cmath>
 
-#include "avatar/scene_avatar.hpp"
 #include "core/error.hpp"
 #include "core/progress.hpp"
 #include "core/stopwatch.hpp"
 #include "face/face_bvh.hpp"
-#include "face/head_pose_features.hpp"
 #include "film/denoiser.hpp"
 #include "film/exr_file.hpp"
 #include "film/png_file.hpp"
 #include "film/tone_map.hpp"
 #include "formats/audio_file.hpp"
 #include "formats/scene_file.hpp"
-#include "formats/visual_model.hpp"
+#include "pipeline/avatar_animation.hpp"
 #include "raytracer/renderer.hpp"
-#include "rig/blink_model.hpp"
-#include "rig/face_rig.hpp"
-#include "rig/motion_sampler.hpp"
-#include "rig/retargeting.hpp"
 #include "video/video_writer.hpp"
 
 namespace lasyn {
 namespace {
-
-Eigen::Matrix3Xd as_points(const Eigen::VectorXd& markers) {
-  return Eigen::Map<const Eigen::Matrix3Xd>(markers.data(), 3, kMarkerCount);
-}
-
-// The actor's rest: the neutral face (3 x 33) and the orientation the head is rendered
-// relative to.
-struct ActorRest {
-  Eigen::Matrix3Xd neutral;
-  Eigen::Matrix3d orientation;
-};
-
-ActorRest actor_rest(const std::filesystem::path& neutral, const FaceMotion& motion) {
-  if (neutral.extension() == ".json") {
-    const VisualModel model = read_visual_model(neutral);
-    if (model.dimensions() != 3 * kMarkerCount) {
-      throw Error(neutral.string(), "the visual model does not hold the 33 markers");
-    }
-    return {as_points(model.neutral), model.head_reference};
-  }
-  const Eigen::Matrix3d mean = mean_rotation(motion.head);
-  if (neutral.empty()) return {as_points(motion.markers.row(0).transpose()), mean};
-  const FaceMotion rest = read_face_motion(neutral);
-  return {as_points(rest.markers.row(0).transpose()), mean};
-}
-
-Eigen::Vector3d mean_translation(const FaceMotion& motion) {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  for (const HeadPose& pose : motion.head) sum += pose.translation;
-  return sum / static_cast<double>(motion.frames());
-}
 
 SceneDescription job_scene(const RenderJob& job) {
   SceneDescription scene =
@@ -111,19 +74,11 @@ RenderReport render_video(const RenderJob& job) {
   Stopwatch setup_clock;
   const SceneDescription scene = job_scene(job);
   const SceneRender& settings = scene.render;
-  const FaceMotion motion = read_face_motion(job.motion);
   const Audio audio = read_audio(job.audio);
-  const ActorRest rest = actor_rest(job.neutral, motion);
-
-  const AvatarMesh avatar =
-      build_avatar(scene.avatar, job.scene.empty() ? "the built-in scene" : job.scene.string());
-  const FaceRig rig(avatar);
-  Eigen::Matrix3Xd avatar_neutral(3, kMarkerCount);
-  for (int m = 0; m < kMarkerCount; ++m)
-    avatar_neutral.col(m) = avatar.marker_position(m).cast<double>();
-  const Retargeting retargeting(rest.neutral, avatar_neutral);
-  const BlinkModel blinks(scene.blinks, audio.duration());
-  Renderer renderer(scene, avatar, rig.vertex_regions());
+  const AvatarAnimation animation(scene,
+                                  job.scene.empty() ? "the built-in scene" : job.scene.string(),
+                                  read_face_motion(job.motion), job.neutral, audio.duration());
+  Renderer renderer(scene, animation.avatar(), animation.rig().vertex_regions());
 
   const VideoSettings video = video_settings(settings);
   const std::size_t total =
@@ -143,24 +98,16 @@ RenderReport render_video(const RenderJob& job) {
   report.height = settings.height;
   report.spp = settings.spp;
   report.fps = settings.fps;
-  report.triangles = avatar.triangle_count();
+  report.triangles = animation.avatar().triangle_count();
   report.seconds_setup = setup_clock.seconds();
 
-  const Eigen::Vector3d centre = mean_translation(motion);
   const double fps = static_cast<double>(video.fps_numerator) / video.fps_denominator;
   std::vector<Eigen::Vector3f> positions;
   Progress progress("rendering " + job.motion.filename().string(), last - first + 1);
   for (std::size_t k = first; k <= last; ++k) {
     Stopwatch render_clock;
     const double t = static_cast<double>(k) / fps;
-    const FacePose pose = sample_motion(motion, t);
-    RigFrame frame;
-    frame.marker_offsets = retargeting.offsets(as_points(pose.markers));
-    frame.blink_left = frame.blink_right = blinks.closure(t);
-    frame.head.translation = pose.head.translation - centre;
-    frame.head.rotation_deg =
-        zxy_euler_degrees(rest.orientation.transpose() * pose.head.rotation());
-    rig.deform(frame, positions);
+    animation.positions(t, positions);
     renderer.set_positions(positions);
     const FrameBuffers buffers = renderer.render(settings.spp, k);
     report.rays += renderer.last_ray_counts().total();

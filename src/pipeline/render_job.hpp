@@ -10,23 +10,15 @@ namespace lasyn {
 // `lasyn render`: a facial motion (corpus BVH, original or synthesized) and an audio track
 // become a video of the scene's avatar laughing, with sound.
 //
-// Per video frame k (shown from t = k / fps): the motion is sampled at t (markers interpolated
-// between the 100 Hz frames, head rotation slerped), the markers' displacements from the
-// actor's neutral face are retargeted onto the avatar, the rig deforms the mesh (blinks from the
-// scene's blink model), the ray tracer renders it, the denoiser and the filmic tone map make an
-// sRGB picture, and the encoder muxes it with the audio. The video lasts as long as the audio.
-//
-// The actor's neutral face is `neutral`: a visual model (WORK/visual/model.json, whose neutral
-// face and mean head orientation the synthesized motions share) or a BVH (its first frame);
-// without it, the motion's first frame (laughs in the corpus start at rest). The head's
-// rotation is rendered relative to the reference orientation (the model's, else the motion's
-// mean) and its translation relative to the motion's mean position, so the head stays framed.
+// Per video frame k (shown from t = k / fps): the avatar takes the motion's pose at t
+// (avatar_animation.hpp), the ray tracer renders it, the denoiser and the filmic tone map make
+// an sRGB picture, and the encoder muxes it with the audio. The video lasts as long as the audio.
 struct RenderJob {
   std::filesystem::path motion, audio;
   std::filesystem::path scene;             // empty: the built-in defaults (scenes/default.json)
   std::filesystem::path out;               // MP4; empty: no video (PNG/EXR frames only)
   std::filesystem::path png_dir, exr_dir;  // empty: none
-  std::filesystem::path neutral;           // empty: the motion's first frame
+  std::filesystem::path neutral;           // the actor's neutral face (avatar_animation.hpp)
   // Overrides of the scene's render settings.
   std::optional<int> width, height, spp;
   std::optional<double> fps;

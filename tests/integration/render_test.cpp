@@ -168,6 +168,33 @@ TEST_F(Render, FramesAndAovsGoToPngAndExrFiles) {
   EXPECT_EQ(read_file(png / "frame_00025.png"), read_file(again / "frame_00025.png"));
 }
 
+TEST_F(Render, TheNeutralFaceComesFromTheMotionOrFromAnotherFile) {
+  // The motion's first frame is its rest pose, so naming the motion itself as the neutral
+  // changes nothing; a rest pose 1 cm lower makes the whole face read as raised.
+  const fs::path a = *dir_ / "neutral_default", b = *dir_ / "neutral_self", c = *dir_ / "low";
+  ASSERT_EQ(run(lasyn_command(render_args("--frames 10 --png " + a.string()))).exit_code, 0);
+  ASSERT_EQ(run(lasyn_command(render_args("--frames 10 --png " + b.string() + " --neutral " +
+                                          (*dir_ / "jaw.bvh").string())))
+                .exit_code,
+            0);
+  EXPECT_EQ(read_file(a / "frame_00010.png"), read_file(b / "frame_00010.png"));
+  FaceMotion low = jaw_drop_motion();
+  for (int m = 0; m < kMarkerCount; ++m) {
+    if (!marker_set()[m].stable) low.markers(0, 3 * m + 1) -= 1.0;
+  }
+  write_face_motion(*dir_ / "low.bvh", low);
+  ASSERT_EQ(run(lasyn_command(render_args("--frames 10 --png " + c.string() + " --neutral " +
+                                          (*dir_ / "low.bvh").string())))
+                .exit_code,
+            0);
+  EXPECT_NE(read_file(a / "frame_00010.png"), read_file(c / "frame_00010.png"));
+  write_file(*dir_ / "model.json", "{}");
+  expect_one_line_error(
+      run(lasyn_command(render_args("--frames 10 --png " + c.string() + " --neutral " +
+                                    (*dir_ / "model.json").string()))),
+      "model.json");
+}
+
 TEST_F(Render, BadInputGivesOneLineErrorAndNoVideo) {
   const fs::path video = *dir_ / "bad.mp4";
   expect_one_line_error(

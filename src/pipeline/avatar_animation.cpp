@@ -1,0 +1,70 @@
+#include "pipeline/avatar_animation.hpp"
+
+#include "avatar/scene_avatar.hpp"
+#include "core/error.hpp"
+#include "face/face_bvh.hpp"
+#include "face/head_pose_features.hpp"
+#include "formats/visual_model.hpp"
+#include "rig/motion_sampler.hpp"
+
+namespace lasyn {
+namespace {
+
+Eigen::Matrix3Xd as_points(const Eigen::VectorXd& markers) {
+  return Eigen::Map<const Eigen::Matrix3Xd>(markers.data(), 3, kMarkerCount);
+}
+
+Eigen::Matrix3Xd actor_neutral(const std::filesystem::path& neutral, const FaceMotion& motion) {
+  if (neutral.empty()) return as_points(motion.markers.row(0).transpose());
+  if (neutral.extension() == ".json") {
+    const VisualModel model = read_visual_model(neutral);
+    if (model.dimensions() != 3 * kMarkerCount) {
+      throw Error(neutral.string(), "the visual model does not hold the 33 markers");
+    }
+    return as_points(model.neutral);
+  }
+  return as_points(read_face_motion(neutral).markers.row(0).transpose());
+}
+
+Eigen::Matrix3d reference_orientation(const std::filesystem::path& neutral,
+                                      const FaceMotion& motion) {
+  if (neutral.extension() == ".json") return read_visual_model(neutral).head_reference;
+  return mean_rotation(motion.head);
+}
+
+Eigen::Vector3d mean_translation(const FaceMotion& motion) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const HeadPose& pose : motion.head) sum += pose.translation;
+  return sum / static_cast<double>(motion.frames());
+}
+
+Eigen::Matrix3Xd marker_layout(const AvatarMesh& avatar) {
+  Eigen::Matrix3Xd layout(3, kMarkerCount);
+  for (int m = 0; m < kMarkerCount; ++m) layout.col(m) = avatar.marker_position(m).cast<double>();
+  return layout;
+}
+
+}  // namespace
+
+AvatarAnimation::AvatarAnimation(const SceneDescription& scene, const std::string& scene_name,
+                                 FaceMotion motion, const std::filesystem::path& neutral,
+                                 double seconds)
+    : avatar_(build_avatar(scene.avatar, scene_name)),
+      rig_(avatar_),
+      motion_(std::move(motion)),
+      orientation_(reference_orientation(neutral, motion_)),
+      centre_(mean_translation(motion_)),
+      retargeting_(actor_neutral(neutral, motion_), marker_layout(avatar_)),
+      blinks_(scene.blinks, seconds) {}
+
+void AvatarAnimation::positions(double t, std::vector<Eigen::Vector3f>& out) const {
+  const FacePose pose = sample_motion(motion_, t);
+  RigFrame frame;
+  frame.marker_offsets = retargeting_.offsets(as_points(pose.markers));
+  frame.blink_left = frame.blink_right = blinks_.closure(t);
+  frame.head.translation = pose.head.translation - centre_;
+  frame.head.rotation_deg = zxy_euler_degrees(orientation_.transpose() * pose.head.rotation());
+  rig_.deform(frame, out);
+}
+
+}  // namespace lasyn

@@ -1,0 +1,230 @@
+// Speed and quality of the renderer on the default head, at the default scene's 640 x 480:
+//   geometry update  Embree refit against a fast rebuild per frame (set_positions: deformed
+//                    vertices, normals, BVH), and the render time that follows each;
+//   ray throughput   Embree's raw throughput on the same BVH (Renderer::cast_rays) for each
+//                    kind of ray the renderer casts: coherent camera rays (nearest hit), and
+//                    incoherent rays leaving the skin in random outward directions as shadow
+//                    rays (occlusion up to the lights, 100 cm), ambient rays (occlusion up to
+//                    kAmbientDistance) and specular rays (nearest hit); against the renderer's
+//                    effective rays per second. The time the renderer spends outside ray
+//                    casting is its render time minus its rays costed at those raw rates;
+//   quality          per samples-per-pixel setting, the time per frame (render + denoise + tone
+//                    map) and PSNR / SSIM against a 1024-spp reference of the same frame;
+//   a laugh          `render_video` of the first two seconds of a demo laugh (H.264 + AAC),
+//                    extrapolated to 10 s.
+// Setup, once into /tmp/lasyn_render_bench: a one-laugh demo corpus. LASYN_BENCH_REFERENCE_SPP
+// lowers the reference (e.g. 256) for a quick look.
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/rng.hpp"
+#include "core/stopwatch.hpp"
+#include "corpus/demo_corpus.hpp"
+#include "face/face_bvh.hpp"
+#include "film/denoiser.hpp"
+#include "film/image_quality.hpp"
+#include "film/tone_map.hpp"
+#include "formats/audio_file.hpp"
+#include "pipeline/avatar_animation.hpp"
+#include "pipeline/render_job.hpp"
+#include "raytracer/camera.hpp"
+#include "raytracer/integrator.hpp"
+#include "raytracer/renderer.hpp"
+
+namespace lasyn {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kDir = "/tmp/lasyn_render_bench";
+
+struct Laugh {
+  fs::path bvh, wav;
+  double seconds;
+};
+
+Laugh demo_laugh() {
+  const fs::path corpus = kDir / "corpus";
+  if (!fs::exists(corpus / "corpus.json")) {
+    DemoCorpusOptions options;
+    options.utterances = 1;
+    write_demo_corpus(corpus, options);
+  }
+  const std::string name = demo_utterance_name(0, 1);
+  Laugh laugh{corpus / "bvh" / (name + ".bvh"), corpus / "wav" / (name + ".wav"), 0};
+  laugh.seconds = read_audio_duration(laugh.wav);
+  return laugh;
+}
+
+// The time the jaw is lowest: the frame where a laugh looks most unlike the rest pose.
+double widest_mouth_seconds(const FaceMotion& motion) {
+  const int chin = 3 * *marker_index("CHIN_C") + 1;
+  Eigen::Index lowest = 0;
+  motion.markers.col(chin).minCoeff(&lowest);
+  return static_cast<double>(lowest) / motion.frame_rate;
+}
+
+Image8 finished(const FrameBuffers& frame, bool denoised) {
+  return tone_map(denoised ? denoise(frame) : frame.beauty, frame.width, frame.height, 0.0);
+}
+
+void geometry_update(const SceneDescription& scene, const AvatarAnimation& animation,
+                     double seconds) {
+  std::printf("\n== geometry update per frame (%zu triangles), 25 frames of the laugh\n",
+              animation.avatar().triangle_count());
+  std::vector<Eigen::Vector3f> positions;
+  for (const GeometryUpdate update : {GeometryUpdate::Refit, GeometryUpdate::Rebuild}) {
+    Renderer renderer(scene, animation.avatar(), animation.rig().vertex_regions(), update);
+    double update_seconds = 0, render_seconds = 0;
+    for (int k = 0; k < 25; ++k) {
+      animation.positions(seconds * k / 25, positions);
+      Stopwatch clock;
+      renderer.set_positions(positions);
+      update_seconds += clock.seconds();
+      clock.restart();
+      renderer.render(4, k);
+      render_seconds += clock.seconds();
+    }
+    std::printf("  %-8s update %6.1f ms   then render at 4 spp %6.0f ms\n",
+                update == GeometryUpdate::Refit ? "refit" : "rebuild", update_seconds / 25 * 1e3,
+                render_seconds / 25 * 1e3);
+  }
+}
+
+struct Rays {
+  std::vector<Eigen::Vector3f> origins, directions;
+};
+
+Rays camera_rays(const SceneDescription& scene) {
+  const PinholeCamera camera(scene.camera, scene.render.width, scene.render.height);
+  Rays rays;
+  for (int y = 0; y < scene.render.height; ++y) {
+    for (int x = 0; x < scene.render.width; ++x) {
+      rays.origins.push_back(camera.origin());
+      rays.directions.push_back(camera.direction(x + 0.5f, y + 0.5f));
+    }
+  }
+  return rays;
+}
+
+// Rays leaving random skin points in random directions of the outer hemisphere, the way shadow
+// and ambient rays leave a shaded point.
+Rays incoherent_rays(const std::vector<Eigen::Vector3f>& positions, const AvatarMesh& mesh,
+                     std::size_t count) {
+  const std::vector<Eigen::Vector3f> normals = vertex_normals(positions, mesh.triangles);
+  Rng rng(7);
+  Rays rays;
+  while (rays.origins.size() < count) {
+    const std::size_t v = rng.integer(0, static_cast<int>(positions.size()) - 1);
+    Eigen::Vector3f d(rng.normal(), rng.normal(), rng.normal());
+    d.normalize();
+    if (d.dot(normals[v]) < 0) d = -d;
+    rays.origins.push_back(positions[v] + 1e-3f * normals[v]);
+    rays.directions.push_back(d);
+  }
+  return rays;
+}
+
+double rays_per_second(const Renderer& renderer, const Rays& rays,
+                       std::optional<float> occlusion_length = std::nullopt) {
+  Stopwatch clock;
+  renderer.cast_rays(rays.origins, rays.directions, occlusion_length);
+  return rays.origins.size() / clock.seconds();
+}
+
+void ray_throughput(const SceneDescription& scene, const AvatarAnimation& animation,
+                    const std::vector<Eigen::Vector3f>& positions) {
+  Renderer renderer(scene, animation.avatar(), animation.rig().vertex_regions());
+  renderer.set_positions(positions);
+  const double coherent = rays_per_second(renderer, camera_rays(scene));
+  const Rays scattered = incoherent_rays(positions, animation.avatar(), 2'000'000);
+  const double incoherent = rays_per_second(renderer, scattered);
+  const double shadow = rays_per_second(renderer, scattered, 100.0f);
+  const double ambient = rays_per_second(renderer, scattered, kAmbientDistance);
+  Stopwatch clock;
+  renderer.render(scene.render.spp, 0);
+  const double seconds = clock.seconds();
+  const RayCounts counts = renderer.last_ray_counts();
+  const double casting = counts.primary / coherent + counts.shadow / shadow +
+                         counts.ambient / ambient + counts.specular / incoherent;
+  std::printf("\n== ray throughput (Mrays/s, all cores)\n");
+  std::printf(
+      "  Embree raw: camera rays %.2f, incoherent nearest-hit %.2f, occlusion to 100 cm %.2f, "
+      "occlusion to %.0f cm %.2f\n",
+      coherent / 1e6, incoherent / 1e6, shadow / 1e6, kAmbientDistance, ambient / 1e6);
+  std::printf(
+      "  renderer at %d spp: %.3f s, %.2f Mrays cast (primary %.2f, shadow %.2f, "
+      "ambient %.2f, specular %.2f): %.2f Mrays/s effective\n",
+      scene.render.spp, seconds, counts.total() / 1e6, counts.primary / 1e6, counts.shadow / 1e6,
+      counts.ambient / 1e6, counts.specular / 1e6, counts.total() / seconds / 1e6);
+  std::printf(
+      "  those rays cost %.3f s at the raw rates: %.0f %% of the time is outside ray "
+      "casting\n",
+      casting, 100 * std::max(0.0, 1 - casting / seconds));
+}
+
+void quality(const SceneDescription& scene, const AvatarAnimation& animation,
+             const std::vector<Eigen::Vector3f>& positions) {
+  Renderer renderer(scene, animation.avatar(), animation.rig().vertex_regions());
+  renderer.set_positions(positions);
+  const char* env = std::getenv("LASYN_BENCH_REFERENCE_SPP");
+  const int reference_spp = env ? std::atoi(env) : 1024;
+  Stopwatch clock;
+  const Image8 reference = finished(renderer.render(reference_spp, 0), false);
+  std::printf("\n== quality against %d spp (%.0f s to render) at %dx%d\n", reference_spp,
+              clock.seconds(), scene.render.width, scene.render.height);
+  std::printf("  %5s %9s %10s %8s %7s\n", "spp", "denoised", "s/frame", "PSNR dB", "SSIM");
+  for (const int spp : {1, 2, 4, 8, 16, 32}) {
+    for (const bool denoised : {true, false}) {
+      if (!denoised && spp != 16) continue;
+      clock.restart();
+      const Image8 image = finished(renderer.render(spp, 1), denoised);
+      const double seconds = clock.seconds();
+      std::printf("  %5d %9s %10.3f %8.2f %7.4f\n", spp, denoised ? "yes" : "no", seconds,
+                  psnr(image, reference), ssim(image, reference));
+    }
+  }
+}
+
+void laugh_video(const Laugh& laugh) {
+  RenderJob job;
+  job.motion = laugh.bvh;
+  job.audio = laugh.wav;
+  job.out = kDir / "laugh.mp4";
+  job.first_frame = 0;
+  job.last_frame = 49;
+  const RenderReport report = render_video(job);
+  std::printf("\n== render_video, first 2 s of %s (%.1f s long), default scene\n%s",
+              laugh.bvh.filename().c_str(), laugh.seconds, format_render_report(report).c_str());
+  const double per_frame =
+      (report.seconds_render + report.seconds_film + report.seconds_encode) / report.frames;
+  std::printf("  a 10 s laugh (250 frames): %.1f min\n",
+              (report.seconds_setup + 250 * per_frame) / 60);
+}
+
+}  // namespace
+}  // namespace lasyn
+
+int main() {
+  using namespace lasyn;
+  const Laugh laugh = demo_laugh();
+  const SceneDescription scene = parse_scene("{}", "the built-in scene", ".");
+  const FaceMotion motion = read_face_motion(laugh.bvh);
+  const double widest = widest_mouth_seconds(motion);
+  Stopwatch setup;
+  const AvatarAnimation animation(scene, "the built-in scene", motion, "", laugh.seconds);
+  std::printf("avatar and rig built in %.2f s; the frame measured is t = %.2f s (jaw lowest)\n",
+              setup.seconds(), widest);
+  std::vector<Eigen::Vector3f> positions;
+  animation.positions(widest, positions);
+  geometry_update(scene, animation, laugh.seconds);
+  ray_throughput(scene, animation, positions);
+  quality(scene, animation, positions);
+  laugh_video(laugh);
+  return 0;
+}

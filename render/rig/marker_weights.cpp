@@ -13,8 +13,6 @@
 namespace lasyn {
 namespace {
 
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
-
 double wendland(double distance) {
   const double r = distance / MarkerWeights::kSupport;
   if (!(r < 1.0)) return 0.0;  // also for unreachable (infinite) distances

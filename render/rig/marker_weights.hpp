@@ -12,9 +12,11 @@
 // which reproduces every marker's offset exactly at its own vertex (W = identity there).
 // falloff is 1 within kFalloffStart of the nearest marker and eases to 0 at kFalloffEnd:
 // without it the interpolant overshoots where no marker constrains it (the back of the
-// cheeks, the neck, the inside of the mouth). Face vertices the skin graph cannot reach from
-// any marker (separate shells such as eyelashes) copy the weights of the Euclidean-nearest
-// reached vertex, so they ride on the skin beneath them.
+// cheeks, the neck, the inside of the mouth). On ICT FaceKit easing over 3..6 cm beats 2..4 cm
+// on every expression (the skin a few cm past the outer markers still moves with them).
+// Face vertices the skin graph cannot reach from any marker (separate shells such as
+// eyelashes) copy the weights of the Euclidean-nearest reached vertex, so they ride on the
+// skin beneath them.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
@@ -26,8 +28,8 @@ namespace lasyn {
 
 struct MarkerWeights {
   static constexpr double kSupport = 6.0;       // cm of skin
-  static constexpr double kFalloffStart = 2.0;  // cm from the nearest marker
-  static constexpr double kFalloffEnd = 4.0;
+  static constexpr double kFalloffStart = 3.0;  // cm from the nearest marker
+  static constexpr double kFalloffEnd = 6.0;
 
   std::vector<int> vertices;  // the Face vertices, ascending
   // Row i: the weights of vertices[i], one column per marker of marker_set().

@@ -7,6 +7,7 @@
 
 #include "face/face_bvh.hpp"
 #include "face/marker_set.hpp"
+#include "film/png_file.hpp"
 #include "formats/audio_file.hpp"
 #include "test_support.hpp"
 
@@ -193,6 +194,31 @@ TEST_F(Render, TheNeutralFaceComesFromTheMotionOrFromAnotherFile) {
       run(lasyn_command(render_args("--frames 10 --png " + c.string() + " --neutral " +
                                     (*dir_ / "model.json").string()))),
       "model.json");
+}
+
+TEST_F(Render, TheIctFaceKitHeadPerformsThroughItsSceneFile) {
+  const fs::path scene = LASYN_SOURCE_DIR "/scenes/ict-facekit.json";
+  if (!fs::exists(LASYN_SHARED_DIR "/assets/ict-facekit/generic_neutral_mesh.obj")) {
+    GTEST_SKIP() << "../shared/assets/ict-facekit is absent";
+  }
+  const fs::path png = *dir_ / "ict";
+  const RunResult r = run(lasyn_command("render --motion " + (*dir_ / "jaw.bvh").string() +
+                                        " --audio " + (*dir_ / "click.wav").string() + " --scene " +
+                                        scene.string() + " --width 96 --height 72 " +
+                                        "--spp 4 --frames 24:25 --png " + png.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Image8 before = read_png(png / "frame_00024.png"),
+               after = read_png(png / "frame_00025.png");
+  // The head fills a good part of the picture, and the jaw drop shows on it.
+  const Eigen::Vector3i background(before.rgb[0], before.rgb[1], before.rgb[2]);
+  std::size_t head = 0, changed = 0;
+  for (std::size_t i = 0; i < before.rgb.size(); i += 3) {
+    const Eigen::Vector3i p(before.rgb[i], before.rgb[i + 1], before.rgb[i + 2]);
+    head += (p - background).cwiseAbs().maxCoeff() > 8;
+    changed += std::abs(int(before.rgb[i]) - int(after.rgb[i])) > 24;
+  }
+  EXPECT_GT(head, before.rgb.size() / 3 / 6);
+  EXPECT_GT(changed, 10u);
 }
 
 TEST_F(Render, BadInputGivesOneLineErrorAndNoVideo) {

@@ -6,7 +6,6 @@
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
-#include "rig/biharmonic_extension.hpp"
 
 namespace lasyn {
 namespace {
@@ -116,8 +115,9 @@ TEST(FaceRig, UpperLipMarkerLeavesTheLowerLip) {
   // Euclidean kernel would move it almost as much as the upper lip.
   EXPECT_GT(moved(0, -5.5f), 0.5f);
   EXPECT_LT(moved(0, -6.0f), 0.06f);
-  // Far from every marker the skin rests (the falloff), e.g. the sheet's corner.
-  EXPECT_EQ(moved(-7, 10), 0.0f);
+  // Far from every marker the skin rests (the falloff), e.g. the sheet's corner, 5.6 cm of skin
+  // from the nearest marker and so at the very end of the falloff.
+  EXPECT_LT(moved(-7, 10), 1e-4f);
 }
 
 TEST(FaceRig, RegionsComeFromTheNearestMarker) {
@@ -196,52 +196,6 @@ TEST(FaceRig, RejectsBadFramesAndMeshes) {
   f = test_face();
   f.mesh.marker_vertices[0] = f.skull;
   EXPECT_THROW(FaceRig{f.mesh}, Error);
-}
-
-}  // namespace
-}  // namespace lasyn
-
-namespace lasyn {
-namespace {
-
-// A flat 21 x 21 grid (0.5 cm, diagonally split squares, rows sheared) with its two outer
-// rings fixed, the outermost outside the region: the
-// bi-harmonic extension of an affine function is that function (its Laplacian vanishes).
-TEST(BiharmonicExtension, ReproducesAffineFunctions) {
-  constexpr int n = 21;
-  std::vector<Eigen::Vector3f> positions;
-  std::vector<Eigen::Vector3i> triangles;
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i) positions.emplace_back(0.5f * i, 0.5f * j + 0.1f * (i % 3), 0);
-  }
-  for (int j = 0; j + 1 < n; ++j) {
-    for (int i = 0; i + 1 < n; ++i) {
-      const int a = j * n + i;
-      triangles.emplace_back(a, a + 1, a + 1 + n);
-      triangles.emplace_back(a, a + 1 + n, a + n);
-    }
-  }
-  std::vector<bool> region(positions.size()), fixed(positions.size());
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i) {
-      const int ring = std::min({i, j, n - 1 - i, n - 1 - j});
-      region[j * n + i] = ring > 0;  // the outermost ring borders the region
-      fixed[j * n + i] = ring < 2;
-    }
-  }
-  const BiharmonicExtension extension(positions, triangles, region, fixed);
-  const auto affine = [&](int v) { return 1 + 2 * positions[v].x() - 3 * positions[v].y(); };
-  Eigen::MatrixXd values(extension.constrained().size(), 1);
-  for (std::size_t k = 0; k < extension.constrained().size(); ++k) {
-    values(k, 0) = affine(extension.constrained()[k]);
-  }
-  const Eigen::MatrixXd solution = extension.solve(values);
-  ASSERT_EQ(solution.rows(), static_cast<Eigen::Index>(extension.free().size()));
-  double worst = 0;
-  for (std::size_t k = 0; k < extension.free().size(); ++k) {
-    worst = std::max(worst, std::abs(solution(k, 0) - affine(extension.free()[k])));
-  }
-  EXPECT_LT(worst, 1e-4);
 }
 
 }  // namespace

@@ -4,9 +4,10 @@
 // true expression.
 //
 // Face region: the vertices of the M_Face skin that the rig drives (RigPart::Face vertices
-// on skin triangles; the border shared with M_BackHead belongs to the rigid skull). Error:
+// on skin triangles; the border shared with M_BackHead belongs to the rigid skull); covered
+// region: those within kReach cm of skin (geodesic_distance.hpp) of some marker. Error:
 //   relative RMSE = sqrt(mean |rig - truth|^2) / sqrt(mean |truth - neutral|^2)
-// over that region, 0 for a perfect rig and 1 for leaving the face at rest.
+// over a region, 0 for a perfect rig and 1 for leaving the face at rest.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,6 +18,7 @@
 #include "avatar/mesh_import.hpp"
 #include "formats/scene_file.hpp"
 #include "rig/face_rig.hpp"
+#include "rig/geodesic_distance.hpp"
 
 namespace lasyn {
 namespace {
@@ -25,6 +27,7 @@ namespace fs = std::filesystem;
 
 const fs::path kAssets = fs::path(LASYN_SHARED_DIR) / "assets" / "ict-facekit";
 const fs::path kScene = fs::path(LASYN_SOURCE_DIR) / "scenes" / "ict-facekit.json";
+constexpr double kReach = 2.0;  // cm of skin: the covered region's distance to a marker
 
 class IctFacekit : public ::testing::Test {
  protected:
@@ -41,6 +44,21 @@ class IctFacekit : public ::testing::Test {
         region_[v] = mesh.parts[v] == RigPart::Face;
       }
     }
+    covered_ = within_reach(mesh, kReach);
+    for (std::size_t v = 0; v < covered_.size(); ++v) covered_[v] = covered_[v] && region_[v];
+  }
+
+  // Face vertices at most `reach` cm of skin from some marker.
+  static std::vector<bool> within_reach(const AvatarMesh& mesh, double reach) {
+    std::vector<bool> members(mesh.vertex_count());
+    for (std::size_t v = 0; v < members.size(); ++v) members[v] = mesh.parts[v] == RigPart::Face;
+    const SurfaceGraph graph(mesh.positions, mesh.triangles, members);
+    std::vector<bool> near(mesh.vertex_count(), false);
+    for (const int marker : mesh.marker_vertices) {
+      const std::vector<double> d = graph.distances(marker, reach);
+      for (std::size_t v = 0; v < d.size(); ++v) near[v] = near[v] || std::isfinite(d[v]);
+    }
+    return near;
   }
   static void TearDownTestSuite() { rig_.reset(), import_.reset(); }
 
@@ -59,35 +77,43 @@ class IctFacekit : public ::testing::Test {
     return offsets;
   }
 
-  static double relative_rmse(const RigFrame& frame, const std::vector<Eigen::Vector3f>& truth) {
+  struct Errors {
+    double face, covered;  // relative RMSE over region_ and covered_
+  };
+
+  static Errors relative_rmse(const RigFrame& frame, const std::vector<Eigen::Vector3f>& truth) {
     const AvatarMesh& mesh = import_->mesh();
     std::vector<Eigen::Vector3f> deformed;
     rig_->deform(frame, deformed);
-    double error = 0, motion = 0;
+    double error[2] = {0, 0}, motion[2] = {0, 0};
     for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
-      if (!region_[v]) continue;
-      error += (deformed[v] - truth[v]).cast<double>().squaredNorm();
-      motion += (truth[v] - mesh.positions[v]).cast<double>().squaredNorm();
+      const double e = (deformed[v] - truth[v]).cast<double>().squaredNorm();
+      const double m = (truth[v] - mesh.positions[v]).cast<double>().squaredNorm();
+      for (const int k : {0, 1}) {
+        if (!(k == 0 ? region_ : covered_)[v]) continue;
+        error[k] += e, motion[k] += m;
+      }
     }
-    return std::sqrt(error / motion);
+    return {std::sqrt(error[0] / motion[0]), std::sqrt(error[1] / motion[1])};
   }
 
-  static double from_markers(const std::string& expression, double blink_left = 0,
+  static Errors from_markers(const std::string& expression, double blink_left = 0,
                              double blink_right = 0) {
     const auto truth = import_->shape(kAssets / (expression + ".obj"));
     RigFrame frame;
     frame.marker_offsets = sample(truth);
     frame.blink_left = blink_left;
     frame.blink_right = blink_right;
-    const double rmse = relative_rmse(frame, truth);
-    std::printf("%-16s relative RMSE %5.1f%%%s\n", expression.c_str(), 100 * rmse,
+    const Errors rmse = relative_rmse(frame, truth);
+    std::printf("%-16s relative RMSE %5.1f%% face, %5.1f%% covered%s\n", expression.c_str(),
+                100 * rmse.face, 100 * rmse.covered,
                 blink_left + blink_right > 0 ? " (with the blink channel shut)" : "");
     return rmse;
   }
 
   static inline std::unique_ptr<AvatarImport> import_;
   static inline std::unique_ptr<FaceRig> rig_;
-  static inline std::vector<bool> region_;
+  static inline std::vector<bool> region_, covered_;
 };
 
 TEST_F(IctFacekit, ImportsTheHeadWithItsParts) {
@@ -106,40 +132,50 @@ TEST_F(IctFacekit, ImportsTheHeadWithItsParts) {
             mesh.marker_position(*marker_index("LOWER_LIP_C")).y() + 0.5f);
 }
 
-// Limits: the figures this rig reaches (printed by each test) plus 3-4 points, so a regression
-// shows. The aim of 25% is met by mouthClose alone (20.6%); measured: jawOpen 38.6%,
-// mouthSmile 29.4%, mouthStretch 35.5%, cheekSquint 65.8%, browInnerUp 47.4 / 47.1%. Most of
-// the remaining error lies more than 3 cm of skin from every marker (inside the lips, the
-// back of the cheeks, the upper forehead), which 33 markers do not sample.
+// Two regions. "face" (region_, the assertion's): all the M_Face skin the rig drives, the
+// issue's definition. "covered" (covered_): the part of it within kReach of skin from some
+// marker, what 33 markers can be expected to explain. Limits: the figures this rig reaches
+// (printed by each test) plus 3-4 points, so a regression shows. Measured, face / covered:
+// jawOpen 37.2 / 18.0%, mouthClose 20.6 / 20.0%, mouthSmile 28.8 / 15.9%, mouthStretch
+// 35.3 / 29.0%, cheekSquint 64.3 / 41.0%, browInnerUp 47.3 / 33.8%. Only mouthClose meets the
+// issue's 25% on the whole face; on the covered skin all but mouthStretch, cheekSquint and
+// browInnerUp do. The rest of the error lies more than 2 cm of skin from every marker
+// (inside the lips, the lower lids, the back of the cheeks, the upper forehead).
 struct Expression {
   const char* name;
-  double limit;
+  double face_limit, covered_limit;
 };
 
 class IctExpression : public IctFacekit, public ::testing::WithParamInterface<Expression> {};
 
 TEST_P(IctExpression, MarkersAloneReproduceTheExpression) {
-  EXPECT_LT(from_markers(GetParam().name), GetParam().limit);
+  const Errors errors = from_markers(GetParam().name);
+  EXPECT_LT(errors.face, GetParam().face_limit);
+  EXPECT_LT(errors.covered, GetParam().covered_limit);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Shapes, IctExpression,
-    ::testing::Values(Expression{"jawOpen", 0.42}, Expression{"mouthClose", 0.24},
-                      Expression{"mouthSmile_L", 0.33}, Expression{"mouthSmile_R", 0.33},
-                      Expression{"mouthStretch_L", 0.39}, Expression{"mouthStretch_R", 0.39},
-                      Expression{"cheekSquint_L", 0.69}, Expression{"cheekSquint_R", 0.69},
-                      Expression{"browInnerUp_L", 0.51}, Expression{"browInnerUp_R", 0.51}),
-    [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Shapes, IctExpression,
+                         ::testing::Values(Expression{"jawOpen", 0.41, 0.22},
+                                           Expression{"mouthClose", 0.24, 0.24},
+                                           Expression{"mouthSmile_L", 0.32, 0.19},
+                                           Expression{"mouthSmile_R", 0.32, 0.19},
+                                           Expression{"mouthStretch_L", 0.39, 0.33},
+                                           Expression{"mouthStretch_R", 0.39, 0.33},
+                                           Expression{"cheekSquint_L", 0.68, 0.45},
+                                           Expression{"cheekSquint_R", 0.68, 0.45},
+                                           Expression{"browInnerUp_L", 0.51, 0.37},
+                                           Expression{"browInnerUp_R", 0.51, 0.37}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 // The markers see almost nothing of a blink (none sits on an eyelid): 99% from the markers
-// alone. With the blink channel shut the lids take the blink shape and the rig removes the
-// shape's own marker displacement before interpolating, so the result is the shape itself
-// (0% by construction; the test guards against applying it twice).
+// alone (96% on the covered skin). With the blink channel shut the lids take the blink shape and
+// the rig removes the shape's own marker displacement before interpolating, so the result is the
+// shape itself (0% by construction; the test guards against applying it twice).
 TEST_F(IctFacekit, BlinksNeedTheBlinkChannel) {
   for (const auto& [name, left, right] :
        {std::tuple{"eyeBlink_L", 1.0, 0.0}, std::tuple{"eyeBlink_R", 0.0, 1.0}}) {
-    const double markers_alone = from_markers(name);
-    const double with_channel = from_markers(name, left, right);
+    const double markers_alone = from_markers(name).face;
+    const double with_channel = from_markers(name, left, right).face;
     EXPECT_GT(markers_alone, 0.8) << name;
     EXPECT_LT(with_channel, 0.01) << name;
   }

@@ -7,10 +7,10 @@
 // vertex per face corner for most formats, so corners with bit-identical positions are welded
 // into one vertex, which also joins the skin across UV seams and material borders. Vertex i is
 // the i-th distinct position met walking assimp's meshes (for OBJ: one per material, in order
-// of first use) and each mesh's vertices in order: for an OBJ whose faces list their vertices
-// in file order this is the file's vertex order; it is the order a marker anchor's "vertex"
-// index refers to. Corners of one vertex that faces of a single mesh reuse become one
-// triangle index; triangles whose corners weld together are dropped.
+// of first use; for glTF: one per primitive) and each mesh's vertices in order: for an OBJ whose
+// faces list their vertices in file order this is the file's vertex order; it is the order a marker
+// anchor's "vertex" index refers to. Corners of one vertex that faces of a single mesh reuse become
+// one triangle index; triangles whose corners weld together are dropped.
 //
 // Materials and parts. The scene maps each mesh material name to a lasyn material (or
 // "hidden": those triangles are left out, their vertices stay) and to a rig part; unmapped
@@ -23,10 +23,14 @@
 // head_weight is 1 except on the body, where it eases from 1 at the lowest head vertex to 0
 // kNeckBlend below it.
 //
-// Geometry. Every mesh coordinate (vertices, marker points, jaw pivot) maps to the head frame
-// by p_head = scale R(rotation_deg) p + translation (R as HeadPose). A marker point binds the
-// nearest face vertex. Without a jaw pivot, the template's (kTemplateJawPivot) is carried by
-// the similarity that best maps the template markers onto the bound ones.
+// Geometry. Mesh coordinates are the file's numbers after its node transforms (glTF nodes, FBX
+// models); a declared unit (FBX UnitScaleFactor, glTF's metres) is not applied, so the scene's
+// scale is what converts to the head frame's centimetres. Every mesh coordinate (vertices,
+// marker points, jaw pivot) maps to the head frame by p_head = scale R(rotation_deg) p +
+// translation (R as HeadPose). A marker point binds the nearest face vertex; exporters of
+// glTF and FBX choose their own vertex order, so for those points are the stable anchors.
+// Without a jaw pivot, the template's (kTemplateJawPivot) is carried by the similarity that
+// best maps the template markers onto the bound ones.
 #include <Eigen/Core>
 #include <filesystem>
 #include <string>

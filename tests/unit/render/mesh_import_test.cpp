@@ -1,12 +1,22 @@
 #include "avatar/mesh_import.hpp"
 
+#include <assimp/scene.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <numbers>
+#include <numeric>
+#include <set>
+#include <sstream>
 
 #include "core/error.hpp"
 
@@ -173,6 +183,161 @@ TEST_F(MeshImport, ReadsPlyVertexColours) {
   EXPECT_EQ(mesh.triangle_count(), 60u);
   EXPECT_NEAR(mesh.albedo[5].x(), 1.0f, 1e-6f);
   EXPECT_NEAR(mesh.albedo[5].z(), 0.2f, 1e-6f);
+}
+
+// The similarity the exports put on their "head" node, as a scene avatar transform would.
+constexpr float kNodeScale = 2;
+const Eigen::Vector3f kNodeTranslation(1, 2, 3);
+
+Eigen::Vector3f node_transform(const Eigen::Vector3f& p) {
+  return kNodeScale *
+             (Eigen::AngleAxisf(std::numbers::pi_v<float> / 2, Eigen::Vector3f::UnitY()) * p) +
+         kNodeTranslation;
+}
+
+// Converts an OBJ with assimp's own exporter. All meshes go into one child node "head" (so
+// glTF writes one mesh with a primitive per material), which carries node_transform when
+// asked: the importer must bake it.
+void export_with_assimp(const fs::path& obj, const char* format, const fs::path& out,
+                        bool transformed) {
+  Assimp::Importer importer;
+  ASSERT_NE(importer.ReadFile(obj.string(), 0), nullptr) << importer.GetErrorString();
+  const std::unique_ptr<aiScene> scene(importer.GetOrphanedScene());
+  aiNode* root = scene->mRootNode;
+  for (unsigned c = 0; c < root->mNumChildren; ++c) delete root->mChildren[c];
+  delete[] root->mChildren;
+  root->mChildren = nullptr;
+  root->mNumChildren = 0;
+  aiNode* head = new aiNode("head");
+  root->addChildren(1, &head);
+  head->mNumMeshes = scene->mNumMeshes;
+  head->mMeshes = new unsigned[scene->mNumMeshes];
+  std::iota(head->mMeshes, head->mMeshes + scene->mNumMeshes, 0u);
+  if (transformed) {
+    aiMatrix4x4 rotation, scaling, translation;
+    aiMatrix4x4::RotationY(std::numbers::pi_v<float> / 2, rotation);
+    aiMatrix4x4::Scaling(aiVector3D(kNodeScale), scaling);
+    aiMatrix4x4::Translation(
+        aiVector3D(kNodeTranslation.x(), kNodeTranslation.y(), kNodeTranslation.z()), translation);
+    head->mTransformation = translation * rotation * scaling;
+  }
+  Assimp::Exporter exporter;
+  ASSERT_EQ(exporter.Export(scene.get(), format, out.string()), AI_SUCCESS)
+      << format << ": " << exporter.GetErrorString();
+}
+
+// Every marker bound by a point 0.1, 0.2 and 1 off the grid vertex m + 1 (x = v % 7, y = v / 7),
+// mapped as the mesh file's coordinates are.
+void bind_by_points(SceneAvatar& a, Eigen::Vector3f (*mesh_frame)(const Eigen::Vector3f&)) {
+  for (int m = 0; m < kMarkerCount; ++m) {
+    const int v = m + 1;
+    const Eigen::Vector3f p(v % 7 + 0.1f, v / 7 + 0.2f, 11);
+    a.markers[m].vertex.reset();
+    a.markers[m].point = mesh_frame(p).cast<double>();
+  }
+}
+
+Eigen::Vector3f unchanged(const Eigen::Vector3f& p) { return p; }
+
+// A triangle as indices of the reference mesh, rotated to start at its smallest index so
+// that the winding is kept but the starting corner is not compared.
+using Corners = std::array<int, 3>;
+std::multiset<std::pair<Corners, Material>> triangle_set(const AvatarMesh& mesh,
+                                                         const AvatarMesh& reference) {
+  std::multiset<std::pair<Corners, Material>> set;
+  for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+    Corners c;
+    for (int k = 0; k < 3; ++k) c[k] = index_of(reference, mesh.positions[mesh.triangles[t][k]]);
+    std::rotate(c.begin(), std::min_element(c.begin(), c.end()), c.end());
+    set.emplace(c, mesh.materials[t]);
+  }
+  return set;
+}
+
+// The same avatar up to vertex order: positions, parts, albedo, weights, triangles with their
+// winding and material, marker anchors and jaw pivot.
+void expect_same_avatar(const AvatarMesh& mesh, const AvatarMesh& reference) {
+  ASSERT_EQ(mesh.vertex_count(), reference.vertex_count());
+  ASSERT_EQ(mesh.triangle_count(), reference.triangle_count());
+  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+    const int r = index_of(reference, mesh.positions[v]);
+    ASSERT_GE(r, 0) << "vertex " << v << " at " << mesh.positions[v].transpose();
+    EXPECT_EQ(mesh.parts[v], reference.parts[r]) << v;
+    EXPECT_LT((mesh.albedo[v] - reference.albedo[r]).norm(), 1e-6f) << v;
+    EXPECT_FLOAT_EQ(mesh.head_weight[v], reference.head_weight[r]) << v;
+  }
+  EXPECT_EQ(triangle_set(mesh, reference), triangle_set(reference, reference));
+  for (int m = 0; m < kMarkerCount; ++m) {
+    EXPECT_LT((mesh.marker_position(m) - reference.marker_position(m)).norm(), 1e-4f) << m;
+  }
+  EXPECT_LT((mesh.jaw_pivot - reference.jaw_pivot).norm(), 1e-3f);
+}
+
+class MeshExport : public MeshImport {
+ protected:
+  // The OBJ import everything is compared with: markers by point, the node transform as the
+  // scene's transform.
+  AvatarMesh reference() const {
+    SceneAvatar a = avatar(write_obj());
+    bind_by_points(a, unchanged);
+    a.scale = kNodeScale;
+    a.rotation_deg = {0, 90, 0};
+    a.translation = kNodeTranslation.cast<double>();
+    const AvatarMesh mesh = import_avatar(a, "scene.json");
+    EXPECT_EQ(mesh.vertex_count(), 52u);
+    EXPECT_EQ(mesh.triangle_count(), 64u);
+    EXPECT_GE(index_of(mesh, node_transform({1, 1, 10})), 0);
+    return mesh;
+  }
+};
+
+TEST_F(MeshExport, GltfWithPrimitivesPerMaterialAndANodeTransform) {
+  const fs::path gltf = dir_ / "head.gltf";
+  ASSERT_NO_FATAL_FAILURE(export_with_assimp(write_obj(), "gltf2", gltf, true));
+  std::stringstream stream;
+  stream << std::ifstream(gltf).rdbuf();
+  const std::string text = stream.str();
+  const auto count = [&](const std::string& key) {
+    std::size_t n = 0;
+    for (auto at = text.find(key); at != std::string::npos; at = text.find(key, at + 1)) ++n;
+    return n;
+  };
+  ASSERT_EQ(count("\"mesh\":"), 1u);  // one mesh, one primitive per material
+  ASSERT_EQ(count("\"material\":"), 3u);
+  SceneAvatar a = avatar(gltf);
+  bind_by_points(a, node_transform);
+  expect_same_avatar(import_avatar(a, "scene.json"), reference());
+}
+
+TEST_F(MeshExport, BinaryGltfWithTheSceneTransform) {
+  const fs::path glb = dir_ / "head.glb";
+  ASSERT_NO_FATAL_FAILURE(export_with_assimp(write_obj(), "glb2", glb, false));
+  SceneAvatar a = avatar(glb);
+  bind_by_points(a, unchanged);
+  a.scale = kNodeScale;
+  a.rotation_deg = {0, 90, 0};
+  a.translation = kNodeTranslation.cast<double>();
+  expect_same_avatar(import_avatar(a, "scene.json"), reference());
+}
+
+// Debian's assimp 5.2.5 writes binary FBX that its own importer rejects ("FBX-Tokenize block
+// offset is out of range"; assimp issue 4686: padding records), so the ASCII writer stands in; both
+// share the importer's converter. A declared unit is not applied: mesh coordinates are the file's
+// numbers.
+TEST_F(MeshExport, FbxWithANodeTransformAndAUnitScale) {
+  const fs::path fbx = dir_ / "head.fbx";
+  ASSERT_NO_FATAL_FAILURE(export_with_assimp(write_obj(), "fbxa", fbx, true));
+  std::stringstream text;
+  text << std::ifstream(fbx).rdbuf();
+  const std::string unit = "\"UnitScaleFactor\", \"double\", \"Number\", \"\", 1\n";
+  std::string contents = text.str();
+  const auto at = contents.find(unit);
+  ASSERT_NE(at, std::string::npos);
+  contents.replace(at, unit.size(), "\"UnitScaleFactor\", \"double\", \"Number\", \"\", 100\n");
+  write("head.fbx", contents);
+  SceneAvatar a = avatar(fbx);
+  bind_by_points(a, node_transform);
+  expect_same_avatar(import_avatar(a, "scene.json"), reference());
 }
 
 TEST_F(MeshImport, BadEntriesNameTheFiles) {

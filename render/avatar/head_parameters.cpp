@@ -22,7 +22,7 @@ const std::map<std::string, ParameterRange>& head_parameter_table() {
       {"iris_radius", {0.6, 0.5, 0.7}},       {"pupil_radius", {0.2, 0.1, 0.35}},
       {"iris_brown", {0.75, 0.0, 1.0}},       {"skin_tone", {0.3, 0.0, 1.0}},
       {"skin_redness", {0.5, 0.0, 1.0}},      {"albedo_variation", {1.0, 0.0, 2.0}},
-      {"hair_darkness", {0.8, 0.0, 1.0}},     {"hair_thickness", {0.6, 0.1, 1.5}},
+      {"hair_darkness", {0.8, 0.0, 1.0}},     {"hair_thickness", {0.8, 0.1, 1.5}},
       {"hairline_height", {11.0, 9.8, 13.0}}, {"brow_thickness", {1.0, 0.5, 1.5}},
       {"stubble", {0.35, 0.0, 1.0}},
   };
@@ -69,8 +69,8 @@ float lip_line_y(float x) {
 }
 
 float eye_fissure_half_width(const HeadParameters& p) {
-  // Inside the eyeball's silhouette, so the opening never reaches past it into the orbit.
-  return 0.98f * static_cast<float>(p.eye_radius);
+  // A little past the eyeball's silhouette: the canthi lie beyond the globe's edge.
+  return 1.08f * static_cast<float>(p.eye_radius);
 }
 
 std::pair<float, float> lid_margins(const HeadParameters& p, float lateral) {
@@ -79,8 +79,9 @@ std::pair<float, float> lid_margins(const HeadParameters& p, float lateral) {
   // The lateral canthus sits a little higher than the medial one.
   const float tilt = 0.06f * std::clamp(lateral / w, -1.0f, 1.0f) + 0.05f;
   const float scale = static_cast<float>(p.eye_radius) / 1.2f;
-  return {0.5f * scale * std::pow(1 - t * t, 0.6f) + tilt,
-          -0.4f * scale * std::pow(1 - t * t, 0.7f) + tilt};
+  // The upper lid covers the top of the iris, as at rest; the lower one just meets its rim.
+  return {0.44f * scale * std::pow(1 - t * t, 0.6f) + tilt,
+          -0.48f * scale * std::pow(1 - t * t, 0.7f) + tilt};
 }
 
 float arch_z(float x, float front_z) { return front_z - 0.55f * x * x; }

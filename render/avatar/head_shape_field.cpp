@@ -32,6 +32,9 @@ float round_box(const V& p, const V& c, const V& half, float r) {
   return q.cwiseMax(0.0f).norm() + std::min(q.maxCoeff(), 0.0f) - r;
 }
 
+// max(t, 0) rounded over about 1 cm, so that a taper starting at t = 0 draws no crease.
+float ramp(float t) { return 0.5f * (t + std::sqrt(t * t + 1)); }
+
 // A 2-d ellipse's distance bound in the (y, z) plane.
 float ellipse_yz(float dy, float dz, float ry, float rz) {
   const float k0 = std::hypot(dy / ry, dz / rz);
@@ -90,8 +93,9 @@ float HeadShapeField::uncorrected(const V& q) const {
   if (bound <= 2.5f) {
     head = smin(head, mouth_and_jaw(q), 0.9f);
     head = smin(head, ears(q), 0.4f);
+    head = smax(head, -nasolabial_folds(q), 0.15f);
   }
-  return smin(head, body(q), 3.5f);
+  return smin(head, body(q), 2.5f);
 }
 
 float HeadShapeField::face(const V& q) const {
@@ -100,15 +104,18 @@ float HeadShapeField::face(const V& q) const {
   const float crown = static_cast<float>(p_.crown_height);
   const float cranium = ellipsoid(q, V(0, 3.2f, -0.4f), V(0.5f * w, crown - 3.2f, 0.5f * l));
   const float scalp = smin(cranium, ellipsoid(q, V(0, 6.6f, 3.2f), V(7.0f, 5.8f, 7.0f)), 3.0f);
-  float d = smin(scalp, ellipsoid(q, V(0, -5.8f, 4.6f), V(5.3f, 4.1f, 5.4f)), 2.5f);
+  // The midface: one broad convex mass from the cheekbones down to the jaw, so that the cheeks
+  // are a single smooth surface.
+  float d = smin(scalp, ellipsoid(q, V(0, -1.5f, 4.0f), V(6.8f, 4.5f, 6.3f)), 2.5f);
   const float cb = 0.8f + 0.2f * static_cast<float>(p_.cheekbone);
   d = smin(d, ellipsoid(m, V(3.0f, 1.2f, 7.6f), V(1.8f, 1.1f, 1.8f)), 1.2f);
-  d = smin(d, ellipsoid(m, V(4.5f, 1.2f, 6.9f), cb * V(1.7f, 1.2f, 1.65f)), 1.2f);
-  d = smin(d, ellipsoid(m, V(3.3f, -2.4f, 7.0f), V(2.2f, 2.4f, 2.1f)), 1.5f);
+  d = smin(d, ellipsoid(m, V(4.5f, 1.2f, 6.6f), cb * V(1.7f, 1.2f, 1.65f)), 1.2f);
+  // The zygomatic arch, which makes the face widest at the cheekbones.
+  d = smin(d, cone(m, V(5.2f, 1.0f, 6.3f), V(6.5f, 0.6f, 2.0f), 0.8f * cb, 0.75f * cb), 1.2f);
   const float b = static_cast<float>(p_.brow_ridge);
   const float brow =
-      std::min(cone(m, V(0.9f, 5.05f, 9.35f), V(3.6f, 5.35f, 8.75f), 0.62f * b, 0.6f * b),
-               cone(m, V(3.6f, 5.35f, 8.75f), V(5.5f, 4.7f, 6.9f), 0.6f * b, 0.5f * b));
+      std::min(cone(m, V(0.9f, 5.05f, 9.0f), V(3.6f, 5.35f, 8.45f), 0.62f * b, 0.6f * b),
+               cone(m, V(3.6f, 5.35f, 8.45f), V(5.5f, 4.7f, 6.65f), 0.6f * b, 0.5f * b));
   d = smin(d, brow, 1.0f);
   // The orbit's hollow under the brow, then the lids bulging over the eyeball.
   const V eye = eyes_[0];
@@ -123,58 +130,106 @@ float HeadShapeField::nose(const V& q) const {
   const float tip_z = 10.75f + static_cast<float>(p_.nose_projection) - tip;
   float d = cone(q, V(0, 4.3f, 9.7f), V(0, -0.4f, tip_z - 0.25f), 0.5f, 0.6f);
   d = smin(d, sphere(q, V(0, -0.85f, tip_z), tip), 0.6f);
-  d = smin(d, ellipsoid(m, V(1.05f, -1.35f, 10.85f), V(0.65f, 0.62f, 0.8f)), 0.5f);
+  d = smin(d, ellipsoid(m, V(1.0f, -1.35f, 10.75f), V(0.62f, 0.58f, 0.8f)), 0.8f);
   d = smin(d, ellipsoid(q, V(0, -1.7f, 11.0f), V(0.9f, 0.6f, 1.2f)), 0.4f);
   return smax(d, -ellipsoid(m, V(0.55f, -2.05f, 11.45f), V(0.3f, 0.22f, 0.45f)), 0.15f);
 }
 
-float HeadShapeField::lip(const V& q, bool upper) const {
+HeadShapeField::LipSection HeadShapeField::lip_section(float x, bool upper) const {
   const float half = kMouthHalfWidth + 0.25f;
-  const float u = std::clamp(q.x() / half, -1.0f, 1.0f);
-  const float outside = std::abs(q.x()) - half;
+  const float u = std::clamp(x / half, -1.0f, 1.0f);
   const float f = std::max(std::sqrt(1 - u * u), 0.15f);
   const float full = static_cast<float>(p_.lip_fullness);
-  const float ry = (upper ? 0.72f : 0.75f) * full * std::pow(f, 0.6f) + 0.05f;
-  const float rz = (upper ? 0.85f : 0.8f) * full * std::sqrt(f) + 0.05f;
-  const float yc = upper ? lip_line_y(u * half) + 0.66f * ry : lip_line_y(u * half) - 0.98f * ry;
-  const float x = u * half;
-  const float zc = (upper ? 10.5f : 10.25f) - 0.13f * x * x;
-  return std::max(ellipse_yz(q.y() - yc, q.z() - zc, ry, rz), outside);
+  LipSection s;
+  s.ry = (upper ? 0.72f : 0.75f) * full * std::pow(f, 0.6f) + 0.05f;
+  s.rz = (upper ? 0.85f : 0.8f) * full * std::sqrt(f) + 0.05f;
+  s.yc = upper ? lip_line_y(u * half) + 0.66f * s.ry : lip_line_y(u * half) - 0.98f * s.ry;
+  s.zc = (upper ? 10.5f : 10.25f) - 0.13f * u * half * u * half;
+  return s;
+}
+
+float HeadShapeField::lip(const V& q, bool upper) const {
+  const LipSection s = lip_section(q.x(), upper);
+  const float outside = std::abs(q.x()) - kMouthHalfWidth - 0.25f;
+  return std::max(ellipse_yz(q.y() - s.yc, q.z() - s.zc, s.ry, s.rz), outside);
+}
+
+float HeadShapeField::vermilion(const V& q) const {
+  // The tubes' top and bottom, with the cupid's bow: the upper border peaks either side of
+  // the philtrum and dips at its groove.
+  const float x = q.x();
+  const float bow = 0.1f * std::exp(-std::pow((std::abs(x) - 0.5f) / 0.35f, 2.0f)) -
+                    0.08f * std::exp(-x * x / 0.05f);
+  const LipSection up = lip_section(x, true), low = lip_section(x, false);
+  const float top = up.yc + up.ry + bow, bottom = low.yc - low.ry;
+  // Narrowing into the corners, where the red ends in a point.
+  const float across =
+      std::max(q.y() - top, bottom - q.y()) + 0.8f * std::max(std::abs(x) - 1.6f, 0.0f);
+  return std::max({across, std::abs(x) - kMouthHalfWidth, 9.0f - q.z()});
 }
 
 float HeadShapeField::mouth_and_jaw(const V& q) const {
   const V m = mirrored(q);
-  float d = ellipsoid(q, V(0, -4.6f, 7.6f), V(3.6f, 2.9f, 3.4f));
-  d = smin(d, ellipsoid(q, V(0, -2.8f, 8.3f), V(3.2f, 1.5f, 2.2f)), 1.0f);
-  d = smin(d, std::min(lip(q, true), lip(q, false)), 0.35f);
+  // The muzzle over the dental arches carries the lips, which blend into it broadly.
+  float d = ellipsoid(q, V(0, -4.8f, 7.4f), V(3.8f, 3.1f, 3.5f));
+  d = smin(d, ellipsoid(q, V(0, -2.9f, 8.4f), V(3.2f, 1.6f, 2.25f)), 1.0f);
+  d = smin(d, std::min(lip(q, true), lip(q, false)), 0.6f);
+  // The philtrum: a shallow groove between two low ridges from the nose to the cupid's bow.
+  d = smin(d, cone(m, V(0.4f, -2.6f, 10.82f), V(0.5f, -4.0f, 10.86f), 0.1f, 0.1f), 0.2f);
+  d = smax(d, -ellipsoid(q, V(0, -3.3f, 11.22f), V(0.28f, 0.85f, 0.45f)), 0.12f);
   const float chin = static_cast<float>(p_.chin_size);
   d = smin(d, ellipsoid(q, V(0, -9.8f, 8.6f), chin * V(2.2f, 1.45f, 1.3f)), 1.0f);
-  const V gonion(0.5f * static_cast<float>(p_.jaw_width), -7.3f, 0.3f);
-  d = smin(d, cone(m, gonion, V(2.4f, -10.2f, 7.6f), 1.2f, 1.3f), 1.5f);
-  return smin(d, cone(m, gonion, V(gonion.x() - 0.2f, -1.5f, -0.3f), 1.2f, 1.0f), 1.5f);
+  // The mentolabial sulcus: the shallow groove that sets the chin off below the lower lip.
+  d = smax(d, -ellipsoid(q, V(0, -8.1f, 10.45f), V(1.9f, 0.45f, 0.55f)), 0.4f);
+  return smin(d, mandible(q), 1.5f);
+}
+
+float HeadShapeField::mandible(const V& q) const {
+  // A rounded block, square at the angles and narrowing towards the chin and downwards, so
+  // that the jawline runs straight from below the ear to the chin.
+  const float half = 0.5f * static_cast<float>(p_.jaw_width) - 2.8f;
+  const float taper = (1 + 0.22f * ramp(q.z() - 6.6f)) * (1 + 0.22f * ramp(-8.6f - q.y()));
+  const V t(q.x() * taper, q.y(), q.z());
+  return round_box(t, V(0, -7.0f, 3.0f), V(half, 1.0f, 2.9f), 3.0f);
+}
+
+float HeadShapeField::nasolabial_folds(const V& q) const {
+  // A groove about 1 mm deep from beside the nostril wing to beyond the mouth corner: a tube
+  // running just outside the skin along the fold.
+  const V m = mirrored(q);
+  const std::array<V, 4> line{V(2.3f, -2.6f, 10.39f), V(2.6f, -3.4f, 10.3f), V(2.85f, -4.4f, 9.74f),
+                              V(3.1f, -5.4f, 9.21f)};
+  float d = cone(m, line[0], line[1], 0.12f, 0.2f);
+  for (int i = 1; i + 1 < 4; ++i)
+    d = std::min(d, cone(m, line[i], line[i + 1], 0.2f, 0.2f - 0.06f * i));
+  return d;
 }
 
 float HeadShapeField::ears(const V& q) const {
   const V m = mirrored(q);
   const float len = static_cast<float>(p_.ear_length);
-  const V pe = m - V(7.35f, 0.5f, -0.9f);
+  const V pe = m - V(7.75f, 0.5f, -0.9f);
   // Turned so the rim stands off the head behind, and tilted back at the top.
-  const float yaw = 0.35f, pitch = 0.26f;
+  const float yaw = 0.45f, pitch = 0.26f;
   const float x1 = std::cos(yaw) * pe.x() + std::sin(yaw) * pe.z();
   const float z1 = -std::sin(yaw) * pe.x() + std::cos(yaw) * pe.z();
   const float y2 = std::cos(pitch) * pe.y() + std::sin(pitch) * z1;
   const float z2 = -std::sin(pitch) * pe.y() + std::cos(pitch) * z1;
   const V local(x1, y2, z2);
+  // A flat auricle whose outer face is hollowed twice: the shallow scapha inside the helix
+  // rim above, the deep concha bowl in front of it, above the lobe.
   const float ear = ellipsoid(local, V::Zero(), V(0.5f, 0.5f * len, 0.3f * len));
+  const float scapha =
+      ellipsoid(local, V(0.62f, 0.06f * len, -0.02f * len), V(0.35f, 0.37f * len, 0.22f * len));
   const float concha =
-      ellipsoid(local, V(0.45f, -0.05f * len, 0.04f * len), V(0.4f, 0.3f * len, 0.2f * len));
-  return smax(ear, -concha, 0.25f);
+      ellipsoid(local, V(0.5f, -0.07f * len, 0.05f * len), V(0.55f, 0.17f * len, 0.14f * len));
+  return smax(smax(ear, -scapha, 0.15f), -concha, 0.2f);
 }
 
 float HeadShapeField::body(const V& q) const {
   const float r = static_cast<float>(p_.neck_radius);
   const float s = static_cast<float>(p_.shoulder_width);
-  const V n(q.x() * 0.95f, q.y(), q.z() * 1.05f);
+  const V n(q.x() * 1.03f, q.y(), q.z());
   const float neck = cone(n, V(0, -2.0f, -1.2f), V(0, -24.0f, -1.0f), r, r);
   const V m = mirrored(q);
   float torso = cone(m, V(2.0f, -19.5f, -1.6f), V(0.5f * s - 4.5f, -24.0f, -1.8f), 5.2f, 4.6f);
@@ -185,18 +240,33 @@ float HeadShapeField::body(const V& q) const {
 }
 
 float HeadShapeField::above_hairline(const V& q) const {
+  return above_cap_line(q) + sideburn_drop(q);
+}
+
+float HeadShapeField::above_cap_line(const V& q) const {
   // y = a + b cos(phi) + c cos(2 phi) through the forehead (phi = 0), above the ears
-  // (phi = 90 degrees) and the nape (phi = 180 degrees).
+  // (phi = 90 degrees) and the nape (phi = 180 degrees), raised at the temples into the
+  // slight M of an adult male hairline.
   const float front = static_cast<float>(p_.hairline_height), side = 5.2f, back = -2.5f;
   const float b = 0.5f * (front - back);
   const float a = 0.5f * (0.5f * (front + back) + side);
   const float c = 0.5f * (front + back) - a;
   const float phi = std::atan2(q.x(), q.z() - 1.0f);
-  return q.y() - (a + b * std::cos(phi) + c * std::cos(2 * phi));
+  const float temples = 0.9f * std::exp(-std::pow((std::abs(phi) - 0.62f) / 0.2f, 2.0f));
+  return q.y() - (a + b * std::cos(phi) + c * std::cos(2 * phi) + temples);
+}
+
+float HeadShapeField::sideburn_drop(const V& q) const {
+  // Just in front of the ear, down to about its middle.
+  const float phi = std::abs(std::atan2(q.x(), q.z() - 1.0f));
+  return 5.0f * std::exp(-std::pow((phi - 1.5f) / 0.12f, 2.0f));
 }
 
 float HeadShapeField::hair(const V& q, float scalp) const {
-  return smax(scalp - static_cast<float>(p_.hair_thickness), -above_hairline(q), 0.8f);
+  // The cap thins to nothing at the hairline, so the skin runs into the hair without a step.
+  // The sideburns are colour only: the cap's line decides where it thickens.
+  const float t = std::clamp((above_cap_line(q) + 0.3f) / 2.3f, 0.0f, 1.0f);
+  return scalp - static_cast<float>(p_.hair_thickness) * t * t * (3 - 2 * t);
 }
 
 float HeadShapeField::cavity(const V& q) const {

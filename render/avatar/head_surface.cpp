@@ -20,34 +20,28 @@ float gauss(const V& p, const V& c, float sigma) {
   return std::exp(-(p - c).squaredNorm() / (2 * sigma * sigma));
 }
 
-enum class Region { Skin, Lips, Cavity, Hair, Brow, Cloth };
+enum class Region { Skin, Lips, Cavity, Hair, Cloth };
 
 struct Classifier {
   const HeadShapeField& field;
   const HeadParameters& p;
 
-  bool brow(const V& q) const {
-    const float ax = std::abs(q.x());
-    if (ax < 0.9f || ax > 5.7f || q.z() < 6.5f) return false;
-    const float centre = 5.6f - 0.16f * (ax - 3.5f) * (ax - 3.5f);
-    // Thicker at the head of the brow, tapering to its tail.
-    const float half = static_cast<float>(p.brow_thickness) * (0.42f - 0.045f * (ax - 1.0f));
-    return std::abs(q.y() - centre) < half;
-  }
-
-  bool below_neckline(const V& q) const {
+  // How far below the garment's neckline q is, cm.
+  float below_neckline(const V& q) const {
     const float front = std::max(0.0f, std::cos(std::atan2(q.x(), q.z() + 1.0f)));
-    return q.y() < -17.5f - 2.5f * front * front;
+    return -17.5f - 2.5f * front * front - q.y();
   }
 
   Region region(const V& q) const {
-    if (below_neckline(q)) return Region::Cloth;
+    // Where the garment's colour is complete, as for the hair and the lips.
+    if (below_neckline(q) > 0.5f) return Region::Cloth;
     if (field.cavity(q) < 0.12f || (field.slit(q) < 0.1f && q.z() < 9.6f)) return Region::Cavity;
-    if (std::min(field.lip(q, true), field.lip(q, false)) < 0.03f || field.slit(q) < 0.1f) {
+    // Inside the red's full colour, so that the change of gloss does not draw the triangles.
+    if (field.vermilion(q) < -0.1f || field.slit(q) < 0.1f) {
       return Region::Lips;
     }
-    if (field.above_hairline(q) > 0) return Region::Hair;
-    if (brow(q)) return Region::Brow;
+    // Where the hair colour is complete, so that the shading change hides in dark albedo.
+    if (field.above_hairline(q) > 0.35f) return Region::Hair;
     return Region::Skin;
   }
 
@@ -70,8 +64,7 @@ Material material_of(Region r) {
     case Region::Skin: return Material::Skin;
     case Region::Lips: return Material::Lips;
     case Region::Cavity: return Material::MouthCavity;
-    case Region::Hair:
-    case Region::Brow: return Material::Hair;
+    case Region::Hair: return Material::Hair;
     case Region::Cloth: return Material::Cloth;
   }
   return Material::Skin;
@@ -116,6 +109,7 @@ V hair_colour(double darkness) {
 
 struct Painter {
   const HeadShapeField& field;
+  const Classifier& classify;
   const HeadParameters& p;
   Blotches tint, shade;
 
@@ -128,33 +122,48 @@ struct Painter {
     const float red = static_cast<float>(p.skin_redness) *
                       std::min(1.0f, gauss(m, V(4.0f, -0.6f, 8.3f), 1.5f) +
                                          0.8f * gauss(q, V(0, -0.9f, 12.3f), 1.0f) +
-                                         0.7f * smoothstep(6.6f, 7.6f, m.x()) *
-                                             smoothstep(4.5f, 2.5f, std::abs(q.y() - 0.5f)));
+                                         0.7f * gauss(m, V(7.6f, 0.5f, -1.2f), 1.6f));
     c = c.cwiseProduct(V(1 + 0.1f * red, 1 - 0.2f * red, 1 - 0.15f * red));
     const V eye = eye_centre(p, 1);
     const float sockets = gauss(m, eye + V(0.2f, -0.7f, 1.0f), 0.7f) +
                           0.6f * gauss(m, eye + V(-1.2f, 0.3f, 0.8f), 0.6f);
-    c *= 1 - 0.22f * std::min(sockets, 1.0f);
+    c *= 1 - 0.12f * std::min(sockets, 1.0f);
     c *= 1 + 0.06f * smoothstep(5.5f, 8.5f, q.y()) * smoothstep(3.0f, 6.0f, q.z());
     const float beard = smoothstep(-1.0f, -3.0f, q.y() + 0.25f * m.x()) *
-                        smoothstep(-13.0f, -10.5f, q.y()) * smoothstep(0.0f, 2.5f, q.z());
+                        smoothstep(-14.0f, -10.0f, q.y()) * smoothstep(-1.5f, 3.5f, q.z());
     const float stubble = 0.45f * static_cast<float>(p.stubble) * beard;
     return c + stubble * (0.5f * hair_colour(p.hair_darkness) + V(0.01f, 0.012f, 0.016f) - c);
   }
 
+  // Eyebrow density in [0, 1]: a band thicker at the head of the brow, tapering to its tail,
+  // with soft edges so that the colour fades into the skin.
+  float brow(const V& q) const {
+    const float ax = std::abs(q.x());
+    const float centre = 5.6f - 0.16f * (ax - 3.5f) * (ax - 3.5f);
+    const float half = static_cast<float>(p.brow_thickness) * (0.42f - 0.045f * (ax - 1.0f));
+    const float across = smoothstep(1.15f * half, 0.55f * half, std::abs(q.y() - centre));
+    const float along = smoothstep(0.8f, 1.4f, ax) * smoothstep(5.9f, 5.2f, ax);
+    return across * along * smoothstep(6.0f, 7.0f, q.z()) * (0.85f + 0.15f * shade(3.0f * q));
+  }
+
+  V hair(const V& q) const { return hair_colour(p.hair_darkness) * (1 + 0.15f * shade(q)); }
+
+  // Smooth per-vertex colour: each border (vermilion, brows, hairline, neckline) is a blend
+  // over a few millimetres, so it does not follow the triangle edges.
   V colour(Region r, const V& q) const {
-    switch (r) {
-      case Region::Skin: return skin(q);
-      case Region::Lips: return skin(q).cwiseProduct(V(0.95f, 0.55f, 0.58f));
-      case Region::Cavity: {
-        const float depth = smoothstep(9.5f, 7.0f, q.z());
-        return V(0.30f, 0.08f, 0.08f) * (1 - 0.6f * depth);
-      }
-      case Region::Hair:
-      case Region::Brow: return hair_colour(p.hair_darkness) * (1 + 0.15f * shade(q));
-      case Region::Cloth: return V(0.03f, 0.045f, 0.08f) * (1 + 0.1f * shade(q));
+    if (r == Region::Cavity) {
+      const float depth = smoothstep(9.5f, 7.0f, q.z());
+      return V(0.30f, 0.08f, 0.08f) * (1 - 0.6f * depth);
     }
-    return skin(q);
+    const V base = skin(q);
+    const float lips = std::max(smoothstep(0.08f, -0.08f, field.vermilion(q)),
+                                smoothstep(0.2f, 0.05f, field.slit(q)));
+    V c = base + lips * (base.cwiseProduct(V(0.84f, 0.58f, 0.74f)) - base);
+    c += 0.8f * brow(q) * (hair(q) - c);
+    const float scalp = smoothstep(-0.5f, 0.3f, field.above_hairline(q) + 0.12f * shade(2.0f * q));
+    c += scalp * (hair(q) - c);
+    const float cloth = smoothstep(-0.5f, 0.5f, classify.below_neckline(q));
+    return c + cloth * (V(0.03f, 0.045f, 0.08f) * (1 + 0.1f * shade(q)) - c);
   }
 };
 
@@ -164,7 +173,7 @@ void paint_skin(AvatarMesh& mesh, const HeadShapeField& field, const HeadParamet
                 std::uint64_t seed) {
   const Classifier classify{field, p};
   const Rng rng(seed);
-  const Painter paint{field, p, Blotches(rng.fork(1)), Blotches(rng.fork(2))};
+  const Painter paint{field, classify, p, Blotches(rng.fork(1)), Blotches(rng.fork(2))};
   const std::size_t n = mesh.positions.size();
   mesh.albedo.resize(n);
   mesh.parts.resize(n);

@@ -20,7 +20,7 @@
 //   neck_radius 6 [5, 7] cm             shoulder_width 42 [34, 50] cm
 //   eye_radius 1.2 [1.05, 1.3] cm       iris_radius 0.6 [0.5, 0.7] cm pupil_radius 0.2 [0.1, 0.35]
 //   cm iris_brown 0.75 [0, 1]              skin_tone 0.3 [0, 1]         skin_redness 0.5 [0, 1]
-//   albedo_variation 1 [0, 2]           hair_darkness 0.8 [0, 1]     hair_thickness 0.6 [0.1, 1.5]
+//   albedo_variation 1 [0, 2]           hair_darkness 0.8 [0, 1]     hair_thickness 0.8 [0.1, 1.5]
 //   cm hairline_height 11 [9.8, 13] cm     brow_thickness 1 [0.5, 1.5]  stubble 0.35 [0, 1]
 // The seed only drives the albedo's blotchiness and the small per-tooth differences: the shape
 // is the parameters' alone. The result is deterministic and independent of the thread count.

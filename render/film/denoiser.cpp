@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <utility>
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
@@ -11,20 +14,82 @@
 namespace lasyn {
 namespace {
 
-const Eigen::Vector3f kLuma(0.2126f, 0.7152f, 0.0722f);
+constexpr float kLumaR = 0.2126f, kLumaG = 0.7152f, kLumaB = 0.0722f;
 constexpr std::array<float, 5> kB3{1 / 16.0f, 4 / 16.0f, 6 / 16.0f, 4 / 16.0f, 1 / 16.0f};
 constexpr std::array<float, 3> kBinomial{0.25f, 0.5f, 0.25f};
+// Rows per parallel work item: enough to amortise the scratch rows, few enough to balance.
+constexpr int kBlockRows = 16;
 
-// What the edge-stopping functions look at, per pixel.
+// exp(x) for x <= 0 within about 2e-7 relative; 0 where it would be below 2^-126, 1 for x >= 0
+// (NaN: either). Plain float arithmetic, so that the tap loops vectorise (std::exp does not) and
+// every build computes the same weights whatever the thread count. x is clamped to [-100, 0] on
+// its bits, with integer min/max only: GCC keeps those branch-free, whereas float comparisons
+// (which may trap) it turns into branches.
+inline float exp_nonpositive(float argument) {
+  const std::int32_t bits = std::bit_cast<std::int32_t>(argument);
+  const std::int32_t magnitude = std::min(bits & 0x7fffffff, 0x42c80000) & (bits >> 31);
+  const float x = -std::bit_cast<float>(magnitude);
+  // x = k ln 2 + r with k = round(x / ln 2) (x <= 0: truncation after subtracting 1/2), then
+  // exp(r) by its Taylor series to r^6, |r| <= ln 2 / 2; ln 2 in two parts keeps r exact.
+  const int k = static_cast<int>(x * 1.44269504f - 0.5f);
+  const float kf = static_cast<float>(k);
+  const float r = (x - kf * 0.693145751953125f) - kf * 1.428606765330187e-6f;
+  const float series =
+      1 +
+      r * (1 + r * (1 / 2.0f + r * (1 / 6.0f + r * (1 / 24.0f + r * (1 / 120.0f + r / 720.0f)))));
+  const std::uint32_t scale = static_cast<std::uint32_t>(std::max(k + 127, 0)) << 23;
+  return series * std::bit_cast<float>(scale);
+}
+
+// ln(c) for c > 0 within about 1e-7 absolute near 1; c below 1e-30 (0, negative) gives ln(1e-30).
+// c = 2^e m with m in [sqrt(1/2), sqrt(2)), ln m = 2 atanh(s) = 2 (s + s^3/3 + ...),
+// s = (m - 1) / (m + 1), |s| <= 0.172, so the series to s^9 suffices. m is chosen on the
+// mantissa's bits (0x3504f3: those of sqrt(2)) by integer arithmetic, again to stay branch-free.
+inline float log_positive(float c) {
+  const std::uint32_t bits =
+      static_cast<std::uint32_t>(std::max(std::bit_cast<std::int32_t>(c), 0x0da24260));
+  const std::uint32_t mantissa = bits & 0x007fffffu;
+  const std::uint32_t high = (mantissa + (0x00800000u - 0x003504f4u)) >> 23;  // m >= sqrt(2)
+  const float m = std::bit_cast<float>(mantissa | (0x3f800000u - (high << 23)));
+  const int e = static_cast<int>((bits >> 23) + high) - 127;
+  const float s = (m - 1) / (m + 1), s2 = s * s;
+  const float series =
+      2 * s * (1 + s2 * (1 / 3.0f + s2 * (1 / 5.0f + s2 * (1 / 7.0f + s2 / 9.0f))));
+  return static_cast<float>(e) * 0.693147181f + series;
+}
+
+// What the edge-stopping functions look at, per pixel, as contiguous float planes over the
+// smallest rectangle of the frame that holds its foreground (all the filter touches): fresh memory
+// is slow to fault in, so a small object should not pay for a large frame. Background pixels hold
+// zeros (their normal of length 0 gives every tap onto them weight 0 as well).
 struct Guide {
-  int width = 0, height = 0;
-  std::vector<unsigned char> foreground;
-  std::vector<Eigen::Vector3f> normal;  // unit, or zero where the renderer gave none
+  int left = 0, top = 0;          // the rectangle's corner in the frame
+  int width = 0, height = 0;      // its size
+  std::vector<float> foreground;  // 1 or 0
+  std::vector<float> nx, ny, nz;  // unit, or zero where the renderer gave none
   std::vector<float> depth;
-  std::vector<Eigen::Vector2f> gradient;  // screen-space depth gradient, cm per pixel
+  std::vector<float> tolerance_x, tolerance_y;  // sigma_depth * grad z, cm per pixel
+  // Each row's foreground lies in the columns [row_begin, row_end) (empty: width, 0).
+  std::vector<int> row_begin, row_end;
 
-  bool inside(int x, int y) const { return x >= 0 && y >= 0 && x < width && y < height; }
+  std::size_t pixels() const { return static_cast<std::size_t>(width) * height; }
   std::size_t index(int x, int y) const { return static_cast<std::size_t>(y) * width + x; }
+};
+
+// The demodulated irradiance and the variance of its luminance, over the guide's rectangle; 0 on
+// the background.
+struct Signal {
+  std::vector<float> r, g, b, variance;
+  void reset(std::size_t n) {
+    for (auto* plane : {&r, &g, &b, &variance}) plane->assign(n, 0.0f);
+  }
+};
+
+// Per-pixel inputs of one à-trous pass: the luminance and the luminance test's scale
+// 1 / (sigma_luminance sqrt(G3x3 * var) + 1e-10), where the 3 x 3 binomial blur over the
+// foreground steadies the noisy per-pixel variance.
+struct PassInput {
+  std::vector<float> luminance, scale;
 };
 
 std::string pixel_text(int width, std::size_t i) {
@@ -60,160 +125,323 @@ void check_frame(const FrameBuffers& f) {
   }
 }
 
+// Runs body(y0, y1) over blocks of rows [y0, y1) on the settings' threads.
+template <typename Body>
+void for_row_blocks(int height, unsigned threads, const Body& body) {
+  const int blocks = (height + kBlockRows - 1) / kBlockRows;
+  parallel_for(
+      static_cast<std::size_t>(blocks),
+      [&](std::size_t block) {
+        const int y0 = static_cast<int>(block) * kBlockRows;
+        body(y0, std::min(height, y0 + kBlockRows));
+      },
+      threads);
+}
+
 // The one-sided depth difference of smaller magnitude along one axis (0 with no neighbour):
 // at a silhouette one side jumps to another surface, the other still follows this one.
-float depth_slope(const Guide& g, int x, int y, int dx, int dy) {
-  const float z = g.depth[g.index(x, y)];
+float depth_slope(const FrameBuffers& f, int x, int y, int dx, int dy) {
+  const float z = f.depth[f.index(x, y)];
   float best = 0;
   bool found = false;
   for (int side : {-1, 1}) {
     const int qx = x + side * dx, qy = y + side * dy;
-    if (!g.inside(qx, qy) || !g.foreground[g.index(qx, qy)]) continue;
-    const float slope = side * (g.depth[g.index(qx, qy)] - z);
+    if (qx < 0 || qy < 0 || qx >= f.width || qy >= f.height) continue;
+    const float z_q = f.depth[f.index(qx, qy)];
+    if (std::isinf(z_q)) continue;
+    const float slope = side * (z_q - z);
     if (!found || std::abs(slope) < std::abs(best)) best = slope;
     found = true;
   }
   return best;
 }
 
-Guide guide_of(const FrameBuffers& f) {
-  Guide g;
-  g.width = f.width;
-  g.height = f.height;
-  g.depth = f.depth;
-  g.foreground.resize(f.pixels());
-  g.normal.resize(f.pixels());
-  g.gradient.assign(f.pixels(), Eigen::Vector2f::Zero());
-  for (std::size_t i = 0; i < f.pixels(); ++i) {
-    g.foreground[i] = std::isfinite(f.depth[i]);
-    const float length = f.normal[i].norm();
-    g.normal[i] = length > 0 ? Eigen::Vector3f(f.normal[i] / length) : Eigen::Vector3f::Zero();
-  }
-  for (int y = 0; y < g.height; ++y) {
-    for (int x = 0; x < g.width; ++x) {
-      if (!g.foreground[g.index(x, y)]) continue;
-      g.gradient[g.index(x, y)] = {depth_slope(g, x, y, 1, 0), depth_slope(g, x, y, 0, 1)};
+// The rectangle [left, right) x [top, bottom) around the frame's foreground (empty: 0 x 0).
+void crop_to_foreground(const FrameBuffers& f, Guide& g) {
+  int left = f.width, right = 0, top = f.height, bottom = 0;
+  for (int y = 0; y < f.height; ++y) {
+    for (int x = 0; x < f.width; ++x) {
+      if (std::isinf(f.depth[f.index(x, y)])) continue;
+      left = std::min(left, x);
+      right = std::max(right, x + 1);
+      top = std::min(top, y);
+      bottom = y + 1;
     }
   }
-  return g;
+  g.left = left < right ? left : 0;
+  g.top = top < bottom ? top : 0;
+  g.width = std::max(0, right - left);
+  g.height = std::max(0, bottom - top);
 }
 
-// max(0, n_p . n_q)^sigma_normal * exp(-depth term) for the tap q = p + (dx, dy).
-float geometric_weight(const Guide& g, const DenoiserSettings& s, std::size_t p, std::size_t q,
-                       int dx, int dy) {
-  const float cosine = std::max(0.0f, g.normal[p].dot(g.normal[q]));
-  const float predicted =
-      std::abs(g.gradient[p].dot(Eigen::Vector2f(static_cast<float>(dx), static_cast<float>(dy))));
-  const float depth_term =
-      std::abs(g.depth[p] - g.depth[q]) / (s.sigma_depth * predicted + 1e-3f * g.depth[p]);
-  return std::pow(cosine, s.sigma_normal) * std::exp(-depth_term);
+void fill_guide(const FrameBuffers& f, const DenoiserSettings& s, Guide& g) {
+  crop_to_foreground(f, g);
+  for (auto* plane : {&g.foreground, &g.nx, &g.ny, &g.nz, &g.depth, &g.tolerance_x, &g.tolerance_y})
+    plane->assign(g.pixels(), 0.0f);
+  g.row_begin.assign(g.height, g.width);
+  g.row_end.assign(g.height, 0);
+  for_row_blocks(g.height, s.threads, [&](int y0, int y1) {
+    for (int y = y0; y < y1; ++y) {
+      for (int x = 0; x < g.width; ++x) {
+        const int fx = x + g.left, fy = y + g.top;
+        const std::size_t i = g.index(x, y), fi = f.index(fx, fy);
+        if (std::isinf(f.depth[fi])) continue;
+        g.row_begin[y] = std::min(g.row_begin[y], x);
+        g.row_end[y] = x + 1;
+        g.foreground[i] = 1;
+        const float length = f.normal[fi].norm();
+        if (length > 0) {
+          g.nx[i] = f.normal[fi].x() / length;
+          g.ny[i] = f.normal[fi].y() / length;
+          g.nz[i] = f.normal[fi].z() / length;
+        }
+        g.depth[i] = f.depth[fi];
+        g.tolerance_x[i] = s.sigma_depth * depth_slope(f, fx, fy, 1, 0);
+        g.tolerance_y[i] = s.sigma_depth * depth_slope(f, fx, fy, 0, 1);
+      }
+    }
+  });
+}
+
+// The columns [x0, x1) of row y where both p and its tap q = p + (dx, dy) lie within their rows'
+// foreground: elsewhere the tap has no weight or p no use. Empty when row y + dy is outside.
+std::pair<int, int> tap_span(const Guide& g, int y, int dx, int dy) {
+  const int qy = y + dy;
+  if (qy < 0 || qy >= g.height) return {0, 0};
+  return {std::max(g.row_begin[y], g.row_begin[qy] - dx),
+          std::min(g.row_end[y], g.row_end[qy] - dx)};
+}
+
+// -ln of the geometric weight max(0, n_p . n_q)^sigma_normal exp(-depth term) of the tap
+// q = p + offset, (dx, dy) pixels away, for the n pixels p = p0 ... p0 + n - 1. The row loops
+// write through __restrict pointers: without them GCC gives up vectorising them over the many
+// possible overlaps. The weights are stored rather than fused into their use, which GCC would
+// not vectorise.
+void geometric_exponents(const Guide& g, float sigma_normal, std::size_t p0, std::ptrdiff_t offset,
+                         float dx, float dy, int n, float* __restrict out) {
+  const float* nx = g.nx.data() + p0;
+  const float* ny = g.ny.data() + p0;
+  const float* nz = g.nz.data() + p0;
+  const float* z = g.depth.data() + p0;
+  const float* tx = g.tolerance_x.data() + p0;
+  const float* ty = g.tolerance_y.data() + p0;
+  for (int x = 0; x < n; ++x) {
+    const float cosine = nx[x] * nx[x + offset] + ny[x] * ny[x + offset] + nz[x] * nz[x + offset];
+    const float tolerance = std::abs(tx[x] * dx + ty[x] * dy) + 1e-3f * z[x];
+    out[x] = std::abs(z[x] - z[x + offset]) / tolerance - sigma_normal * log_positive(cosine);
+  }
+}
+
+// Visits the taps (i, j) != (0, 0) of row y, (dx, dy) = step (i, j) pixels away, in a fixed order
+// with the columns they apply to: visit(i, j, dx, dy, x0, x1, index(x0, y), offset of q from p).
+template <typename Visit>
+void for_taps(const Guide& g, int y, int radius, int step, const Visit& visit) {
+  for (int j = -radius; j <= radius; ++j) {
+    for (int i = -radius; i <= radius; ++i) {
+      if (i == 0 && j == 0) continue;
+      const int dx = i * step, dy = j * step;
+      const auto [x0, x1] = tap_span(g, y, dx, dy);
+      if (x1 <= x0) continue;
+      visit(i, j, dx, dy, x0, x1, g.index(x0, y), static_cast<std::ptrdiff_t>(dy) * g.width + dx);
+    }
+  }
+}
+
+// One row's sums over the foreground of each pixel's (2 radius + 1)^2 neighbourhood, weighted by
+// the geometric terms, of the luminance relative to the centre's (which keeps float precise).
+void add_variance_tap(const Guide& g, const std::vector<float>& luminance, std::size_t p0,
+                      std::ptrdiff_t offset, int n, const float* exponent, float* __restrict w,
+                      float* __restrict w2, float* __restrict d, float* __restrict d2) {
+  const float* fg = g.foreground.data() + p0;
+  const float* l = luminance.data() + p0;
+  for (int x = 0; x < n; ++x) {
+    const float weight = fg[x + offset] * exp_nonpositive(-exponent[x]);
+    const float diff = l[x + offset] - l[x];
+    w[x] += weight;
+    w2[x] += weight * weight;
+    d[x] += weight * diff;
+    d2[x] += weight * diff * diff;
+  }
 }
 
 // Unbiased weighted variance of the luminance around each pixel, among its own surface.
-std::vector<float> estimate_variance(const Guide& g, const DenoiserSettings& s,
-                                     const std::vector<Eigen::Vector3f>& irradiance) {
-  std::vector<float> variance(irradiance.size(), 0.0f);
-  const int r = s.variance_radius;
-  parallel_for(
-      g.height,
-      [&](std::size_t row) {
-        const int y = static_cast<int>(row);
-        for (int x = 0; x < g.width; ++x) {
-          const std::size_t p = g.index(x, y);
-          if (!g.foreground[p]) continue;
-          double w_sum = 0, w2_sum = 0, l_sum = 0, l2_sum = 0;
-          for (int dy = -r; dy <= r; ++dy) {
-            for (int dx = -r; dx <= r; ++dx) {
-              if (!g.inside(x + dx, y + dy)) continue;
-              const std::size_t q = g.index(x + dx, y + dy);
-              if (!g.foreground[q]) continue;
-              const double w = q == p ? 1.0 : geometric_weight(g, s, p, q, dx, dy);
-              const double l = kLuma.dot(irradiance[q]);
-              w_sum += w;
-              w2_sum += w * w;
-              l_sum += w * l;
-              l2_sum += w * l * l;
-            }
-          }
-          const double mean = l_sum / w_sum;
-          const double spread = 1 - w2_sum / (w_sum * w_sum);
-          if (spread > 1e-6)
-            variance[p] = static_cast<float>(std::max(0.0, l2_sum / w_sum - mean * mean) / spread);
-        }
-      },
-      s.threads);
-  return variance;
+void estimate_variance(const Guide& g, const DenoiserSettings& s,
+                       const std::vector<float>& luminance, std::vector<float>& variance) {
+  for_row_blocks(g.height, s.threads, [&](int y0, int y1) {
+    std::vector<float> exponent(g.width), w(g.width), w2(g.width), d(g.width), d2(g.width);
+    for (int y = y0; y < y1; ++y) {
+      std::fill(w.begin(), w.end(), 1.0f);  // the centre's own weight
+      std::fill(w2.begin(), w2.end(), 1.0f);
+      std::fill(d.begin(), d.end(), 0.0f);
+      std::fill(d2.begin(), d2.end(), 0.0f);
+      for_taps(g, y, s.variance_radius, 1,
+               [&](int, int, int dx, int dy, int x0, int x1, std::size_t p0, std::ptrdiff_t q) {
+                 geometric_exponents(g, s.sigma_normal, p0, q, static_cast<float>(dx),
+                                     static_cast<float>(dy), x1 - x0, exponent.data());
+                 add_variance_tap(g, luminance, p0, q, x1 - x0, exponent.data(), w.data() + x0,
+                                  w2.data() + x0, d.data() + x0, d2.data() + x0);
+               });
+      for (int x = g.row_begin[y]; x < g.row_end[y]; ++x) {
+        const float mean = d[x] / w[x];
+        const float spread = 1 - w2[x] / (w[x] * w[x]);
+        const std::size_t p = g.index(x, y);
+        if (g.foreground[p] > 0 && spread > 1e-6f)
+          variance[p] = std::max(0.0f, d2[x] / w[x] - mean * mean) / spread;
+      }
+    }
+  });
 }
 
-// The variance the luminance test uses: a 3 x 3 binomial blur over the foreground, which
-// steadies the noisy per-pixel estimate.
-std::vector<float> blur_variance(const Guide& g, const DenoiserSettings& s,
-                                 const std::vector<float>& variance) {
-  std::vector<float> blurred(variance.size(), 0.0f);
-  parallel_for(
-      g.height,
-      [&](std::size_t row) {
-        const int y = static_cast<int>(row);
-        for (int x = 0; x < g.width; ++x) {
-          if (!g.foreground[g.index(x, y)]) continue;
-          float sum = 0, weight = 0;
-          for (int dy = -1; dy <= 1; ++dy) {
-            for (int dx = -1; dx <= 1; ++dx) {
-              if (!g.inside(x + dx, y + dy) || !g.foreground[g.index(x + dx, y + dy)]) continue;
-              const float w = kBinomial[dx + 1] * kBinomial[dy + 1];
-              sum += w * variance[g.index(x + dx, y + dy)];
-              weight += w;
-            }
-          }
-          blurred[g.index(x, y)] = sum / weight;
-        }
-      },
-      s.threads);
-  return blurred;
+void add_blur_tap(const Guide& g, const std::vector<float>& variance, float h, std::size_t p0,
+                  std::ptrdiff_t offset, int n, float* __restrict sum, float* __restrict weight) {
+  const float* fg = g.foreground.data() + p0;
+  const float* v = variance.data() + p0;
+  for (int x = 0; x < n; ++x) {
+    sum[x] += h * fg[x + offset] * v[x + offset];
+    weight[x] += h * fg[x + offset];
+  }
 }
 
-struct Signal {
-  std::vector<Eigen::Vector3f> colour;  // demodulated irradiance
-  std::vector<float> variance;          // of its luminance
+void prepare_pass(const Guide& g, const DenoiserSettings& s, const Signal& in, PassInput& out) {
+  for_row_blocks(g.height, s.threads, [&](int y0, int y1) {
+    std::vector<float> sum(g.width), weight(g.width);
+    for (int y = y0; y < y1; ++y) {
+      const float h0 = kBinomial[1] * kBinomial[1];
+      for (int x = g.row_begin[y]; x < g.row_end[y]; ++x) {
+        const std::size_t p = g.index(x, y);
+        out.luminance[p] = kLumaR * in.r[p] + kLumaG * in.g[p] + kLumaB * in.b[p];
+        sum[x] = h0 * in.variance[p];
+        weight[x] = h0;
+      }
+      for_taps(g, y, 1, 1,
+               [&](int i, int j, int, int, int x0, int x1, std::size_t p0, std::ptrdiff_t q) {
+                 add_blur_tap(g, in.variance, kBinomial[i + 1] * kBinomial[j + 1], p0, q, x1 - x0,
+                              sum.data() + x0, weight.data() + x0);
+               });
+      for (int x = g.row_begin[y]; x < g.row_end[y]; ++x) {
+        const std::size_t p = g.index(x, y);
+        if (g.foreground[p] > 0)
+          out.scale[p] = 1 / (s.sigma_luminance * std::sqrt(sum[x] / weight[x]) + 1e-10f);
+      }
+    }
+  });
+}
+
+void add_atrous_tap(const Guide& g, const Signal& in, const PassInput& stop, float h,
+                    std::size_t p0, std::ptrdiff_t offset, int n, const float* exponent,
+                    float* __restrict r, float* __restrict gr, float* __restrict b,
+                    float* __restrict w, float* __restrict v) {
+  const float* fg = g.foreground.data() + p0;
+  const float* l = stop.luminance.data() + p0;
+  const float* scale = stop.scale.data() + p0;
+  const float* cr = in.r.data() + p0;
+  const float* cg = in.g.data() + p0;
+  const float* cb = in.b.data() + p0;
+  const float* var = in.variance.data() + p0;
+  for (int x = 0; x < n; ++x) {
+    const float l_term = std::abs(l[x] - l[x + offset]) * scale[x];
+    const float weight = h * fg[x + offset] * exp_nonpositive(-(exponent[x] + l_term));
+    r[x] += weight * cr[x + offset];
+    gr[x] += weight * cg[x + offset];
+    b[x] += weight * cb[x + offset];
+    w[x] += weight;
+    v[x] += weight * weight * var[x + offset];
+  }
+}
+
+// One à-trous pass with taps `step` pixels apart: `out` gets every foreground pixel.
+void atrous_pass(const Guide& g, const DenoiserSettings& s, int step, const Signal& in,
+                 const PassInput& stop, Signal& out) {
+  for_row_blocks(g.height, s.threads, [&](int y0, int y1) {
+    std::vector<float> exponent(g.width), r(g.width), gr(g.width), b(g.width), w(g.width),
+        v(g.width);
+    const float h0 = kB3[2] * kB3[2];
+    for (int y = y0; y < y1; ++y) {
+      for (int x = g.row_begin[y]; x < g.row_end[y]; ++x) {
+        const std::size_t p = g.index(x, y);
+        r[x] = h0 * in.r[p];
+        gr[x] = h0 * in.g[p];
+        b[x] = h0 * in.b[p];
+        w[x] = h0;
+        v[x] = h0 * h0 * in.variance[p];
+      }
+      for_taps(g, y, 2, step,
+               [&](int i, int j, int dx, int dy, int x0, int x1, std::size_t p0, std::ptrdiff_t q) {
+                 geometric_exponents(g, s.sigma_normal, p0, q, static_cast<float>(dx),
+                                     static_cast<float>(dy), x1 - x0, exponent.data());
+                 add_atrous_tap(g, in, stop, kB3[i + 2] * kB3[j + 2], p0, q, x1 - x0,
+                                exponent.data(), r.data() + x0, gr.data() + x0, b.data() + x0,
+                                w.data() + x0, v.data() + x0);
+               });
+      for (int x = g.row_begin[y]; x < g.row_end[y]; ++x) {
+        const std::size_t p = g.index(x, y);
+        if (g.foreground[p] == 0) continue;
+        out.r[p] = r[x] / w[x];
+        out.g[p] = gr[x] / w[x];
+        out.b[p] = b[x] / w[x];
+        out.variance[p] = v[x] / (w[x] * w[x]);
+      }
+    }
+  });
+}
+
+// Everything the filter works in, kept by each calling thread from frame to frame: at 640 x 480
+// faulting in fresh pages for it costs more than the filtering itself.
+struct Workspace {
+  Guide guide;
+  Signal signal, next;
+  PassInput stop;
 };
 
-// One à-trous pass with taps `step` pixels apart.
-Signal atrous_pass(const Guide& g, const DenoiserSettings& s, int step, const Signal& in) {
-  const std::vector<float> stop_variance = blur_variance(g, s, in.variance);
-  Signal out{in.colour, in.variance};
-  parallel_for(
-      g.height,
-      [&](std::size_t row) {
-        const int y = static_cast<int>(row);
-        for (int x = 0; x < g.width; ++x) {
-          const std::size_t p = g.index(x, y);
-          if (!g.foreground[p]) continue;
-          const float l_p = kLuma.dot(in.colour[p]);
-          const float l_scale = s.sigma_luminance * std::sqrt(stop_variance[p]) + 1e-10f;
-          Eigen::Vector3f c_sum = Eigen::Vector3f::Zero();
-          float w_sum = 0, v_sum = 0;
-          for (int j = -2; j <= 2; ++j) {
-            for (int i = -2; i <= 2; ++i) {
-              const int dx = i * step, dy = j * step;
-              if (!g.inside(x + dx, y + dy)) continue;
-              const std::size_t q = g.index(x + dx, y + dy);
-              if (!g.foreground[q]) continue;
-              float w = kB3[i + 2] * kB3[j + 2];
-              if (q != p) {
-                const float l_term = std::abs(l_p - kLuma.dot(in.colour[q])) / l_scale;
-                w *= geometric_weight(g, s, p, q, dx, dy) * std::exp(-l_term);
-              }
-              c_sum += w * in.colour[q];
-              v_sum += w * w * in.variance[q];
-              w_sum += w;
-            }
-          }
-          out.colour[p] = c_sum / w_sum;
-          out.variance[p] = v_sum / (w_sum * w_sum);
-        }
-      },
-      s.threads);
-  return out;
+Eigen::Vector3f modulation(const FrameBuffers& frame, const DenoiserSettings& s, std::size_t i) {
+  return frame.albedo[i].cwiseMax(s.albedo_floor);
+}
+
+// Step 1 into w.signal, and its luminance into w.stop, over the guide's rectangle.
+void demodulate(const FrameBuffers& frame, const DenoiserSettings& s, Workspace& w) {
+  const Guide& g = w.guide;
+  const std::size_t n = g.pixels();
+  w.signal.reset(n);
+  w.next.reset(n);
+  w.stop.luminance.assign(n, 0.0f);
+  w.stop.scale.assign(n, 0.0f);
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = g.row_begin[y]; x < g.row_end[y]; ++x) {
+      const std::size_t i = g.index(x, y), fi = frame.index(x + g.left, y + g.top);
+      if (g.foreground[i] == 0) continue;  // background colour stays 0: it may be NaN
+      const Eigen::Vector3f e = frame.beauty[fi].cwiseQuotient(modulation(frame, s, fi));
+      w.signal.r[i] = e.x();
+      w.signal.g[i] = e.y();
+      w.signal.b[i] = e.z();
+      w.stop.luminance[i] = kLumaR * e.x() + kLumaG * e.y() + kLumaB * e.z();
+    }
+  }
+}
+
+void remodulate(const FrameBuffers& frame, const DenoiserSettings& s, const Guide& g,
+                const Signal& signal, std::vector<Eigen::Vector3f>& out) {
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = g.row_begin[y]; x < g.row_end[y]; ++x) {
+      const std::size_t i = g.index(x, y), fi = frame.index(x + g.left, y + g.top);
+      if (g.foreground[i] == 0) continue;
+      out[fi] = Eigen::Vector3f(signal.r[i], signal.g[i], signal.b[i])
+                    .cwiseProduct(modulation(frame, s, fi));
+    }
+  }
+}
+
+// Steps 1-4 on the foreground of `out`, which holds the beauty.
+void filter(const FrameBuffers& frame, const DenoiserSettings& s, Workspace& w,
+            std::vector<Eigen::Vector3f>& out) {
+  fill_guide(frame, s, w.guide);
+  demodulate(frame, s, w);
+  estimate_variance(w.guide, s, w.stop.luminance, w.signal.variance);
+  for (int k = 0; k < s.iterations; ++k) {
+    prepare_pass(w.guide, s, w.signal, w.stop);
+    atrous_pass(w.guide, s, 1 << k, w.signal, w.stop, w.next);
+    std::swap(w.signal, w.next);
+  }
+  remodulate(frame, s, w.guide, w.signal, out);
 }
 
 }  // namespace
@@ -221,20 +449,10 @@ Signal atrous_pass(const Guide& g, const DenoiserSettings& s, int step, const Si
 std::vector<Eigen::Vector3f> denoise(const FrameBuffers& frame, const DenoiserSettings& settings) {
   check_settings(settings);
   check_frame(frame);
-  const Guide guide = guide_of(frame);
-  std::vector<Eigen::Vector3f> modulation(frame.pixels());
-  Signal signal{std::vector<Eigen::Vector3f>(frame.pixels()), {}};
-  for (std::size_t i = 0; i < frame.pixels(); ++i) {
-    modulation[i] = frame.albedo[i].cwiseMax(settings.albedo_floor);
-    signal.colour[i] = frame.beauty[i].cwiseQuotient(modulation[i]);
-  }
-  signal.variance = estimate_variance(guide, settings, signal.colour);
-  for (int k = 0; k < settings.iterations; ++k)
-    signal = atrous_pass(guide, settings, 1 << k, signal);
   std::vector<Eigen::Vector3f> result = frame.beauty;
-  for (std::size_t i = 0; i < frame.pixels(); ++i) {
-    if (guide.foreground[i]) result[i] = signal.colour[i].cwiseProduct(modulation[i]);
-  }
+  if (settings.iterations == 0) return result;
+  thread_local Workspace workspace;
+  filter(frame, settings, workspace, result);
   return result;
 }
 

@@ -24,6 +24,14 @@
 // Every pass reads the previous pass's buffers only and each pixel sums its taps in a fixed
 // order, so the result is bit-identical for any thread count.
 //
+// Speed (640 x 480 in about 0.1 s on one core): the work covers only the rectangle around the
+// foreground and, within each row, the span between its first and last foreground pixel; the
+// guide data are float planes computed once; each tap runs over a whole row so that the compiler
+// vectorises it, with exp and ln (for the normal term, exp(sigma_normal ln cos)) by short
+// polynomials accurate to a few 1e-7, and each calling thread keeps its working buffers (about
+// 70 bytes per pixel of that rectangle) for its next call, because faulting in fresh pages costs
+// as much as the filtering.
+//
 // The noise estimate of step 2 sees gradients and texture of the irradiance as noise too; a
 // per-pixel sample variance from the renderer would replace it.
 #include <Eigen/Core>

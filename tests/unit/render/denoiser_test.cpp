@@ -128,6 +128,38 @@ TEST(Denoiser, LeavesTheBackgroundAlone) {
   EXPECT_LT(rmse(out, s, 0, kWidth), rmse(s.noisy.beauty, s) / 8);
 }
 
+// The filter works on the rectangle around the foreground, in buffers each thread keeps from one
+// call to the next: a frame padded with background, between calls on other sizes, must come out
+// the same to the bit, and one with no foreground at all untouched.
+TEST(Denoiser, DependsOnlyOnTheForegroundAndNotOnEarlierFrames) {
+  const Scene s = make_scene(0.3, 0, 8);
+  const std::vector<Eigen::Vector3f> plain = denoise(s.noisy);
+  constexpr int kPadX = 37, kPadY = 21;
+  FrameBuffers padded(kWidth + 2 * kPadX, kHeight + kPadY);
+  for (int y = 0; y < kHeight; ++y) {
+    for (int x = 0; x < kWidth; ++x) {
+      const std::size_t from = s.noisy.index(x, y), to = padded.index(x + kPadX, y + kPadY);
+      padded.beauty[to] = s.noisy.beauty[from];
+      padded.albedo[to] = s.noisy.albedo[from];
+      padded.normal[to] = s.noisy.normal[from];
+      padded.depth[to] = s.noisy.depth[from];
+    }
+  }
+  padded.beauty[0] = Eigen::Vector3f(5, 6, 7);
+  const std::vector<Eigen::Vector3f> out = denoise(padded);
+  ASSERT_EQ(out[0], padded.beauty[0]);
+  for (int y = 0; y < kHeight; ++y) {
+    for (int x = 0; x < kWidth; ++x)
+      ASSERT_EQ(out[padded.index(x + kPadX, y + kPadY)], plain[s.noisy.index(x, y)])
+          << x << ", " << y;
+  }
+  FrameBuffers sky(40, 30);
+  sky.beauty.assign(sky.pixels(), Eigen::Vector3f(0.1f, 0.2f, 0.9f));
+  EXPECT_EQ(denoise(sky), sky.beauty);
+  EXPECT_TRUE(denoise(FrameBuffers(0, 0)).empty());
+  EXPECT_EQ(denoise(s.noisy), plain);
+}
+
 TEST(Denoiser, IsTheSameForAnyThreadCount) {
   const Scene s = make_scene(0.3, 0, 5);
   DenoiserSettings one, two, many;

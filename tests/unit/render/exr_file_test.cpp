@@ -18,36 +18,13 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "scratch_files.hpp"
 
 namespace lasyn {
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
-
-struct ScratchDir {
-  fs::path path = fs::temp_directory_path() / ("lasyn_exr_" + std::to_string(::getpid()));
-  ScratchDir() {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~ScratchDir() { fs::remove_all(path); }
-  std::size_t entries() const {
-    return std::distance(fs::directory_iterator(path), fs::directory_iterator());
-  }
-};
-
-// Stdout of a command that must succeed.
-std::string run(const std::string& command) {
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return "";
-  std::string out;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
-  EXPECT_EQ(::pclose(pipe), 0) << command;
-  return out;
-}
 
 std::string error_of(const std::function<void()>& f) {
   try {
@@ -106,9 +83,9 @@ void expect_half_of(float got, float want, const std::string& what) {
 }
 
 TEST(ExrFile, OpenImageIoReadsEveryChannelBack) {
-  const ScratchDir dir;
+  const ScratchDir dir("exr");
   const FrameBuffers f = make_frame();
-  const fs::path file = dir.path / "frame.exr";
+  const fs::path file = dir / "frame.exr";
   write_exr(file, f);
   EXPECT_EQ(dir.entries(), 1u);
   const ReadBack r = read_with_oiio(file);
@@ -147,15 +124,16 @@ TEST(ExrFile, OpenImageIoReadsEveryChannelBack) {
 
 // FFmpeg's EXR decoder takes R, G and B from among the other channels.
 TEST(ExrFile, FfmpegDecodesTheBeauty) {
-  const ScratchDir dir;
-  const fs::path file = dir.path / "frame.exr";
+  const ScratchDir dir("exr");
+  const fs::path file = dir / "frame.exr";
   const FrameBuffers f = make_frame();
   write_exr(file, f);
-  EXPECT_EQ(run("ffprobe -v error -show_entries stream=codec_name,width,height -of csv=p=0 " +
-                file.string()),
-            "exr,7,5\n");
+  EXPECT_EQ(
+      command_output("ffprobe -v error -show_entries stream=codec_name,width,height -of csv=p=0 " +
+                     file.string()),
+      "exr,7,5\n");
   const std::string raw =
-      run("ffmpeg -v error -i " + file.string() + " -f rawvideo -pix_fmt gbrpf32le -");
+      command_output("ffmpeg -v error -i " + file.string() + " -f rawvideo -pix_fmt gbrpf32le -");
   ASSERT_EQ(raw.size(), 3 * f.pixels() * sizeof(float));
   std::vector<float> planes(3 * f.pixels());  // G, B, R planes
   std::memcpy(planes.data(), raw.data(), raw.size());
@@ -168,26 +146,26 @@ TEST(ExrFile, FfmpegDecodesTheBeauty) {
 }
 
 TEST(ExrFile, BadFramesAndPathsGiveErrorsAndLeaveNothing) {
-  const ScratchDir dir;
+  const ScratchDir dir("exr");
   FrameBuffers short_region = make_frame();
   short_region.region.pop_back();
-  EXPECT_THAT(error_of([&] { write_exr(dir.path / "a.exr", short_region); }),
+  EXPECT_THAT(error_of([&] { write_exr(dir / "a.exr", short_region); }),
               HasSubstr("a.exr: region buffer holds 34 pixels, the frame 35"));
   FrameBuffers nan_normal = make_frame();
   nan_normal.normal[9].y() = std::nanf("");
-  EXPECT_THAT(error_of([&] { write_exr(dir.path / "b.exr", nan_normal); }),
+  EXPECT_THAT(error_of([&] { write_exr(dir / "b.exr", nan_normal); }),
               HasSubstr("b.exr: pixel (2, 1) is not finite"));
   FrameBuffers negative_depth = make_frame();
   negative_depth.depth[20] = -1;
-  EXPECT_THAT(error_of([&] { write_exr(dir.path / "c.exr", negative_depth); }),
+  EXPECT_THAT(error_of([&] { write_exr(dir / "c.exr", negative_depth); }),
               HasSubstr("c.exr: depth at pixel (6, 2)"));
-  EXPECT_THROW(write_exr(dir.path / "d.exr", FrameBuffers{}), Error);
-  fs::create_directories(dir.path / "taken.exr");
-  const std::string message = error_of([&] { write_exr(dir.path / "taken.exr", make_frame()); });
+  EXPECT_THROW(write_exr(dir / "d.exr", FrameBuffers{}), Error);
+  fs::create_directories(dir / "taken.exr");
+  const std::string message = error_of([&] { write_exr(dir / "taken.exr", make_frame()); });
   EXPECT_THAT(message, HasSubstr("taken.exr: "));
   EXPECT_EQ(message.find('\n'), std::string::npos);
   EXPECT_EQ(dir.entries(), 1u);  // only the directory in the way
-  EXPECT_TRUE(fs::is_empty(dir.path / "taken.exr"));
+  EXPECT_TRUE(fs::is_empty(dir / "taken.exr"));
 }
 
 }  // namespace

@@ -15,36 +15,13 @@
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/rng.hpp"
+#include "scratch_files.hpp"
 
 namespace lasyn {
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
-
-struct ScratchDir {
-  fs::path path = fs::temp_directory_path() / ("lasyn_png_" + std::to_string(::getpid()));
-  ScratchDir() {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~ScratchDir() { fs::remove_all(path); }
-  std::size_t entries() const {
-    return std::distance(fs::directory_iterator(path), fs::directory_iterator());
-  }
-};
-
-// Stdout of a command that must succeed.
-std::string run(const std::string& command) {
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return "";
-  std::string out;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
-  EXPECT_EQ(::pclose(pipe), 0) << command;
-  return out;
-}
 
 Image8 noise_image(int width, int height, std::uint64_t seed) {
   Rng rng(seed);
@@ -63,10 +40,10 @@ std::string error_of(const std::function<void()>& f) {
 }
 
 TEST(PngFile, RoundTripsBitExactly) {
-  const ScratchDir dir;
+  const ScratchDir dir("png");
   const Image8 image = noise_image(37, 23, 1);
-  write_png(dir.path / "a.png", image);
-  const Image8 back = read_png(dir.path / "a.png");
+  write_png(dir / "a.png", image);
+  const Image8 back = read_png(dir / "a.png");
   EXPECT_EQ(back.width, 37);
   EXPECT_EQ(back.height, 23);
   EXPECT_EQ(back.rgb, image.rgb);
@@ -74,30 +51,31 @@ TEST(PngFile, RoundTripsBitExactly) {
 }
 
 TEST(PngFile, FfmpegReadsWhatWeWrite) {
-  const ScratchDir dir;
+  const ScratchDir dir("png");
   const Image8 image = noise_image(41, 17, 2);
-  const fs::path file = dir.path / "b.png";
+  const fs::path file = dir / "b.png";
   write_png(file, image);
   EXPECT_EQ(
-      run("ffprobe -v error -show_entries stream=codec_name,width,height,pix_fmt -of csv=p=0 " +
+      command_output(
+          "ffprobe -v error -show_entries stream=codec_name,width,height,pix_fmt -of csv=p=0 " +
           file.string()),
       "png,41,17,rgb24\n");
   const std::string raw =
-      run("ffmpeg -v error -i " + file.string() + " -f rawvideo -pix_fmt rgb24 -");
+      command_output("ffmpeg -v error -i " + file.string() + " -f rawvideo -pix_fmt rgb24 -");
   EXPECT_EQ(raw, std::string(image.rgb.begin(), image.rgb.end()));
 }
 
 TEST(PngFile, ReadsWhatFfmpegWrites) {
-  const ScratchDir dir;
+  const ScratchDir dir("png");
   const Image8 image = noise_image(19, 11, 3);
-  write_file(dir.path / "c.rgb", std::string(image.rgb.begin(), image.rgb.end()));
+  write_file(dir / "c.rgb", std::string(image.rgb.begin(), image.rgb.end()));
   const std::string to_png =
-      "ffmpeg -v error -f rawvideo -pix_fmt rgb24 -s 19x11 -i " + (dir.path / "c.rgb").string();
-  run(to_png + " " + (dir.path / "c.png").string());
-  EXPECT_EQ(read_png(dir.path / "c.png").rgb, image.rgb);
+      "ffmpeg -v error -f rawvideo -pix_fmt rgb24 -s 19x11 -i " + (dir / "c.rgb").string();
+  command_output(to_png + " " + (dir / "c.png").string());
+  EXPECT_EQ(read_png(dir / "c.png").rgb, image.rgb);
   // Grey comes back as three equal channels.
-  run(to_png + " -pix_fmt gray " + (dir.path / "grey.png").string());
-  const Image8 grey = read_png(dir.path / "grey.png");
+  command_output(to_png + " -pix_fmt gray " + (dir / "grey.png").string());
+  const Image8 grey = read_png(dir / "grey.png");
   ASSERT_EQ(grey.rgb.size(), image.rgb.size());
   for (std::size_t i = 0; i < grey.rgb.size(); i += 3) {
     EXPECT_EQ(grey.rgb[i], grey.rgb[i + 1]);
@@ -106,29 +84,29 @@ TEST(PngFile, ReadsWhatFfmpegWrites) {
 }
 
 TEST(PngFile, BadImagesAndPathsGiveErrorsNamingTheFile) {
-  const ScratchDir dir;
+  const ScratchDir dir("png");
   Image8 torn = noise_image(8, 8, 4);
   torn.rgb.pop_back();
-  EXPECT_THAT(error_of([&] { write_png(dir.path / "torn.png", torn); }),
+  EXPECT_THAT(error_of([&] { write_png(dir / "torn.png", torn); }),
               HasSubstr("torn.png: a 8x8 image holds 191 bytes"));
-  EXPECT_THROW(write_png(dir.path / "empty.png", Image8{}), Error);
-  write_file(dir.path / "plain", "not a directory");
-  EXPECT_THAT(error_of([&] { write_png(dir.path / "plain" / "x.png", noise_image(4, 4, 5)); }),
+  EXPECT_THROW(write_png(dir / "empty.png", Image8{}), Error);
+  write_file(dir / "plain", "not a directory");
+  EXPECT_THAT(error_of([&] { write_png(dir / "plain" / "x.png", noise_image(4, 4, 5)); }),
               HasSubstr("plain/x.png"));
-  fs::create_directories(dir.path / "taken.png");  // a directory where the file should go
-  EXPECT_THAT(error_of([&] { write_png(dir.path / "taken.png", noise_image(4, 4, 6)); }),
+  fs::create_directories(dir / "taken.png");  // a directory where the file should go
+  EXPECT_THAT(error_of([&] { write_png(dir / "taken.png", noise_image(4, 4, 6)); }),
               HasSubstr("taken.png"));
   EXPECT_EQ(dir.entries(), 2u);  // plain and taken.png: nothing was left behind
 }
 
 TEST(PngFile, ReadingMissingOrForeignFilesFails) {
-  const ScratchDir dir;
-  EXPECT_THAT(error_of([&] { read_png(dir.path / "missing.png"); }), HasSubstr("missing.png: "));
-  write_file(dir.path / "text.png", "hello, not a picture\n");
-  EXPECT_THAT(error_of([&] { read_png(dir.path / "text.png"); }), HasSubstr("text.png: "));
-  write_file(dir.path / "grey.pgm", std::string("P5\n2 2\n255\n") + std::string(4, '\x80'));
-  EXPECT_THAT(error_of([&] { read_png(dir.path / "grey.pgm"); }), HasSubstr("not a PNG"));
-  const std::string message = error_of([&] { read_png(dir.path / "text.png"); });
+  const ScratchDir dir("png");
+  EXPECT_THAT(error_of([&] { read_png(dir / "missing.png"); }), HasSubstr("missing.png: "));
+  write_file(dir / "text.png", "hello, not a picture\n");
+  EXPECT_THAT(error_of([&] { read_png(dir / "text.png"); }), HasSubstr("text.png: "));
+  write_file(dir / "grey.pgm", std::string("P5\n2 2\n255\n") + std::string(4, '\x80'));
+  EXPECT_THAT(error_of([&] { read_png(dir / "grey.pgm"); }), HasSubstr("not a PNG"));
+  const std::string message = error_of([&] { read_png(dir / "text.png"); });
   EXPECT_EQ(message.find('\n'), std::string::npos) << message;
 }
 

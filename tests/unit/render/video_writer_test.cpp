@@ -17,6 +17,7 @@
 
 #include "core/error.hpp"
 #include "core/files.hpp"
+#include "scratch_files.hpp"
 #include "video/audio_resample.hpp"
 
 namespace lasyn {
@@ -26,43 +27,14 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
 
-class TempDir {
- public:
-  explicit TempDir(const std::string& name)
-      : path_(fs::temp_directory_path() /
-              ("lasyn_video_test_" + name + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  fs::path operator/(const std::string& child) const { return path_ / child; }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-// The standard output of a shell command (binary-safe); a failure fails the test.
-std::string capture(const std::string& command) {
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) throw std::runtime_error("cannot run " + command);
-  std::string out;
-  std::array<char, 65536> buffer;
-  std::size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  EXPECT_EQ(status, 0) << command;
-  return out;
-}
-
 nlohmann::json probe(const fs::path& file) {
-  return nlohmann::json::parse(
-      capture("ffprobe -v error -show_streams -show_format -of json '" + file.string() + "'"));
+  return nlohmann::json::parse(command_output(
+      "ffprobe -v error -show_streams -show_format -of json '" + file.string() + "'"));
 }
 
 std::vector<float> decoded_audio(const fs::path& file) {
   const std::string bytes =
-      capture("ffmpeg -v error -i '" + file.string() + "' -f f32le -ac 1 -ar 48000 -");
+      command_output("ffmpeg -v error -i '" + file.string() + "' -f f32le -ac 1 -ar 48000 -");
   std::vector<float> samples(bytes.size() / sizeof(float));
   std::memcpy(samples.data(), bytes.data(), samples.size() * sizeof(float));
   return samples;
@@ -70,8 +42,8 @@ std::vector<float> decoded_audio(const fs::path& file) {
 
 // Every decoded frame in the given raw pixel format, one per coded frame (no rate conversion).
 std::string decoded_video(const fs::path& file, const std::string& pix_fmt) {
-  return capture("ffmpeg -v error -i '" + file.string() +
-                 "' -fps_mode passthrough -f rawvideo -pix_fmt " + pix_fmt + " -");
+  return command_output("ffmpeg -v error -i '" + file.string() +
+                        "' -fps_mode passthrough -f rawvideo -pix_fmt " + pix_fmt + " -");
 }
 
 Audio tone(double seconds, double rate = 16000) {
@@ -174,7 +146,7 @@ TEST(VideoWriter, ResamplingKeepsTimingAndLevel) {
 }
 
 TEST(VideoWriter, WritesTaggedFaststartMp4OfTheAudiosLengthReproducibly) {
-  TempDir dir("format");
+  ScratchDir dir("format");
   const VideoSettings settings{.width = 160, .height = 120};
   const Audio audio = tone(3.01);
   const auto frame = [&](int k) { return moving_pattern(160, 120, k); };
@@ -226,7 +198,7 @@ TEST(VideoWriter, WritesTaggedFaststartMp4OfTheAudiosLengthReproducibly) {
 }
 
 TEST(VideoWriter, FlashAndClickAreDecodedAtTheSameTime) {
-  TempDir dir("sync");
+  ScratchDir dir("sync");
   constexpr int kFlash = 23;  // 0.92 s
   const VideoSettings settings{.width = 64, .height = 48, .preset = "veryfast"};
   Audio audio;
@@ -251,8 +223,8 @@ TEST(VideoWriter, FlashAndClickAreDecodedAtTheSameTime) {
   }
   EXPECT_EQ(brightest, kFlash);
   const nlohmann::json frames = nlohmann::json::parse(
-      capture("ffprobe -v error -select_streams v -show_entries frame=pts_time -of json '" +
-              (dir / "sync.mp4").string() + "'"))["frames"];
+      command_output("ffprobe -v error -select_streams v -show_entries frame=pts_time -of json '" +
+                     (dir / "sync.mp4").string() + "'"))["frames"];
   ASSERT_EQ(frames.size(), 50u);
   const double flash_time = std::stod(frames[kFlash]["pts_time"].get<std::string>());
   EXPECT_NEAR(flash_time, 0.92, 1e-6);
@@ -276,7 +248,7 @@ std::array<double, 3> bt709_ycbcr(const std::array<std::uint8_t, 3>& rgb) {
 }
 
 TEST(VideoWriter, ColoursDecodeToTheirBt709Values) {
-  TempDir dir("colour");
+  ScratchDir dir("colour");
   const std::array<std::array<std::uint8_t, 3>, 4> colours = {
       {{200, 60, 120}, {30, 180, 90}, {240, 230, 20}, {70, 70, 220}}};
   // Four 32x32 quadrants, each its own colour.
@@ -309,7 +281,7 @@ TEST(VideoWriter, ColoursDecodeToTheirBt709Values) {
 }
 
 TEST(VideoWriter, BadSettingsFailAndLeaveNothingBehind) {
-  TempDir dir("bad");
+  ScratchDir dir("bad");
   const Audio audio = tone(0.2);
   const fs::path out = dir / "out.mp4";
   EXPECT_THAT([&] { VideoWriter(out, VideoSettings{.width = 63, .height = 48}, audio); },

@@ -29,7 +29,7 @@ std::string_view material_name(Material material);
 enum class RigPart : std::uint8_t {
   Face,      // skin driven by the marker displacements (includes the eyelids)
   Skull,     // rigid with the head: scalp, ears, nose bridge, upper teeth, palate
-  Jaw,       // rigid with the mandible: lower teeth, tongue
+  Jaw,       // rigid with the mandible: lower teeth, lower gums
   EyeLeft,   // rigid eyeball, subject's left
   EyeRight,  // rigid eyeball, subject's right
   Body,      // neck base and shoulders: no head pose

@@ -126,10 +126,21 @@ std::pair<V, V> arch_point(float s, int side, float front_z, float y) {
   return {V(side * x, y, arch_z(x, front_z)), V(side * outward.x(), 0, outward.z())};
 }
 
+// Where a row stands: the labial face's depth at the midline and the incisal edge's height.
+// The upper incisors reach 2 mm below the stomion, so that they show under the upper lip as
+// soon as the lower lip drops; the lower ones stand behind them (the upper row's lingual face
+// is 0.52 cm deep) and 2.5 mm higher (the overbite), so that the jaw's smaller drop still
+// brings their edges into view behind the lower lip.
+struct Row {
+  float front_z, edge;
+};
+Row row_of(bool upper) {
+  return upper ? Row{9.15f, lip_line_y(0) - 0.2f} : Row{8.55f, lip_line_y(0) + 0.05f};
+}
+
 PartMesh tooth_row(bool upper, Rng& rng) {
   PartMesh row{{}, {}, {}, Material::Teeth, upper ? RigPart::Skull : RigPart::Jaw};
-  const float front_z = upper ? 9.15f : 8.9f;
-  const float edge = upper ? lip_line_y(0) - 0.05f : lip_line_y(0) - 0.2f;
+  const auto [front_z, edge] = row_of(upper);
   for (int side : {1, -1}) {
     float s = 0;
     for (const ToothShape& shape : kTeeth) {
@@ -159,8 +170,10 @@ PartMesh tooth_row(bool upper, Rng& rng) {
 
 PartMesh gum(bool upper) {
   PartMesh g{{}, {}, {}, Material::Gums, upper ? RigPart::Skull : RigPart::Jaw};
-  const float front_z = (upper ? 9.15f : 8.9f) - 0.3f;
-  const float y = upper ? lip_line_y(0) + 1.05f : lip_line_y(0) - 1.15f;
+  // Over the crowns' cervical third, as the gingival margin is.
+  const Row r = row_of(upper);
+  const float front_z = r.front_z - 0.3f;
+  const float y = upper ? r.edge + 0.95f : r.edge - 0.85f;
   const float half = 2.05f;
   lathe(g, spaced(0, 1, 40), 14, [&](float u, float v) {
     const float x = (2 * u - 1) * half, phi = 2 * kPi * v;
@@ -175,15 +188,22 @@ PartMesh gum(bool upper) {
 }
 
 PartMesh tongue() {
-  PartMesh t{{}, {}, {}, Material::Tongue, RigPart::Jaw};
-  const V centre(0, -6.55f, 6.4f);
+  // On the skull, not the mandible: the lower lip's inside follows a dropping jaw only about
+  // half way (the face rig's marker interpolant), so a tongue riding the jaw would sink out of
+  // sight behind it; held up, it lies where a laughing mouth shows it, while the lower teeth
+  // drop away beneath it.
+  PartMesh t{{}, {}, {}, Material::Tongue, RigPart::Skull};
+  // The tip rests just behind the lower incisors' lingual face and the dorsum a little below
+  // their edges, where it fills the view into the open mouth, as in a laugh.
+  const Row lower = row_of(false);
+  const V centre(0, lower.edge - 0.85f, lower.front_z - 0.6f - 1.95f);
   lathe(t, spaced(0, 1, 20), 32, [&](float u, float v) {
     const float theta = u * kPi, phi = 2 * kPi * v;
     // Pole at the tip; flatter on top, with a shallow median groove.
     V d(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
     if (d.y() > 0) d.y() *= 0.7f * (1 - 0.3f * std::exp(-d.x() * d.x() * 20));
     t.albedo.push_back(V(0.48f, 0.17f, 0.17f));
-    return V(centre + V(1.85f * d.x(), 0.55f * d.y(), 2.0f * d.z()));
+    return V(centre + V(1.85f * d.x(), 0.6f * d.y(), 1.95f * d.z()));
   });
   return t;
 }

@@ -6,10 +6,13 @@
 // Eyeballs: spheres of eye_radius around eye_centre() with their pole on +z (looking forward),
 // rings crowded at the pupil and iris edges so that per-vertex albedo draws them sharply, and
 // a corneal bulge of kCorneaBulge over the iris. Teeth: rounded blocks along the dental arch
-// z = front - 0.55 x^2 (six a side per row, incisors to first molar), upper row's incisal edge
-// just above the lip line and the lower row's just below. Gums: tubes along the arch above
-// and below the rows. Tongue: a flattened ellipsoid on the cavity floor behind the lower
-// incisors. All lie inside the mouth cavity of head_shape_field.hpp.
+// z = front - 0.55 x^2 (six a side per row, incisors to first molar); the upper row's incisal
+// edge 2 mm below the lip line, the lower row 6 mm further back with its edge 2.5 mm above
+// the upper's (overbite), so the parted lips at rest hide both and an open mouth shows the
+// upper row under the upper lip. Gums: tubes along the arch over the crowns' cervical third.
+// Tongue: a flattened ellipsoid, tip just behind the lower incisors, dorsum 0.4 cm below
+// their edges; rigid with the skull (see tongue() for why). All lie inside the mouth cavity of
+// head_shape_field.hpp.
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>

@@ -152,8 +152,9 @@ struct Painter {
   // over a few millimetres, so it does not follow the triangle edges.
   V colour(Region r, const V& q) const {
     if (r == Region::Cavity) {
-      const float depth = smoothstep(9.5f, 7.0f, q.z());
-      return V(0.30f, 0.08f, 0.08f) * (1 - 0.6f * depth);
+      // Wet mucosa, pink-red at the lips' inside and deeper red towards the throat.
+      const float depth = smoothstep(9.5f, 5.0f, q.z());
+      return V(0.50f, 0.17f, 0.16f) + depth * (V(0.34f, 0.07f, 0.07f) - V(0.50f, 0.17f, 0.16f));
     }
     const V base = skin(q);
     const float lips = std::max(smoothstep(0.08f, -0.08f, field.vermilion(q)),

@@ -189,6 +189,41 @@ TEST_F(ProceduralHead, UpperAndLowerLipsAreSeparateSurfaces) {
   EXPECT_FALSE(seen[head().marker_vertices[*marker_index("LOWER_LIP_R")]]);
 }
 
+TEST_F(ProceduralHead, TeethHideBehindTheLipsAtRestAndOverlapWithAnOverbite) {
+  float upper_edge = 1e9f, lower_edge = -1e9f, upper_front = -1e9f, lower_front = -1e9f;
+  float tongue_top = -1e9f;
+  for (std::size_t t = 0; t < head().triangle_count(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const int v = head().triangles[t][k];
+      const V& q = head().positions[v];
+      if (head().materials[t] == Material::Tongue) {
+        EXPECT_EQ(head().parts[v], RigPart::Skull);
+        tongue_top = std::max(tongue_top, q.y());
+      }
+      if (head().materials[t] != Material::Teeth || std::abs(q.x()) > 0.5f) continue;
+      if (head().parts[v] == RigPart::Skull) {
+        upper_edge = std::min(upper_edge, q.y());
+        upper_front = std::max(upper_front, q.z());
+      } else {
+        lower_edge = std::max(lower_edge, q.y());
+        lower_front = std::max(lower_front, q.z());
+      }
+    }
+  }
+  // Upper incisors 2 mm below the stomion, lower ones 2.5 mm higher and behind them.
+  EXPECT_NEAR(upper_edge, lip_line_y(0) - 0.2f, 0.02f);
+  EXPECT_NEAR(lower_edge - upper_edge, 0.25f, 0.03f);
+  EXPECT_NEAR(upper_front - lower_front, 0.6f, 0.03f);
+  EXPECT_LT(tongue_top, lower_edge - 0.3f);
+  // Seen from the front at rest: lip above and below the slit, the incisors through it.
+  const V back(0, 0, -1);
+  EXPECT_EQ(first_hit(head(), head().positions, V(0, lip_line_y(0) + 0.2f, 20), back),
+            Material::Lips);
+  EXPECT_EQ(first_hit(head(), head().positions, V(0, lip_line_y(0) - 0.25f, 20), back),
+            Material::Lips);
+  EXPECT_EQ(first_hit(head(), head().positions, V(0, lip_line_y(0), 20), back), Material::Teeth);
+}
+
 TEST_F(ProceduralHead, BlinkClosesEachEyeOnly) {
   const HeadParameters p = make_head_parameters({}, "scene");
   const V left = eye_centre(p, 1), right = eye_centre(p, -1);

@@ -8,15 +8,14 @@
 #include <unistd.h>
 
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <functional>
 #include <iterator>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "../error_text.hpp"
 #include "core/error.hpp"
 #include "scratch_files.hpp"
 
@@ -25,15 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
 
 // A 7x5 frame whose every value is distinct and follows from the pixel's position; the top row
 // is background.

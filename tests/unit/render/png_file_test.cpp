@@ -5,13 +5,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <cstdio>
 #include <filesystem>
-#include <functional>
 #include <iterator>
 #include <string>
 #include <vector>
 
+#include "../error_text.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/rng.hpp"
@@ -28,15 +27,6 @@ Image8 noise_image(int width, int height, std::uint64_t seed) {
   Image8 image{width, height, std::vector<std::uint8_t>(3 * width * height)};
   for (std::uint8_t& v : image.rgb) v = static_cast<std::uint8_t>(rng.integer(0, 255));
   return image;
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
 }
 
 TEST(PngFile, RoundTripsBitExactly) {

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../unit/render/ict_facekit_scene.hpp"
 #include "face/face_bvh.hpp"
 #include "face/marker_set.hpp"
 #include "film/png_file.hpp"
@@ -197,14 +198,12 @@ TEST_F(Render, TheNeutralFaceComesFromTheMotionOrFromAnotherFile) {
 }
 
 TEST_F(Render, TheIctFaceKitHeadPerformsThroughItsSceneFile) {
-  const fs::path scene = LASYN_SOURCE_DIR "/scenes/ict-facekit.json";
-  if (!fs::exists(LASYN_SHARED_DIR "/assets/ict-facekit/generic_neutral_mesh.obj")) {
-    GTEST_SKIP() << "../shared/assets/ict-facekit is absent";
-  }
+  const std::optional<fs::path> scene = write_ict_facekit_scene(dir_->path());
+  if (!scene) GTEST_SKIP() << "../shared/assets/ict-facekit is absent";
   const fs::path png = *dir_ / "ict";
   const RunResult r = run(lasyn_command("render --motion " + (*dir_ / "jaw.bvh").string() +
                                         " --audio " + (*dir_ / "click.wav").string() + " --scene " +
-                                        scene.string() + " --width 96 --height 72 " +
+                                        scene->string() + " --width 96 --height 72 " +
                                         "--spp 4 --frames 24:25 --png " + png.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Image8 before = read_png(png / "frame_00024.png"),

@@ -1,5 +1,5 @@
 // The rig on the ICT FaceKit head (../shared/assets/ict-facekit, skipped when absent): each
-// provided expression is sampled at the 33 marker anchors of scenes/ict-facekit.json, the
+// provided expression is sampled at the 33 marker anchors of ict_facekit_scene.hpp, the
 // neutral is driven by those 33 displacements alone, and the result is compared with the
 // true expression.
 //
@@ -17,23 +17,26 @@
 
 #include "avatar/mesh_import.hpp"
 #include "formats/scene_file.hpp"
+#include "ict_facekit_scene.hpp"
 #include "rig/face_rig.hpp"
 #include "rig/geodesic_distance.hpp"
+#include "scratch_files.hpp"
 
 namespace lasyn {
 namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kAssets = fs::path(LASYN_SHARED_DIR) / "assets" / "ict-facekit";
-const fs::path kScene = fs::path(LASYN_SOURCE_DIR) / "scenes" / "ict-facekit.json";
+const fs::path& kAssets = kIctFacekitAssets;
 constexpr double kReach = 2.0;  // cm of skin: the covered region's distance to a marker
 
 class IctFacekit : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    if (!fs::exists(kAssets / "generic_neutral_mesh.obj")) return;
-    import_ = std::make_unique<AvatarImport>(read_scene(kScene).avatar, kScene.string());
+    const ScratchDir dir("ict_facekit");
+    const std::optional<fs::path> scene = write_ict_facekit_scene(dir.path());
+    if (!scene) return;
+    import_ = std::make_unique<AvatarImport>(read_scene(*scene).avatar, scene->string());
     rig_ = std::make_unique<FaceRig>(import_->mesh());
     const AvatarMesh& mesh = import_->mesh();
     region_.assign(mesh.vertex_count(), false);

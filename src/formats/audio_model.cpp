@@ -13,13 +13,6 @@ namespace {
 
 using nlohmann::json;
 
-int bounded(const JsonNode& node, int low, int high) {
-  const int value = node.integer();
-  if (value < low || value > high)
-    node.fail("must be between " + std::to_string(low) + " and " + std::to_string(high));
-  return value;
-}
-
 void read_f0(const JsonNode& f0, AudioModel& m) {
   f0.only({"min", "max", "voicing_threshold"});
   m.min_f0 = f0["min"].positive();
@@ -48,13 +41,13 @@ AudioModel parse_root(const JsonNode& root) {
   if (root["version"].integer() != kAudioModelVersion)
     root["version"].fail("must be " + std::to_string(kAudioModelVersion));
   AudioModel m;
-  m.sample_rate = bounded(root["sample_rate"], 1000, 384000);
-  m.window_length = bounded(root["window_length"], 2, m.sample_rate);
-  m.frame_period = bounded(root["frame_period"], 1, m.window_length);
+  m.sample_rate = root["sample_rate"].integer(1000, 384000);
+  m.window_length = root["window_length"].integer(2, m.sample_rate);
+  m.frame_period = root["frame_period"].integer(1, m.window_length);
   m.spectrum = root["spectrum"].text();
   if (m.spectrum != "cheaptrick" && m.spectrum != "mcep")
     root["spectrum"].fail("must be \"cheaptrick\" or \"mcep\"");
-  m.order = bounded(root["order"], 1, 255);
+  m.order = root["order"].integer(1, 255);
   m.alpha = root["alpha"].number();
   if (!(std::abs(m.alpha) < 1)) root["alpha"].fail("must lie strictly between -1 and 1");
   read_f0(root["f0"], m);

@@ -72,6 +72,14 @@ int JsonNode::integer() const {
   return static_cast<int>(value);
 }
 
+int JsonNode::integer(int low, int high) const {
+  const int value = integer();
+  if (value < low || value > high) {
+    fail("must be between " + std::to_string(low) + " and " + std::to_string(high));
+  }
+  return value;
+}
+
 std::string JsonNode::text() const {
   if (!value_.is_string() || value_.get_ref<const std::string&>().empty()) {
     fail("must be a non-empty string");

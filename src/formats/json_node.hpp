@@ -31,11 +31,12 @@ class JsonNode {
   // The elements of an array, which must number `size` unless size is negative; `why` ends the
   // error message ("(one per marker coordinate)").
   std::vector<JsonNode> elements(std::ptrdiff_t size, const std::string& why) const;
-  double number() const;     // a finite number
-  double positive() const;   // a finite number > 0
-  int integer() const;       // a whole number that fits an int
-  std::string text() const;  // a non-empty string
-  bool boolean() const;      // true or false
+  double number() const;                 // a finite number
+  double positive() const;               // a finite number > 0
+  int integer() const;                   // a whole number that fits an int
+  int integer(int low, int high) const;  // a whole number in [low, high]
+  std::string text() const;              // a non-empty string
+  bool boolean() const;                  // true or false
   bool is_object() const { return value_.is_object(); }
   // The members of an object, by name.
   std::vector<std::pair<std::string, JsonNode>> members() const;

@@ -32,17 +32,9 @@ Eigen::Vector3d colour(const JsonNode& node) {
   return rgb;
 }
 
-int bounded(const JsonNode& node, int low, int high) {
-  const int value = node.integer();
-  if (value < low || value > high) {
-    node.fail("must be between " + std::to_string(low) + " and " + std::to_string(high));
-  }
-  return value;
-}
-
 // Video frames are yuv420p: both sides of a picture must be even.
 int even_size(const JsonNode& node) {
-  const int value = bounded(node, 16, 8192);
+  const int value = node.integer(16, 8192);
   if (value % 2 != 0) node.fail("must be even (the video's chroma is subsampled by two)");
   return value;
 }
@@ -183,13 +175,13 @@ SceneRender read_render(const JsonNode& node) {
     if (fps > 240) n.fail("must be at most 240");
     return fps;
   });
-  optional(node, "spp", render.spp, [](const JsonNode& n) { return bounded(n, 1, 65536); });
+  optional(node, "spp", render.spp, [](const JsonNode& n) { return n.integer(1, 65536); });
   optional(node, "denoise", render.denoise, [](const JsonNode& n) { return n.boolean(); });
   optional(node, "exposure", render.exposure, [](const JsonNode& n) { return n.number(); });
-  optional(node, "crf", render.crf, [](const JsonNode& n) { return bounded(n, 0, 51); });
+  optional(node, "crf", render.crf, [](const JsonNode& n) { return n.integer(0, 51); });
   optional(node, "preset", render.preset, [](const JsonNode& n) { return n.text(); });
   optional(node, "audio_bitrate", render.audio_bitrate,
-           [](const JsonNode& n) { return bounded(n, 8000, 512000); });
+           [](const JsonNode& n) { return n.integer(8000, 512000); });
   optional(node, "seed", render.seed, seed);
   return render;
 }

@@ -14,23 +14,34 @@ Eigen::Matrix3Xd as_points(const Eigen::VectorXd& markers) {
   return Eigen::Map<const Eigen::Matrix3Xd>(markers.data(), 3, kMarkerCount);
 }
 
-Eigen::Matrix3Xd actor_neutral(const std::filesystem::path& neutral, const FaceMotion& motion) {
-  if (neutral.empty()) return as_points(motion.markers.row(0).transpose());
-  if (neutral.extension() == ".json") {
-    const VisualModel model = read_visual_model(neutral);
-    if (model.dimensions() != 3 * kMarkerCount) {
-      throw Error(neutral.string(), "the visual model does not hold the 33 markers");
-    }
-    return as_points(model.neutral);
-  }
-  return as_points(read_face_motion(neutral).markers.row(0).transpose());
-}
+}  // namespace
 
-Eigen::Matrix3d reference_orientation(const std::filesystem::path& neutral,
-                                      const FaceMotion& motion) {
-  if (neutral.extension() == ".json") return read_visual_model(neutral).head_reference;
-  return mean_rotation(motion.head);
-}
+// The actor's neutral face (3 x 33) and the orientation the head is performed relative to,
+// with the neutral file read once.
+struct AvatarAnimation::ActorRest {
+  Eigen::Matrix3Xd neutral;
+  Eigen::Matrix3d orientation;
+
+  ActorRest(const std::filesystem::path& file, const FaceMotion& motion) {
+    if (file.extension() == ".json") {
+      const VisualModel model = read_visual_model(file);
+      if (model.dimensions() != 3 * kMarkerCount) {
+        throw Error(file.string(), "the visual model does not hold the 33 markers");
+      }
+      neutral = as_points(model.neutral);
+      orientation = model.head_reference;
+      return;
+    }
+    if (file.empty()) {
+      neutral = as_points(motion.markers.row(0).transpose());
+    } else {
+      neutral = as_points(read_face_motion(file).markers.row(0).transpose());
+    }
+    orientation = mean_rotation(motion.head);
+  }
+};
+
+namespace {
 
 Eigen::Vector3d mean_translation(const FaceMotion& motion) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -49,12 +60,16 @@ Eigen::Matrix3Xd marker_layout(const AvatarMesh& avatar) {
 AvatarAnimation::AvatarAnimation(const SceneDescription& scene, const std::string& scene_name,
                                  FaceMotion motion, const std::filesystem::path& neutral,
                                  double seconds)
+    : AvatarAnimation(scene, scene_name, ActorRest(neutral, motion), std::move(motion), seconds) {}
+
+AvatarAnimation::AvatarAnimation(const SceneDescription& scene, const std::string& scene_name,
+                                 const ActorRest& rest, FaceMotion&& motion, double seconds)
     : avatar_(build_avatar(scene.avatar, scene_name)),
       rig_(avatar_),
       motion_(std::move(motion)),
-      orientation_(reference_orientation(neutral, motion_)),
+      orientation_(rest.orientation),
       centre_(mean_translation(motion_)),
-      retargeting_(actor_neutral(neutral, motion_), marker_layout(avatar_)),
+      retargeting_(rest.neutral, marker_layout(avatar_)),
       blinks_(scene.blinks, seconds) {}
 
 void AvatarAnimation::positions(double t, std::vector<Eigen::Vector3f>& out) const {

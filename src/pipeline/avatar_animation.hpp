@@ -36,6 +36,10 @@ class AvatarAnimation {
   void positions(double t, std::vector<Eigen::Vector3f>& out) const;
 
  private:
+  struct ActorRest;
+  AvatarAnimation(const SceneDescription& scene, const std::string& scene_name,
+                  const ActorRest& rest, FaceMotion&& motion, double seconds);
+
   AvatarMesh avatar_;
   FaceRig rig_;
   FaceMotion motion_;

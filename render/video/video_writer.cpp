@@ -1,10 +1,7 @@
 #include "video/video_writer.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <climits>
 #include <cmath>
 #include <mutex>
@@ -21,6 +18,7 @@ extern "C" {
 }
 
 #include "core/error.hpp"
+#include "core/files.hpp"
 #include "video/audio_resample.hpp"
 #include "video/av_check.hpp"
 
@@ -54,13 +52,6 @@ void check_settings(const VideoSettings& s, const fs::path& path) {
   if (s.audio_bitrate < 8000 || s.audio_bitrate > 288000)
     throw Error(file, "audio bitrate " + std::to_string(s.audio_bitrate) +
                           " b/s is not within 8000 .. 288000");
-}
-
-// Unique within the process and across processes writing the same directory.
-fs::path temporary_sibling(const fs::path& path) {
-  static std::atomic<unsigned> counter{0};
-  return path.parent_path() / (path.filename().string() + ".tmp-" + std::to_string(::getpid()) +
-                               "-" + std::to_string(counter++));
 }
 
 // x264 prints statistics when it closes; the command line has its own progress lines.

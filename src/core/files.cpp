@@ -28,20 +28,15 @@ std::string read_file(const fs::path& path) {
   return content;
 }
 
-namespace {
-
-// Unique within the process and across processes writing the same directory.
-fs::path temporary_name(const fs::path& path) {
+fs::path temporary_sibling(const fs::path& path) {
   static std::atomic<unsigned> counter{0};
   return path.parent_path() / (path.filename().string() + ".tmp-" + std::to_string(::getpid()) +
                                "-" + std::to_string(counter++));
 }
 
-}  // namespace
-
 void write_atomically(const fs::path& path, const std::function<void(const fs::path&)>& write) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
-  const fs::path temporary = temporary_name(path);
+  const fs::path temporary = temporary_sibling(path);
   try {
     write(temporary);
     fs::rename(temporary, path);

@@ -9,6 +9,10 @@ namespace lasyn {
 // The whole content of a file; throws Error naming the file when it cannot be read.
 std::string read_file(const std::filesystem::path& path);
 
+// A name beside `path` for writing it before renaming it into place: unique within the
+// process and across processes writing the same directory.
+std::filesystem::path temporary_sibling(const std::filesystem::path& path);
+
 // Writes `path` so that it is either absent/unchanged or complete: `write` fills a temporary
 // file next to it, which is renamed into place only when `write` returns. On an exception the
 // temporary file is removed and the exception propagates. Creates missing parent directories.

@@ -3,14 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "avatar/smoothstep.hpp"
+
 namespace lasyn {
 namespace {
-
-float smoothstep(float e0, float e1, float x) {
-  const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
-  return t * t * (3 - 2 * t);
-}
-
 // The lid's turn at elevation theta in the slice at lateral offset x.
 float lid_turn(const HeadParameters& p, float lateral, float radius, float theta) {
   const auto [upper, lower] = lid_margins(p, lateral);

@@ -4,17 +4,13 @@
 #include <array>
 #include <cmath>
 
+#include "avatar/smoothstep.hpp"
 #include "core/rng.hpp"
 
 namespace lasyn {
 namespace {
 
 using V = Eigen::Vector3f;
-
-float smoothstep(float e0, float e1, float x) {
-  const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
-  return t * t * (3 - 2 * t);
-}
 
 float gauss(const V& p, const V& c, float sigma) {
   return std::exp(-(p - c).squaredNorm() / (2 * sigma * sigma));

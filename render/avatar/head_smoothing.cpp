@@ -1,7 +1,8 @@
 #include "avatar/head_smoothing.hpp"
 
 #include <algorithm>
-#include <numeric>
+
+#include "avatar/disjoint_sets.hpp"
 
 namespace lasyn {
 
@@ -35,11 +36,6 @@ void umbrella_step(std::vector<Eigen::Vector3f>& positions,
   positions.swap(moved);
 }
 
-int find_root(std::vector<int>& parent, int v) {
-  while (parent[v] != v) v = parent[v] = parent[parent[v]];
-  return v;
-}
-
 }  // namespace
 
 void taubin_smooth(TriangleMesh& mesh, int passes, float lambda, float mu) {
@@ -51,18 +47,17 @@ void taubin_smooth(TriangleMesh& mesh, int passes, float lambda, float mu) {
 }
 
 TriangleMesh largest_component(const TriangleMesh& mesh) {
-  std::vector<int> parent(mesh.positions.size());
-  std::iota(parent.begin(), parent.end(), 0);
+  DisjointSets pieces(mesh.positions.size());
   for (const Eigen::Vector3i& t : mesh.triangles) {
-    for (int k = 1; k < 3; ++k) parent[find_root(parent, t[k])] = find_root(parent, t[0]);
+    for (int k = 1; k < 3; ++k) pieces.join(t[k], t[0]);
   }
   std::vector<int> size(mesh.positions.size(), 0);
-  for (const Eigen::Vector3i& t : mesh.triangles) ++size[find_root(parent, t[0])];
+  for (const Eigen::Vector3i& t : mesh.triangles) ++size[pieces.root(t[0])];
   const int keep = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
   TriangleMesh out;
   std::vector<int> remap(mesh.positions.size(), -1);
   for (const Eigen::Vector3i& t : mesh.triangles) {
-    if (find_root(parent, t[0]) != keep) continue;
+    if (pieces.root(t[0]) != keep) continue;
     Eigen::Vector3i u;
     for (int k = 0; k < 3; ++k) {
       int& r = remap[t[k]];

@@ -14,6 +14,7 @@
 #include <optional>
 #include <unordered_map>
 
+#include "avatar/disjoint_sets.hpp"
 #include "core/error.hpp"
 #include "face/face_motion.hpp"
 
@@ -135,11 +136,6 @@ std::vector<std::vector<int>> weld(const aiScene* scene, const Placement& place,
   return corner_vertex;
 }
 
-int find_root(std::vector<int>& parent, int v) {
-  while (parent[v] != v) v = parent[v] = parent[parent[v]];
-  return v;
-}
-
 // Two-means in one dimension, started at the extremes: the boundary between the two groups.
 float split_height(std::vector<float> heights) {
   std::sort(heights.begin(), heights.end());
@@ -214,8 +210,7 @@ void assign_parts_and_albedo(ImportBuilder& b) {
 // Teeth vertices: the upper row goes with the skull, the lower with the jaw.
 void split_teeth(ImportBuilder& b) {
   const std::size_t n = b.mesh.vertex_count();
-  std::vector<int> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
+  DisjointSets rows(n);
   for (unsigned m = 0; m < b.scene->mNumMeshes; ++m) {
     const aiMesh* mesh = b.scene->mMeshes[m];
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
@@ -224,7 +219,7 @@ void split_teeth(ImportBuilder& b) {
         const int a = b.corner_vertex[m][face.mIndices[0]],
                   c = b.corner_vertex[m][face.mIndices[k]];
         if (b.codes[a] == PartCode::Teeth && b.codes[c] == PartCode::Teeth) {
-          parent[find_root(parent, a)] = find_root(parent, c);
+          rows.join(a, c);
         }
       }
     }
@@ -232,7 +227,7 @@ void split_teeth(ImportBuilder& b) {
   std::map<int, std::pair<double, int>> pieces;  // root -> (sum of heights, count)
   for (std::size_t v = 0; v < n; ++v) {
     if (b.codes[v] != PartCode::Teeth) continue;
-    auto& [sum, count] = pieces[find_root(parent, static_cast<int>(v))];
+    auto& [sum, count] = pieces[rows.root(static_cast<int>(v))];
     sum += b.mesh.positions[v].y(), ++count;
   }
   if (pieces.empty()) return;
@@ -247,7 +242,7 @@ void split_teeth(ImportBuilder& b) {
   const float boundary = split_height(heights);
   for (std::size_t v = 0; v < n; ++v) {
     if (b.codes[v] != PartCode::Teeth) continue;
-    const auto& piece = pieces[find_root(parent, static_cast<int>(v))];
+    const auto& piece = pieces[rows.root(static_cast<int>(v))];
     const float height =
         by_piece ? static_cast<float>(piece.first / piece.second) : b.mesh.positions[v].y();
     b.codes[v] = height > boundary ? PartCode::Skull : PartCode::Jaw;

@@ -2,7 +2,10 @@
 
 extern "C" {
 #include <libavutil/error.h>
+#include <libavutil/log.h>
 }
+
+#include <mutex>
 
 #include "core/error.hpp"
 
@@ -17,6 +20,11 @@ std::string av_error_text(int code) {
 int av_check(int code, const std::filesystem::path& file, const std::string& what) {
   if (code < 0) throw Error(file.string(), what + ": " + av_error_text(code));
   return code;
+}
+
+void quiet_libav() {
+  static std::once_flag once;
+  std::call_once(once, [] { av_log_set_level(AV_LOG_FATAL); });
 }
 
 }  // namespace lasyn::video_detail

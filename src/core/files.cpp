@@ -34,12 +34,20 @@ fs::path temporary_sibling(const fs::path& path) {
                                "-" + std::to_string(counter++));
 }
 
+void create_parent_directories(const fs::path& path) {
+  std::error_code ec;
+  if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
+  if (ec) throw Error(path.string(), "cannot create its directory: " + ec.message());
+}
+
 void write_atomically(const fs::path& path, const std::function<void(const fs::path&)>& write) {
-  if (path.has_parent_path()) fs::create_directories(path.parent_path());
+  create_parent_directories(path);
   const fs::path temporary = temporary_sibling(path);
   try {
     write(temporary);
-    fs::rename(temporary, path);
+    std::error_code ec;
+    fs::rename(temporary, path, ec);
+    if (ec) throw Error(path.string(), "cannot move the finished file into place: " + ec.message());
   } catch (...) {
     std::error_code ignored;
     fs::remove(temporary, ignored);

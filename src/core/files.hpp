@@ -13,6 +13,9 @@ std::string read_file(const std::filesystem::path& path);
 // process and across processes writing the same directory.
 std::filesystem::path temporary_sibling(const std::filesystem::path& path);
 
+// Throws Error naming `path` when its parent directories are missing and cannot be created.
+void create_parent_directories(const std::filesystem::path& path);
+
 // Writes `path` so that it is either absent/unchanged or complete: `write` fills a temporary
 // file next to it, which is renamed into place only when `write` returns. On an exception the
 // temporary file is removed and the exception propagates. Creates missing parent directories.

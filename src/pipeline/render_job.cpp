@@ -82,7 +82,7 @@ RenderReport render_video(const RenderJob& job) {
 
   const VideoSettings video = video_settings(settings);
   const std::size_t total =
-      static_cast<std::size_t>(VideoWriter::frames_for(audio.duration(), video));
+      static_cast<std::size_t>(frames_for(audio.duration(), video));
   const std::size_t first = job.first_frame.value_or(0);
   const std::size_t last = std::min(job.last_frame.value_or(total - 1), total - 1);
   if (first > last) {

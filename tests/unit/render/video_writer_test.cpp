@@ -108,17 +108,17 @@ std::vector<std::string> top_level_boxes(const std::string& bytes) {
 
 TEST(VideoWriter, FramesForCoversTheAudio) {
   const VideoSettings pal{.width = 64, .height = 48};
-  EXPECT_EQ(VideoWriter::frames_for(3.0, pal), 75);
-  EXPECT_EQ(VideoWriter::frames_for(3.001, pal), 76);
-  EXPECT_EQ(VideoWriter::frames_for(2.999, pal), 75);
-  EXPECT_EQ(VideoWriter::frames_for(0.0, pal), 0);
+  EXPECT_EQ(frames_for(3.0, pal), 75);
+  EXPECT_EQ(frames_for(3.001, pal), 76);
+  EXPECT_EQ(frames_for(2.999, pal), 75);
+  EXPECT_EQ(frames_for(0.0, pal), 0);
   const VideoSettings ntsc{
       .width = 64, .height = 48, .fps_numerator = 30000, .fps_denominator = 1001};
-  EXPECT_EQ(VideoWriter::frames_for(10.01, ntsc), 300);
-  EXPECT_EQ(VideoWriter::frames_for(10.0, ntsc), 300);  // 299.7 frames
-  EXPECT_THROW(VideoWriter::frames_for(-1.0, pal), Error);
+  EXPECT_EQ(frames_for(10.01, ntsc), 300);
+  EXPECT_EQ(frames_for(10.0, ntsc), 300);  // 299.7 frames
+  EXPECT_THROW(frames_for(-1.0, pal), Error);
   EXPECT_THROW(
-      VideoWriter::frames_for(1.0, VideoSettings{.width = 64, .height = 48, .fps_numerator = 0}),
+      frames_for(1.0, VideoSettings{.width = 64, .height = 48, .fps_numerator = 0}),
       Error);
 }
 

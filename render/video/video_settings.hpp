@@ -1,0 +1,25 @@
+#pragma once
+
+// How lasyn's MP4 files are encoded: picture size and rate, libx264's rate control, AAC's bitrate.
+#include <filesystem>
+#include <string>
+
+namespace lasyn {
+
+struct VideoSettings {
+  int width = 0, height = 0;  // even, at most 16384
+  int fps_numerator = 25, fps_denominator = 1;
+  int crf = 18;                   // libx264 constant rate factor, 0 (lossless) .. 51
+  std::string preset = "medium";  // a libx264 preset: ultrafast .. placebo
+  int audio_bitrate = 128000;     // AAC, bits per second, 8000 .. 288000 (AAC's mono maximum)
+};
+
+// Throws Error naming `file` for an odd or out-of-range size, a non-positive rate, a CRF
+// outside 0..51, an unknown preset or a bitrate outside 8000..288000.
+void check_video_settings(const VideoSettings& settings, const std::filesystem::path& file);
+
+// The frames so that the video lasts as long as `seconds` of audio: ceil(seconds * fps),
+// ignoring a 1e-9 frame excess from rounding. Throws Error for bad fps or seconds.
+int frames_for(double seconds, const VideoSettings& settings);
+
+}  // namespace lasyn

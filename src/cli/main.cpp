@@ -6,6 +6,7 @@
 #include "cli/corpus_command.hpp"
 #include "cli/prepare_command.hpp"
 #include "cli/render_command.hpp"
+#include "cli/stimuli_command.hpp"
 #include "cli/synth_command.hpp"
 #include "cli/train_command.hpp"
 
@@ -18,6 +19,7 @@ int main(int argc, char** argv) {
   lasyn::add_train_command(app);
   lasyn::add_synth_command(app);
   lasyn::add_render_command(app);
+  lasyn::add_stimuli_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -4,6 +4,7 @@
 #include <memory>
 #include <regex>
 
+#include "cli/render_overrides.hpp"
 #include "pipeline/render_job.hpp"
 
 namespace lasyn {
@@ -12,8 +13,6 @@ namespace {
 struct RenderArguments {
   RenderJob job;
   std::string frames;
-  int width = 0, height = 0, spp = 0;
-  double fps = 0;
 };
 
 // "A:B" (inclusive), "A:" (to the end) or "A" (one frame).
@@ -37,10 +36,6 @@ void run(RenderArguments& a) {
     throw CLI::ValidationError("render", "give --out V.mp4, --png DIR or --exr DIR");
   }
   if (!a.frames.empty()) parse_frames(a.frames, a.job);
-  if (a.width) a.job.width = a.width;
-  if (a.height) a.job.height = a.height;
-  if (a.spp) a.job.spp = a.spp;
-  if (a.fps) a.job.fps = a.fps;
   const RenderReport report = render_video(a.job);
   std::fputs(format_render_report(report).c_str(), stdout);
 }
@@ -66,10 +61,7 @@ void add_render_command(CLI::App& app) {
   render->add_option("--neutral", job.neutral,
                      "The actor's neutral face: WORK/visual/model.json or a BVH (first frame); "
                      "default: the motion's first frame");
-  render->add_option("--width", args->width, "Picture width in pixels (even)");
-  render->add_option("--height", args->height, "Picture height in pixels (even)");
-  render->add_option("--fps", args->fps, "Video frame rate")->check(CLI::Range(1.0, 240.0));
-  render->add_option("--spp", args->spp, "Samples per pixel")->check(CLI::Range(1, 65536));
+  add_render_overrides(*render, job.overrides);
   render->add_option("--frames", args->frames,
                      "Only video frames A to B (inclusive), e.g. 0:24, 100: or 50");
   render->callback([args] { run(*args); });

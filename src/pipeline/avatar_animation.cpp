@@ -57,20 +57,28 @@ Eigen::Matrix3Xd marker_layout(const AvatarMesh& avatar) {
 
 }  // namespace
 
-AvatarAnimation::AvatarAnimation(const SceneDescription& scene, const std::string& scene_name,
-                                 FaceMotion motion, const std::filesystem::path& neutral,
-                                 double seconds)
-    : AvatarAnimation(scene, scene_name, ActorRest(neutral, motion), std::move(motion), seconds) {}
+std::shared_ptr<const RiggedAvatar> rig_scene_avatar(const SceneDescription& scene,
+                                                     const std::string& scene_name) {
+  AvatarMesh mesh = build_avatar(scene.avatar, scene_name);
+  FaceRig rig(mesh);
+  return std::make_shared<const RiggedAvatar>(RiggedAvatar{std::move(mesh), std::move(rig)});
+}
 
-AvatarAnimation::AvatarAnimation(const SceneDescription& scene, const std::string& scene_name,
-                                 const ActorRest& rest, FaceMotion&& motion, double seconds)
-    : avatar_(build_avatar(scene.avatar, scene_name)),
-      rig_(avatar_),
+AvatarAnimation::AvatarAnimation(std::shared_ptr<const RiggedAvatar> avatar,
+                                 const SceneBlinks& blinks, FaceMotion motion,
+                                 const std::filesystem::path& neutral, double seconds)
+    : AvatarAnimation(std::move(avatar), blinks, ActorRest(neutral, motion), std::move(motion),
+                      seconds) {}
+
+AvatarAnimation::AvatarAnimation(std::shared_ptr<const RiggedAvatar> avatar,
+                                 const SceneBlinks& blinks, const ActorRest& rest,
+                                 FaceMotion&& motion, double seconds)
+    : avatar_(std::move(avatar)),
       motion_(std::move(motion)),
       orientation_(rest.orientation),
       centre_(mean_translation(motion_)),
-      retargeting_(rest.neutral, marker_layout(avatar_)),
-      blinks_(scene.blinks, seconds) {}
+      retargeting_(rest.neutral, marker_layout(avatar_->mesh)),
+      blinks_(blinks, seconds) {}
 
 void AvatarAnimation::positions(double t, std::vector<Eigen::Vector3f>& out) const {
   const FacePose pose = sample_motion(motion_, t);
@@ -79,7 +87,7 @@ void AvatarAnimation::positions(double t, std::vector<Eigen::Vector3f>& out) con
   frame.blink_left = frame.blink_right = blinks_.closure(t);
   frame.head.translation = pose.head.translation - centre_;
   frame.head.rotation_deg = zxy_euler_degrees(orientation_.transpose() * pose.head.rotation());
-  rig_.deform(frame, out);
+  avatar_->rig.deform(frame, out);
 }
 
 }  // namespace lasyn

@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,23 +26,31 @@ namespace lasyn {
 // empty: the motion's first frame (laughs in the corpus start at rest). The head's rotation is
 // performed relative to the reference orientation (the model's, else the motion's mean) and its
 // translation relative to the motion's mean position, so the head stays framed.
+// The scene's avatar and its rig, built once for any number of performances: building the head
+// and the rig's weights takes over a second, as long as rendering dozens of small frames.
+struct RiggedAvatar {
+  AvatarMesh mesh;
+  FaceRig rig;
+};
+std::shared_ptr<const RiggedAvatar> rig_scene_avatar(const SceneDescription& scene,
+                                                     const std::string& scene_name);
+
 class AvatarAnimation {
  public:
   // `seconds`: how long the performance lasts (the audio's duration), for the blink model.
-  AvatarAnimation(const SceneDescription& scene, const std::string& scene_name, FaceMotion motion,
-                  const std::filesystem::path& neutral, double seconds);
+  AvatarAnimation(std::shared_ptr<const RiggedAvatar> avatar, const SceneBlinks& blinks,
+                  FaceMotion motion, const std::filesystem::path& neutral, double seconds);
 
-  const AvatarMesh& avatar() const { return avatar_; }
-  const FaceRig& rig() const { return rig_; }
+  const AvatarMesh& avatar() const { return avatar_->mesh; }
+  const FaceRig& rig() const { return avatar_->rig; }
   void positions(double t, std::vector<Eigen::Vector3f>& out) const;
 
  private:
   struct ActorRest;
-  AvatarAnimation(const SceneDescription& scene, const std::string& scene_name,
+  AvatarAnimation(std::shared_ptr<const RiggedAvatar> avatar, const SceneBlinks& blinks,
                   const ActorRest& rest, FaceMotion&& motion, double seconds);
 
-  AvatarMesh avatar_;
-  FaceRig rig_;
+  std::shared_ptr<const RiggedAvatar> avatar_;
   FaceMotion motion_;
   Eigen::Matrix3d orientation_;
   Eigen::Vector3d centre_;

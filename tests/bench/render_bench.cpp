@@ -217,7 +217,8 @@ int main() {
   const FaceMotion motion = read_face_motion(laugh.bvh);
   const double widest = widest_mouth_seconds(motion);
   Stopwatch setup;
-  const AvatarAnimation animation(scene, "the built-in scene", motion, "", laugh.seconds);
+  const AvatarAnimation animation(rig_scene_avatar(scene, "the built-in scene"), scene.blinks,
+                                  motion, "", laugh.seconds);
   std::printf("avatar and rig built in %.2f s; the frame measured is t = %.2f s (jaw lowest)\n",
               setup.seconds(), widest);
   std::vector<Eigen::Vector3f> positions;

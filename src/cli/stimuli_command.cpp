@@ -1,0 +1,58 @@
+#include "cli/stimuli_command.hpp"
+
+#include <cstdio>
+#include <memory>
+
+#include "cli/render_overrides.hpp"
+#include "pipeline/stimulus_batch.hpp"
+
+namespace lasyn {
+namespace {
+
+struct StimuliArguments {
+  StimuliOptions options;
+  std::string shard, conditions = "C1,C2,C3,C4";
+  bool merge = false;
+};
+
+void run(StimuliArguments& a) {
+  a.options.conditions = parse_conditions(a.conditions);
+  if (!a.shard.empty()) std::tie(a.options.shard, a.options.shards) = parse_shard(a.shard);
+  const StimuliReport report = a.merge ? merge_stimuli(a.options) : make_stimuli(a.options);
+  std::fputs(format_stimuli_report(report).c_str(), stdout);
+}
+
+}  // namespace
+
+void add_stimuli_command(CLI::App& app) {
+  auto args = std::make_shared<StimuliArguments>();
+  StimuliOptions& o = args->options;
+  CLI::App* stimuli = app.add_subcommand(
+      "stimuli",
+      "Render the perception test's videos: C1..C4 (original or synthesized motion, with "
+      "original or synthesized audio) for every eligible laugh, and their manifest");
+  stimuli->add_option("--corpus", o.sources.corpus, "Corpus directory")->required();
+  stimuli->add_option("--work", o.sources.work, "Work directory (lasyn prepare, train)")
+      ->required();
+  stimuli->add_option("--out", o.out, "Stimuli directory: C1/NAME.mp4 .. C4/NAME.mp4, manifest")
+      ->required();
+  stimuli->add_option("--synth-motion", o.sources.synthesized_motion,
+                      "Synthesized motions NAME.bvh (default: WORK/synth/visual)");
+  stimuli->add_option("--synth-audio", o.sources.synthesized_audio,
+                      "Synthesized laughter NAME.wav (default: WORK/synth/audio)");
+  stimuli->add_option("--scene", o.scene,
+                      "Scene file (default: the built-in scene, as scenes/default.json)");
+  stimuli->add_option("--conditions", args->conditions, "Which conditions to make")
+      ->capture_default_str();
+  auto* shard = stimuli->add_option(
+      "--shard", args->shard,
+      "Only share I of N of the laughs (balanced by render cost), e.g. 2/8; no manifest");
+  auto* merge = stimuli->add_flag(
+      "--merge", args->merge, "Write the manifest of a sharded batch whose shards are all done");
+  shard->excludes(merge);
+  merge->excludes(shard);
+  add_render_overrides(*stimuli, o.overrides);
+  stimuli->callback([args] { run(*args); });
+}
+
+}  // namespace lasyn

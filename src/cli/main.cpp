@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "cli/corpus_command.hpp"
+#include "cli/grid_command.hpp"
 #include "cli/prepare_command.hpp"
 #include "cli/render_command.hpp"
 #include "cli/stimuli_command.hpp"
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   lasyn::add_synth_command(app);
   lasyn::add_render_command(app);
   lasyn::add_stimuli_command(app);
+  lasyn::add_grid_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -64,7 +64,8 @@ std::string visual_synthesis_scores_csv(const VisualSynthesisResult& r) {
   std::string out = "utterance,set,frames";
   for (const char* what : {"synth", "neutral", "class_mean"})
     for (const char* col :
-         {"marker_rmse_cm", "translation_rmse_cm", "rotation_rmse_deg", "largest_jump_cm"})
+         {"marker_rmse_cm", "translation_rmse_cm", "rotation_rmse_deg",
+          "movement_translation_rmse_cm", "movement_rotation_rmse_deg", "largest_jump_cm"})
       out += std::string(",") + what + "_" + col;
   out += ",original_largest_jump_cm\n";
   for (const UtteranceSynthesis& u : r.utterances) {

@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <assimp/Importer.hpp>
 #include <nlohmann/json.hpp>
 
@@ -112,6 +113,10 @@ TEST_F(TrainSynthCli, SynthesizesBvhForEveryUtteranceAndScoresIt) {
   // Per held-out utterance the synthesis is far closer to the original face than the neutral
   // face is (scores.csv columns: synth marker RMSE 4th, neutral marker RMSE 10th).
   const std::string csv = read_file(out / "scores.csv");
+  const std::string header = csv.substr(0, csv.find('\n'));
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 21) << header;  // 22 named columns
+  EXPECT_EQ(header.find(",synth_movement_rotation_rmse_deg,synth_largest_jump_cm,neutral_"), 126u)
+      << header;
   int held_out = 0;
   std::size_t pos = csv.find('\n') + 1;
   while (pos < csv.size()) {

@@ -310,13 +310,13 @@ StimuliReport make_stimuli(const StimuliOptions& options) {
     const std::size_t made = report.videos_made, renders = report.renders;
     Stopwatch laugh_clock;
     run.make(laugh);
-    std::printf(
-        "%s (%zu/%zu): %s\n", laugh.name.c_str(), i + 1, mine.size(),
-        report.videos_made == made
-            ? "up to date"
-            : fmt::format("{} videos written, {} renders, {:.1f} s", report.videos_made - made,
-                          report.renders - renders, laugh_clock.seconds())
-                  .c_str());
+    std::printf("%s (%zu/%zu): %s\n", laugh.name.c_str(), i + 1, mine.size(),
+                report.videos_made == made
+                    ? "up to date"
+                    : fmt::format("{} written, {} render{}, {:.1f} s", report.videos_made - made,
+                                  report.renders - renders,
+                                  report.renders - renders == 1 ? "" : "s", laugh_clock.seconds())
+                          .c_str());
     std::fflush(stdout);
   }
   if (options.shards == 1) report.manifest = write_manifest(batch, plan);

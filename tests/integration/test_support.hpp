@@ -2,8 +2,10 @@
 
 // Helpers shared by the integration tests: temporary directories, running programs, comparing
 // trees of files.
+#include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,6 +15,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <map>
 #include <stdexcept>
@@ -134,6 +137,33 @@ inline void expect_one_line_error(const RunResult& r, const std::string& message
   EXPECT_THAT(line, ::testing::HasSubstr(message));
   EXPECT_EQ(std::count(line.begin(), line.end(), '\n'), 1) << r.err;
   EXPECT_EQ(r.err.find("lasyn: error: "), start) << "more than one error line: " << r.err;
+}
+
+// A directory of expensive test inputs (a trained corpus, a whole run), made by `make` once per
+// build of lasyn and shared by the test processes ctest runs, in parallel: a lock serialises
+// the making, and a new lasyn binary makes it again. Tests only read it.
+inline fs::path shared_fixture(const std::string& name,
+                               const std::function<void(const fs::path&)>& make) {
+  const fs::path dir = fs::path(LASYN_BINARY).parent_path() / "test-fixtures" / name;
+  fs::create_directories(dir.parent_path());
+  const int lock = ::open((dir.string() + ".lock").c_str(), O_CREAT | O_RDWR, 0644);
+  if (lock < 0 || ::flock(lock, LOCK_EX) != 0)
+    throw std::runtime_error("cannot lock " + dir.string() + ".lock");
+  const std::string build =
+      std::to_string(fs::last_write_time(LASYN_BINARY).time_since_epoch().count());
+  try {
+    if (!fs::exists(dir / "made") || read_file(dir / "made") != build) {
+      fs::remove_all(dir);
+      fs::create_directories(dir);
+      make(dir);
+      write_file(dir / "made", build);
+    }
+  } catch (...) {
+    ::close(lock);
+    throw;
+  }
+  ::close(lock);  // releases the lock
+  return dir;
 }
 
 }  // namespace lasyn::testing_support

@@ -1,5 +1,6 @@
 #include "film/png_file.hpp"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -54,6 +55,20 @@ void write_png(const fs::path& path, const Image8& image) {
   } catch (const fs::filesystem_error& e) {
     throw Error(path.string(), one_line(e.code().message()));
   }
+}
+
+std::string encode_png(const Image8& image, const std::string& what) {
+  check_image(what, image);
+  std::vector<unsigned char> bytes;
+  OIIO::Filesystem::IOVecOutput proxy(bytes);
+  auto out = OIIO::ImageOutput::create("png");
+  if (!out) throw Error(what, one_line(OIIO::geterror()));
+  OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
+  if (!out->set_ioproxy(&proxy) || !out->open("in-memory.png", spec) ||
+      !out->write_image(OIIO::TypeDesc::UINT8, image.rgb.data()) || !out->close()) {
+    throw Error(what, one_line(out->geterror()));
+  }
+  return {bytes.begin(), bytes.end()};
 }
 
 Image8 read_png(const fs::path& path) {

@@ -7,6 +7,7 @@
 #include "cli/grid_command.hpp"
 #include "cli/prepare_command.hpp"
 #include "cli/render_command.hpp"
+#include "cli/run_command.hpp"
 #include "cli/stimuli_command.hpp"
 #include "cli/synth_command.hpp"
 #include "cli/train_command.hpp"
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   lasyn::add_render_command(app);
   lasyn::add_stimuli_command(app);
   lasyn::add_grid_command(app);
+  lasyn::add_run_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,50 @@
+#pragma once
+
+// The pieces the run report (report.html) is assembled from. The report must open offline and
+// from any directory, and be the same bytes for the same run, so everything here is plain
+// text transformation: escaping, tables, figures made inline, data: URIs. Nothing refers
+// outside the page except relative links to the run's own videos.
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace lasyn {
+
+// Text made safe inside HTML elements and attribute values.
+std::string html_escape(std::string_view text);
+
+// `bytes` as base64 (RFC 4648, with padding).
+std::string base64(std::string_view bytes);
+
+// An <img> showing PNG bytes through a data: URI; `alt` is escaped.
+std::string png_image_tag(std::string_view png, int width, int height, std::string_view alt);
+
+// An SVG file made fit to sit inside the page: the XML declaration and the xmlns attributes
+// (implied in HTML) are dropped, every id is prefixed with `prefix` (and the references to it
+// rewritten) so that figures sharing an id ("plot-clip") stay apart, and class="figure" is added
+// to the root, which the page's load check counts.
+std::string inline_svg(std::string_view svg, const std::string& prefix);
+
+// A number for a table: `decimals` places, or an en dash when it is not finite (nan in CSV,
+// null in JSON).
+std::string format_number(double value, int decimals);
+// A fraction as a percentage with one decimal.
+std::string format_percent(double fraction);
+// A byte count in kB or MB.
+std::string format_bytes(double bytes);
+
+// A table: the header cells, then rows of cells already in HTML (escape text first). Numeric
+// columns (all but the first) are right-aligned by the style sheet.
+struct HtmlTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::string css_class;  // empty: "data"
+};
+std::string format_html_table(const HtmlTable& table);
+
+// "<section id=ID><h2>TITLE</h2>BODY</section>".
+std::string html_section(const std::string& id, const std::string& title, const std::string& body);
+// A paragraph saying that an optional input is absent.
+std::string missing_note(const std::string& what);
+
+}  // namespace lasyn

@@ -15,9 +15,12 @@
 
 #include "core/error.hpp"
 #include "core/files.hpp"
+#include "film/one_line.hpp"
 
 namespace lasyn {
 namespace {
+
+using film_detail::one_line;
 
 namespace fs = std::filesystem;
 
@@ -106,11 +109,6 @@ void write_exr_file(const fs::path& temporary, const FrameBuffers& frame) {
   Imf::OutputFile file(temporary.c_str(), header);
   file.setFrameBuffer(buffer);
   file.writePixels(frame.height);
-}
-
-std::string one_line(std::string message) {
-  std::replace(message.begin(), message.end(), '\n', ' ');
-  return message;
 }
 
 }  // namespace

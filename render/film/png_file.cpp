@@ -9,18 +9,14 @@
 
 #include "core/error.hpp"
 #include "core/files.hpp"
+#include "film/one_line.hpp"
 
 namespace lasyn {
 namespace {
 
-namespace fs = std::filesystem;
+using film_detail::one_line;
 
-// OpenImageIO's messages may span lines; ours are one line.
-std::string one_line(std::string message) {
-  std::replace(message.begin(), message.end(), '\n', ' ');
-  while (!message.empty() && message.back() == ' ') message.pop_back();
-  return message.empty() ? "unknown OpenImageIO error" : message;
-}
+namespace fs = std::filesystem;
 
 void check_image(const fs::path& path, const Image8& image) {
   if (image.width <= 0 || image.height <= 0) {

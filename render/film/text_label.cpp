@@ -9,17 +9,14 @@
 #include <system_error>
 
 #include "core/error.hpp"
+#include "film/one_line.hpp"
 
 namespace lasyn {
 namespace {
 
-namespace fs = std::filesystem;
+using film_detail::one_line;
 
-std::string one_line(std::string message) {
-  std::replace(message.begin(), message.end(), '\n', ' ');
-  while (!message.empty() && message.back() == ' ') message.pop_back();
-  return message.empty() ? "unknown OpenImageIO error" : message;
-}
+namespace fs = std::filesystem;
 
 void check_image(const Image8& image, const std::string& where) {
   if (image.width <= 0 || image.height <= 0 ||

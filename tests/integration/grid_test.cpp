@@ -99,16 +99,6 @@ std::vector<Image8> ffmpeg_frames(const fs::path& file, int width, int height) {
   return frames;
 }
 
-std::vector<float> ffmpeg_audio(const fs::path& file) {
-  const fs::path raw = file.string() + ".f32";
-  run_checked("ffmpeg -v error -y -i " + file.string() + " -f f32le -ac 1 -ar 48000 " +
-              raw.string());
-  const std::string bytes = read_file(raw);
-  std::vector<float> samples(bytes.size() / sizeof(float));
-  std::memcpy(samples.data(), bytes.data(), samples.size() * sizeof(float));
-  return samples;
-}
-
 // Mean colour of a patch.
 std::array<double, 3> mean(const Image8& image, int x0, int y0, int size = kPatch) {
   std::array<double, 3> sum{};

@@ -75,17 +75,6 @@ std::vector<std::vector<std::uint8_t>> decoded_frames(const fs::path& file, int 
   return frames;
 }
 
-// The decoded sound at 48 kHz, mono.
-std::vector<float> decoded_audio(const fs::path& file) {
-  const fs::path raw = file.string() + ".f32";
-  run_checked("ffmpeg -v error -y -i " + file.string() + " -f f32le -ac 1 -ar 48000 " +
-              raw.string());
-  const std::string bytes = read_file(raw);
-  std::vector<float> samples(bytes.size() / sizeof(float));
-  std::memcpy(samples.data(), bytes.data(), samples.size() * sizeof(float));
-  return samples;
-}
-
 double mean_difference(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
   double sum = 0;
   for (std::size_t i = 0; i < a.size(); ++i) sum += std::abs(int(a[i]) - int(b[i]));
@@ -145,7 +134,7 @@ TEST_F(Render, WritesAPlayableH264AacMp4AsLongAsTheAudioInSync) {
   EXPECT_EQ(changed, 25u) << "the jaw drop should first show at t = 1.00 s";
   std::sort(change.begin(), change.end());
   EXPECT_GT(change.back(), 3 * change[change.size() - 2]) << "the jaw drop should stand out";
-  const std::vector<float> sound = decoded_audio(video);
+  const std::vector<float> sound = ffmpeg_audio(video);
   std::size_t click = 0;
   while (click < sound.size() && std::abs(sound[click]) < 0.2f) ++click;
   const double click_seconds = click / 48000.0;

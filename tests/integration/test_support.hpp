@@ -78,6 +78,18 @@ inline void run_checked(const std::string& command) {
   }
 }
 
+// A video's or audio file's sound as ffmpeg decodes it: mono float at 48 kHz.
+inline std::vector<float> ffmpeg_audio(const fs::path& file) {
+  const fs::path raw = file.string() + ".f32";
+  run_checked("ffmpeg -v error -y -i " + file.string() + " -f f32le -ac 1 -ar 48000 " +
+              raw.string());
+  const std::string bytes = read_file(raw);
+  fs::remove(raw);
+  std::vector<float> samples(bytes.size() / sizeof(float));
+  std::memcpy(samples.data(), bytes.data(), samples.size() * sizeof(float));
+  return samples;
+}
+
 // A file of native float32 values (what SPTK's tools write), as doubles.
 inline std::vector<double> read_floats(const fs::path& path) {
   const std::string bytes = read_file(path);

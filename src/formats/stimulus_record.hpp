@@ -26,8 +26,9 @@ struct StimulusRecord {
   double fps = 0;
   std::string scene;  // the scene file, or "built-in"
   std::string lasyn_version;
-  // SHA-256 prefixes (16 hex digits) of the models behind the synthesized tracks; empty when
-  // the work directory does not hold them (tracks synthesized elsewhere).
+  // SHA-256 prefixes (16 hex digits) of the voices behind the synthesized tracks, and of the
+  // visual model whose neutral face every render starts from; empty when the work directory
+  // does not hold them (tracks synthesized elsewhere).
   std::string visual_voice, audio_voice, visual_model;
 };
 

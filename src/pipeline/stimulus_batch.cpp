@@ -107,10 +107,8 @@ class LaughRecords {
     r.fps = batch_.fps;
     r.scene = batch_.options.scene.empty() ? "built-in" : batch_.options.scene.string();
     r.lasyn_version = LASYN_VERSION;
-    if (c.synthesized_motion) {
-      r.visual_voice = batch_.visual_voice;
-      r.visual_model = batch_.visual_model;
-    }
+    r.visual_model = batch_.visual_model;  // the neutral face every render starts from
+    if (c.synthesized_motion) r.visual_voice = batch_.visual_voice;
     if (c.synthesized_audio) r.audio_voice = batch_.audio_voice;
     return r;
   }
@@ -128,7 +126,11 @@ class LaughRecords {
     if (found.recipe != want.recipe || found.file != want.file) return std::nullopt;
     if (fs::file_size(video) != found.bytes || sha256_file(video) != found.sha256)
       return std::nullopt;
-    return found;
+    // The same recipe made the same bytes; the sources may since have moved.
+    StimulusRecord current = want;
+    current.bytes = found.bytes;
+    current.sha256 = found.sha256;
+    return current;
   }
 
  private:

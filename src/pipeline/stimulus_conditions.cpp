@@ -28,11 +28,4 @@ std::vector<StimulusCondition> parse_conditions(std::string_view list) {
   return conditions;
 }
 
-std::string format_conditions(const std::vector<StimulusCondition>& conditions) {
-  std::string list;
-  for (const StimulusCondition& c : conditions)
-    list += (list.empty() ? "" : ",") + std::string(c.name);
-  return list;
-}
-
 }  // namespace lasyn

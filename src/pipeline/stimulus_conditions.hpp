@@ -29,6 +29,5 @@ inline constexpr std::array<StimulusCondition, 4> kStimulusConditions{{
 // "C1,C3" -> those conditions, in C1..C4 order whatever the order given. Throws Error for an
 // unknown or repeated name, or an empty list.
 std::vector<StimulusCondition> parse_conditions(std::string_view list);
-std::string format_conditions(const std::vector<StimulusCondition>& conditions);  // "C1,C3"
 
 }  // namespace lasyn

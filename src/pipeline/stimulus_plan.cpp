@@ -75,6 +75,7 @@ StimulusPlan plan_stimuli(const StimulusSources& s) {
     laugh.synthesized_audio =
         required(audio_dir / (u.name + ".wav"), "lasyn synth --modality audio");
     laugh.seconds = read_audio_duration(laugh.original_audio);
+    if (!(laugh.seconds > 0)) throw Error(laugh.original_audio.string(), "holds no samples");
     plan.laughs.push_back(std::move(laugh));
   }
   return plan;

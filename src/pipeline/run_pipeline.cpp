@@ -110,6 +110,14 @@ RenderOverrides render_overrides(const RunOptions& o) {
   return r;
 }
 
+std::string render_description(const RunOptions& o) {
+  const SceneRender r = load_scene(o.scene, render_overrides(o)).render;
+  return fmt::format("{} x {}, {} spp, {} fps{}", r.width, r.height, r.spp, r.fps,
+                     o.quick       ? " (--quick)"
+                     : o.full_size ? ""
+                                   : " (half the scene's size)");
+}
+
 StimuliReport make_run_stimuli(const RunOptions& o, const RunLayout& p) {
   StimuliOptions s;
   s.sources = {p.corpus, p.work, p.synth_motion, p.synth_audio};
@@ -161,6 +169,7 @@ void write_timings(const RunOptions& o, const RunLayout& p,
                                {"corpus", p.corpus.string()},
                                {"utterances", read_corpus_manifest(p.corpus).utterances.size()},
                                {"quick", o.quick},
+                               {"render", render_description(o)},
                                {"stages", list}};
   write_file(p.out / "timings.json", timings.dump(2) + "\n");
 }

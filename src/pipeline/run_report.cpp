@@ -40,12 +40,11 @@ std::string figure(const std::string& svg, const std::string& id, const std::str
 }
 
 std::string run_section(const JsonFields& t) {
-  const Facts facts = {{"lasyn version", html_escape(t.text_at("/lasyn_version"))},
-                       {"corpus", html_escape(t.text_at("/corpus"))},
-                       {"utterances", format_number(t.number_at("/utterances"), 0)},
-                       {"settings", t.at("/quick").is_boolean() && t.at("/quick").get<bool>()
-                                        ? "quick (tiny renders)"
-                                        : "full"}};
+  const Facts facts = {
+      {"lasyn version", html_escape(t.text_at("/lasyn_version"))},
+      {"corpus", html_escape(t.text_at("/corpus"))},
+      {"utterances", format_number(t.number_at("/utterances"), 0)},
+      {"renders", t.has("/render") ? html_escape(t.text_at("/render")) : "not recorded"}};
   HtmlTable stages{{"Stage", "Seconds", ""}, {}, ""};
   double total = 0;
   const nlohmann::json& list = t.at("/stages");

@@ -175,6 +175,7 @@ TEST_F(RunReport, HoldsTheFiguresTablesAndScores) {
         "Trajectories: original against synthesized", "Objective scores", "Voice training",
         "Stimuli", "stage", "stimuli"})
     EXPECT_THAT(html, HasSubstr(part));
+  EXPECT_THAT(html, HasSubstr("<td>64 x 48, 1 spp, 10 fps (--quick)</td>"));
   // The RMSEs pooled from scores.csv are the ones `lasyn synth` printed.
   for (const char* set : {"train", "held-out"}) {
     const std::string row = first_row(html, "scores", set);

@@ -3,7 +3,8 @@
 // The face rig: turns one frame of marker motion into the avatar's vertex positions.
 //
 // Per vertex p (neutral, head frame) by rig part:
-//   Face:   p + sum_j W[v][j] d_j          (marker_weights.hpp: geodesic RBF of the offsets d)
+//   Face:   p + sum_j W[v][j] d_j          (marker_weights.hpp: geodesic RBF of the offsets d
+//                                           near the markers, its harmonic extension beyond)
 //   Jaw:    J p                            (jaw_motion.hpp: hinge fitted to the chin markers)
 //   Skull, EyeLeft, EyeRight, Body: p      (rigid in the head frame)
 // then the eyelids close: p += c_left (blink_left - neutral) + c_right (blink_right - neutral)

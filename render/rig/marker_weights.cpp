@@ -3,12 +3,13 @@
 #include <fmt/format.h>
 
 #include <Eigen/LU>
-#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "rig/geodesic_distance.hpp"
+#include "rig/harmonic_fill.hpp"
 
 namespace lasyn {
 namespace {
@@ -19,11 +20,21 @@ double wendland(double distance) {
   return std::pow(1.0 - r, 4) * (4.0 * r + 1.0);
 }
 
-double falloff(double nearest) {
-  const double x = std::clamp((nearest - MarkerWeights::kFalloffStart) /
-                                  (MarkerWeights::kFalloffEnd - MarkerWeights::kFalloffStart),
-                              0.0, 1.0);
-  return 1.0 - x * x * (3.0 - 2.0 * x);
+// The kernel between a vertex and every marker, from the vertex's column of skin distances.
+Eigen::RowVectorXd kernel_row(const Eigen::VectorXd& distances) {
+  Eigen::RowVectorXd kernel(kMarkerCount);
+  for (int m = 0; m < kMarkerCount; ++m) kernel[m] = wendland(distances[m]);
+  return kernel;
+}
+
+// A Face vertex the skin graph reaches keeps the interpolant near the markers, rests far from
+// them and is filled in between; the rigid skull and the body hold the face's border still.
+FillRole fill_role(RigPart part, double nearest_marker) {
+  if (part == RigPart::Skull || part == RigPart::Body) return FillRole::Pinned;
+  if (part != RigPart::Face || !std::isfinite(nearest_marker)) return FillRole::Outside;
+  return nearest_marker < MarkerWeights::kTrusted || nearest_marker >= MarkerWeights::kRest
+             ? FillRole::Pinned
+             : FillRole::Free;
 }
 
 std::vector<bool> face_members(const AvatarMesh& mesh) {
@@ -102,21 +113,26 @@ MarkerWeights marker_weights(const AvatarMesh& mesh) {
   const Eigen::MatrixXd distances = marker_distances(mesh, members);
   const Eigen::MatrixXd inverse = inverse_kernel(mesh, distances);
 
+  // Per vertex of the mesh, its weights: the interpolant's near the markers, harmonic beyond.
+  const auto vertex_count = static_cast<Eigen::Index>(mesh.vertex_count());
+  Eigen::MatrixXd all = Eigen::MatrixXd::Zero(vertex_count, kMarkerCount);
+  std::vector<FillRole> roles(mesh.vertex_count());
   MarkerWeights result;
   result.regions.assign(mesh.vertex_count(), -1);
-  for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
-    if (members[v]) result.vertices.push_back(static_cast<int>(v));
-  }
-  result.weights.setZero(static_cast<Eigen::Index>(result.vertices.size()), kMarkerCount);
-  for (std::size_t i = 0; i < result.vertices.size(); ++i) {
-    const int v = result.vertices[i];
+  for (Eigen::Index v = 0; v < vertex_count; ++v) {
     Eigen::Index nearest = 0;
     const double d_min = distances.col(v).minCoeff(&nearest);
+    roles[v] = fill_role(mesh.parts[v], d_min);
+    if (!members[v]) continue;
+    result.vertices.push_back(static_cast<int>(v));
     if (!std::isfinite(d_min)) continue;
     result.regions[v] = static_cast<std::int8_t>(marker_set()[nearest].region);
-    Eigen::RowVectorXd kernel(kMarkerCount);
-    for (int m = 0; m < kMarkerCount; ++m) kernel[m] = wendland(distances(m, v));
-    result.weights.row(i) = (falloff(d_min) * kernel * inverse).cast<float>();
+    if (d_min < MarkerWeights::kTrusted) all.row(v) = kernel_row(distances.col(v)) * inverse;
+  }
+  harmonic_fill(mesh.positions, mesh.triangles, roles, all);
+  result.weights.resize(static_cast<Eigen::Index>(result.vertices.size()), kMarkerCount);
+  for (std::size_t i = 0; i < result.vertices.size(); ++i) {
+    result.weights.row(static_cast<Eigen::Index>(i)) = all.row(result.vertices[i]).cast<float>();
   }
   adopt_unreached(mesh, distances, result);
   return result;

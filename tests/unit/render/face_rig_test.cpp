@@ -115,8 +115,8 @@ TEST(FaceRig, UpperLipMarkerLeavesTheLowerLip) {
   // Euclidean kernel would move it almost as much as the upper lip.
   EXPECT_GT(moved(0, -5.5f), 0.5f);
   EXPECT_LT(moved(0, -6.0f), 0.06f);
-  // Far from every marker the skin rests (the falloff), e.g. the sheet's corner, 5.6 cm of skin
-  // from the nearest marker and so at the very end of the falloff.
+  // Skin beyond the interpolant's reach follows only the markers around it: the sheet's corner,
+  // 5.6 cm of skin from the nearest marker, lies among markers that do not move.
   EXPECT_LT(moved(-7, 10), 1e-4f);
 }
 

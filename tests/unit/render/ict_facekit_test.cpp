@@ -139,11 +139,13 @@ TEST_F(IctFacekit, ImportsTheHeadWithItsParts) {
 // issue's definition. "covered" (covered_): the part of it within kReach of skin from some
 // marker, what 33 markers can be expected to explain. Limits: the figures this rig reaches
 // (printed by each test) plus 3-4 points, so a regression shows. Measured, face / covered:
-// jawOpen 37.2 / 18.0%, mouthClose 20.6 / 20.0%, mouthSmile 28.8 / 15.9%, mouthStretch
-// 35.3 / 29.0%, cheekSquint 64.3 / 41.0%, browInnerUp 47.3 / 33.8%. Only mouthClose meets the
-// issue's 25% on the whole face; on the covered skin all but mouthStretch, cheekSquint and
-// browInnerUp do. The rest of the error lies more than 2 cm of skin from every marker
-// (inside the lips, the lower lids, the back of the cheeks, the upper forehead).
+// jawOpen 27.3 / 17.1%, mouthClose 20.5 / 19.8%, mouthSmile 23.5 / 15.3%, mouthStretch
+// 33.3 / 28.6%, cheekSquint 55.3 / 38.7%, browInnerUp 45.0 / 33.2%. mouthClose and mouthSmile
+// meet the 25% on the whole face; on the covered skin all but mouthStretch, cheekSquint
+// and browInnerUp do. The rest of the error is motion that peaks between markers: browInnerUp
+// moves skin 1 cm below the inner-brow marker by 0.61 cm where the marker moves 0.45 cm, and
+// cheekSquint lifts the side of the cheek, 1.5-2.5 cm behind the cheekbone marker, by 0.63 cm
+// where the marker moves 0.44 cm; an interpolant of the marker offsets cannot rise above them.
 struct Expression {
   const char* name;
   double face_limit, covered_limit;
@@ -158,16 +160,16 @@ TEST_P(IctExpression, MarkersAloneReproduceTheExpression) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, IctExpression,
-                         ::testing::Values(Expression{"jawOpen", 0.41, 0.22},
-                                           Expression{"mouthClose", 0.24, 0.24},
-                                           Expression{"mouthSmile_L", 0.32, 0.19},
-                                           Expression{"mouthSmile_R", 0.32, 0.19},
-                                           Expression{"mouthStretch_L", 0.39, 0.33},
-                                           Expression{"mouthStretch_R", 0.39, 0.33},
-                                           Expression{"cheekSquint_L", 0.68, 0.45},
-                                           Expression{"cheekSquint_R", 0.68, 0.45},
-                                           Expression{"browInnerUp_L", 0.51, 0.37},
-                                           Expression{"browInnerUp_R", 0.51, 0.37}),
+                         ::testing::Values(Expression{"jawOpen", 0.31, 0.21},
+                                           Expression{"mouthClose", 0.24, 0.23},
+                                           Expression{"mouthSmile_L", 0.27, 0.19},
+                                           Expression{"mouthSmile_R", 0.27, 0.19},
+                                           Expression{"mouthStretch_L", 0.37, 0.32},
+                                           Expression{"mouthStretch_R", 0.37, 0.32},
+                                           Expression{"cheekSquint_L", 0.59, 0.42},
+                                           Expression{"cheekSquint_R", 0.59, 0.42},
+                                           Expression{"browInnerUp_L", 0.49, 0.37},
+                                           Expression{"browInnerUp_R", 0.49, 0.37}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 // The markers see almost nothing of a blink (none sits on an eyelid): 99% from the markers

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "core/error.hpp"
+#include "core/markup_escape.hpp"
 
 namespace lasyn {
 namespace {
@@ -37,23 +38,6 @@ std::string number(double value, std::chars_format format, int precision) {
 std::string coordinate(double pixels) {
   return number(std::round(std::clamp(pixels, -kMaxCoordinate, kMaxCoordinate) * 100) / 100,
                 std::chars_format::fixed, 2);
-}
-
-std::string escape(std::string_view text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default:
-        // XML 1.0 forbids most control characters even as references.
-        out += static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' ? ' ' : c;
-    }
-  }
-  return out;
 }
 
 // A drawn axis: its range and the round values where it has ticks.
@@ -209,7 +193,7 @@ Frame layout(const Plot& plot) {
 
 std::string text(double x, double y, const std::string& content, const std::string& attributes) {
   return "<text x=\"" + coordinate(x) + "\" y=\"" + coordinate(y) + "\"" +
-         (attributes.empty() ? "" : " " + attributes) + ">" + escape(content) + "</text>\n";
+         (attributes.empty() ? "" : " " + attributes) + ">" + markup_escape(content) + "</text>\n";
 }
 
 std::string rect(double x, double y, double width, double height, const std::string& attributes) {
@@ -244,7 +228,7 @@ std::string grid_and_ticks(const Frame& f) {
 
 std::string series_shapes(const Frame& f, const PlotSeries& s, const std::string& colour) {
   std::string out;
-  const std::string c = escape(colour);
+  const std::string c = markup_escape(colour);
   if (s.style != PlotSeries::Style::Points && !s.x.empty()) {
     out += "<polyline class=\"series\" fill=\"none\" stroke=\"" + c +
            "\" stroke-width=\"1.5\" points=\"";
@@ -292,7 +276,7 @@ std::string legend(const Frame& f, const Plot& plot, const std::vector<std::stri
   for (std::size_t i = 0; i < plot.series.size(); ++i) {
     const PlotSeries& s = plot.series[i];
     if (s.label.empty()) continue;
-    const std::string c = escape(colours[i]);
+    const std::string c = markup_escape(colours[i]);
     if (s.style != PlotSeries::Style::Points) {
       out += "<line x1=\"" + coordinate(x + kGap) + "\" y1=\"" + coordinate(cy) + "\" x2=\"" +
              coordinate(x + kGap + sample) + "\" y2=\"" + coordinate(cy) + "\" stroke=\"" + c +

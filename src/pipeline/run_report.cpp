@@ -30,21 +30,21 @@ using Facts = std::vector<std::pair<std::string, std::string>>;
 
 std::string facts_table(const Facts& facts) {
   HtmlTable table{{"", ""}, {}, "facts"};
-  for (const auto& [what, value] : facts) table.rows.push_back({html_escape(what), value});
+  for (const auto& [what, value] : facts) table.rows.push_back({markup_escape(what), value});
   return format_html_table(table);
 }
 
 std::string figure(const std::string& svg, const std::string& id, const std::string& caption) {
-  return "<figure>" + inline_svg(svg, id + "-") + "<figcaption>" + html_escape(caption) +
+  return "<figure>" + inline_svg(svg, id + "-") + "<figcaption>" + markup_escape(caption) +
          "</figcaption></figure>\n";
 }
 
 std::string run_section(const JsonFields& t) {
   const Facts facts = {
-      {"lasyn version", html_escape(t.text_at("/lasyn_version"))},
-      {"corpus", html_escape(t.text_at("/corpus"))},
+      {"lasyn version", markup_escape(t.text_at("/lasyn_version"))},
+      {"corpus", markup_escape(t.text_at("/corpus"))},
       {"utterances", format_number(t.number_at("/utterances"), 0)},
-      {"renders", t.has("/render") ? html_escape(t.text_at("/render")) : "not recorded"}};
+      {"renders", t.has("/render") ? markup_escape(t.text_at("/render")) : "not recorded"}};
   HtmlTable stages{{"Stage", "Seconds", ""}, {}, ""};
   double total = 0;
   const nlohmann::json& list = t.at("/stages");
@@ -53,7 +53,7 @@ std::string run_section(const JsonFields& t) {
     const bool skipped = t.at(at + "/skipped").is_boolean() && t.at(at + "/skipped").get<bool>();
     const double seconds = t.number_at(at + "/seconds");
     if (std::isfinite(seconds)) total += seconds;
-    stages.rows.push_back({html_escape(t.text_at(at + "/name")), format_number(seconds, 1),
+    stages.rows.push_back({markup_escape(t.text_at(at + "/name")), format_number(seconds, 1),
                            skipped ? "skipped (outputs up to date)" : ""});
   }
   stages.rows.push_back({"<b>total</b>", "<b>" + format_number(total, 1) + "</b>", ""});
@@ -71,7 +71,7 @@ std::string spread(const JsonFields& s, const std::string& at, const char* unit,
 std::string corpus_section(const JsonFields& s) {
   const double syllables = s.number_at("/syllables");
   Facts facts = {
-      {"corpus", html_escape(s.text_at("/corpus"))},
+      {"corpus", markup_escape(s.text_at("/corpus"))},
       {"utterances", format_number(s.number_at("/utterances"), 0) + " (" +
                          format_number(s.number_at("/silent_utterances"), 0) + " without sound)"},
       {"rates", format_number(s.number_at("/audio_rate"), 0) + " Hz audio, " +
@@ -128,7 +128,7 @@ std::string corpus_section(const JsonFields& s) {
     const std::string& phone = item.key();
     const std::string at = (nlohmann::json::json_pointer("/phones") / phone).to_string();
     const double count = s.number_at(at + "/count"), seconds = s.number_at(at + "/seconds");
-    phones.rows.push_back({html_escape(phone), format_number(count, 0), format_number(seconds, 1),
+    phones.rows.push_back({markup_escape(phone), format_number(count, 0), format_number(seconds, 1),
                            format_number(count > 0 ? 1000 * seconds / count : NAN, 0)});
   }
   body += format_html_table(phones);
@@ -284,7 +284,7 @@ std::string page(const std::string& corpus, const std::string& body) {
       "<nav><a href=\"#run\">Run</a><a href=\"#corpus\">Corpus</a><a href=\"#visual\">Visual "
       "analysis</a><a href=\"#trajectories\">Trajectories</a><a href=\"#scores\">Scores</a><a "
       "href=\"#voices\">Voices</a><a href=\"#stimuli\">Stimuli</a></nav>\n{}</body>\n</html>\n",
-      figures, images, html_escape(corpus), kStyle, kLoadCheck, html_escape(corpus), body);
+      figures, images, markup_escape(corpus), kStyle, kLoadCheck, markup_escape(corpus), body);
 }
 
 }  // namespace

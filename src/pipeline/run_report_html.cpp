@@ -38,22 +38,6 @@ std::set<std::string> ids(const std::string& svg) {
 
 }  // namespace
 
-std::string html_escape(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 std::string base64(std::string_view bytes) {
   static constexpr char kDigits[] =
       "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -71,7 +55,7 @@ std::string base64(std::string_view bytes) {
 
 std::string png_image_tag(std::string_view png, int width, int height, std::string_view alt) {
   return fmt::format("<img width=\"{}\" height=\"{}\" alt=\"{}\" src=\"data:image/png;base64,{}\">",
-                     width, height, html_escape(alt), base64(png));
+                     width, height, markup_escape(alt), base64(png));
 }
 
 std::string inline_svg(std::string_view svg, const std::string& prefix) {
@@ -117,12 +101,12 @@ std::string format_html_table(const HtmlTable& table) {
 }
 
 std::string html_section(const std::string& id, const std::string& title, const std::string& body) {
-  return "<section id=\"" + id + "\">\n<h2>" + html_escape(title) + "</h2>\n" + body +
+  return "<section id=\"" + id + "\">\n<h2>" + markup_escape(title) + "</h2>\n" + body +
          "</section>\n";
 }
 
 std::string missing_note(const std::string& what) {
-  return "<p class=\"missing\">" + html_escape(what) + "</p>\n";
+  return "<p class=\"missing\">" + markup_escape(what) + "</p>\n";
 }
 
 }  // namespace lasyn

@@ -8,10 +8,9 @@
 #include <string_view>
 #include <vector>
 
-namespace lasyn {
+#include "core/markup_escape.hpp"
 
-// Text made safe inside HTML elements and attribute values.
-std::string html_escape(std::string_view text);
+namespace lasyn {
 
 // `bytes` as base64 (RFC 4648, with padding).
 std::string base64(std::string_view bytes);

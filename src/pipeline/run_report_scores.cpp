@@ -70,10 +70,10 @@ std::pair<int, double> set_size(const CsvTable& csv, const std::string& set) {
 std::string per_utterance(const CsvTable& csv, const std::vector<std::string>& columns,
                           const std::vector<int>& decimals) {
   HtmlTable table{{"Utterance", "Set", "Frames"}, {}, ""};
-  for (const std::string& c : columns) table.header.push_back(html_escape(c));
+  for (const std::string& c : columns) table.header.push_back(markup_escape(c));
   for (std::size_t r = 0; r < csv.rows(); ++r) {
-    std::vector<std::string> row = {html_escape(csv.text(r, "utterance")),
-                                    html_escape(csv.text(r, "set")),
+    std::vector<std::string> row = {markup_escape(csv.text(r, "utterance")),
+                                    markup_escape(csv.text(r, "set")),
                                     format_number(csv.number(r, "frames"), 0)};
     for (std::size_t c = 0; c < columns.size(); ++c)
       row.push_back(format_number(csv.number(r, columns[c]), decimals[c]));
@@ -90,7 +90,7 @@ std::string visual_scores(const fs::path& file) {
                   ""};
   for (const std::string& set : sets_of(csv)) {
     const auto [utterances, frames] = set_size(csv, set);
-    table.rows.push_back({html_escape(set), std::to_string(utterances), format_number(frames, 0),
+    table.rows.push_back({markup_escape(set), std::to_string(utterances), format_number(frames, 0),
                           format_number(pooled_rmse(csv, set, "synth_marker_rmse_cm"), 4),
                           format_number(pooled_rmse(csv, set, "neutral_marker_rmse_cm"), 4),
                           format_number(pooled_rmse(csv, set, "class_mean_marker_rmse_cm"), 4),
@@ -117,7 +117,7 @@ std::string audio_scores(const fs::path& file) {
   for (const std::string& set : sets_of(csv)) {
     const auto mean = [&](const char* column) { return mean_over_utterances(csv, set, column); };
     table.rows.push_back(
-        {html_escape(set), std::to_string(set_size(csv, set).first),
+        {markup_escape(set), std::to_string(set_size(csv, set).first),
          format_number(mean("mcd_db"), 2), format_number(mean("baseline_mcd_db"), 2),
          format_number(mean("f0_rmse_cents"), 1), format_number(mean("baseline_f0_rmse_cents"), 1),
          format_percent(mean("voicing_error")), format_percent(mean("baseline_voicing_error"))});
@@ -138,7 +138,7 @@ std::string names(const std::vector<std::string>& list) {
   std::string out;
   for (std::size_t i = 0; i < list.size(); ++i) {
     if (i == 8) return out + ", &hellip; (" + std::to_string(list.size()) + ")";
-    out += (i ? ", " : "") + html_escape(list[i]);
+    out += (i ? ", " : "") + markup_escape(list[i]);
   }
   return out;
 }
@@ -149,7 +149,7 @@ std::string voice(const fs::path& out, const std::string& modality) {
   const JsonFields s(summary, dir / "summary.json");
   HtmlTable table{{"", ""}, {}, "facts"};
   const auto add = [&](const std::string& what, const std::string& value) {
-    table.rows.push_back({html_escape(what), value});
+    table.rows.push_back({markup_escape(what), value});
   };
   add("training utterances", std::to_string(s.at("/training").size()) + " (" +
                                  format_number(s.number_at("/training_frames"), 0) + " frames)");
@@ -170,7 +170,7 @@ std::string voice(const fs::path& out, const std::string& modality) {
             : format_number(curve.front(), 3) + " &rarr; " + format_number(curve.back(), 3) +
                   " in " + std::to_string(curve.size()) + " iterations");
   }
-  std::string html = "<h3>" + html_escape(modality) + " voice</h3>\n<div class=\"figures\">\n" +
+  std::string html = "<h3>" + markup_escape(modality) + " voice</h3>\n<div class=\"figures\">\n" +
                      format_html_table(table);
   const std::optional<std::string> svg = read_optional_text(dir / "log_likelihood.svg");
   html += svg ? "<figure>" + inline_svg(*svg, "voice-" + modality + "-") +

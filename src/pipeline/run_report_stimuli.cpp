@@ -47,7 +47,7 @@ Image8 middle_frame(const fs::path& path) {
 }
 
 std::string link(const std::string& href, const std::string& text) {
-  return "<a href=\"" + html_escape(href) + "\">" + text + "</a>";
+  return "<a href=\"" + markup_escape(href) + "\">" + text + "</a>";
 }
 
 std::string condition_cell(const fs::path& stimuli, const Video& v, const std::string& alt) {
@@ -55,7 +55,7 @@ std::string condition_cell(const fs::path& stimuli, const Video& v, const std::s
   const std::string image =
       png_image_tag(encode_png(small, (stimuli / v.file).string()), small.width, small.height, alt);
   return link("stimuli/" + v.file, image) + "<br><span class=\"small\">" + format_bytes(v.bytes) +
-         " &middot; <code>" + html_escape(v.sha256.substr(0, 12)) + "</code></span>";
+         " &middot; <code>" + markup_escape(v.sha256.substr(0, 12)) + "</code></span>";
 }
 
 std::string grid_cell(const fs::path& out, const std::string& laugh) {
@@ -78,7 +78,7 @@ std::string left_out_table(const JsonFields& m) {
   for (std::size_t i = 0; i < left.size(); ++i) {
     const std::string at = "/left_out/" + std::to_string(i);
     table.rows.push_back(
-        {html_escape(m.text_at(at + "/utterance")), html_escape(m.text_at(at + "/reason"))});
+        {markup_escape(m.text_at(at + "/utterance")), markup_escape(m.text_at(at + "/reason"))});
   }
   return format_html_table(table);
 }
@@ -127,15 +127,15 @@ StimuliSection stimuli_section(const fs::path& out) {
 
   StimuliSection section;
   HtmlTable table{{"Laugh"}, {}, "stimuli"};
-  for (const std::string& c : conditions) table.header.push_back(html_escape(c));
+  for (const std::string& c : conditions) table.header.push_back(markup_escape(c));
   table.header.push_back("Grid");
   std::size_t thumbnail_bytes = 0;
   for (const auto& [laugh, videos] : laughs) {
     section.laughs.push_back(laugh);
     const Video& first = videos.begin()->second;
-    std::vector<std::string> row = {"<b>" + html_escape(laugh) + "</b><br><span class=\"small\">" +
-                                    format_number(first.seconds, 1) + " s, " +
-                                    std::to_string(first.frames) + " frames</span>"};
+    std::vector<std::string> row = {
+        "<b>" + markup_escape(laugh) + "</b><br><span class=\"small\">" +
+        format_number(first.seconds, 1) + " s, " + std::to_string(first.frames) + " frames</span>"};
     for (const std::string& c : conditions) {
       const auto found = videos.find(c);
       if (found == videos.end()) {
@@ -153,9 +153,9 @@ StimuliSection stimuli_section(const fs::path& out) {
   std::string legend;
   for (std::size_t i = 0; i < conditions.size(); ++i) {
     const std::string at = "/conditions/" + std::to_string(i);
-    legend += (i ? ", " : "") + html_escape(conditions[i]) + " = " +
-              html_escape(m.text_at(at + "/motion")) + " motion with " +
-              html_escape(m.text_at(at + "/audio")) + " audio";
+    legend += (i ? ", " : "") + markup_escape(conditions[i]) + " = " +
+              markup_escape(m.text_at(at + "/motion")) + " motion with " +
+              markup_escape(m.text_at(at + "/audio")) + " audio";
   }
   section.html = fmt::format(
       "<p>{} of {} laughs eligible; {} videos, {} in all. {}.</p>\n"

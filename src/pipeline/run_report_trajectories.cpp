@@ -59,7 +59,7 @@ Plot comparison(const std::string& title, const std::string& unit, const FaceMot
 
 std::string figure(const Plot& plot, const std::string& id, const std::string& caption) {
   return "<figure>" + inline_svg(format_svg_plot(plot), id + "-") + "<figcaption>" +
-         html_escape(caption) + "</figcaption></figure>\n";
+         markup_escape(caption) + "</figcaption></figure>\n";
 }
 
 }  // namespace

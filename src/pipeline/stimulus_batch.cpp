@@ -50,14 +50,15 @@ class Batch {
       neutral = work / "visual" / "model.json";
     visual_voice = short_hash(work / "visual" / "voice" / "voice.htsvoice");
     audio_voice = short_hash(work / "audio" / "voice" / "voice.htsvoice");
-    visual_model = neutral.empty() ? "" : sha256_file(neutral).substr(0, 16);
+    const std::string neutral_hash = neutral.empty() ? "" : sha256_file(neutral);
+    visual_model = neutral_hash.substr(0, 16);
     const SceneRender& r = scene.render;
     recipe = fmt::format(
         "lasyn {}\nscene {}\nrender {}x{} {} spp {}/{} fps denoise {} exposure {} seed {}\n"
         "encode crf {} preset {} audio {} b/s\nneutral {}\n",
         LASYN_VERSION, o.scene.empty() ? "built-in" : sha256_file(o.scene), r.width, r.height,
         r.spp, video.fps_numerator, video.fps_denominator, r.denoise, r.exposure, r.seed, r.crf,
-        r.preset, r.audio_bitrate, neutral.empty() ? "first frame" : sha256_file(neutral));
+        r.preset, r.audio_bitrate, neutral.empty() ? "first frame" : neutral_hash);
   }
 
   fs::path video_path(const StimulusCondition& c, const std::string& name) const {

@@ -67,25 +67,6 @@ void write_stimuli(const fs::path& stimuli) {
   for (int c = 0; c < 4; ++c) write_stimulus(stimuli / fmt::format("C{}", c + 1) / "laugh.mp4", c);
 }
 
-struct Probe {
-  nlohmann::json video, format;
-  int audio_streams = 0;
-  nlohmann::json audio;
-};
-
-Probe probe(const fs::path& file) {
-  const RunResult r = run("ffprobe -v error -show_streams -show_format -of json " + file.string());
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  const nlohmann::json j = nlohmann::json::parse(r.out);
-  Probe p;
-  for (const auto& stream : j["streams"]) {
-    if (stream["codec_type"] == "video") p.video = stream;
-    if (stream["codec_type"] == "audio") p.audio = stream, ++p.audio_streams;
-  }
-  p.format = j["format"];
-  return p;
-}
-
 // FFmpeg's decode of every frame, RGB24.
 std::vector<Image8> ffmpeg_frames(const fs::path& file, int width, int height) {
   const fs::path raw = file.string() + ".rgb";

@@ -46,22 +46,6 @@ Audio click_audio() {
   return audio;
 }
 
-struct Probe {
-  nlohmann::json video, audio, format;
-};
-
-Probe probe(const fs::path& file) {
-  const RunResult r = run("ffprobe -v error -show_streams -show_format -of json " + file.string());
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  const nlohmann::json j = nlohmann::json::parse(r.out);
-  Probe p;
-  for (const auto& stream : j["streams"]) {
-    (stream["codec_type"] == "video" ? p.video : p.audio) = stream;
-  }
-  p.format = j["format"];
-  return p;
-}
-
 // The decoded pictures as 8-bit grey frames.
 std::vector<std::vector<std::uint8_t>> decoded_frames(const fs::path& file, int w, int h) {
   const fs::path raw = file.string() + ".gray";

@@ -18,6 +18,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -88,6 +89,25 @@ inline std::vector<float> ffmpeg_audio(const fs::path& file) {
   std::vector<float> samples(bytes.size() / sizeof(float));
   std::memcpy(samples.data(), bytes.data(), samples.size() * sizeof(float));
   return samples;
+}
+
+// What ffprobe reports of a media file: its (last) video and audio streams and the container.
+struct Probe {
+  nlohmann::json video, audio, format;
+  int audio_streams = 0;
+};
+
+inline Probe probe(const fs::path& file) {
+  const RunResult r = run("ffprobe -v error -show_streams -show_format -of json " + file.string());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  Probe p;
+  for (const auto& stream : j["streams"]) {
+    if (stream["codec_type"] == "video") p.video = stream;
+    if (stream["codec_type"] == "audio") p.audio = stream, ++p.audio_streams;
+  }
+  p.format = j["format"];
+  return p;
 }
 
 // A file of native float32 values (what SPTK's tools write), as doubles.

@@ -206,6 +206,7 @@ class BatchRun {
         std::optional<StimulusRecord> found = records.current(c, want);
         report_.seconds_checks += check_clock.seconds();
         if (found) {
+          videos_[{laugh.name, c.name}] = *found;
           sibling = std::move(found);
           ++report_.videos_current;
         } else {
@@ -223,6 +224,17 @@ class BatchRun {
         report_.seconds_sound += sound_clock.seconds();
       }
     }
+  }
+
+  // The records of every video made or found current, laugh by laugh in the plan's order,
+  // conditions in the batch's: the manifest of a batch that covered the whole plan.
+  std::vector<StimulusRecord> videos(const StimulusPlan& plan) const {
+    std::vector<StimulusRecord> all;
+    for (const StimulusLaugh& laugh : plan.laughs) {
+      for (const StimulusCondition& c : b_.options.conditions)
+        all.push_back(videos_.at({laugh.name, c.name}));
+    }
+    return all;
   }
 
  private:
@@ -253,22 +265,20 @@ class BatchRun {
     record.bytes = fs::file_size(video);
     record.sha256 = sha256_file(video);
     write_file(b_.record_path(c, record.utterance), stimulus_record_json(record).dump(2) + "\n");
+    videos_[{record.utterance, c.name}] = record;
     ++report_.videos_made;
   }
 
   const Batch& b_;
   StimuliReport& report_;
   bool manifest_withdrawn_ = false;
+  std::map<std::pair<std::string, std::string_view>, StimulusRecord> videos_;  // laugh, condition
 };
 
-// The manifest of the whole batch, or Error when some video is not current.
-fs::path write_manifest(const Batch& b, const StimulusPlan& plan) {
-  StimulusManifest manifest;
-  manifest.corpus = b.options.sources.corpus.string();
-  manifest.work = b.options.sources.work.string();
-  manifest.scene = b.options.scene.empty() ? "built-in" : b.options.scene.string();
-  manifest.conditions = b.options.conditions;
-  manifest.plan = plan;
+// The records of the whole batch from the files on disk, or Error when some video is not
+// current.
+std::vector<StimulusRecord> current_videos(const Batch& b, const StimulusPlan& plan) {
+  std::vector<StimulusRecord> videos;
   std::size_t missing = 0;
   std::string first_missing;
   for (const StimulusLaugh& laugh : plan.laughs) {
@@ -276,7 +286,7 @@ fs::path write_manifest(const Batch& b, const StimulusPlan& plan) {
     for (const StimulusCondition& c : b.options.conditions) {
       const StimulusRecord want = records.expected(c);
       if (std::optional<StimulusRecord> found = records.current(c, want)) {
-        manifest.videos.push_back(std::move(*found));
+        videos.push_back(std::move(*found));
       } else if (missing++ == 0) {
         first_missing = want.file;
       }
@@ -288,6 +298,18 @@ fs::path write_manifest(const Batch& b, const StimulusPlan& plan) {
         fmt::format("{} of {} videos are missing or out of date (the first: {}); run "
                     "the batch's shards (again) before merging",
                     missing, plan.laughs.size() * b.options.conditions.size(), first_missing));
+  return videos;
+}
+
+fs::path write_manifest(const Batch& b, const StimulusPlan& plan,
+                        std::vector<StimulusRecord> videos) {
+  StimulusManifest manifest;
+  manifest.corpus = b.options.sources.corpus.string();
+  manifest.work = b.options.sources.work.string();
+  manifest.scene = b.options.scene.empty() ? "built-in" : b.options.scene.string();
+  manifest.conditions = b.options.conditions;
+  manifest.plan = plan;
+  manifest.videos = std::move(videos);
   write_stimulus_manifest(b.options.out, manifest);
   return b.options.out / "manifest.json";
 }
@@ -322,7 +344,7 @@ StimuliReport make_stimuli(const StimuliOptions& options) {
                           .c_str());
     std::fflush(stdout);
   }
-  if (options.shards == 1) report.manifest = write_manifest(batch, plan);
+  if (options.shards == 1) report.manifest = write_manifest(batch, plan, run.videos(plan));
   report.seconds_total = clock.seconds();
   return report;
 }
@@ -333,7 +355,7 @@ StimuliReport merge_stimuli(const StimuliOptions& options) {
   const StimulusPlan plan = plan_stimuli(options.sources);
   StimuliReport report;
   count_plan(plan, report);
-  report.manifest = write_manifest(batch, plan);
+  report.manifest = write_manifest(batch, plan, current_videos(batch, plan));
   report.seconds_checks = report.seconds_total = clock.seconds();
   return report;
 }

@@ -9,8 +9,9 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 
-# LASYN_FUZZ builds only the core library and the libFuzzer targets, instrumented with
-# sanitizers; it needs clang. The ordinary build makes everything else.
+# LASYN_FUZZ builds only the core library, the avatar and rig libraries (for the mesh importer)
+# and the libFuzzer targets, instrumented with sanitizers; it needs clang. The ordinary build
+# makes everything else.
 option(LASYN_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -31,9 +32,9 @@ endif()
 
 enable_testing()
 add_subdirectory(src)
+add_subdirectory(render)
 if(NOT LASYN_FUZZ)
   add_subdirectory(synth)
-  add_subdirectory(render)
   add_subdirectory(src/pipeline)
   add_subdirectory(src/cli)
 endif()

@@ -3,15 +3,7 @@
 #   avatar (meshes: the procedural head, imported heads)
 #   film (frame buffers, denoising, tone mapping, PNG/EXR)   video (H.264/AAC in MP4)
 #   rig (markers -> vertices) <- avatar       raytracer (Embree) <- avatar, film
-find_package(embree 3 REQUIRED)
-find_package(TBB REQUIRED)
 find_package(assimp REQUIRED)
-# Debian's OpenImageIO and Imath CMake packages name programs and Python modules that their -dev
-# packages do not install, so both libraries come through pkg-config.
-pkg_check_modules(OPENIMAGEIO REQUIRED IMPORTED_TARGET OpenImageIO)
-pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR>=3)
-pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET
-  libavcodec libavformat libavutil libswscale libswresample)
 
 function(lasyn_render_part name)
   file(GLOB sources CONFIGURE_DEPENDS ${name}/*.cpp)
@@ -21,9 +13,21 @@ function(lasyn_render_part name)
 endfunction()
 
 lasyn_render_part(avatar PRIVATE assimp::assimp)
+lasyn_render_part(rig PUBLIC lasyn_avatar)
+if(LASYN_FUZZ)
+  return()  # the fuzz build needs the mesh importer and the rig alone
+endif()
+
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+# Debian's OpenImageIO and Imath CMake packages name programs and Python modules that their -dev
+# packages do not install, so both libraries come through pkg-config.
+pkg_check_modules(OPENIMAGEIO REQUIRED IMPORTED_TARGET OpenImageIO)
+pkg_check_modules(OPENEXR REQUIRED IMPORTED_TARGET OpenEXR>=3)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET
+  libavcodec libavformat libavutil libswscale libswresample)
 lasyn_render_part(film PRIVATE PkgConfig::OPENIMAGEIO PkgConfig::OPENEXR)
 lasyn_render_part(video PRIVATE PkgConfig::LIBAV)
-lasyn_render_part(rig PUBLIC lasyn_avatar)
 lasyn_render_part(raytracer PUBLIC lasyn_avatar lasyn_film PRIVATE embree TBB::tbb)
 
 add_library(lasyn_render INTERFACE)

@@ -8,14 +8,15 @@ if(LASYN_FUZZ)
   foreach(source ${FUZZ_SOURCES})
     get_filename_component(name ${source} NAME_WE)
     add_executable(${name} ${source})
-    target_link_libraries(${name} PRIVATE lasyn_core)
+    target_link_libraries(${name} PRIVATE lasyn_core lasyn_rig)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
     set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/seeds/${name})
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzz-corpus/${name})
     add_test(NAME ${name}
       COMMAND ${name} -max_total_time=${LASYN_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
               -print_final_stats=1 ${CMAKE_CURRENT_BINARY_DIR}/fuzz-corpus/${name} ${seeds})
-    set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT 600)
+    set_tests_properties(${name} PROPERTIES LABELS fuzz TIMEOUT 600
+      ENVIRONMENT LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/fuzz/lsan.supp)
   endforeach()
   return()
 endif()

@@ -147,7 +147,9 @@ PartMesh tooth_row(bool upper, Rng& rng) {
       const float scale = 0.72f * static_cast<float>(rng.uniform(0.97, 1.03));
       const float w = shape.width * scale, h = shape.height * (upper ? 1.0f : 0.9f);
       const float d = shape.depth * 0.8f;
-      const auto [root, outward] = arch_point(s + 0.5f * w, side, front_z, 0);
+      // Not a structured binding: clang 14 (the fuzz build's) cannot capture one in a lambda.
+      const std::pair<V, V> point = arch_point(s + 0.5f * w, side, front_z, 0);
+      const V root = point.first, outward = point.second;
       s += w;
       const V centre =
           root - 0.5f * d * outward + V(0, upper ? edge + 0.5f * h : edge - 0.5f * h, 0);

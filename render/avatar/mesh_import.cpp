@@ -50,8 +50,15 @@ Placement placement(const SceneAvatar& avatar, const Context& context) {
 
 const aiScene* read_mesh_file(Assimp::Importer& importer, const std::filesystem::path& file,
                               const Context& context) {
-  const aiScene* scene =
-      importer.ReadFile(file.string(), aiProcess_Triangulate | aiProcess_PreTransformVertices);
+  // Validation refuses what a malformed file can leave behind (faces with no corners, indices
+  // past the mesh's vertices or materials), which the steps after it and the code below rely
+  // on. It runs on its own first: asked for together with the others, assimp 5.2 runs some of
+  // them before it, and they abort the process on such a face.
+  const aiScene* scene = importer.ReadFile(file.string(), 0);
+  if (scene != nullptr) scene = importer.ApplyPostProcessing(aiProcess_ValidateDataStructure);
+  if (scene != nullptr) {
+    scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_PreTransformVertices);
+  }
   if (scene == nullptr || scene->mNumMeshes == 0) {
     const std::string why = scene == nullptr ? importer.GetErrorString() : "no meshes";
     throw context.error(fmt::format("cannot import: {}", why));

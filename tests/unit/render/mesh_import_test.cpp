@@ -340,6 +340,22 @@ TEST_F(MeshExport, FbxWithANodeTransformAndAUnitScale) {
   expect_same_avatar(import_avatar(a, "scene.json"), reference());
 }
 
+// A face with no corners (found by mesh_import_fuzz): assimp's validation refuses it. Asked for
+// together with triangulation, assimp 5.2 triangulates first and aborts the process.
+TEST_F(MeshImport, MalformedFacesAreAnErrorNotACrash) {
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 10\n1 0 10\n0 1 10\n3 0 1 2\n0\n";
+  try {
+    import_avatar(avatar(write("broken.ply", ply)), "scene.json");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("broken.ply"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("mNumIndices is 0"));
+  }
+}
+
 TEST_F(MeshImport, BadEntriesNameTheFiles) {
   const fs::path obj = write_obj();
   const auto fails = [](const SceneAvatar& a, const std::string& what) {

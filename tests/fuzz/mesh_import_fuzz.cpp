@@ -4,12 +4,13 @@
 // lasyn cannot mend (Debian's assimp 5.2.5 spins for minutes on a PLY header cut short).
 #include <unistd.h>
 
-#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "avatar/mesh_import.hpp"
 #include "core/error.hpp"

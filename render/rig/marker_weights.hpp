@@ -15,7 +15,7 @@
 // the harmonic extension (harmonic_fill.hpp) of those near the markers, pinned to 0 where the
 // face meets the rigid skull or the body and from kRest on; the openings of the mouth and eyes
 // are free boundaries, so the fill does not cross them either. On ICT FaceKit this beats the
-// interpolant with a smooth falloff from 3 to 6 cm on every expression (jawOpen 37 -> 28 %,
+// interpolant with a smooth falloff from 3 to 6 cm on every expression (jawOpen 37 -> 27 %,
 // mouthSmile 29 -> 24 %, cheekSquint 64 -> 55 %; ict_facekit_test.cpp); 1.5 cm is the best
 // trusted radius of 1, 1.25, 1.5, 1.75 and 2 cm.
 // Face vertices the skin graph cannot reach from any marker (separate shells such as

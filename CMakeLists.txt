@@ -9,8 +9,8 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 
-# LASYN_FUZZ builds only the core library, the avatar and rig libraries (for the mesh importer)
-# and the libFuzzer targets, instrumented with sanitizers; it needs clang. The ordinary build
+# LASYN_FUZZ builds only the core, formats and face libraries, the avatar and rig libraries (for
+# the mesh importer) and the libFuzzer targets, instrumented with sanitizers; it needs clang. The ordinary build
 # makes everything else.
 option(LASYN_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 
@@ -30,12 +30,22 @@ if(LASYN_FUZZ)
   add_link_options(${LASYN_SANITIZE})
 endif()
 
+# Includes name a file by its path from the top of the tree (render/avatar/..., synth/...),
+# with src/ the one root for what lives under it (formats/bvh.hpp).
+include_directories(${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+
+# lasyn_library(NAME DIR [PUBLIC ...] [PRIVATE ...]): lasyn_NAME from DIR/*.cpp (relative to the
+# calling CMakeLists.txt), linking what follows.
+function(lasyn_library name dir)
+  file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
+  add_library(lasyn_${name} STATIC ${sources})
+  target_link_libraries(lasyn_${name} ${ARGN})
+endfunction()
+
 enable_testing()
 add_subdirectory(src)
 add_subdirectory(render)
 if(NOT LASYN_FUZZ)
   add_subdirectory(synth)
-  add_subdirectory(src/pipeline)
-  add_subdirectory(src/cli)
 endif()
 add_subdirectory(tests)

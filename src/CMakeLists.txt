@@ -1,12 +1,25 @@
-# lasyn_core: data types, file formats and the marker set. Everything else builds on it.
-file(GLOB LASYN_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp formats/*.cpp face/*.cpp)
-add_library(lasyn_core STATIC ${LASYN_CORE_SOURCES})
-target_include_directories(lasyn_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
-target_link_libraries(lasyn_core
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
-  PRIVATE PkgConfig::SNDFILE)
-
-# lasyn_corpus: the generator of the embedded demo laughter corpus.
-file(GLOB LASYN_CORPUS_SOURCES CONFIGURE_DEPENDS corpus/*.cpp)
-add_library(lasyn_corpus STATIC ${LASYN_CORPUS_SOURCES})
-target_link_libraries(lasyn_corpus PUBLIC lasyn_core)
+# The libraries under src/, bottom to top. Each links exactly the libraries its files include.
+#   core ← formats ← face ← corpus/demo
+#   face, synth ← corpus/stats, prepare        formats, synth ← train ← synthesis
+#   face, render/* ← rendering ← stimuli       everything ← report ← run ← cli
+lasyn_library(core core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
+lasyn_library(formats formats PUBLIC lasyn_core PRIVATE PkgConfig::SNDFILE)
+lasyn_library(face face PUBLIC lasyn_formats)
+if(LASYN_FUZZ)
+  return()  # the fuzz build needs the parsers, the mesh importer and the rig alone
+endif()
+lasyn_library(demo_corpus corpus/demo PUBLIC lasyn_face)
+lasyn_library(corpus_stats corpus/stats PUBLIC lasyn_face PRIVATE lasyn_synth)
+lasyn_library(prepare prepare PUBLIC lasyn_face lasyn_synth)
+lasyn_library(train train PUBLIC lasyn_formats lasyn_synth)
+lasyn_library(synthesis synthesis PUBLIC lasyn_train lasyn_face)
+lasyn_library(rendering rendering
+  PUBLIC lasyn_face lasyn_avatar lasyn_rig lasyn_film lasyn_video PRIVATE lasyn_raytracer)
+lasyn_library(stimuli stimuli PUBLIC lasyn_rendering)
+lasyn_library(report report PUBLIC lasyn_face lasyn_film lasyn_video)
+lasyn_library(run run
+  PUBLIC lasyn_rendering
+  PRIVATE lasyn_demo_corpus lasyn_corpus_stats lasyn_prepare lasyn_train lasyn_synthesis
+          lasyn_stimuli lasyn_report)
+add_subdirectory(cli)

@@ -8,7 +8,7 @@ if(LASYN_FUZZ)
   foreach(source ${FUZZ_SOURCES})
     get_filename_component(name ${source} NAME_WE)
     add_executable(${name} ${source})
-    target_link_libraries(${name} PRIVATE lasyn_core lasyn_rig)
+    target_link_libraries(${name} PRIVATE lasyn_formats lasyn_rig)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
     set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/seeds/${name})
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzz-corpus/${name})
@@ -35,7 +35,7 @@ function(lasyn_add_tests kind)
     get_filename_component(name ${source} NAME_WE)
     set(target ${kind}_${name})
     add_executable(${target} ${source})
-    target_link_libraries(${target} PRIVATE lasyn_pipeline assimp::assimp GTest::gtest_main GTest::gmock)
+    target_link_libraries(${target} PRIVATE lasyn_run lasyn_demo_corpus lasyn_corpus_stats lasyn_prepare lasyn_train lasyn_synthesis lasyn_stimuli lasyn_report lasyn_raytracer assimp::assimp GTest::gtest_main GTest::gmock)
     target_compile_definitions(${target} PRIVATE
       LASYN_TEST_DATA="${LASYN_TEST_DATA}"
       LASYN_BINARY="$<TARGET_FILE:lasyn>"
@@ -55,7 +55,7 @@ foreach(source ${RENDER_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   set(target unit_render_${name})
   add_executable(${target} ${source})
-  target_link_libraries(${target} PRIVATE lasyn_render GTest::gtest_main GTest::gmock)
+  target_link_libraries(${target} PRIVATE lasyn_avatar lasyn_rig lasyn_film lasyn_video lasyn_raytracer GTest::gtest_main GTest::gmock)
   target_compile_definitions(${target} PRIVATE
     LASYN_TEST_DATA="${LASYN_TEST_DATA}"
     LASYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -68,5 +68,5 @@ file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS bench/*_bench.cpp)
 foreach(source ${BENCH_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE lasyn_pipeline assimp::assimp benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE lasyn_run lasyn_demo_corpus lasyn_corpus_stats lasyn_prepare lasyn_train lasyn_synthesis lasyn_stimuli lasyn_report lasyn_raytracer assimp::assimp benchmark::benchmark)
 endforeach()

@@ -1,4 +1,4 @@
-#include "avatar/avatar_mesh.hpp"
+#include "render/avatar/avatar_mesh.hpp"
 
 #include <Eigen/Geometry>
 #include <fmt/format.h>

@@ -1,9 +1,9 @@
-#include "avatar/head_eyelids.hpp"
+#include "render/avatar/head_eyelids.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "avatar/smoothstep.hpp"
+#include "render/avatar/smoothstep.hpp"
 
 namespace lasyn {
 namespace {

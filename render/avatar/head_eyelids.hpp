@@ -15,8 +15,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "avatar/avatar_mesh.hpp"
-#include "avatar/head_parameters.hpp"
+#include "render/avatar/avatar_mesh.hpp"
+#include "render/avatar/head_parameters.hpp"
 
 namespace lasyn {
 

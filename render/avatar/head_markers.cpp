@@ -1,10 +1,10 @@
-#include "avatar/head_markers.hpp"
+#include "render/avatar/head_markers.hpp"
 
 #include <limits>
 #include <set>
 
-#include "avatar/head_parameters.hpp"
-#include "avatar/head_smoothing.hpp"
+#include "render/avatar/head_parameters.hpp"
+#include "render/avatar/head_smoothing.hpp"
 
 namespace lasyn {
 namespace {

@@ -11,8 +11,8 @@
 #include <array>
 #include <vector>
 
-#include "avatar/head_shape_field.hpp"
-#include "avatar/marching_cubes.hpp"
+#include "render/avatar/head_shape_field.hpp"
+#include "render/avatar/marching_cubes.hpp"
 #include "face/marker_set.hpp"
 
 namespace lasyn {

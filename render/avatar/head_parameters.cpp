@@ -1,4 +1,4 @@
-#include "avatar/head_parameters.hpp"
+#include "render/avatar/head_parameters.hpp"
 
 #include <fmt/format.h>
 

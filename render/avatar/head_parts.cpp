@@ -1,4 +1,4 @@
-#include "avatar/head_parts.hpp"
+#include "render/avatar/head_parts.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>

@@ -17,8 +17,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "avatar/avatar_mesh.hpp"
-#include "avatar/head_parameters.hpp"
+#include "render/avatar/avatar_mesh.hpp"
+#include "render/avatar/head_parameters.hpp"
 
 namespace lasyn {
 

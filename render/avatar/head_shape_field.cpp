@@ -1,4 +1,4 @@
-#include "avatar/head_shape_field.hpp"
+#include "render/avatar/head_shape_field.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>

@@ -20,7 +20,7 @@
 #include <Eigen/Core>
 #include <array>
 
-#include "avatar/head_parameters.hpp"
+#include "render/avatar/head_parameters.hpp"
 #include "face/marker_set.hpp"
 
 namespace lasyn {

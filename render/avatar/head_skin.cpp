@@ -1,10 +1,10 @@
-#include "avatar/head_skin.hpp"
+#include "render/avatar/head_skin.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
 
-#include "avatar/head_smoothing.hpp"
+#include "render/avatar/head_smoothing.hpp"
 #include "core/parallel.hpp"
 
 namespace lasyn {

@@ -1,8 +1,8 @@
-#include "avatar/head_smoothing.hpp"
+#include "render/avatar/head_smoothing.hpp"
 
 #include <algorithm>
 
-#include "avatar/disjoint_sets.hpp"
+#include "render/avatar/disjoint_sets.hpp"
 
 namespace lasyn {
 

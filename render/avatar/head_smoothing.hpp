@@ -6,7 +6,7 @@
 // band is below k = 1/lambda + 1/mu).
 #include <vector>
 
-#include "avatar/marching_cubes.hpp"
+#include "render/avatar/marching_cubes.hpp"
 
 namespace lasyn {
 

@@ -1,10 +1,10 @@
-#include "avatar/head_surface.hpp"
+#include "render/avatar/head_surface.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 
-#include "avatar/smoothstep.hpp"
+#include "render/avatar/smoothstep.hpp"
 #include "core/rng.hpp"
 
 namespace lasyn {

@@ -18,9 +18,9 @@
 // rather than following triangle edges; only the shading model changes per triangle.
 #include <cstdint>
 
-#include "avatar/avatar_mesh.hpp"
-#include "avatar/head_parameters.hpp"
-#include "avatar/head_shape_field.hpp"
+#include "render/avatar/avatar_mesh.hpp"
+#include "render/avatar/head_parameters.hpp"
+#include "render/avatar/head_shape_field.hpp"
 
 namespace lasyn {
 

@@ -1,4 +1,4 @@
-#include "avatar/marching_cubes.hpp"
+#include "render/avatar/marching_cubes.hpp"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "avatar/mesh_import.hpp"
+#include "render/avatar/mesh_import.hpp"
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -14,7 +14,7 @@
 #include <optional>
 #include <unordered_map>
 
-#include "avatar/disjoint_sets.hpp"
+#include "render/avatar/disjoint_sets.hpp"
 #include "core/error.hpp"
 #include "face/face_motion.hpp"
 

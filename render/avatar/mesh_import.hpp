@@ -36,7 +36,7 @@
 #include <string>
 #include <vector>
 
-#include "avatar/avatar_mesh.hpp"
+#include "render/avatar/avatar_mesh.hpp"
 #include "formats/scene_file.hpp"
 
 namespace lasyn {

@@ -1,12 +1,12 @@
-#include "avatar/procedural_head.hpp"
+#include "render/avatar/procedural_head.hpp"
 
-#include "avatar/head_eyelids.hpp"
-#include "avatar/head_markers.hpp"
-#include "avatar/head_parameters.hpp"
-#include "avatar/head_parts.hpp"
-#include "avatar/head_shape_field.hpp"
-#include "avatar/head_skin.hpp"
-#include "avatar/head_surface.hpp"
+#include "render/avatar/head_eyelids.hpp"
+#include "render/avatar/head_markers.hpp"
+#include "render/avatar/head_parameters.hpp"
+#include "render/avatar/head_parts.hpp"
+#include "render/avatar/head_shape_field.hpp"
+#include "render/avatar/head_skin.hpp"
+#include "render/avatar/head_surface.hpp"
 
 namespace lasyn {
 namespace {

@@ -28,7 +28,7 @@
 #include <map>
 #include <string>
 
-#include "avatar/avatar_mesh.hpp"
+#include "render/avatar/avatar_mesh.hpp"
 
 namespace lasyn {
 

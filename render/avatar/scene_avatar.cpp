@@ -1,7 +1,7 @@
-#include "avatar/scene_avatar.hpp"
+#include "render/avatar/scene_avatar.hpp"
 
-#include "avatar/mesh_import.hpp"
-#include "avatar/procedural_head.hpp"
+#include "render/avatar/mesh_import.hpp"
+#include "render/avatar/procedural_head.hpp"
 
 namespace lasyn {
 

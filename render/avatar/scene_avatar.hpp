@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "avatar/avatar_mesh.hpp"
+#include "render/avatar/avatar_mesh.hpp"
 #include "formats/scene_file.hpp"
 
 namespace lasyn {

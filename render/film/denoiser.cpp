@@ -1,4 +1,4 @@
-#include "film/denoiser.hpp"
+#include "render/film/denoiser.hpp"
 
 #include <algorithm>
 #include <array>

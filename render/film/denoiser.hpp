@@ -37,7 +37,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "film/frame_buffers.hpp"
+#include "render/film/frame_buffers.hpp"
 
 namespace lasyn {
 

@@ -1,4 +1,4 @@
-#include "film/exr_file.hpp"
+#include "render/film/exr_file.hpp"
 
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
@@ -15,7 +15,7 @@
 
 #include "core/error.hpp"
 #include "core/files.hpp"
-#include "film/one_line.hpp"
+#include "render/film/one_line.hpp"
 
 namespace lasyn {
 namespace {

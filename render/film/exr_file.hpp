@@ -15,7 +15,7 @@
 // many compositing operations (depth blur, depth merge) do not survive.
 #include <filesystem>
 
-#include "film/frame_buffers.hpp"
+#include "render/film/frame_buffers.hpp"
 
 namespace lasyn {
 

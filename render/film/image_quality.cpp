@@ -1,4 +1,4 @@
-#include "film/image_quality.hpp"
+#include "render/film/image_quality.hpp"
 
 #include <array>
 #include <cmath>

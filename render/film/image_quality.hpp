@@ -13,7 +13,7 @@
 //                sigma_y^2 + C2)),   C1 = (0.01 * 255)^2,  C2 = (0.03 * 255)^2,
 // averaged over the window positions that lie wholly inside the picture ("valid" filtering,
 // no padding), on the sample values 0..255 as they are (no down-sampling). 1 when equal.
-#include "film/frame_buffers.hpp"
+#include "render/film/frame_buffers.hpp"
 
 namespace lasyn {
 

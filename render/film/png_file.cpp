@@ -1,4 +1,4 @@
-#include "film/png_file.hpp"
+#include "render/film/png_file.hpp"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -9,7 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/files.hpp"
-#include "film/one_line.hpp"
+#include "render/film/one_line.hpp"
 
 namespace lasyn {
 namespace {

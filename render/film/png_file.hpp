@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <string>
 
-#include "film/frame_buffers.hpp"
+#include "render/film/frame_buffers.hpp"
 
 namespace lasyn {
 

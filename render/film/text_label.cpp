@@ -1,4 +1,4 @@
-#include "film/text_label.hpp"
+#include "render/film/text_label.hpp"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -9,7 +9,7 @@
 #include <system_error>
 
 #include "core/error.hpp"
-#include "film/one_line.hpp"
+#include "render/film/one_line.hpp"
 
 namespace lasyn {
 namespace {

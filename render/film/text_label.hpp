@@ -17,7 +17,7 @@
 #include <filesystem>
 #include <string_view>
 
-#include "film/frame_buffers.hpp"
+#include "render/film/frame_buffers.hpp"
 
 namespace lasyn {
 

@@ -1,4 +1,4 @@
-#include "film/tone_map.hpp"
+#include "render/film/tone_map.hpp"
 
 #include <algorithm>
 #include <cmath>

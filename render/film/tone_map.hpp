@@ -19,7 +19,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "film/frame_buffers.hpp"
+#include "render/film/frame_buffers.hpp"
 
 namespace lasyn {
 

@@ -1,4 +1,4 @@
-#include "raytracer/camera.hpp"
+#include "render/raytracer/camera.hpp"
 
 #include <Eigen/Geometry>
 #include <cmath>

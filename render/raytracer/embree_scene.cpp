@@ -1,4 +1,4 @@
-#include "raytracer/embree_scene.hpp"
+#include "render/raytracer/embree_scene.hpp"
 
 #include <embree3/rtcore.h>
 

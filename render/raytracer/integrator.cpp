@@ -1,11 +1,11 @@
-#include "raytracer/integrator.hpp"
+#include "render/raytracer/integrator.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "raytracer/local_frame.hpp"
-#include "raytracer/materials.hpp"
+#include "render/raytracer/local_frame.hpp"
+#include "render/raytracer/materials.hpp"
 
 namespace lasyn {
 namespace {

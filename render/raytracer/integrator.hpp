@@ -4,11 +4,11 @@
 #include <cstdint>
 #include <vector>
 
-#include "avatar/avatar_mesh.hpp"
-#include "raytracer/area_light.hpp"
-#include "raytracer/embree_scene.hpp"
-#include "raytracer/ray_counts.hpp"
-#include "raytracer/sampler.hpp"
+#include "render/avatar/avatar_mesh.hpp"
+#include "render/raytracer/area_light.hpp"
+#include "render/raytracer/embree_scene.hpp"
+#include "render/raytracer/ray_counts.hpp"
+#include "render/raytracer/sampler.hpp"
 
 namespace lasyn {
 

@@ -1,4 +1,4 @@
-#include "raytracer/materials.hpp"
+#include "render/raytracer/materials.hpp"
 
 #include <cmath>
 #include <numbers>

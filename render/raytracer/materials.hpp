@@ -3,9 +3,9 @@
 #include <Eigen/Core>
 #include <array>
 
-#include "avatar/avatar_mesh.hpp"
-#include "raytracer/local_frame.hpp"
-#include "raytracer/microfacet.hpp"
+#include "render/avatar/avatar_mesh.hpp"
+#include "render/raytracer/local_frame.hpp"
+#include "render/raytracer/microfacet.hpp"
 
 namespace lasyn {
 

@@ -1,4 +1,4 @@
-#include "raytracer/microfacet.hpp"
+#include "render/raytracer/microfacet.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>

@@ -1,4 +1,4 @@
-#include "raytracer/reconstruction_filter.hpp"
+#include "render/raytracer/reconstruction_filter.hpp"
 
 #include <cmath>
 #include <numbers>

@@ -1,4 +1,4 @@
-#include "raytracer/renderer.hpp"
+#include "render/raytracer/renderer.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -9,11 +9,11 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "raytracer/area_light.hpp"
-#include "raytracer/camera.hpp"
-#include "raytracer/integrator.hpp"
-#include "raytracer/sampler.hpp"
-#include "raytracer/tile_film.hpp"
+#include "render/raytracer/area_light.hpp"
+#include "render/raytracer/camera.hpp"
+#include "render/raytracer/integrator.hpp"
+#include "render/raytracer/sampler.hpp"
+#include "render/raytracer/tile_film.hpp"
 
 namespace lasyn {
 namespace {

@@ -7,11 +7,11 @@
 #include <optional>
 #include <vector>
 
-#include "avatar/avatar_mesh.hpp"
-#include "film/frame_buffers.hpp"
+#include "render/avatar/avatar_mesh.hpp"
+#include "render/film/frame_buffers.hpp"
 #include "formats/scene_file.hpp"
-#include "raytracer/embree_scene.hpp"
-#include "raytracer/ray_counts.hpp"
+#include "render/raytracer/embree_scene.hpp"
+#include "render/raytracer/ray_counts.hpp"
 
 namespace lasyn {
 

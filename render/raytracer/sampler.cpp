@@ -1,4 +1,4 @@
-#include "raytracer/sampler.hpp"
+#include "render/raytracer/sampler.hpp"
 
 #include <bit>
 #include <cmath>

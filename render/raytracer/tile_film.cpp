@@ -1,6 +1,6 @@
-#include "raytracer/tile_film.hpp"
+#include "render/raytracer/tile_film.hpp"
 
-#include "raytracer/reconstruction_filter.hpp"
+#include "render/raytracer/reconstruction_filter.hpp"
 
 namespace lasyn {
 namespace {

@@ -1,4 +1,4 @@
-#include "rig/face_rig.hpp"
+#include "render/rig/face_rig.hpp"
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
-#include "rig/jaw_motion.hpp"
+#include "render/rig/jaw_motion.hpp"
 
 namespace lasyn {
 namespace {

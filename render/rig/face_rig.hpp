@@ -19,9 +19,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "avatar/avatar_mesh.hpp"
+#include "render/avatar/avatar_mesh.hpp"
 #include "face/face_motion.hpp"
-#include "rig/marker_weights.hpp"
+#include "render/rig/marker_weights.hpp"
 
 namespace lasyn {
 

@@ -1,4 +1,4 @@
-#include "rig/geodesic_distance.hpp"
+#include "render/rig/geodesic_distance.hpp"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "rig/harmonic_fill.hpp"
+#include "render/rig/harmonic_fill.hpp"
 
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>

@@ -1,8 +1,8 @@
-#include "rig/jaw_motion.hpp"
+#include "render/rig/jaw_motion.hpp"
 
 #include <cmath>
 
-#include "avatar/avatar_mesh.hpp"
+#include "render/avatar/avatar_mesh.hpp"
 
 namespace lasyn {
 

@@ -1,4 +1,4 @@
-#include "rig/marker_weights.hpp"
+#include "render/rig/marker_weights.hpp"
 
 #include <fmt/format.h>
 
@@ -8,8 +8,8 @@
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
-#include "rig/geodesic_distance.hpp"
-#include "rig/harmonic_fill.hpp"
+#include "render/rig/geodesic_distance.hpp"
+#include "render/rig/harmonic_fill.hpp"
 
 namespace lasyn {
 namespace {

@@ -26,7 +26,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "avatar/avatar_mesh.hpp"
+#include "render/avatar/avatar_mesh.hpp"
 
 namespace lasyn {
 

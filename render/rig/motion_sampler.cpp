@@ -1,4 +1,4 @@
-#include "rig/motion_sampler.hpp"
+#include "render/rig/motion_sampler.hpp"
 
 #include <Eigen/Geometry>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "rig/retargeting.hpp"
+#include "render/rig/retargeting.hpp"
 
 #include <fmt/format.h>
 

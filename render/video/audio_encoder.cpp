@@ -1,4 +1,4 @@
-#include "video/audio_encoder.hpp"
+#include "render/video/audio_encoder.hpp"
 
 #include <algorithm>
 #include <vector>
@@ -9,9 +9,9 @@ extern "C" {
 }
 
 #include "core/error.hpp"
-#include "video/audio_resample.hpp"
-#include "video/av_check.hpp"
-#include "video/av_track.hpp"
+#include "render/video/audio_resample.hpp"
+#include "render/video/av_check.hpp"
+#include "render/video/av_track.hpp"
 
 namespace lasyn {
 namespace {

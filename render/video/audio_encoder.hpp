@@ -12,7 +12,7 @@
 #include <filesystem>
 
 #include "formats/audio_file.hpp"
-#include "video/encoded_track.hpp"
+#include "render/video/encoded_track.hpp"
 
 namespace lasyn {
 

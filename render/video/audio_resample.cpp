@@ -1,4 +1,4 @@
-#include "video/audio_resample.hpp"
+#include "render/video/audio_resample.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@ extern "C" {
 }
 
 #include "core/error.hpp"
-#include "video/av_check.hpp"
+#include "render/video/av_check.hpp"
 
 namespace lasyn {
 namespace {

@@ -1,4 +1,4 @@
-#include "video/av_check.hpp"
+#include "render/video/av_check.hpp"
 
 extern "C" {
 #include <libavutil/error.h>

@@ -1,11 +1,11 @@
-#include "video/av_track.hpp"
+#include "render/video/av_track.hpp"
 
 extern "C" {
 #include <libavcodec/avcodec.h>
 }
 
 #include "core/error.hpp"
-#include "video/av_check.hpp"
+#include "render/video/av_check.hpp"
 
 namespace lasyn::video_detail {
 namespace {

@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "video/encoded_track.hpp"
+#include "render/video/encoded_track.hpp"
 
 extern "C" {
 struct AVCodecContext;

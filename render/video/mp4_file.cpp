@@ -1,4 +1,4 @@
-#include "video/mp4_file.hpp"
+#include "render/video/mp4_file.hpp"
 
 #include <system_error>
 
@@ -9,8 +9,8 @@ extern "C" {
 
 #include "core/error.hpp"
 #include "core/files.hpp"
-#include "video/av_check.hpp"
-#include "video/av_track.hpp"
+#include "render/video/av_check.hpp"
+#include "render/video/av_track.hpp"
 
 namespace lasyn {
 namespace fs = std::filesystem;

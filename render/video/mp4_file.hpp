@@ -10,7 +10,7 @@
 // (written to a temporary sibling, then renamed).
 #include <filesystem>
 
-#include "video/encoded_track.hpp"
+#include "render/video/encoded_track.hpp"
 
 namespace lasyn {
 

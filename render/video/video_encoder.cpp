@@ -1,4 +1,4 @@
-#include "video/video_encoder.hpp"
+#include "render/video/video_encoder.hpp"
 
 extern "C" {
 #include <libavcodec/avcodec.h>
@@ -7,8 +7,8 @@ extern "C" {
 }
 
 #include "core/error.hpp"
-#include "video/av_check.hpp"
-#include "video/av_track.hpp"
+#include "render/video/av_check.hpp"
+#include "render/video/av_track.hpp"
 
 namespace lasyn {
 namespace fs = std::filesystem;

@@ -19,9 +19,9 @@
 #include <filesystem>
 #include <memory>
 
-#include "film/frame_buffers.hpp"
-#include "video/encoded_track.hpp"
-#include "video/video_settings.hpp"
+#include "render/film/frame_buffers.hpp"
+#include "render/video/encoded_track.hpp"
+#include "render/video/video_settings.hpp"
 
 namespace lasyn {
 

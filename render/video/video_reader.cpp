@@ -1,4 +1,4 @@
-#include "video/video_reader.hpp"
+#include "render/video/video_reader.hpp"
 
 #include <algorithm>
 #include <string>
@@ -12,7 +12,7 @@ extern "C" {
 }
 
 #include "core/error.hpp"
-#include "video/av_check.hpp"
+#include "render/video/av_check.hpp"
 
 namespace lasyn {
 namespace fs = std::filesystem;

@@ -21,7 +21,7 @@
 #include <memory>
 #include <optional>
 
-#include "film/frame_buffers.hpp"
+#include "render/film/frame_buffers.hpp"
 #include "formats/audio_file.hpp"
 
 namespace lasyn {

@@ -1,4 +1,4 @@
-#include "video/video_settings.hpp"
+#include "render/video/video_settings.hpp"
 
 #include <algorithm>
 #include <array>

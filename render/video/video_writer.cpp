@@ -1,10 +1,10 @@
-#include "video/video_writer.hpp"
+#include "render/video/video_writer.hpp"
 
 #include "core/error.hpp"
 #include "core/files.hpp"
-#include "video/audio_encoder.hpp"
-#include "video/mp4_file.hpp"
-#include "video/video_encoder.hpp"
+#include "render/video/audio_encoder.hpp"
+#include "render/video/mp4_file.hpp"
+#include "render/video/video_encoder.hpp"
 
 namespace lasyn {
 namespace fs = std::filesystem;

@@ -13,9 +13,9 @@
 #include <filesystem>
 #include <memory>
 
-#include "film/frame_buffers.hpp"
+#include "render/film/frame_buffers.hpp"
 #include "formats/audio_file.hpp"
-#include "video/video_settings.hpp"
+#include "render/video/video_settings.hpp"
 
 namespace lasyn {
 

@@ -5,8 +5,8 @@
 
 #include "core/error.hpp"
 #include "core/files.hpp"
-#include "corpus/demo_corpus.hpp"
-#include "pipeline/corpus_stats.hpp"
+#include "corpus/demo/demo_corpus.hpp"
+#include "corpus/stats/corpus_stats.hpp"
 
 namespace lasyn {
 namespace {

@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "pipeline/comparison_grid.hpp"
+#include "stimuli/comparison_grid.hpp"
 
 namespace lasyn {
 namespace {

@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <memory>
 
-#include "pipeline/audio_prepare.hpp"
-#include "pipeline/visual_prepare.hpp"
+#include "prepare/audio_prepare.hpp"
+#include "prepare/visual_prepare.hpp"
 
 namespace lasyn {
 namespace {

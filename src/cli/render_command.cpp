@@ -5,7 +5,7 @@
 #include <regex>
 
 #include "cli/render_overrides.hpp"
-#include "pipeline/render_job.hpp"
+#include "rendering/render_job.hpp"
 
 namespace lasyn {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "pipeline/render_settings.hpp"
+#include "rendering/render_settings.hpp"
 
 namespace lasyn {
 

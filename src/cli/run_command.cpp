@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "cli/render_overrides.hpp"
-#include "pipeline/run_pipeline.hpp"
+#include "run/run_pipeline.hpp"
 
 namespace lasyn {
 namespace {

@@ -4,7 +4,7 @@
 #include <memory>
 
 #include "cli/render_overrides.hpp"
-#include "pipeline/stimulus_batch.hpp"
+#include "stimuli/stimulus_batch.hpp"
 
 namespace lasyn {
 namespace {

@@ -4,8 +4,8 @@
 #include <memory>
 
 #include "core/files.hpp"
-#include "pipeline/audio_synthesis.hpp"
-#include "pipeline/visual_synthesis.hpp"
+#include "synthesis/audio_synthesis.hpp"
+#include "synthesis/visual_synthesis.hpp"
 
 namespace lasyn {
 namespace {

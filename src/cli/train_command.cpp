@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "pipeline/voice_training.hpp"
+#include "train/voice_training.hpp"
 
 namespace lasyn {
 namespace {

@@ -5,7 +5,6 @@
 
 #include "core/error.hpp"
 #include "core/files.hpp"
-#include "face/marker_set.hpp"
 #include "formats/json_node.hpp"
 
 namespace lasyn {
@@ -97,7 +96,6 @@ std::vector<MarkerAnchor> read_markers(const JsonNode& node) {
   std::vector<MarkerAnchor> markers;
   for (const auto& [name, anchor] : node.members()) {
     anchor.only({"vertex", "point"});
-    if (!marker_index(name)) anchor.fail("is not a marker of the marker set");
     MarkerAnchor marker{name, std::nullopt, std::nullopt};
     if (const auto vertex = anchor.find("vertex")) {
       marker.vertex = vertex->integer();
@@ -142,10 +140,7 @@ SceneAvatar read_avatar(const JsonNode& node, const std::filesystem::path& direc
   optional(node, "translation", avatar.translation, vector3);
   if (avatar.kind == SceneAvatar::Kind::Mesh) {
     if (avatar.mesh.empty()) node.fail("a mesh avatar needs \"mesh\"");
-    if (avatar.markers.size() != kMarkerCount) {
-      node.fail("a mesh avatar needs \"markers\" binding all " + std::to_string(kMarkerCount) +
-                " markers, found " + std::to_string(avatar.markers.size()));
-    }
+    if (avatar.markers.empty()) node.fail("a mesh avatar needs \"markers\" binding its markers");
   }
   return avatar;
 }

@@ -58,7 +58,7 @@ struct SceneAvatar {
   // upper row with the skull and lower row with the jaw, "eye_left", "eye_right", "body").
   std::map<std::string, std::string> materials;
   std::map<std::string, std::string> parts;
-  std::vector<MarkerAnchor> markers;  // all 33 markers
+  std::vector<MarkerAnchor> markers;  // every marker of the set; the importer checks the names
   // Optional closed-eye shapes on the same topology (e.g. the eyeBlink blend shapes).
   std::filesystem::path blink_left, blink_right;
   std::optional<Eigen::Vector3d> jaw_pivot;  // mesh coordinates; estimated when absent

@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "corpus/demo_corpus.hpp"
+#include "corpus/demo/demo_corpus.hpp"
 
 namespace lasyn {
 

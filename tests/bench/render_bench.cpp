@@ -24,17 +24,17 @@
 
 #include "core/rng.hpp"
 #include "core/stopwatch.hpp"
-#include "corpus/demo_corpus.hpp"
+#include "corpus/demo/demo_corpus.hpp"
 #include "face/face_bvh.hpp"
-#include "film/denoiser.hpp"
-#include "film/image_quality.hpp"
-#include "film/tone_map.hpp"
+#include "render/film/denoiser.hpp"
+#include "render/film/image_quality.hpp"
+#include "render/film/tone_map.hpp"
 #include "formats/audio_file.hpp"
-#include "pipeline/avatar_animation.hpp"
-#include "pipeline/render_job.hpp"
-#include "raytracer/camera.hpp"
-#include "raytracer/integrator.hpp"
-#include "raytracer/renderer.hpp"
+#include "rendering/avatar_animation.hpp"
+#include "rendering/render_job.hpp"
+#include "render/raytracer/camera.hpp"
+#include "render/raytracer/integrator.hpp"
+#include "render/raytracer/renderer.hpp"
 
 namespace lasyn {
 namespace {

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "bench_corpus.hpp"
-#include "pipeline/visual_prepare.hpp"
+#include "prepare/visual_prepare.hpp"
 
 namespace {
 

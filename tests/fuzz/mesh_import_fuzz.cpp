@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "avatar/mesh_import.hpp"
+#include "render/avatar/mesh_import.hpp"
 #include "core/error.hpp"
 #include "face/marker_set.hpp"
-#include "rig/face_rig.hpp"
+#include "render/rig/face_rig.hpp"
 
 namespace {
 

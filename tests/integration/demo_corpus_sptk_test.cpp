@@ -5,7 +5,7 @@
 #include <cstdio>
 
 #include "core/text_lines.hpp"
-#include "corpus/demo_corpus.hpp"
+#include "corpus/demo/demo_corpus.hpp"
 #include "formats/audio_file.hpp"
 #include "sptk_pitch.hpp"
 #include "test_support.hpp"

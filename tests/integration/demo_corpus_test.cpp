@@ -1,6 +1,6 @@
 // The demo corpus generator end to end: bytes, layout, consistency between audio, motion and
 // transcriptions, and the published statistics of AV-LASYN at full size.
-#include "corpus/demo_corpus.hpp"
+#include "corpus/demo/demo_corpus.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include "face/face_bvh.hpp"
 #include "formats/audio_file.hpp"
 #include "formats/htk_label.hpp"
-#include "pipeline/corpus_stats.hpp"
+#include "corpus/stats/corpus_stats.hpp"
 #include "test_support.hpp"
 
 namespace lasyn {

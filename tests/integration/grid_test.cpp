@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "film/png_file.hpp"
+#include "render/film/png_file.hpp"
 #include "formats/audio_file.hpp"
 #include "test_support.hpp"
-#include "video/video_writer.hpp"
+#include "render/video/video_writer.hpp"
 
 namespace lasyn {
 namespace {

@@ -11,7 +11,7 @@
 
 #include "../unit/laugh_voice_plans.hpp"
 #include "core/rng.hpp"
-#include "corpus/laugh_voice.hpp"
+#include "corpus/demo/laugh_voice.hpp"
 #include "sptk_pitch.hpp"
 #include "test_support.hpp"
 

@@ -11,7 +11,7 @@
 #include "formats/audio_file.hpp"
 #include "formats/bvh.hpp"
 #include "formats/htk_label.hpp"
-#include "pipeline/visual_segments.hpp"
+#include "face/visual_segments.hpp"
 #include "test_support.hpp"
 
 namespace lasyn {

@@ -8,7 +8,7 @@
 #include "../unit/render/ict_facekit_scene.hpp"
 #include "face/face_bvh.hpp"
 #include "face/marker_set.hpp"
-#include "film/png_file.hpp"
+#include "render/film/png_file.hpp"
 #include "formats/audio_file.hpp"
 #include "test_support.hpp"
 

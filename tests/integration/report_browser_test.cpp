@@ -15,8 +15,8 @@
 
 #include "core/error.hpp"
 #include "core/files.hpp"
-#include "film/png_file.hpp"
-#include "pipeline/run_report.hpp"
+#include "render/film/png_file.hpp"
+#include "report/run_report.hpp"
 #include "test_support.hpp"
 
 namespace lasyn {

@@ -1,4 +1,4 @@
-#include "corpus/action_curves.hpp"
+#include "corpus/demo/action_curves.hpp"
 
 #include <gtest/gtest.h>
 

@@ -15,8 +15,8 @@
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
-#include "corpus/glottal_source.hpp"
-#include "corpus/resonator.hpp"
+#include "corpus/demo/glottal_source.hpp"
+#include "corpus/demo/resonator.hpp"
 #include "synth/dynamic_features.hpp"
 #include "synth/mel_cepstrum.hpp"
 

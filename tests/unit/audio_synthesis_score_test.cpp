@@ -2,7 +2,7 @@
 // log F0 becomes unvoiced), the per-phone baseline (means of mel-cepstra and log F0, majority
 // voicing, the mean of all frames for an unseen phone), the laughter mask without pause units,
 // and the distortion over masked frames.
-#include "pipeline/audio_synthesis_score.hpp"
+#include "synthesis/audio_synthesis_score.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "core/bout_structure.hpp"
+#include "corpus/stats/bout_structure.hpp"
 
 #include <gtest/gtest.h>
 

@@ -16,7 +16,7 @@
 #include "core/parallel.hpp"
 #include "core/rng.hpp"
 #include "core/text_lines.hpp"
-#include "pipeline/distribution.hpp"
+#include "core/distribution.hpp"
 
 namespace lasyn {
 namespace {

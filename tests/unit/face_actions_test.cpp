@@ -1,4 +1,4 @@
-#include "corpus/face_actions.hpp"
+#include "corpus/demo/face_actions.hpp"
 
 #include <gtest/gtest.h>
 

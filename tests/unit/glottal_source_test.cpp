@@ -1,4 +1,4 @@
-#include "corpus/glottal_source.hpp"
+#include "corpus/demo/glottal_source.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "corpus/head_motion.hpp"
+#include "corpus/demo/head_motion.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "corpus/inhalation.hpp"
+#include "corpus/demo/inhalation.hpp"
 
 #include <gtest/gtest.h>
 

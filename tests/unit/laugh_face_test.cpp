@@ -1,4 +1,4 @@
-#include "corpus/laugh_face.hpp"
+#include "corpus/demo/laugh_face.hpp"
 
 #include <gtest/gtest.h>
 

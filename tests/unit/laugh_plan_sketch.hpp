@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "corpus/laugh_plan.hpp"
+#include "corpus/demo/laugh_plan.hpp"
 
 namespace lasyn::testing {
 

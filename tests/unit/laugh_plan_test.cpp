@@ -1,4 +1,4 @@
-#include "corpus/laugh_plan.hpp"
+#include "corpus/demo/laugh_plan.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "corpus/laugh_voice.hpp"
+#include "corpus/demo/laugh_voice.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-#include "corpus/motion_curves.hpp"
+#include "corpus/demo/motion_curves.hpp"
 
 #include <gtest/gtest.h>
 

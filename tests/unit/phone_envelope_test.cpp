@@ -1,4 +1,4 @@
-#include "corpus/phone_envelope.hpp"
+#include "corpus/demo/phone_envelope.hpp"
 
 #include <gtest/gtest.h>
 

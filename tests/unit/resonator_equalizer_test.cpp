@@ -1,4 +1,4 @@
-#include "corpus/resonator_equalizer.hpp"
+#include "corpus/demo/resonator_equalizer.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "corpus/resonator.hpp"
+#include "corpus/demo/resonator.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "corpus/room_noise.hpp"
+#include "corpus/demo/room_noise.hpp"
 
 #include <gtest/gtest.h>
 

@@ -90,9 +90,7 @@ TEST(SceneFile, ErrorsNameTheFileAndTheField) {
   EXPECT_EQ(error_for(R"({"lights": [{"name": "k", "position": [1, 2], "look_at": [0, 0, 0]}]})"),
             "s.json: /lights/0/position: has 2 elements, expected 3 (x, y, z)");
   EXPECT_EQ(error_for(R"({"avatar": {"kind": "mesh", "mesh": "a.obj"}})"),
-            "s.json: /avatar: a mesh avatar needs \"markers\" binding all 33 markers, found 0");
-  EXPECT_EQ(error_for(R"({"avatar": {"markers": {"NOSE_TIP": {"vertex": 1}}}})"),
-            "s.json: /avatar/markers/NOSE_TIP: is not a marker of the marker set");
+            "s.json: /avatar: a mesh avatar needs \"markers\" binding its markers");
   EXPECT_EQ(error_for(R"({"avatar": {"markers": {"CHIN_C": {"vertex": 1, "point": [0, 0, 0]}}}})"),
             "s.json: /avatar/markers/CHIN_C: needs exactly one of vertex and point");
   EXPECT_EQ(error_for(R"({"blinks": {"enabled": 1}})"),

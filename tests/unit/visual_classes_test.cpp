@@ -1,4 +1,4 @@
-#include "pipeline/visual_classes.hpp"
+#include "prepare/visual_classes.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "pipeline/visual_label_score.hpp"
+#include "prepare/visual_label_score.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-#include "pipeline/visual_motion_synthesis.hpp"
+#include "synthesis/visual_motion_synthesis.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

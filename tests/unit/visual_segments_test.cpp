@@ -1,4 +1,4 @@
-#include "pipeline/visual_segments.hpp"
+#include "face/visual_segments.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-#include "pipeline/visual_synthesis_score.hpp"
+#include "synthesis/visual_synthesis_score.hpp"
 
 #include <gtest/gtest.h>
 

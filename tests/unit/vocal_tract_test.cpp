@@ -1,4 +1,4 @@
-#include "corpus/vocal_tract.hpp"
+#include "corpus/demo/vocal_tract.hpp"
 
 #include <gtest/gtest.h>
 

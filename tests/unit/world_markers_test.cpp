@@ -12,8 +12,8 @@
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
-#include "corpus/laugh_face.hpp"
-#include "corpus/laugh_plan.hpp"
+#include "corpus/demo/laugh_face.hpp"
+#include "corpus/demo/laugh_plan.hpp"
 #include "face/marker_set.hpp"
 #include "face/rigid_fit.hpp"
 

@@ -1,4 +1,4 @@
-#include "raytracer/area_light.hpp"
+#include "render/raytracer/area_light.hpp"
 
 #include <gtest/gtest.h>
 

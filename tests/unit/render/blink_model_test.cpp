@@ -1,4 +1,4 @@
-#include "rig/blink_model.hpp"
+#include "render/rig/blink_model.hpp"
 
 #include <gtest/gtest.h>
 

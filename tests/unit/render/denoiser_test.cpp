@@ -1,7 +1,7 @@
 // The guided à-trous denoiser on a synthetic frame with known ground truth: two surfaces meeting
 // at a crease (different albedo and normal), smooth shading, a strip of background, and seeded
 // noise whose spread grows with the signal as Monte Carlo noise does.
-#include "film/denoiser.hpp"
+#include "render/film/denoiser.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
-#include "film/image_quality.hpp"
-#include "film/tone_map.hpp"
+#include "render/film/image_quality.hpp"
+#include "render/film/tone_map.hpp"
 
 namespace lasyn {
 namespace {

@@ -1,6 +1,6 @@
 // Multi-channel EXR files, read back with OpenImageIO (a reader independent of the OpenEXR calls
 // that wrote them) channel by channel, and probed by FFmpeg.
-#include "film/exr_file.hpp"
+#include "render/film/exr_file.hpp"
 
 #include <OpenImageIO/imageio.h>
 #include <gmock/gmock.h>

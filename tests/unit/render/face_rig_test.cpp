@@ -1,4 +1,4 @@
-#include "rig/face_rig.hpp"
+#include "render/rig/face_rig.hpp"
 
 #include <gtest/gtest.h>
 

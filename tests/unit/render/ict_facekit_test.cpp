@@ -15,11 +15,11 @@
 #include <filesystem>
 #include <memory>
 
-#include "avatar/mesh_import.hpp"
+#include "render/avatar/mesh_import.hpp"
 #include "formats/scene_file.hpp"
 #include "ict_facekit_scene.hpp"
-#include "rig/face_rig.hpp"
-#include "rig/geodesic_distance.hpp"
+#include "render/rig/face_rig.hpp"
+#include "render/rig/geodesic_distance.hpp"
 #include "scratch_files.hpp"
 
 namespace lasyn {

@@ -1,6 +1,6 @@
 // PSNR and SSIM against closed forms and against an independent numpy/scipy implementation of
 // Wang et al. 2004 run on the same pictures.
-#include "film/image_quality.hpp"
+#include "render/film/image_quality.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -1,8 +1,8 @@
-#include "raytracer/integrator.hpp"
+#include "render/raytracer/integrator.hpp"
 
 #include <gtest/gtest.h>
 
-#include "raytracer/renderer.hpp"
+#include "render/raytracer/renderer.hpp"
 #include "raytracer_test_scenes.hpp"
 
 namespace lasyn {

@@ -1,11 +1,11 @@
-#include "raytracer/materials.hpp"
+#include "render/raytracer/materials.hpp"
 
 #include <gtest/gtest.h>
 
 #include <numbers>
 
 #include "core/rng.hpp"
-#include "raytracer/microfacet.hpp"
+#include "render/raytracer/microfacet.hpp"
 
 namespace lasyn {
 namespace {

@@ -1,4 +1,4 @@
-#include "avatar/mesh_import.hpp"
+#include "render/avatar/mesh_import.hpp"
 
 #include <assimp/scene.h>
 #include <gmock/gmock.h>
@@ -379,6 +379,12 @@ TEST_F(MeshImport, BadEntriesNameTheFiles) {
   a = avatar(obj);
   a.markers.pop_back();
   fails(a, "a missing marker");
+  a = avatar(obj);
+  a.markers[0].marker = "NOSE_TIP";
+  fails(a, "a name that is not a marker");
+  a = avatar(obj);
+  a.markers[0].marker = a.markers[1].marker;
+  fails(a, "a marker bound twice");
   a = avatar(obj);
   a.markers[1].vertex = 999;
   fails(a, "a vertex out of range");

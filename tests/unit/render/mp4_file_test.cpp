@@ -1,4 +1,4 @@
-#include "video/mp4_file.hpp"
+#include "render/video/mp4_file.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,8 +11,8 @@
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "scratch_files.hpp"
-#include "video/audio_encoder.hpp"
-#include "video/video_encoder.hpp"
+#include "render/video/audio_encoder.hpp"
+#include "render/video/video_encoder.hpp"
 
 namespace lasyn {
 namespace {

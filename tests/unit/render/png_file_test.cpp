@@ -1,5 +1,5 @@
 // PNG files through OpenImageIO, checked with FFmpeg as the independent reader and writer.
-#include "film/png_file.hpp"
+#include "render/film/png_file.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

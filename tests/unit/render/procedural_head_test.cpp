@@ -1,4 +1,4 @@
-#include "avatar/procedural_head.hpp"
+#include "render/avatar/procedural_head.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 #include <queue>
 #include <set>
 
-#include "avatar/head_parameters.hpp"
-#include "avatar/head_shape_field.hpp"
+#include "render/avatar/head_parameters.hpp"
+#include "render/avatar/head_shape_field.hpp"
 #include "core/error.hpp"
 
 namespace lasyn {

@@ -8,7 +8,7 @@
 #include <numbers>
 #include <vector>
 
-#include "avatar/avatar_mesh.hpp"
+#include "render/avatar/avatar_mesh.hpp"
 #include "formats/scene_file.hpp"
 
 namespace lasyn::test {

@@ -1,4 +1,4 @@
-#include "raytracer/renderer.hpp"
+#include "render/raytracer/renderer.hpp"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>

@@ -1,11 +1,11 @@
-#include "raytracer/sampler.hpp"
+#include "render/raytracer/sampler.hpp"
 
 #include <gtest/gtest.h>
 
 #include <set>
 
 #include "core/error.hpp"
-#include "raytracer/reconstruction_filter.hpp"
+#include "render/raytracer/reconstruction_filter.hpp"
 
 namespace lasyn {
 namespace {

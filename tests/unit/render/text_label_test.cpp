@@ -1,4 +1,4 @@
-#include "film/text_label.hpp"
+#include "render/film/text_label.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // The filmic tone map and the sRGB transfer function, against values worked out by hand from
 // IEC 61966-2-1 and Narkowicz's ACES fit.
-#include "film/tone_map.hpp"
+#include "render/film/tone_map.hpp"
 
 #include <gtest/gtest.h>
 

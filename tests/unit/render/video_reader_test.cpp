@@ -1,4 +1,4 @@
-#include "video/video_reader.hpp"
+#include "render/video/video_reader.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -13,9 +13,9 @@
 
 #include "core/error.hpp"
 #include "core/files.hpp"
-#include "film/image_quality.hpp"
+#include "render/film/image_quality.hpp"
 #include "scratch_files.hpp"
-#include "video/video_writer.hpp"
+#include "render/video/video_writer.hpp"
 
 namespace lasyn {
 namespace {

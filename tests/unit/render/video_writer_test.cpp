@@ -1,4 +1,4 @@
-#include "video/video_writer.hpp"
+#include "render/video/video_writer.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -18,7 +18,7 @@
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "scratch_files.hpp"
-#include "video/audio_resample.hpp"
+#include "render/video/audio_resample.hpp"
 
 namespace lasyn {
 namespace {

@@ -1,0 +1,61 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "render/avatar/avatar_mesh.hpp"
+#include "face/face_motion.hpp"
+#include "formats/scene_file.hpp"
+#include "render/rig/blink_model.hpp"
+#include "render/rig/face_rig.hpp"
+#include "render/rig/retargeting.hpp"
+
+namespace lasyn {
+
+// A facial motion performed by a scene's avatar: the vertex positions at any time t.
+//
+// The motion is sampled at t (markers interpolated between the 100 Hz frames, head rotation
+// slerped), the markers' displacements from the actor's neutral face are retargeted onto the
+// avatar's marker layout, and the rig deforms the mesh, with blinks from the scene's blink model.
+//
+// The actor's neutral face is `neutral`: a visual model (WORK/visual/model.json, whose neutral
+// face and mean head orientation the synthesized motions share) or a BVH (its first frame);
+// empty: the motion's first frame (laughs in the corpus start at rest). The head's rotation is
+// performed relative to the reference orientation (the model's, else the motion's mean) and its
+// translation relative to the motion's mean position, so the head stays framed.
+// The scene's avatar and its rig, built once for any number of performances: building the head
+// and the rig's weights takes over a second, as long as rendering dozens of small frames.
+struct RiggedAvatar {
+  AvatarMesh mesh;
+  FaceRig rig;
+};
+std::shared_ptr<const RiggedAvatar> rig_scene_avatar(const SceneDescription& scene,
+                                                     const std::string& scene_name);
+
+class AvatarAnimation {
+ public:
+  // `seconds`: how long the performance lasts (the audio's duration), for the blink model.
+  AvatarAnimation(std::shared_ptr<const RiggedAvatar> avatar, const SceneBlinks& blinks,
+                  FaceMotion motion, const std::filesystem::path& neutral, double seconds);
+
+  const AvatarMesh& avatar() const { return avatar_->mesh; }
+  const FaceRig& rig() const { return avatar_->rig; }
+  void positions(double t, std::vector<Eigen::Vector3f>& out) const;
+
+ private:
+  struct ActorRest;
+  AvatarAnimation(std::shared_ptr<const RiggedAvatar> avatar, const SceneBlinks& blinks,
+                  const ActorRest& rest, FaceMotion&& motion, double seconds);
+
+  std::shared_ptr<const RiggedAvatar> avatar_;
+  FaceMotion motion_;
+  Eigen::Matrix3d orientation_;
+  Eigen::Vector3d centre_;
+  Retargeting retargeting_;
+  BlinkModel blinks_;
+};
+
+}  // namespace lasyn

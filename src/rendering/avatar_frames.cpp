@@ -1,0 +1,79 @@
+#include "rendering/avatar_frames.hpp"
+
+#include <fmt/format.h>
+
+#include <vector>
+
+#include "core/progress.hpp"
+#include "core/stopwatch.hpp"
+#include "render/film/denoiser.hpp"
+#include "render/film/tone_map.hpp"
+#include "render/raytracer/renderer.hpp"
+
+namespace lasyn {
+
+RenderReport& RenderReport::operator+=(const RenderReport& o) {
+  frames += o.frames;
+  width = o.width;
+  height = o.height;
+  spp = o.spp;
+  fps = o.fps;
+  triangles = o.triangles;
+  seconds_setup += o.seconds_setup;
+  seconds_render += o.seconds_render;
+  seconds_film += o.seconds_film;
+  seconds_encode += o.seconds_encode;
+  rays += o.rays;
+  return *this;
+}
+
+void render_frames(const SceneDescription& scene, const AvatarAnimation& animation,
+                   std::size_t first, std::size_t last, double fps, const std::string& label,
+                   const FrameSink& sink, RenderReport& report) {
+  Stopwatch setup_clock;
+  Renderer renderer(scene, animation.avatar(), animation.rig().vertex_regions());
+  const SceneRender& settings = scene.render;
+  report.width = settings.width;
+  report.height = settings.height;
+  report.spp = settings.spp;
+  report.fps = settings.fps;
+  report.triangles = animation.avatar().triangle_count();
+  report.seconds_setup += setup_clock.seconds();
+
+  std::vector<Eigen::Vector3f> positions;
+  Progress progress(label, last - first + 1);
+  for (std::size_t k = first; k <= last; ++k) {
+    Stopwatch render_clock;
+    animation.positions(static_cast<double>(k) / fps, positions);
+    renderer.set_positions(positions);
+    const FrameBuffers buffers = renderer.render(settings.spp, k);
+    report.rays += renderer.last_ray_counts().total();
+    report.seconds_render += render_clock.seconds();
+
+    Stopwatch film_clock;
+    const Image8 image = tone_map(settings.denoise ? denoise(buffers) : buffers.beauty,
+                                  buffers.width, buffers.height, settings.exposure);
+    report.seconds_film += film_clock.seconds();
+
+    Stopwatch encode_clock;
+    sink(k, buffers, image);
+    report.seconds_encode += encode_clock.seconds();
+    ++report.frames;
+    progress.advance();
+  }
+}
+
+std::string format_render_report(const RenderReport& r) {
+  const double total = r.seconds_setup + r.seconds_render + r.seconds_film + r.seconds_encode;
+  const double per_frame =
+      r.frames ? (r.seconds_render + r.seconds_film + r.seconds_encode) / r.frames : 0;
+  return fmt::format(
+      "rendered {} frames at {}x{}, {} spp, {} fps ({} triangles) in {:.1f} s: {:.2f} s per frame\n"
+      "  setup {:.1f} s, ray tracing {:.1f} s ({:.2f} Mrays/s), denoise + tone map {:.1f} s, "
+      "encoding {:.1f} s\n",
+      r.frames, r.width, r.height, r.spp, r.fps, r.triangles, total, per_frame, r.seconds_setup,
+      r.seconds_render, r.seconds_render > 0 ? r.rays / r.seconds_render / 1e6 : 0.0,
+      r.seconds_film, r.seconds_encode);
+}
+
+}  // namespace lasyn

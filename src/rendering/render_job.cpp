@@ -1,0 +1,73 @@
+#include "rendering/render_job.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/stopwatch.hpp"
+#include "face/face_bvh.hpp"
+#include "render/film/exr_file.hpp"
+#include "render/film/png_file.hpp"
+#include "formats/audio_file.hpp"
+#include "render/video/video_writer.hpp"
+
+namespace lasyn {
+namespace {
+
+// The stretch of audio under frames [first, last].
+Audio audio_for_frames(const Audio& audio, std::size_t first, std::size_t last, double fps) {
+  const auto sample = [&](std::size_t frame) {
+    return std::min(audio.samples.size(),
+                    static_cast<std::size_t>(std::llround(frame / fps * audio.sample_rate)));
+  };
+  Audio part;
+  part.sample_rate = audio.sample_rate;
+  part.samples.assign(audio.samples.begin() + sample(first),
+                      audio.samples.begin() + sample(last + 1));
+  return part;
+}
+
+std::string frame_file(const std::filesystem::path& dir, std::size_t frame, const char* ext) {
+  return (dir / fmt::format("frame_{:05d}.{}", frame, ext)).string();
+}
+
+}  // namespace
+
+RenderReport render_video(const RenderJob& job) {
+  Stopwatch setup_clock;
+  const SceneDescription scene = load_scene(job.scene, job.overrides);
+  const Audio audio = read_audio(job.audio);
+  const AvatarAnimation animation(rig_scene_avatar(scene, scene_name(job.scene)), scene.blinks,
+                                  read_face_motion(job.motion), job.neutral, audio.duration());
+
+  const VideoSettings video = video_settings(scene.render);
+  const std::size_t total = static_cast<std::size_t>(frames_for(audio.duration(), video));
+  const std::size_t first = job.first_frame.value_or(0);
+  const std::size_t last = std::min(job.last_frame.value_or(total - 1), total - 1);
+  if (first > last) {
+    throw Error(fmt::format("--frames {}:{} is outside the video's frames 0:{}", first,
+                            job.last_frame.value_or(total - 1), total - 1));
+  }
+  std::optional<VideoWriter> writer;
+  if (!job.out.empty())
+    writer.emplace(job.out, video, audio_for_frames(audio, first, last, scene.render.fps));
+  RenderReport report;
+  report.seconds_setup = setup_clock.seconds();
+
+  const double fps = static_cast<double>(video.fps_numerator) / video.fps_denominator;
+  const auto sink = [&](std::size_t k, const FrameBuffers& buffers, const Image8& image) {
+    if (writer) writer->write_frame(image);
+    if (!job.png_dir.empty()) write_png(frame_file(job.png_dir, k, "png"), image);
+    if (!job.exr_dir.empty()) write_exr(frame_file(job.exr_dir, k, "exr"), buffers);
+  };
+  render_frames(scene, animation, first, last, fps, "rendering " + job.motion.filename().string(),
+                sink, report);
+  Stopwatch finish_clock;
+  if (writer) writer->finish();
+  report.seconds_encode += finish_clock.seconds();
+  return report;
+}
+
+}  // namespace lasyn

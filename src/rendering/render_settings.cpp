@@ -1,0 +1,43 @@
+#include "rendering/render_settings.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "core/error.hpp"
+
+namespace lasyn {
+
+SceneDescription load_scene(const std::filesystem::path& path, const RenderOverrides& overrides) {
+  SceneDescription scene =
+      path.empty() ? parse_scene("{}", scene_name(path), ".") : read_scene(path);
+  SceneRender& render = scene.render;
+  render.width = overrides.width.value_or(render.width);
+  render.height = overrides.height.value_or(render.height);
+  render.spp = overrides.spp.value_or(render.spp);
+  render.fps = overrides.fps.value_or(render.fps);
+  if (render.width % 2 != 0 || render.height % 2 != 0 || render.width < 16 || render.height < 16)
+    throw Error(fmt::format("--width and --height must be even and at least 16, not {}x{}",
+                            render.width, render.height));
+  if (render.spp < 1) throw Error("--spp must be at least 1");
+  if (!(render.fps > 0 && render.fps <= 240)) throw Error("--fps must be in (0, 240]");
+  return scene;
+}
+
+std::string scene_name(const std::filesystem::path& scene) {
+  return scene.empty() ? "the built-in scene" : scene.string();
+}
+
+VideoSettings video_settings(const SceneRender& render) {
+  VideoSettings settings;
+  settings.width = render.width;
+  settings.height = render.height;
+  settings.fps_denominator = render.fps == std::round(render.fps) ? 1 : 1001;
+  settings.fps_numerator = static_cast<int>(std::lround(render.fps * settings.fps_denominator));
+  settings.crf = render.crf;
+  settings.preset = render.preset;
+  settings.audio_bitrate = render.audio_bitrate;
+  return settings;
+}
+
+}  // namespace lasyn

@@ -1,0 +1,27 @@
+#pragma once
+
+// The scene a render uses, with the command line's overrides of its render settings, and the
+// encoder settings that follow from it; shared by `lasyn render` and `lasyn stimuli`.
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "formats/scene_file.hpp"
+#include "render/video/video_settings.hpp"
+
+namespace lasyn {
+
+struct RenderOverrides {
+  std::optional<int> width, height, spp;
+  std::optional<double> fps;
+};
+
+// `scene` empty: the built-in defaults (scenes/default.json). Throws Error for a bad scene
+// file or an override out of range (odd or tiny size, spp < 1, fps outside (0, 240]).
+SceneDescription load_scene(const std::filesystem::path& scene, const RenderOverrides& overrides);
+std::string scene_name(const std::filesystem::path& scene);  // for messages
+
+// Rates such as 29.97 become 30000/1001.
+VideoSettings video_settings(const SceneRender& render);
+
+}  // namespace lasyn

@@ -1,0 +1,171 @@
+#include "report/run_report_stimuli.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <map>
+#include <optional>
+
+#include "core/error.hpp"
+#include "render/film/png_file.hpp"
+#include "report/run_report_html.hpp"
+#include "report/run_report_inputs.hpp"
+#include "render/video/video_reader.hpp"
+
+namespace lasyn {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Video {
+  std::string file;  // relative to the stimuli directory
+  double seconds = 0, bytes = 0;
+  int frames = 0;
+  std::string sha256;
+};
+
+std::int64_t frame_count(const fs::path& path) {
+  VideoReader reader(path);
+  if (reader.declared_frames() > 0) return reader.declared_frames();
+  while (reader.next_frame()) {
+  }
+  return reader.frames_read();
+}
+
+// The frame in the middle of a video: what its laugh looks like at its height.
+Image8 middle_frame(const fs::path& path) {
+  const std::int64_t target = frame_count(path) / 2;
+  VideoReader reader(path);
+  std::optional<Image8> kept;
+  for (std::int64_t k = 0; k <= target; ++k) {
+    std::optional<Image8> frame = reader.next_frame();
+    if (!frame) break;
+    kept = std::move(frame);
+  }
+  if (!kept) throw Error(path.string(), "no picture to make a thumbnail of");
+  return *kept;
+}
+
+std::string link(const std::string& href, const std::string& text) {
+  return "<a href=\"" + markup_escape(href) + "\">" + text + "</a>";
+}
+
+std::string condition_cell(const fs::path& stimuli, const Video& v, const std::string& alt) {
+  const Image8 small = thumbnail(middle_frame(stimuli / v.file), kThumbnailWidth);
+  const std::string image =
+      png_image_tag(encode_png(small, (stimuli / v.file).string()), small.width, small.height, alt);
+  return link("stimuli/" + v.file, image) + "<br><span class=\"small\">" + format_bytes(v.bytes) +
+         " &middot; <code>" + markup_escape(v.sha256.substr(0, 12)) + "</code></span>";
+}
+
+std::string grid_cell(const fs::path& out, const std::string& laugh) {
+  std::vector<std::string> links;
+  for (const char* ext : {".mp4", ".png"}) {
+    const std::string relative = "stimuli/grids/" + laugh + ext;
+    if (fs::is_regular_file(out / relative))
+      links.push_back(link(relative, ext == std::string(".mp4") ? "grid video" : "contact sheet"));
+  }
+  if (links.empty()) return "<span class=\"small\">none</span>";
+  std::string cell = links.front();
+  for (std::size_t i = 1; i < links.size(); ++i) cell += "<br>" + links[i];
+  return cell;
+}
+
+std::string left_out_table(const JsonFields& m) {
+  const nlohmann::json& left = m.at("/left_out");
+  if (left.empty()) return "<p>No laugh was left out.</p>\n";
+  HtmlTable table{{"Left out", "Reason"}, {}, ""};
+  for (std::size_t i = 0; i < left.size(); ++i) {
+    const std::string at = "/left_out/" + std::to_string(i);
+    table.rows.push_back(
+        {markup_escape(m.text_at(at + "/utterance")), markup_escape(m.text_at(at + "/reason"))});
+  }
+  return format_html_table(table);
+}
+
+}  // namespace
+
+Image8 thumbnail(const Image8& image, int width) {
+  if (image.width <= width) return image;
+  const int height = std::max(1, (image.height * width + image.width / 2) / image.width);
+  Image8 small{width, height, std::vector<std::uint8_t>(3u * width * height)};
+  for (int y = 0; y < height; ++y) {
+    const int y0 = y * image.height / height,
+              y1 = std::max(y0 + 1, (y + 1) * image.height / height);
+    for (int x = 0; x < width; ++x) {
+      const int x0 = x * image.width / width, x1 = std::max(x0 + 1, (x + 1) * image.width / width);
+      for (int c = 0; c < 3; ++c) {
+        unsigned sum = 0;
+        for (int sy = y0; sy < y1; ++sy)
+          for (int sx = x0; sx < x1; ++sx) sum += image.rgb[3u * (sy * image.width + sx) + c];
+        const unsigned count = static_cast<unsigned>((y1 - y0) * (x1 - x0));
+        small.rgb[3u * (y * width + x) + c] = static_cast<std::uint8_t>((sum + count / 2) / count);
+      }
+    }
+  }
+  return small;
+}
+
+StimuliSection stimuli_section(const fs::path& out) {
+  const fs::path stimuli = out / "stimuli";
+  const nlohmann::json manifest = read_required_json(stimuli / "manifest.json");
+  const JsonFields m(manifest, stimuli / "manifest.json");
+
+  std::vector<std::string> conditions;
+  for (std::size_t i = 0; i < m.at("/conditions").size(); ++i)
+    conditions.push_back(m.text_at("/conditions/" + std::to_string(i) + "/name"));
+  std::map<std::string, std::map<std::string, Video>> laughs;
+  const nlohmann::json& rows = m.at("/stimuli");
+  double total_bytes = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::string at = "/stimuli/" + std::to_string(i);
+    Video v{m.text_at(at + "/file"), m.number_at(at + "/seconds"), m.number_at(at + "/bytes"),
+            static_cast<int>(m.number_at(at + "/frames")), m.text_at(at + "/sha256")};
+    total_bytes += v.bytes;
+    laughs[m.text_at(at + "/utterance")][m.text_at(at + "/condition")] = v;
+  }
+
+  StimuliSection section;
+  HtmlTable table{{"Laugh"}, {}, "stimuli"};
+  for (const std::string& c : conditions) table.header.push_back(markup_escape(c));
+  table.header.push_back("Grid");
+  std::size_t thumbnail_bytes = 0;
+  for (const auto& [laugh, videos] : laughs) {
+    section.laughs.push_back(laugh);
+    const Video& first = videos.begin()->second;
+    std::vector<std::string> row = {
+        "<b>" + markup_escape(laugh) + "</b><br><span class=\"small\">" +
+        format_number(first.seconds, 1) + " s, " + std::to_string(first.frames) + " frames</span>"};
+    for (const std::string& c : conditions) {
+      const auto found = videos.find(c);
+      if (found == videos.end()) {
+        row.push_back("&ndash;");
+        continue;
+      }
+      row.push_back(condition_cell(stimuli, found->second, c + " " + laugh));
+      thumbnail_bytes += row.back().size();
+      ++section.thumbnails;
+    }
+    row.push_back(grid_cell(out, laugh));
+    table.rows.push_back(std::move(row));
+  }
+
+  std::string legend;
+  for (std::size_t i = 0; i < conditions.size(); ++i) {
+    const std::string at = "/conditions/" + std::to_string(i);
+    legend += (i ? ", " : "") + markup_escape(conditions[i]) + " = " +
+              markup_escape(m.text_at(at + "/motion")) + " motion with " +
+              markup_escape(m.text_at(at + "/audio")) + " audio";
+  }
+  section.html = fmt::format(
+      "<p>{} of {} laughs eligible; {} videos, {} in all. {}.</p>\n"
+      "<p class=\"small\">Thumbnails: the middle frame of each video, at most {} px wide; they "
+      "take {} per laugh in this page. Click one to play its video.</p>\n",
+      laughs.size(), static_cast<int>(m.number_at("/utterances")), rows.size(),
+      format_bytes(total_bytes), legend, kThumbnailWidth,
+      format_bytes(laughs.empty() ? 0.0 : double(thumbnail_bytes) / double(laughs.size())));
+  section.html += format_html_table(table) + left_out_table(m);
+  return section;
+}
+
+}  // namespace lasyn

@@ -1,0 +1,44 @@
+#pragma once
+
+// `lasyn run`: the whole study in one command, on the embedded demo corpus or a given one.
+//
+//   corpus   the demo corpus generated into OUT/corpus (or --corpus DIR), and its statistics
+//            (OUT/corpus-stats.json)
+//   prepare  OUT/work/visual and OUT/work/audio (lasyn prepare)
+//   train    both voices (lasyn train, 10 % held out)
+//   synth    every utterance's motion and laughter (DSM excitation) into OUT/work/synth/visual
+//            and OUT/work/synth/audio, scored against the originals (scores.csv)
+//   stimuli  C1..C4 of every eligible laugh into OUT/stimuli (lasyn stimuli)
+//   grids    a comparison grid and contact sheet per laugh into OUT/stimuli/grids (lasyn grid)
+//   report   OUT/report.html, and OUT/timings.json
+// Stages whose outputs are up to date are skipped (run_stages.hpp); stimuli and grids keep
+// their own books per video.
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+
+#include "rendering/render_settings.hpp"
+#include "run/run_stages.hpp"
+
+namespace lasyn {
+
+struct RunOptions {
+  std::optional<std::filesystem::path> corpus;  // none: the demo corpus, into OUT/corpus
+  std::filesystem::path out = "lasyn-run";
+  std::optional<int> utterances;  // of the demo corpus; default 12 (--quick: 8)
+  // Tiny renders (64 x 48, 1 spp, 10 fps) and grids of two laughs: to see every stage work.
+  bool quick = false;
+  // Renders at the scene's own size; otherwise at half its width and height (a preview, four
+  // times faster).
+  bool full_size = false;
+  std::optional<std::size_t> grids;  // laughs with grids; default: all (--quick: 2)
+  std::filesystem::path scene;       // empty: the built-in scene
+  RenderOverrides overrides;         // over the above
+};
+
+inline constexpr int kDefaultRunUtterances = 12;
+inline constexpr int kQuickRunUtterances = 8;
+
+std::vector<StageTiming> run_pipeline(const RunOptions& options);
+
+}  // namespace lasyn

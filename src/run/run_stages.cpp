@@ -1,0 +1,45 @@
+#include "run/run_stages.hpp"
+
+#include <cstdio>
+
+#include "core/error.hpp"
+#include "core/files.hpp"
+#include "core/sha256.hpp"
+#include "core/stopwatch.hpp"
+
+namespace lasyn {
+namespace fs = std::filesystem;
+
+fs::path RunStages::stamp(const std::string& name) const {
+  return out_ / "stages" / (name + ".key");
+}
+
+bool RunStages::run(const std::string& name, const std::string& key,
+                    const std::vector<fs::path>& outputs, const std::function<void()>& work) {
+  const fs::path file = stamp(name);
+  bool current = fs::is_regular_file(file) && read_file(file) == key + "\n";
+  for (const fs::path& output : outputs) current = current && fs::exists(output);
+  if (current) {
+    std::printf("== %s: up to date\n", name.c_str());
+    timings_.push_back({name, 0.0, true});
+    return false;
+  }
+  std::printf("== %s\n", name.c_str());
+  std::fflush(stdout);
+  fs::remove(file);  // until the stage is done again
+  Stopwatch clock;
+  work();
+  timings_.push_back({name, clock.seconds(), false});
+  write_file(file, key + "\n");
+  return true;
+}
+
+void RunStages::record(const std::string& name, double seconds, bool skipped) {
+  timings_.push_back({name, seconds, skipped});
+}
+
+std::string next_stage_key(const std::string& previous, const std::string& settings) {
+  return sha256_hex(previous + "\n" + settings);
+}
+
+}  // namespace lasyn

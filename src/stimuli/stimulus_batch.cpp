@@ -1,0 +1,386 @@
+#include "stimuli/stimulus_batch.hpp"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "core/error.hpp"
+#include "core/files.hpp"
+#include "core/sha256.hpp"
+#include "core/stopwatch.hpp"
+#include "face/face_bvh.hpp"
+#include "formats/audio_file.hpp"
+#include "formats/stimulus_record.hpp"
+#include "stimuli/stimulus_manifest.hpp"
+#include "render/video/audio_encoder.hpp"
+#include "render/video/mp4_file.hpp"
+#include "render/video/video_encoder.hpp"
+
+namespace lasyn {
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* provenance(bool synthesized) { return synthesized ? "synthesized" : "original"; }
+
+std::string short_hash(const fs::path& file) {
+  return fs::is_regular_file(file) ? sha256_file(file).substr(0, 16) : std::string();
+}
+
+// What every laugh of a batch shares: the scene and its rigged avatar, the encoder settings,
+// the actor's neutral face and the part of each recipe that follows from them.
+class Batch {
+ public:
+  const StimuliOptions& options;
+  SceneDescription scene;
+  VideoSettings video;
+  double fps = 0;
+  fs::path neutral;  // WORK/visual/model.json, or empty: each motion's first frame
+  std::string recipe;
+  std::string visual_voice, audio_voice, visual_model;
+
+  explicit Batch(const StimuliOptions& o)
+      : options(o), scene(load_scene(o.scene, o.overrides)), video(video_settings(scene.render)) {
+    fps = static_cast<double>(video.fps_numerator) / video.fps_denominator;
+    const fs::path& work = o.sources.work;
+    if (fs::is_regular_file(work / "visual" / "model.json"))
+      neutral = work / "visual" / "model.json";
+    visual_voice = short_hash(work / "visual" / "voice" / "voice.htsvoice");
+    audio_voice = short_hash(work / "audio" / "voice" / "voice.htsvoice");
+    const std::string neutral_hash = neutral.empty() ? "" : sha256_file(neutral);
+    visual_model = neutral_hash.substr(0, 16);
+    const SceneRender& r = scene.render;
+    recipe = fmt::format(
+        "lasyn {}\nscene {}\nrender {}x{} {} spp {}/{} fps denoise {} exposure {} seed {}\n"
+        "encode crf {} preset {} audio {} b/s\nneutral {}\n",
+        LASYN_VERSION, o.scene.empty() ? "built-in" : sha256_file(o.scene), r.width, r.height,
+        r.spp, video.fps_numerator, video.fps_denominator, r.denoise, r.exposure, r.seed, r.crf,
+        r.preset, r.audio_bitrate, neutral.empty() ? "first frame" : neutral_hash);
+  }
+
+  fs::path video_path(const StimulusCondition& c, const std::string& name) const {
+    return options.out / c.name / (name + ".mp4");
+  }
+  fs::path record_path(const StimulusCondition& c, const std::string& name) const {
+    return options.out / "records" / c.name / (name + ".json");
+  }
+
+  // Built at the first render: a batch with nothing to render never builds it.
+  std::shared_ptr<const RiggedAvatar> avatar() const {
+    if (!rigged) rigged = rig_scene_avatar(scene, scene_name(options.scene));
+    return rigged;
+  }
+
+ private:
+  mutable std::shared_ptr<const RiggedAvatar> rigged;
+};
+
+// One laugh's records: the one each condition would get now, and the one on disk if it is
+// still current.
+class LaughRecords {
+ public:
+  LaughRecords(const Batch& batch, const StimulusLaugh& laugh) : batch_(batch), laugh_(laugh) {}
+
+  StimulusRecord expected(const StimulusCondition& c) {
+    const fs::path& motion =
+        c.synthesized_motion ? laugh_.synthesized_motion : laugh_.original_motion;
+    const fs::path& audio = c.synthesized_audio ? laugh_.synthesized_audio : laugh_.original_audio;
+    StimulusRecord r;
+    r.condition = c.name;
+    r.utterance = laugh_.name;
+    r.file = std::string(c.name) + "/" + laugh_.name + ".mp4";
+    r.motion = provenance(c.synthesized_motion);
+    r.audio = provenance(c.synthesized_audio);
+    r.motion_source = motion.string();
+    r.audio_source = audio.string();
+    // The original audio sets every condition's length.
+    r.recipe =
+        sha256_hex(fmt::format("{}condition {}\nmotion {}\naudio {}\nlength {}\n", batch_.recipe,
+                               c.name, hash(motion), hash(audio), hash(laugh_.original_audio)));
+    r.frames = frames_for(laugh_.seconds, batch_.video);
+    r.seconds = r.frames / batch_.fps;
+    r.width = batch_.scene.render.width;
+    r.height = batch_.scene.render.height;
+    r.spp = batch_.scene.render.spp;
+    r.fps = batch_.fps;
+    r.scene = batch_.options.scene.empty() ? "built-in" : batch_.options.scene.string();
+    r.lasyn_version = LASYN_VERSION;
+    r.visual_model = batch_.visual_model;  // the neutral face every render starts from
+    if (c.synthesized_motion) r.visual_voice = batch_.visual_voice;
+    if (c.synthesized_audio) r.audio_voice = batch_.audio_voice;
+    return r;
+  }
+
+  std::optional<StimulusRecord> current(const StimulusCondition& c, const StimulusRecord& want) {
+    const fs::path record = batch_.record_path(c, laugh_.name);
+    const fs::path video = batch_.video_path(c, laugh_.name);
+    if (!fs::is_regular_file(record) || !fs::is_regular_file(video)) return std::nullopt;
+    StimulusRecord found;
+    try {
+      found = parse_stimulus_record(read_file(record), record.string());
+    } catch (const Error&) {
+      return std::nullopt;  // a damaged record: the video is made again
+    }
+    if (found.recipe != want.recipe || found.file != want.file) return std::nullopt;
+    if (fs::file_size(video) != found.bytes || sha256_file(video) != found.sha256)
+      return std::nullopt;
+    // The same recipe made the same bytes; the sources may since have moved.
+    StimulusRecord current = want;
+    current.bytes = found.bytes;
+    current.sha256 = found.sha256;
+    return current;
+  }
+
+ private:
+  const std::string& hash(const fs::path& file) {
+    auto [at, inserted] = hashes_.try_emplace(file.string());
+    if (inserted) at->second = sha256_file(file);
+    return at->second;
+  }
+
+  const Batch& batch_;
+  const StimulusLaugh& laugh_;
+  std::map<std::string, std::string> hashes_;
+};
+
+EncodedTrack render_picture(const Batch& b, const StimulusLaugh& laugh, const fs::path& motion,
+                            const fs::path& label, RenderReport& report) {
+  Stopwatch setup_clock;
+  const AvatarAnimation animation(b.avatar(), b.scene.blinks, read_face_motion(motion), b.neutral,
+                                  laugh.seconds);
+  VideoEncoder encoder(b.video, label);
+  RenderReport one;
+  one.seconds_setup = setup_clock.seconds();
+  const auto frames = static_cast<std::size_t>(frames_for(laugh.seconds, b.video));
+  render_frames(
+      b.scene, animation, 0, frames - 1, b.fps, "rendering " + label.string(),
+      [&](std::size_t, const FrameBuffers&, const Image8& image) { encoder.encode(image); }, one);
+  Stopwatch finish_clock;
+  EncodedTrack track = encoder.finish();
+  one.seconds_encode += finish_clock.seconds();
+  report += one;
+  return track;
+}
+
+// The sound of a condition, padded with silence or cut to the laugh's length.
+EncodedTrack encode_sound(const Batch& b, const StimulusLaugh& laugh, const fs::path& source,
+                          const fs::path& video) {
+  Audio audio = read_audio(source);
+  audio.samples.resize(static_cast<std::size_t>(std::llround(laugh.seconds * audio.sample_rate)),
+                       0.0f);
+  return encode_audio(audio, b.video.audio_bitrate, video);
+}
+
+// What a killed run of this laugh left: temporaries (write_atomically's NAME.mp4.tmp-PID-N).
+// Only this laugh's, since other shards may be writing theirs into the same directories.
+void remove_leftovers(const Batch& b, const StimulusLaugh& laugh) {
+  for (const StimulusCondition& c : b.options.conditions) {
+    for (const fs::path& file : {b.video_path(c, laugh.name), b.record_path(c, laugh.name)}) {
+      if (!fs::is_directory(file.parent_path())) continue;
+      const std::string prefix = file.filename().string() + ".tmp-";
+      for (const fs::directory_entry& entry : fs::directory_iterator(file.parent_path())) {
+        if (entry.path().filename().string().starts_with(prefix)) fs::remove(entry.path());
+      }
+    }
+  }
+}
+
+class BatchRun {
+ public:
+  BatchRun(const Batch& batch, StimuliReport& report) : b_(batch), report_(report) {}
+
+  void make(const StimulusLaugh& laugh) {
+    remove_leftovers(b_, laugh);
+    LaughRecords records(b_, laugh);
+    std::array<std::optional<EncodedTrack>, 2> sounds;  // original, synthesized
+    for (bool synthesized_motion : {false, true}) {
+      std::vector<std::pair<StimulusCondition, StimulusRecord>> missing;
+      std::optional<StimulusRecord> sibling;  // a current video with this motion
+      for (const StimulusCondition& c : b_.options.conditions) {
+        if (c.synthesized_motion != synthesized_motion) continue;
+        Stopwatch check_clock;
+        StimulusRecord want = records.expected(c);
+        std::optional<StimulusRecord> found = records.current(c, want);
+        report_.seconds_checks += check_clock.seconds();
+        if (found) {
+          videos_[{laugh.name, c.name}] = *found;
+          sibling = std::move(found);
+          ++report_.videos_current;
+        } else {
+          missing.emplace_back(c, std::move(want));
+        }
+      }
+      if (missing.empty()) continue;
+      const EncodedTrack picture = picture_track(laugh, synthesized_motion, sibling, missing);
+      for (auto& [c, record] : missing) {
+        Stopwatch sound_clock;
+        std::optional<EncodedTrack>& sound = sounds[c.synthesized_audio];
+        if (!sound)
+          sound = encode_sound(b_, laugh, record.audio_source, b_.video_path(c, laugh.name));
+        write(c, picture, *sound, record);
+        report_.seconds_sound += sound_clock.seconds();
+      }
+    }
+  }
+
+  // The records of every video made or found current, laugh by laugh in the plan's order,
+  // conditions in the batch's: the manifest of a batch that covered the whole plan.
+  std::vector<StimulusRecord> videos(const StimulusPlan& plan) const {
+    std::vector<StimulusRecord> all;
+    for (const StimulusLaugh& laugh : plan.laughs) {
+      for (const StimulusCondition& c : b_.options.conditions)
+        all.push_back(videos_.at({laugh.name, c.name}));
+    }
+    return all;
+  }
+
+ private:
+  EncodedTrack picture_track(
+      const StimulusLaugh& laugh, bool synthesized_motion,
+      const std::optional<StimulusRecord>& sibling,
+      const std::vector<std::pair<StimulusCondition, StimulusRecord>>& missing) {
+    if (sibling) {
+      ++report_.tracks_reused;
+      return read_mp4_tracks(b_.options.out / sibling->file).video;
+    }
+    ++report_.renders;
+    const fs::path motion = synthesized_motion ? laugh.synthesized_motion : laugh.original_motion;
+    return render_picture(b_, laugh, motion, b_.video_path(missing.front().first, laugh.name),
+                          report_.render);
+  }
+
+  void write(const StimulusCondition& c, const EncodedTrack& picture, const EncodedTrack& sound,
+             StimulusRecord& record) {
+    if (!manifest_withdrawn_) {
+      // A manifest beside changed videos would vouch for files it does not describe.
+      fs::remove(b_.options.out / "manifest.json");
+      fs::remove(b_.options.out / "manifest.csv");
+      manifest_withdrawn_ = true;
+    }
+    const fs::path video = b_.video_path(c, record.utterance);
+    write_mp4(video, picture, sound);
+    record.bytes = fs::file_size(video);
+    record.sha256 = sha256_file(video);
+    write_file(b_.record_path(c, record.utterance), stimulus_record_json(record).dump(2) + "\n");
+    videos_[{record.utterance, c.name}] = record;
+    ++report_.videos_made;
+  }
+
+  const Batch& b_;
+  StimuliReport& report_;
+  bool manifest_withdrawn_ = false;
+  std::map<std::pair<std::string, std::string_view>, StimulusRecord> videos_;  // laugh, condition
+};
+
+// The records of the whole batch from the files on disk, or Error when some video is not
+// current.
+std::vector<StimulusRecord> current_videos(const Batch& b, const StimulusPlan& plan) {
+  std::vector<StimulusRecord> videos;
+  std::size_t missing = 0;
+  std::string first_missing;
+  for (const StimulusLaugh& laugh : plan.laughs) {
+    LaughRecords records(b, laugh);
+    for (const StimulusCondition& c : b.options.conditions) {
+      const StimulusRecord want = records.expected(c);
+      if (std::optional<StimulusRecord> found = records.current(c, want)) {
+        videos.push_back(std::move(*found));
+      } else if (missing++ == 0) {
+        first_missing = want.file;
+      }
+    }
+  }
+  if (missing > 0)
+    throw Error(
+        b.options.out.string(),
+        fmt::format("{} of {} videos are missing or out of date (the first: {}); run "
+                    "the batch's shards (again) before merging",
+                    missing, plan.laughs.size() * b.options.conditions.size(), first_missing));
+  return videos;
+}
+
+fs::path write_manifest(const Batch& b, const StimulusPlan& plan,
+                        std::vector<StimulusRecord> videos) {
+  StimulusManifest manifest;
+  manifest.corpus = b.options.sources.corpus.string();
+  manifest.work = b.options.sources.work.string();
+  manifest.scene = b.options.scene.empty() ? "built-in" : b.options.scene.string();
+  manifest.conditions = b.options.conditions;
+  manifest.plan = plan;
+  manifest.videos = std::move(videos);
+  write_stimulus_manifest(b.options.out, manifest);
+  return b.options.out / "manifest.json";
+}
+
+void count_plan(const StimulusPlan& plan, StimuliReport& report) {
+  report.utterances = plan.utterances;
+  report.eligible = plan.laughs.size();
+}
+
+}  // namespace
+
+StimuliReport make_stimuli(const StimuliOptions& options) {
+  Stopwatch clock;
+  const Batch batch(options);
+  const StimulusPlan plan = plan_stimuli(options.sources);
+  StimuliReport report;
+  count_plan(plan, report);
+  const std::vector<std::size_t> mine = shard_laughs(plan, options.shard, options.shards);
+  report.laughs = mine.size();
+  BatchRun run(batch, report);
+  for (std::size_t i = 0; i < mine.size(); ++i) {
+    const StimulusLaugh& laugh = plan.laughs[mine[i]];
+    const std::size_t made = report.videos_made, renders = report.renders;
+    Stopwatch laugh_clock;
+    run.make(laugh);
+    std::printf("%s (%zu/%zu): %s\n", laugh.name.c_str(), i + 1, mine.size(),
+                report.videos_made == made
+                    ? "up to date"
+                    : fmt::format("{} written, {} render{}, {:.1f} s", report.videos_made - made,
+                                  report.renders - renders,
+                                  report.renders - renders == 1 ? "" : "s", laugh_clock.seconds())
+                          .c_str());
+    std::fflush(stdout);
+  }
+  if (options.shards == 1) report.manifest = write_manifest(batch, plan, run.videos(plan));
+  report.seconds_total = clock.seconds();
+  return report;
+}
+
+StimuliReport merge_stimuli(const StimuliOptions& options) {
+  Stopwatch clock;
+  const Batch batch(options);
+  const StimulusPlan plan = plan_stimuli(options.sources);
+  StimuliReport report;
+  count_plan(plan, report);
+  report.manifest = write_manifest(batch, plan, current_videos(batch, plan));
+  report.seconds_checks = report.seconds_total = clock.seconds();
+  return report;
+}
+
+std::string format_stimuli_report(const StimuliReport& r) {
+  std::string text = fmt::format(
+      "{} utterances, {} eligible ({} left out); this run: {} laughs, {} videos written, {} "
+      "already up to date\n",
+      r.utterances, r.eligible, r.utterances - r.eligible, r.laughs, r.videos_made,
+      r.videos_current);
+  if (r.renders > 0 || r.tracks_reused > 0) {
+    text += fmt::format(
+        "  {} renders ({} picture tracks reused from finished videos) in {:.1f} s: setup {:.1f} "
+        "s, ray tracing {:.1f} s, denoise + tone map {:.1f} s, H.264 {:.1f} s; sound + muxing "
+        "{:.1f} s\n",
+        r.renders, r.tracks_reused,
+        r.render.seconds_setup + r.render.seconds_render + r.render.seconds_film +
+            r.render.seconds_encode,
+        r.render.seconds_setup, r.render.seconds_render, r.render.seconds_film,
+        r.render.seconds_encode, r.seconds_sound);
+  }
+  text += fmt::format("  checks (hashing sources and finished videos) {:.1f} s, in all {:.1f} s\n",
+                      r.seconds_checks, r.seconds_total);
+  if (r.manifest) text += "  manifest: " + r.manifest->string() + "\n";
+  return text;
+}
+
+}  // namespace lasyn

@@ -1,0 +1,230 @@
+#include "synthesis/visual_synthesis_score.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "core/error.hpp"
+#include "face/head_pose_features.hpp"
+#include "face/marker_set.hpp"
+#include "synthesis/visual_motion_synthesis.hpp"
+#include "face/visual_segments.hpp"
+
+namespace lasyn {
+namespace {
+
+constexpr double kDegrees = 180.0 / std::numbers::pi;
+constexpr Eigen::Index kCoordinates = 3 * kMarkerCount;
+constexpr std::size_t kClasses = kVisualClassNames.size();
+
+bool same_rate(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(a, b); }
+
+void check_model_face(const VisualModel& model) {
+  if (model.neutral.size() != kCoordinates || !model.neutral.allFinite()) {
+    throw Error("visual model",
+                "neutral must hold " + std::to_string(kCoordinates) + " finite values");
+  }
+  if (!std::isfinite(model.frame_rate) || model.frame_rate <= 0) {
+    throw Error("visual model", "frame rate is not positive");
+  }
+}
+
+void check_means(const ClassMeans& means) {
+  const bool shaped = means.classes.size() == kClasses && means.markers.size() == kClasses &&
+                      means.head.size() == kClasses && means.frames.size() == kClasses;
+  if (!shaped) throw Error("class means", "expected one entry per class N, B, L");
+  for (std::size_t c = 0; c < kClasses; ++c) {
+    if (means.classes[c] != kVisualClassNames[c]) {
+      throw Error("class means", "class " + std::to_string(c) + " is \"" + means.classes[c] +
+                                     "\", expected " + std::string(kVisualClassNames[c]));
+    }
+    if (means.markers[c].size() != kCoordinates) {
+      throw Error("class means", "markers of class " + means.classes[c] + " have " +
+                                     std::to_string(means.markers[c].size()) + " values");
+    }
+  }
+}
+
+// `frames` frames at the model's rate, every one the neutral face with the head at `pose`.
+FaceMotion still_motion(const VisualModel& model, std::size_t frames, const HeadPose& pose) {
+  if (frames == 0) throw Error("baseline", "no frames");
+  if (frames > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+    throw Error("baseline", std::to_string(frames) + " frames are too many");
+  }
+  FaceMotion motion;
+  motion.frame_rate = model.frame_rate;
+  motion.markers = model.neutral.transpose().replicate(static_cast<Eigen::Index>(frames), 1);
+  motion.head.assign(frames, pose);
+  return motion;
+}
+
+// The mean translation and the chordal mean orientation of a motion's head.
+struct MeanPose {
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rotation;
+};
+
+MeanPose mean_pose(const FaceMotion& motion) {
+  MeanPose mean;
+  for (const HeadPose& pose : motion.head) mean.translation += pose.translation;
+  mean.translation /= static_cast<double>(motion.frames());
+  mean.rotation = mean_rotation(motion.head);
+  return mean;
+}
+
+}  // namespace
+
+void ScoreTotals::add(const ScoreTotals& other) {
+  marker_squares += other.marker_squares;
+  translation_squares += other.translation_squares;
+  rotation_squares += other.rotation_squares;
+  movement_translation_squares += other.movement_translation_squares;
+  movement_rotation_squares += other.movement_rotation_squares;
+  frames += other.frames;
+  largest_marker_jump_cm = std::max(largest_marker_jump_cm, other.largest_marker_jump_cm);
+}
+
+MotionError ScoreTotals::finish() const {
+  if (frames == 0) throw Error("motion scores: no frames to score");
+  const double n = static_cast<double>(frames);
+  MotionError e;
+  e.marker_rmse_cm = std::sqrt(marker_squares / (n * static_cast<double>(kCoordinates)));
+  e.head_translation_rmse_cm = std::sqrt(translation_squares / (3 * n));
+  e.head_rotation_rmse_deg = std::sqrt(rotation_squares / n);
+  e.largest_marker_jump_cm = largest_marker_jump_cm;
+  e.head_movement_translation_rmse_cm = std::sqrt(movement_translation_squares / (3 * n));
+  e.head_movement_rotation_rmse_deg = std::sqrt(movement_rotation_squares / n);
+  return e;
+}
+
+double rotation_angle_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  // atan2 on the quaternion keeps full precision for small angles, where acos of the trace
+  // loses half the digits (a 1e-4 degree error would read as about 0.03 degrees).
+  const Eigen::Quaterniond q(a.transpose() * b);
+  return 2.0 * std::atan2(q.vec().norm(), std::abs(q.w())) * kDegrees;
+}
+
+double largest_marker_jump(const FaceMotion& motion) {
+  check_face_motion(motion, "face motion");
+  double largest = 0;
+  for (Eigen::Index t = 1; t < motion.markers.rows(); ++t) {
+    for (int m = 0; m < kMarkerCount; ++m) {
+      const double jump =
+          (motion.markers.row(t).segment<3>(3 * m) - motion.markers.row(t - 1).segment<3>(3 * m))
+              .norm();
+      largest = std::max(largest, jump);
+    }
+  }
+  return largest;
+}
+
+ScoreTotals motion_error_sums(const FaceMotion& synthesized, const FaceMotion& original) {
+  check_face_motion(synthesized, "synthesized motion");
+  check_face_motion(original, "original motion");
+  if (synthesized.frames() != original.frames()) {
+    throw Error("motion scores", "synthesized motion has " + std::to_string(synthesized.frames()) +
+                                     " frames, the original " + std::to_string(original.frames()));
+  }
+  if (!same_rate(synthesized.frame_rate, original.frame_rate)) {
+    throw Error("motion scores",
+                "synthesized motion is at " + std::to_string(synthesized.frame_rate) +
+                    " Hz, the original at " + std::to_string(original.frame_rate) + " Hz");
+  }
+  ScoreTotals sums;
+  sums.frames = original.frames();
+  const MeanPose synthesized_mean = mean_pose(synthesized), original_mean = mean_pose(original);
+  sums.marker_squares = (synthesized.markers - original.markers).squaredNorm();
+  for (std::size_t t = 0; t < sums.frames; ++t) {
+    const HeadPose& s = synthesized.head[t];
+    const HeadPose& o = original.head[t];
+    sums.translation_squares += (s.translation - o.translation).squaredNorm();
+    const double angle = rotation_angle_deg(s.rotation(), o.rotation());
+    sums.rotation_squares += angle * angle;
+    sums.movement_translation_squares += ((s.translation - synthesized_mean.translation) -
+                                          (o.translation - original_mean.translation))
+                                             .squaredNorm();
+    const double movement = rotation_angle_deg(synthesized_mean.rotation.transpose() * s.rotation(),
+                                               original_mean.rotation.transpose() * o.rotation());
+    sums.movement_rotation_squares += movement * movement;
+  }
+  sums.largest_marker_jump_cm = largest_marker_jump(synthesized);
+  return sums;
+}
+
+MotionError score_motion(const FaceMotion& synthesized, const FaceMotion& original) {
+  return motion_error_sums(synthesized, original).finish();
+}
+
+ClassMeans class_means(const VisualModel& model, const std::vector<FaceMotion>& training,
+                       const std::vector<std::vector<Label>>& training_labels) {
+  check_model_face(model);
+  if (training.size() != training_labels.size()) {
+    throw Error("class means", std::to_string(training.size()) + " training motions but " +
+                                   std::to_string(training_labels.size()) + " label lists");
+  }
+  std::vector<Eigen::VectorXd> marker_sums(kClasses, Eigen::VectorXd::Zero(kCoordinates));
+  std::vector<HeadPoseVector> head_sums(kClasses, HeadPoseVector::Zero());
+  ClassMeans means;
+  means.frames.assign(kClasses, 0);
+  std::size_t all_frames = 0;
+  for (std::size_t u = 0; u < training.size(); ++u) {
+    const std::string what = "training utterance " + std::to_string(u);
+    const FaceMotion& motion = training[u];
+    check_face_motion(motion, what);
+    const std::vector<int> classes = frame_classes(
+        training_labels[u], static_cast<int>(motion.frames()), motion.frame_rate, what + " labels");
+    for (std::size_t t = 0; t < motion.frames(); ++t) {
+      const HeadPoseVector head = head_pose_features(motion.head[t], model.head_reference);
+      means.overall_head += head;
+      ++all_frames;
+      if (classes[t] < 0) continue;
+      const auto c = static_cast<std::size_t>(classes[t]);
+      marker_sums[c] += motion.markers.row(static_cast<Eigen::Index>(t)).transpose();
+      head_sums[c] += head;
+      ++means.frames[c];
+    }
+  }
+  if (all_frames == 0) throw Error("class means", "no training frames");
+  means.overall_head /= static_cast<double>(all_frames);
+  for (std::size_t c = 0; c < kClasses; ++c) {
+    means.classes.emplace_back(kVisualClassNames[c]);
+    const double n = static_cast<double>(means.frames[c]);
+    means.markers.push_back(n > 0 ? Eigen::VectorXd(marker_sums[c] / n) : model.neutral);
+    means.head.push_back(n > 0 ? HeadPoseVector(head_sums[c] / n) : means.overall_head);
+  }
+  return means;
+}
+
+FaceMotion neutral_baseline(const VisualModel& model, const ClassMeans& means, std::size_t frames) {
+  check_model_face(model);
+  return still_motion(model, frames,
+                      head_pose_from_features(means.overall_head, model.head_reference));
+}
+
+FaceMotion class_mean_baseline(const VisualModel& model, const ClassMeans& means,
+                               const std::vector<Label>& labels, std::size_t frames) {
+  check_model_face(model);
+  check_means(means);
+  FaceMotion motion = neutral_baseline(model, means, frames);
+  const std::vector<int> classes =
+      frame_classes(labels, static_cast<int>(frames), model.frame_rate, "baseline labels");
+  std::vector<HeadPose> poses;
+  for (const HeadPoseVector& head : means.head) {
+    poses.push_back(head_pose_from_features(head, model.head_reference));
+  }
+  for (std::size_t t = 0; t < frames; ++t) {
+    if (classes[t] < 0) continue;
+    const auto c = static_cast<std::size_t>(classes[t]);
+    if (means.frames[c] == 0) {
+      throw Error("baseline labels", "frame " + std::to_string(t) + " is of class " +
+                                         means.classes[c] + ", which no training frame had");
+    }
+    motion.markers.row(static_cast<Eigen::Index>(t)) = means.markers[c].transpose();
+    motion.head[t] = poses[c];
+  }
+  return motion;
+}
+
+}  // namespace lasyn

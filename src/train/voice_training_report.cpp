@@ -1,0 +1,101 @@
+// The report `lasyn train` prints and its summary.json.
+
+#include <cstdio>
+
+#include "train/voice_training.hpp"
+
+namespace lasyn {
+namespace {
+
+std::string format(const char* pattern, double a, double b = 0, double c = 0) {
+  char buffer[256];
+  std::snprintf(buffer, sizeof buffer, pattern, a, b, c);
+  return buffer;
+}
+
+double mean_seconds(const StageLog& stage) {
+  double sum = 0;
+  for (double s : stage.seconds) sum += s;
+  return stage.seconds.empty() ? 0 : sum / double(stage.seconds.size());
+}
+
+std::size_t leaves(const std::vector<ContextTree>& trees) {
+  std::size_t n = 0;
+  for (const ContextTree& t : trees) n += t.leaves().size();
+  return n;
+}
+
+}  // namespace
+
+std::string format_voice_training_report(const VoiceTrainingResult& r) {
+  const TrainedVoice& v = r.voice;
+  std::string out = "voice training -> " + r.voice_dir.string() + "\n";
+  out += "  utterances: " + std::to_string(r.training.size()) + " train (" +
+         std::to_string(r.training_frames) + " frames), " + std::to_string(r.held_out.size()) +
+         " held out, " + std::to_string(r.untrainable.size()) + " untrainable (split.csv)\n";
+  out += "  units: " + std::to_string(v.units.size()) +
+         ", full contexts: " + std::to_string(v.contexts) +
+         ", questions: " + std::to_string(r.questions) +
+         (r.default_questions ? " (default set, questions.hed)" : " (given)") + "\n";
+  for (const UnitReport& u : v.units)
+    out += "    " + u.unit + ": " + std::to_string(u.segments) + " segments, segmental k-means " +
+           format("%.4f -> %.4f per frame in %.0f iterations\n", u.log_likelihood.front(),
+                  u.log_likelihood.back(), double(u.log_likelihood.size()));
+  for (const StageLog& s : v.stages)
+    out += "  " + s.name + ": log-likelihood per frame " +
+           format("%.4f -> %.4f over %.0f EM iterations", s.log_likelihood.front(),
+                  s.log_likelihood.back(), double(s.log_likelihood.size() - 1)) +
+           format(" (%.2f s per iteration)\n", mean_seconds(s));
+  out += "  trees:";
+  for (std::size_t s = 0; s < v.trees.size(); ++s)
+    out += " " + v.models.layout.streams[s].name + " " + std::to_string(leaves(v.trees[s])) +
+           " leaves over " + std::to_string(v.trees[s].size()) + " states,";
+  out += " duration " + std::to_string(v.duration_tree.leaves().size()) + " leaves\n";
+  if (!v.failed.empty()) {
+    out += "  left out of embedded training: " + std::to_string(v.failed.size()) + "\n";
+    for (const std::string& f : v.failed) out += "    " + f + "\n";
+  }
+  if (r.eigenresidual) {
+    const EigenresidualFit& e = *r.eigenresidual;
+    out += format("  DSM eigenresidual: %.0f pitch-synchronous frames of %.0f glottal closures, ",
+                  double(e.frames), double(e.gcis)) +
+           format("first component %.1f%% of their energy (eigenresidual.txt)\n",
+                  100 * e.explained_variance);
+  }
+  out += format("  time: loading %.2f s, training %.2f s", r.seconds_loading, r.seconds_training);
+  out += r.eigenresidual ? format(", eigenresidual %.2f s\n", r.seconds_eigenresidual) : "\n";
+  return out;
+}
+
+nlohmann::json voice_training_json(const VoiceTrainingResult& r) {
+  const TrainedVoice& v = r.voice;
+  nlohmann::json j;
+  j["training"] = r.training;
+  j["held_out"] = r.held_out;
+  j["untrainable"] = r.untrainable;
+  j["training_frames"] = r.training_frames;
+  if (r.eigenresidual)
+    j["eigenresidual"] = {{"frames", r.eigenresidual->frames},
+                          {"glottal_closures", r.eigenresidual->gcis},
+                          {"explained_variance", r.eigenresidual->explained_variance}};
+  j["questions"] = r.questions;
+  j["default_questions"] = r.default_questions;
+  j["full_contexts"] = v.contexts;
+  for (const UnitReport& u : v.units)
+    j["units"].push_back({{"unit", u.unit},
+                          {"segments", u.segments},
+                          {"frames", u.frames},
+                          {"log_likelihood", u.log_likelihood}});
+  for (const StageLog& s : v.stages)
+    j["stages"].push_back({{"name", s.name}, {"log_likelihood", s.log_likelihood}});
+  for (std::size_t s = 0; s < v.trees.size(); ++s) {
+    std::vector<std::size_t> per_state;
+    for (const ContextTree& t : v.trees[s]) per_state.push_back(t.leaves().size());
+    j["tree_leaves"][v.models.layout.streams[s].name] = per_state;
+  }
+  j["tree_leaves"]["duration"] = v.duration_tree.leaves().size();
+  j["failed"] = v.failed;
+  return j;
+}
+
+}  // namespace lasyn

@@ -127,19 +127,19 @@ std::optional<double> harmonic_noise_ratio(std::span<const float> samples, doubl
   return meter.measure(centre, f0);
 }
 
-HarmonicNoiseSummary& HarmonicNoiseSummary::operator+=(const HarmonicNoiseSummary& other) {
+HarmonicNoiseTotals& HarmonicNoiseTotals::operator+=(const HarmonicNoiseTotals& other) {
   hnr_db_sum += other.hnr_db_sum;
   frames += other.frames;
   silent_frames += other.silent_frames;
   return *this;
 }
 
-double HarmonicNoiseSummary::mean_db() const {
+double HarmonicNoiseTotals::mean_db() const {
   return frames == 0 ? std::numeric_limits<double>::quiet_NaN()
                      : hnr_db_sum / static_cast<double>(frames);
 }
 
-HarmonicNoiseSummary harmonic_noise_ratio_track(std::span<const float> samples, double sample_rate,
+HarmonicNoiseTotals harmonic_noise_ratio_track(std::span<const float> samples, double sample_rate,
                                                 std::span<const double> f0, std::size_t hop,
                                                 const HarmonicNoiseOptions& options) {
   check_rate_and_options(sample_rate, options);
@@ -157,7 +157,7 @@ HarmonicNoiseSummary harmonic_noise_ratio_track(std::span<const float> samples, 
   }
   check_samples(samples, 0, samples.size());
   FrameMeter meter(samples, sample_rate, options);
-  HarmonicNoiseSummary summary;
+  HarmonicNoiseTotals summary;
   for (std::size_t i = 0; i < f0.size(); ++i) {
     if (f0[i] == 0) continue;
     const std::optional<double> hnr = meter.measure(i * hop, f0[i]);

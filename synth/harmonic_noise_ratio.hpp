@@ -52,12 +52,12 @@ std::optional<double> harmonic_noise_ratio(std::span<const float> samples, doubl
                                            const HarmonicNoiseOptions& options = {});
 
 // Per-frame HNRs pooled by frame; sums, so that utterances can be added together.
-struct HarmonicNoiseSummary {
+struct HarmonicNoiseTotals {
   double hnr_db_sum = 0;          // over `frames`
   std::size_t frames = 0;         // voiced frames measured
   std::size_t silent_frames = 0;  // voiced frames skipped because their window was silent
 
-  HarmonicNoiseSummary& operator+=(const HarmonicNoiseSummary& other);
+  HarmonicNoiseTotals& operator+=(const HarmonicNoiseTotals& other);
   double mean_db() const;  // NaN without frames
 };
 
@@ -65,7 +65,7 @@ struct HarmonicNoiseSummary {
 // i * hop. Throws lasyn::Error as harmonic_noise_ratio does, and also on a hop of 0, a negative
 // or non-finite F0, a non-finite sample anywhere, or a track whose last frame lies past the
 // signal's end.
-HarmonicNoiseSummary harmonic_noise_ratio_track(std::span<const float> samples, double sample_rate,
+HarmonicNoiseTotals harmonic_noise_ratio_track(std::span<const float> samples, double sample_rate,
                                                 std::span<const double> f0, std::size_t hop,
                                                 const HarmonicNoiseOptions& options = {});
 

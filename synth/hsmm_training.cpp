@@ -55,7 +55,7 @@ int label_end(const TrainingUtterance& utt, std::size_t l) {
 // Step 2, initialisation: one model per unit, pool index = the unit's rank.
 ModelSet initialise_units(const TrainingData& data, const std::vector<std::string>& units,
                           const VarianceFloors& floors, const TrainingOptions& options,
-                          std::vector<UnitReport>& reports) {
+                          std::vector<UnitTrainingResult>& reports) {
   std::map<std::string, std::vector<SegmentRef>> segments;
   for (std::size_t u = 0; u < data.utterances.size(); ++u) {
     const TrainingUtterance& utt = data.utterances[u];

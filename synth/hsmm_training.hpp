@@ -58,7 +58,7 @@ struct StageLog {
   std::vector<double> seconds;  // of each E-step (timing only; not part of the result)
 };
 
-struct UnitReport {
+struct UnitTrainingResult {
   std::string unit;
   int segments = 0, frames = 0;
   std::vector<double> log_likelihood;  // segmental k-means, per iteration
@@ -70,7 +70,7 @@ struct TrainedVoice {
   std::vector<std::vector<ContextTree>> trees;  // [stream][state]
   ContextTree duration_tree;
   std::vector<StreamPdf> gv;  // per stream, over its static values
-  std::vector<UnitReport> units;
+  std::vector<UnitTrainingResult> units;
   std::vector<StageLog> stages;     // monophones, clustered
   std::vector<std::string> failed;  // utterances left out of embedded training, with the reason
   int contexts = 0;                 // distinct full contexts in the data

@@ -54,7 +54,7 @@ std::vector<std::vector<double>> hts_window_coefficients(int count) {
   return out;
 }
 
-HtsVoice export_voice(const TrainedVoice& voice, const VoiceSettings& settings) {
+HtsVoice export_voice(const TrainedVoice& voice, const VoiceExportOptions& settings) {
   const ModelSet& set = voice.models;
   HtsVoice out;
   out.sampling_frequency = settings.sampling_frequency;

@@ -12,7 +12,7 @@
 
 namespace lasyn {
 
-struct VoiceSettings {
+struct VoiceExportOptions {
   int sampling_frequency = 48000;  // Hz
   int frame_period = 480;          // samples: 100 frames per second at 48 kHz
   std::string fullcontext_format = "lasyn-laughter";
@@ -22,7 +22,7 @@ struct VoiceSettings {
   std::vector<std::string> stream_options;  // per stream OPTION, e.g. "ALPHA=0.42"; may be empty
 };
 
-HtsVoice export_voice(const TrainedVoice& voice, const VoiceSettings& settings);
+HtsVoice export_voice(const TrainedVoice& voice, const VoiceExportOptions& settings);
 
 // The HTS windows as .htsvoice coefficients: {1}, {-0.5, 0, 0.5}, {1, -2, 1}, the first `count`.
 std::vector<std::vector<double>> hts_window_coefficients(int count);

@@ -1,5 +1,4 @@
 # Tests are grouped by ctest label: `ctest -L unit` runs the fast ones alone.
-set(LASYN_TEST_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 if(LASYN_FUZZ)
   # One libFuzzer binary per parser, each run by ctest for a bounded time from its seed files.
@@ -37,7 +36,6 @@ function(lasyn_add_tests kind)
     add_executable(${target} ${source})
     target_link_libraries(${target} PRIVATE lasyn_run lasyn_demo_corpus lasyn_corpus_stats lasyn_prepare lasyn_train lasyn_synthesis lasyn_stimuli lasyn_report lasyn_raytracer assimp::assimp GTest::gtest_main GTest::gmock)
     target_compile_definitions(${target} PRIVATE
-      LASYN_TEST_DATA="${LASYN_TEST_DATA}"
       LASYN_BINARY="$<TARGET_FILE:lasyn>"
       LASYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       LASYN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
@@ -57,7 +55,6 @@ foreach(source ${RENDER_TEST_SOURCES})
   add_executable(${target} ${source})
   target_link_libraries(${target} PRIVATE lasyn_avatar lasyn_rig lasyn_film lasyn_video lasyn_raytracer GTest::gtest_main GTest::gmock)
   target_compile_definitions(${target} PRIVATE
-    LASYN_TEST_DATA="${LASYN_TEST_DATA}"
     LASYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     LASYN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
   gtest_discover_tests(${target} TEST_PREFIX ${target}. PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

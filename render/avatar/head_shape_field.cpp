@@ -67,7 +67,6 @@ HeadShapeField::HeadShapeField(const HeadParameters& p) : p_(p) {
   Eigen::VectorXd residual(kMarkerCount);
   for (int i = 0; i < kMarkerCount; ++i) {
     residual[i] = uncorrected(markers_[i]);
-    largest_residual_ = std::max(largest_residual_, static_cast<float>(std::abs(residual[i])));
     for (int j = 0; j < kMarkerCount; ++j) {
       gram(i, j) = std::exp(-(markers_[i] - markers_[j]).squaredNorm() / (2 * kSigma * kSigma));
     }

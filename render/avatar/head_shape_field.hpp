@@ -43,9 +43,6 @@ class HeadShapeField {
   // The palpebral fissure of one eye in its own plane: negative inside the opening.
   float fissure(const Eigen::Vector3f& q, int side) const;
 
-  // The marker correction's size, cm: how far the uncorrected shape missed the template.
-  float largest_marker_residual() const { return largest_residual_; }
-
  private:
   // One lip's cross-section in the (y, z) plane at lateral offset x: an ellipse.
   struct LipSection {
@@ -69,7 +66,6 @@ class HeadShapeField {
   std::array<Eigen::Vector3f, 2> eyes_;
   std::array<Eigen::Vector3f, kMarkerCount> markers_;
   std::array<float, kMarkerCount> coefficients_{};
-  float largest_residual_ = 0;
 };
 
 }  // namespace lasyn

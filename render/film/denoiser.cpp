@@ -96,7 +96,7 @@ std::string pixel_text(int width, std::size_t i) {
   return "(" + std::to_string(i % width) + ", " + std::to_string(i / width) + ")";
 }
 
-void check_settings(const DenoiserSettings& s) {
+void check_settings(const DenoiserOptions& s) {
   auto positive = [](float v) { return std::isfinite(v) && v > 0; };
   if (s.iterations < 0 || s.iterations > 10)
     throw Error("denoise: iterations " + std::to_string(s.iterations) + " outside 0..10");
@@ -174,7 +174,7 @@ void crop_to_foreground(const FrameBuffers& f, Guide& g) {
   g.height = std::max(0, bottom - top);
 }
 
-void fill_guide(const FrameBuffers& f, const DenoiserSettings& s, Guide& g) {
+void fill_guide(const FrameBuffers& f, const DenoiserOptions& s, Guide& g) {
   crop_to_foreground(f, g);
   for (auto* plane : {&g.foreground, &g.nx, &g.ny, &g.nz, &g.depth, &g.tolerance_x, &g.tolerance_y})
     plane->assign(g.pixels(), 0.0f);
@@ -265,7 +265,7 @@ void add_variance_tap(const Guide& g, const std::vector<float>& luminance, std::
 }
 
 // Unbiased weighted variance of the luminance around each pixel, among its own surface.
-void estimate_variance(const Guide& g, const DenoiserSettings& s,
+void estimate_variance(const Guide& g, const DenoiserOptions& s,
                        const std::vector<float>& luminance, std::vector<float>& variance) {
   for_row_blocks(g.height, s.threads, [&](int y0, int y1) {
     std::vector<float> exponent(g.width), w(g.width), w2(g.width), d(g.width), d2(g.width);
@@ -302,7 +302,7 @@ void add_blur_tap(const Guide& g, const std::vector<float>& variance, float h, s
   }
 }
 
-void prepare_pass(const Guide& g, const DenoiserSettings& s, const Signal& in, PassInput& out) {
+void prepare_pass(const Guide& g, const DenoiserOptions& s, const Signal& in, PassInput& out) {
   for_row_blocks(g.height, s.threads, [&](int y0, int y1) {
     std::vector<float> sum(g.width), weight(g.width);
     for (int y = y0; y < y1; ++y) {
@@ -350,7 +350,7 @@ void add_atrous_tap(const Guide& g, const Signal& in, const PassInput& stop, flo
 }
 
 // One à-trous pass with taps `step` pixels apart: `out` gets every foreground pixel.
-void atrous_pass(const Guide& g, const DenoiserSettings& s, int step, const Signal& in,
+void atrous_pass(const Guide& g, const DenoiserOptions& s, int step, const Signal& in,
                  const PassInput& stop, Signal& out) {
   for_row_blocks(g.height, s.threads, [&](int y0, int y1) {
     std::vector<float> exponent(g.width), r(g.width), gr(g.width), b(g.width), w(g.width),
@@ -393,12 +393,12 @@ struct Workspace {
   PassInput stop;
 };
 
-Eigen::Vector3f modulation(const FrameBuffers& frame, const DenoiserSettings& s, std::size_t i) {
+Eigen::Vector3f modulation(const FrameBuffers& frame, const DenoiserOptions& s, std::size_t i) {
   return frame.albedo[i].cwiseMax(s.albedo_floor);
 }
 
 // Step 1 into w.signal, and its luminance into w.stop, over the guide's rectangle.
-void demodulate(const FrameBuffers& frame, const DenoiserSettings& s, Workspace& w) {
+void demodulate(const FrameBuffers& frame, const DenoiserOptions& s, Workspace& w) {
   const Guide& g = w.guide;
   const std::size_t n = g.pixels();
   w.signal.reset(n);
@@ -418,7 +418,7 @@ void demodulate(const FrameBuffers& frame, const DenoiserSettings& s, Workspace&
   }
 }
 
-void remodulate(const FrameBuffers& frame, const DenoiserSettings& s, const Guide& g,
+void remodulate(const FrameBuffers& frame, const DenoiserOptions& s, const Guide& g,
                 const Signal& signal, std::vector<Eigen::Vector3f>& out) {
   for (int y = 0; y < g.height; ++y) {
     for (int x = g.row_begin[y]; x < g.row_end[y]; ++x) {
@@ -431,7 +431,7 @@ void remodulate(const FrameBuffers& frame, const DenoiserSettings& s, const Guid
 }
 
 // Steps 1-4 on the foreground of `out`, which holds the beauty.
-void filter(const FrameBuffers& frame, const DenoiserSettings& s, Workspace& w,
+void filter(const FrameBuffers& frame, const DenoiserOptions& s, Workspace& w,
             std::vector<Eigen::Vector3f>& out) {
   fill_guide(frame, s, w.guide);
   demodulate(frame, s, w);
@@ -446,7 +446,7 @@ void filter(const FrameBuffers& frame, const DenoiserSettings& s, Workspace& w,
 
 }  // namespace
 
-std::vector<Eigen::Vector3f> denoise(const FrameBuffers& frame, const DenoiserSettings& settings) {
+std::vector<Eigen::Vector3f> denoise(const FrameBuffers& frame, const DenoiserOptions& settings) {
   check_settings(settings);
   check_frame(frame);
   std::vector<Eigen::Vector3f> result = frame.beauty;

@@ -41,7 +41,7 @@
 
 namespace lasyn {
 
-struct DenoiserSettings {
+struct DenoiserOptions {
   int iterations = 5;          // à-trous passes, 0..10 (0: no filtering)
   float sigma_normal = 128;    // exponent on the normals' cosine
   float sigma_depth = 1;       // depth tolerance, in units of the locally predicted change
@@ -55,6 +55,6 @@ struct DenoiserSettings {
 // width * height, a foreground pixel's beauty, albedo or normal is not finite, a depth is NaN or
 // not positive, or a setting is out of range.
 std::vector<Eigen::Vector3f> denoise(const FrameBuffers& frame,
-                                     const DenoiserSettings& settings = {});
+                                     const DenoiserOptions& settings = {});
 
 }  // namespace lasyn

@@ -23,7 +23,7 @@ constexpr int kEncoderThreads = 4;
 
 struct VideoEncoder::Impl {
   fs::path file;
-  VideoSettings settings;
+  VideoOptions settings;
   AVCodecContext* codec = nullptr;
   SwsContext* sws = nullptr;
   AVFrame* picture = nullptr;
@@ -96,9 +96,9 @@ void VideoEncoder::Impl::open_converter() {
   av_check(av_frame_get_buffer(picture, 0), file, "allocating a video frame");
 }
 
-VideoEncoder::VideoEncoder(const VideoSettings& settings, const fs::path& file)
+VideoEncoder::VideoEncoder(const VideoOptions& settings, const fs::path& file)
     : impl_(std::make_unique<Impl>()) {
-  check_video_settings(settings, file);
+  check_video_options(settings, file);
   video_detail::quiet_libav();
   Impl& m = *impl_;
   m.file = file;

@@ -21,14 +21,14 @@
 
 #include "render/film/frame_buffers.hpp"
 #include "render/video/encoded_track.hpp"
-#include "render/video/video_settings.hpp"
+#include "render/video/video_options.hpp"
 
 namespace lasyn {
 
 class VideoEncoder {
  public:
   // `file` names the video in error messages. Throws Error for bad settings or libav's failure.
-  VideoEncoder(const VideoSettings& settings, const std::filesystem::path& file);
+  VideoEncoder(const VideoOptions& settings, const std::filesystem::path& file);
   ~VideoEncoder();
   VideoEncoder(const VideoEncoder&) = delete;
   VideoEncoder& operator=(const VideoEncoder&) = delete;

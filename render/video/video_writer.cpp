@@ -16,15 +16,15 @@ struct VideoWriter::Impl {
   int expected_frames = 0;
   bool finished = false;
 
-  Impl(const fs::path& path, const VideoSettings& settings, const Audio& audio)
+  Impl(const fs::path& path, const VideoOptions& settings, const Audio& audio)
       : path(path),
         sound(encode_audio(audio, settings.audio_bitrate, path)),
         picture(settings, path),
         expected_frames(frames_for(sound.seconds, settings)) {}
 };
 
-VideoWriter::VideoWriter(const fs::path& path, const VideoSettings& settings, const Audio& audio) {
-  check_video_settings(settings, path);
+VideoWriter::VideoWriter(const fs::path& path, const VideoOptions& settings, const Audio& audio) {
+  check_video_options(settings, path);
   create_parent_directories(path);  // fails now rather than after the last frame
   impl_ = std::make_unique<Impl>(path, settings, audio);
 }
@@ -53,6 +53,5 @@ void VideoWriter::finish() {
 }
 
 int VideoWriter::frames_expected() const { return impl_->expected_frames; }
-int VideoWriter::frames_written() const { return impl_->picture.frames(); }
 
 }  // namespace lasyn

@@ -15,7 +15,7 @@
 
 #include "render/film/frame_buffers.hpp"
 #include "formats/audio_file.hpp"
-#include "render/video/video_settings.hpp"
+#include "render/video/video_options.hpp"
 
 namespace lasyn {
 
@@ -24,7 +24,7 @@ class VideoWriter {
   // Checks the settings and the audio, creates PATH's missing parent directories and opens the
   // encoders. Throws Error naming the file: bad settings (odd width or height, fps, CRF,
   // preset, bitrate), unusable audio, an uncreatable directory, or libav's failure text.
-  VideoWriter(const std::filesystem::path& path, const VideoSettings& settings, const Audio& audio);
+  VideoWriter(const std::filesystem::path& path, const VideoOptions& settings, const Audio& audio);
   ~VideoWriter();  // without a successful finish(): PATH untouched
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;
@@ -36,7 +36,6 @@ class VideoWriter {
   void finish();
 
   int frames_expected() const;
-  int frames_written() const;
 
  private:
   struct Impl;

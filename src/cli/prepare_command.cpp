@@ -26,14 +26,14 @@ void run_visual(const PrepareArguments& a) {
   for (const std::string& warning : result.warnings) {
     std::fprintf(stderr, "lasyn: warning: %s\n", warning.c_str());
   }
-  std::fputs(format_visual_prepare_report(result).c_str(), stdout);
+  std::fputs(format_visual_prepare_summary(result).c_str(), stdout);
 }
 
 void run_audio(const PrepareArguments& a) {
   AudioPrepareOptions options = a.audio;
   options.threads = a.threads;
   options.features.spectrum = spectrum_method_from_name(a.spectrum);
-  std::fputs(format_audio_prepare_report(prepare_audio(a.corpus, a.work, options)).c_str(), stdout);
+  std::fputs(format_audio_prepare_summary(prepare_audio(a.corpus, a.work, options)).c_str(), stdout);
 }
 
 void add_visual_options(CLI::App& prepare, PrepareArguments& a) {

@@ -4,64 +4,64 @@
 #include <memory>
 #include <regex>
 
-#include "cli/render_overrides.hpp"
-#include "rendering/render_job.hpp"
+#include "cli/render_flags.hpp"
+#include "rendering/render_video.hpp"
 
 namespace lasyn {
 namespace {
 
 struct RenderArguments {
-  RenderJob job;
+  RenderOptions options;
   std::string frames;
 };
 
 // "A:B" (inclusive), "A:" (to the end) or "A" (one frame).
-void parse_frames(const std::string& text, RenderJob& job) {
+void parse_frames(const std::string& text, RenderOptions& options) {
   static const std::regex pattern(R"((\d+)(:(\d*))?)");
   std::smatch match;
   if (!std::regex_match(text, match, pattern)) {
     throw CLI::ValidationError("--frames",
                                "expected A:B, A: or A (video frame numbers), not " + text);
   }
-  job.first_frame = std::stoull(match[1]);
+  options.first_frame = std::stoull(match[1]);
   if (!match[2].matched) {
-    job.last_frame = job.first_frame;
+    options.last_frame = options.first_frame;
   } else if (match[3].length() > 0) {
-    job.last_frame = std::stoull(match[3]);
+    options.last_frame = std::stoull(match[3]);
   }
 }
 
 void run(RenderArguments& a) {
-  if (a.job.out.empty() && a.job.png_dir.empty() && a.job.exr_dir.empty()) {
+  if (a.options.out.empty() && a.options.png_dir.empty() && a.options.exr_dir.empty()) {
     throw CLI::ValidationError("render", "give --out V.mp4, --png DIR or --exr DIR");
   }
-  if (!a.frames.empty()) parse_frames(a.frames, a.job);
-  const RenderReport report = render_video(a.job);
-  std::fputs(format_render_report(report).c_str(), stdout);
+  if (!a.frames.empty()) parse_frames(a.frames, a.options);
+  const RenderResult result = render_video(a.options);
+  std::fputs(format_render_summary(result).c_str(), stdout);
 }
 
 }  // namespace
 
 void add_render_command(CLI::App& app) {
   auto args = std::make_shared<RenderArguments>();
-  RenderJob& job = args->job;
+  RenderOptions& options = args->options;
   CLI::App* render = app.add_subcommand(
       "render", "Render the avatar performing a facial motion, with its audio, into an MP4 video");
-  render->add_option("--motion", job.motion, "Facial motion capture (corpus BVH layout)")
+  render->add_option("--motion", options.motion, "Facial motion capture (corpus BVH layout)")
       ->required();
-  render->add_option("--audio", job.audio, "Audio track (WAV or any format libsndfile reads)")
+  render->add_option("--audio", options.audio, "Audio track (WAV or any format libsndfile reads)")
       ->required();
-  render->add_option("--scene", job.scene,
+  render->add_option("--scene", options.scene,
                      "Scene file (default: the built-in scene, as scenes/default.json)");
-  render->add_option("--out", job.out, "MP4 file to write (H.264 + AAC)");
-  render->add_option("--png", job.png_dir, "Also write every frame as DIR/frame_NNNNN.png");
-  render->add_option("--exr", job.exr_dir,
+  render->add_option("--out", options.out, "MP4 file to write (H.264 + AAC)");
+  render->add_option("--png", options.png_dir, "Also write every frame as DIR/frame_NNNNN.png");
+  render->add_option("--exr", options.exr_dir,
                      "Also write every frame's AOVs (beauty, albedo, normal, depth, region) as "
                      "DIR/frame_NNNNN.exr");
-  render->add_option("--neutral", job.neutral,
+  render->add_option("--neutral", options.neutral,
                      "The actor's neutral face: WORK/visual/model.json or a BVH (first frame); "
                      "default: the motion's first frame");
-  add_render_overrides(*render, job.overrides);
+  add_render_overrides(*render, options.overrides);
   render->add_option("--frames", args->frames,
                      "Only video frames A to B (inclusive), e.g. 0:24, 100: or 50");
   render->callback([args] { run(*args); });

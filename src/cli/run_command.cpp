@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "cli/render_overrides.hpp"
+#include "cli/render_flags.hpp"
 #include "run/run_pipeline.hpp"
 
 namespace lasyn {

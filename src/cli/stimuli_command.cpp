@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <memory>
 
-#include "cli/render_overrides.hpp"
+#include "cli/render_flags.hpp"
 #include "stimuli/stimulus_batch.hpp"
 
 namespace lasyn {
@@ -18,8 +18,8 @@ struct StimuliArguments {
 void run(StimuliArguments& a) {
   a.options.conditions = parse_conditions(a.conditions);
   if (!a.shard.empty()) std::tie(a.options.shard, a.options.shards) = parse_shard(a.shard);
-  const StimuliReport report = a.merge ? merge_stimuli(a.options) : make_stimuli(a.options);
-  std::fputs(format_stimuli_report(report).c_str(), stdout);
+  const StimuliResult result = a.merge ? merge_stimuli(a.options) : make_stimuli(a.options);
+  std::fputs(format_stimuli_summary(result).c_str(), stdout);
 }
 
 }  // namespace

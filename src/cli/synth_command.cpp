@@ -28,7 +28,7 @@ void run_visual(const SynthArguments& a) {
   const VisualSynthesisResult result = synthesize_visual(a.work, a.out, options);
   if (!result.scores.empty())
     write_file(std::filesystem::path(a.out) / "scores.csv", visual_synthesis_scores_csv(result));
-  std::fputs(format_visual_synthesis_report(result).c_str(), stdout);
+  std::fputs(format_visual_synthesis_summary(result).c_str(), stdout);
 }
 
 std::vector<Excitation> excitations(const std::string& vocoder) {
@@ -49,7 +49,7 @@ void run_audio(const SynthArguments& a) {
   const AudioSynthesisResult result = synthesize_audio(a.work, a.out, options);
   if (!result.scores.empty())
     write_file(std::filesystem::path(a.out) / "scores.csv", audio_synthesis_scores_csv(result));
-  std::fputs(format_audio_synthesis_report(result).c_str(), stdout);
+  std::fputs(format_audio_synthesis_summary(result).c_str(), stdout);
 }
 
 }  // namespace

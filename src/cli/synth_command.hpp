@@ -6,7 +6,7 @@ namespace lasyn {
 
 // `lasyn synth --work WORK --out DIR [--utterance NAME | --all] [--corpus DIR]`: synthesizes
 // motion from the trained visual voice with durations forced by the transcriptions (see
-// pipeline/visual_synthesis.hpp), and scores it against the corpus when given.
+// synthesis/visual_synthesis.hpp), and scores it against the corpus when given.
 void add_synth_command(CLI::App& app);
 
 }  // namespace lasyn

@@ -63,19 +63,4 @@ Eigen::VectorXd neutral_template() {
   return values;
 }
 
-std::string_view region_name(FaceRegion region) {
-  switch (region) {
-    case R::Forehead: return "forehead";
-    case R::Brow: return "brow";
-    case R::UnderEye: return "under-eye";
-    case R::Nose: return "nose";
-    case R::Cheek: return "cheek";
-    case R::Nasolabial: return "nasolabial fold";
-    case R::Mouth: return "mouth";
-    case R::Chin: return "chin";
-    case R::Jaw: return "jaw";
-  }
-  return "?";
-}
-
 }  // namespace lasyn

@@ -34,6 +34,4 @@ std::optional<int> marker_index(std::string_view name);
 // The neutral template as 99 values (x0 y0 z0 x1 ...).
 Eigen::VectorXd neutral_template();
 
-std::string_view region_name(FaceRegion region);
-
 }  // namespace lasyn

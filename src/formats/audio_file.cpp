@@ -25,7 +25,7 @@ struct SndfileCloser {
 using Sndfile = std::unique_ptr<SNDFILE, SndfileCloser>;
 
 // libsndfile keeps the error of a failed open in one global, so opening and reading that error
-// happen under one lock: parallel readers must not report each other's failures.
+// happen under one lock: parallel readers must not result each other's failures.
 template <typename Open>
 Sndfile open_or_throw(const std::string& file, Open open) {
   static std::mutex mutex;
@@ -122,7 +122,7 @@ void append_mono(const std::vector<float>& frames, sf_count_t count, int channel
 // Reads in fixed chunks, so memory grows with the samples actually decoded, never with a
 // frame count claimed by a header.
 Audio decode(SNDFILE* sndfile, const SF_INFO& info, const std::string& file,
-             std::optional<double> expected_rate, AudioReadReport* report) {
+             std::optional<double> expected_rate, AudioReadResult* result) {
   if (info.channels <= 0) throw Error(file, "no audio channels");
   if (info.samplerate <= 0) {
     throw Error(file, "sample rate " + std::to_string(info.samplerate) + " Hz is not positive");
@@ -142,10 +142,10 @@ Audio decode(SNDFILE* sndfile, const SF_INFO& info, const std::string& file,
   }
   if (sf_error(sndfile) != SF_ERR_NO_ERROR) throw Error(file, sf_strerror(sndfile));
   if (audio.samples.empty()) throw Error(file, "no audio samples (0 frames)");
-  if (report) {
-    report->channels = info.channels;
-    report->format = format_name(info.format);
-    report->mixed_down = info.channels > 1;
+  if (result) {
+    result->channels = info.channels;
+    result->format = format_name(info.format);
+    result->mixed_down = info.channels > 1;
   }
   return audio;
 }
@@ -178,16 +178,16 @@ void check_writable_rate(double rate, const std::string& file) {
 
 double Audio::duration() const { return static_cast<double>(samples.size()) / sample_rate; }
 
-std::string AudioReadReport::describe() const {
+std::string AudioReadResult::describe() const {
   return mixed_down ? std::to_string(channels) + " channels mixed down to mono" : "mono";
 }
 
 Audio read_audio(const std::filesystem::path& path, std::optional<double> expected_rate,
-                 AudioReadReport* report) {
+                 AudioReadResult* result) {
   SF_INFO info{};
   const Sndfile sndfile =
       open_or_throw(path.string(), [&] { return sf_open(path.c_str(), SFM_READ, &info); });
-  return decode(sndfile.get(), info, path.string(), expected_rate, report);
+  return decode(sndfile.get(), info, path.string(), expected_rate, result);
 }
 
 double read_audio_duration(const std::filesystem::path& path) {
@@ -202,13 +202,13 @@ double read_audio_duration(const std::filesystem::path& path) {
 }
 
 Audio parse_audio(std::string_view bytes, const std::string& file,
-                  std::optional<double> expected_rate, AudioReadReport* report) {
+                  std::optional<double> expected_rate, AudioReadResult* result) {
   SF_VIRTUAL_IO io{memory_length, memory_seek, memory_read, memory_write, memory_tell};
   MemoryFile memory{bytes};
   SF_INFO info{};
   const Sndfile sndfile =
       open_or_throw(file, [&] { return sf_open_virtual(&io, SFM_READ, &info, &memory); });
-  return decode(sndfile.get(), info, file, expected_rate, report);
+  return decode(sndfile.get(), info, file, expected_rate, result);
 }
 
 std::size_t write_wav16(const std::filesystem::path& path, const Audio& audio) {

@@ -21,7 +21,7 @@ struct Audio {
 };
 
 // What a file held before it became mono floats, for progress and log lines.
-struct AudioReadReport {
+struct AudioReadResult {
   int channels = 1;
   std::string format;  // e.g. "WAV 16-bit PCM"
   bool mixed_down = false;
@@ -35,11 +35,11 @@ struct AudioReadReport {
 // (libsndfile's behaviour); check_labels_within catches the labels that then overrun it.
 Audio read_audio(const std::filesystem::path& path,
                  std::optional<double> expected_rate = std::nullopt,
-                 AudioReadReport* report = nullptr);
+                 AudioReadResult* result = nullptr);
 // Same from bytes in memory (libsndfile virtual I/O); used by the fuzz target and tests.
 Audio parse_audio(std::string_view bytes, const std::string& file,
                   std::optional<double> expected_rate = std::nullopt,
-                  AudioReadReport* report = nullptr);
+                  AudioReadResult* result = nullptr);
 
 // Duration in seconds from the file's header alone (frames / rate), without decoding the
 // samples: enough to check that audio and motion are synchronous. Errors as read_audio.

@@ -47,7 +47,7 @@ AudioPrepareResult prepare_audio(const std::filesystem::path& corpus_dir,
                                  const std::filesystem::path& work_dir,
                                  const AudioPrepareOptions& options);
 
-std::string format_audio_prepare_report(const AudioPrepareResult& result);
+std::string format_audio_prepare_summary(const AudioPrepareResult& result);
 nlohmann::json audio_prepare_json(const AudioPrepareResult& result);
 
 }  // namespace lasyn

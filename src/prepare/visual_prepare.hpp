@@ -76,7 +76,7 @@ VisualPrepareResult prepare_visual(const std::filesystem::path& corpus_dir,
                                    const std::filesystem::path& work_dir,
                                    const VisualPrepareOptions& options);
 
-std::string format_visual_prepare_report(const VisualPrepareResult& result);
+std::string format_visual_prepare_summary(const VisualPrepareResult& result);
 nlohmann::json visual_prepare_json(const VisualPrepareResult& result);
 
 }  // namespace lasyn

@@ -12,7 +12,7 @@
 
 namespace lasyn {
 
-RenderReport& RenderReport::operator+=(const RenderReport& o) {
+RenderResult& RenderResult::operator+=(const RenderResult& o) {
   frames += o.frames;
   width = o.width;
   height = o.height;
@@ -29,16 +29,16 @@ RenderReport& RenderReport::operator+=(const RenderReport& o) {
 
 void render_frames(const SceneDescription& scene, const AvatarAnimation& animation,
                    std::size_t first, std::size_t last, double fps, const std::string& label,
-                   const FrameSink& sink, RenderReport& report) {
+                   const FrameSink& sink, RenderResult& result) {
   Stopwatch setup_clock;
   Renderer renderer(scene, animation.avatar(), animation.rig().vertex_regions());
   const SceneRender& settings = scene.render;
-  report.width = settings.width;
-  report.height = settings.height;
-  report.spp = settings.spp;
-  report.fps = settings.fps;
-  report.triangles = animation.avatar().triangle_count();
-  report.seconds_setup += setup_clock.seconds();
+  result.width = settings.width;
+  result.height = settings.height;
+  result.spp = settings.spp;
+  result.fps = settings.fps;
+  result.triangles = animation.avatar().triangle_count();
+  result.seconds_setup += setup_clock.seconds();
 
   std::vector<Eigen::Vector3f> positions;
   Progress progress(label, last - first + 1);
@@ -47,23 +47,23 @@ void render_frames(const SceneDescription& scene, const AvatarAnimation& animati
     animation.positions(static_cast<double>(k) / fps, positions);
     renderer.set_positions(positions);
     const FrameBuffers buffers = renderer.render(settings.spp, k);
-    report.rays += renderer.last_ray_counts().total();
-    report.seconds_render += render_clock.seconds();
+    result.rays += renderer.last_ray_counts().total();
+    result.seconds_render += render_clock.seconds();
 
     Stopwatch film_clock;
     const Image8 image = tone_map(settings.denoise ? denoise(buffers) : buffers.beauty,
                                   buffers.width, buffers.height, settings.exposure);
-    report.seconds_film += film_clock.seconds();
+    result.seconds_film += film_clock.seconds();
 
     Stopwatch encode_clock;
     sink(k, buffers, image);
-    report.seconds_encode += encode_clock.seconds();
-    ++report.frames;
+    result.seconds_encode += encode_clock.seconds();
+    ++result.frames;
     progress.advance();
   }
 }
 
-std::string format_render_report(const RenderReport& r) {
+std::string format_render_summary(const RenderResult& r) {
   const double total = r.seconds_setup + r.seconds_render + r.seconds_film + r.seconds_encode;
   const double per_frame =
       r.frames ? (r.seconds_render + r.seconds_film + r.seconds_encode) / r.frames : 0;

@@ -14,7 +14,7 @@
 
 namespace lasyn {
 
-struct RenderReport {
+struct RenderResult {
   std::size_t frames = 0;
   int width = 0, height = 0, spp = 0;
   double fps = 0;
@@ -25,18 +25,18 @@ struct RenderReport {
   double seconds_encode = 0;  // video encoding and image files
   std::uint64_t rays = 0;
 
-  RenderReport& operator+=(const RenderReport& other);
+  RenderResult& operator+=(const RenderResult& other);
 };
 
 // What becomes of each finished frame: its number, the raw buffers (AOVs) and the picture.
 using FrameSink = std::function<void(std::size_t k, const FrameBuffers&, const Image8&)>;
 
 // Renders frames first..last (inclusive) at `fps`, showing progress under `label`; the time
-// `sink` takes counts as encoding. Adds the frames and timings (not the setup) to `report`.
+// `sink` takes counts as encoding. Adds the frames and timings (not the setup) to `result`.
 void render_frames(const SceneDescription& scene, const AvatarAnimation& animation,
                    std::size_t first, std::size_t last, double fps, const std::string& label,
-                   const FrameSink& sink, RenderReport& report);
+                   const FrameSink& sink, RenderResult& result);
 
-std::string format_render_report(const RenderReport& report);
+std::string format_render_summary(const RenderResult& result);
 
 }  // namespace lasyn

@@ -108,12 +108,6 @@ CsvTable::CsvTable(const fs::path& path) : path_(path) {
   }
 }
 
-bool CsvTable::has_column(const std::string& name) const {
-  for (const std::string& h : header_)
-    if (h == name) return true;
-  return false;
-}
-
 std::size_t CsvTable::column(const std::string& name) const {
   for (std::size_t c = 0; c < header_.size(); ++c)
     if (header_[c] == name) return c;

@@ -46,7 +46,6 @@ class CsvTable {
   explicit CsvTable(const std::filesystem::path& path);
 
   std::size_t rows() const { return rows_.size(); }
-  bool has_column(const std::string& name) const;
   const std::string& text(std::size_t row, const std::string& column) const;
   // "nan" and empty fields read as NaN; anything else that is not a number is an Error.
   double number(std::size_t row, const std::string& column) const;

@@ -57,7 +57,7 @@ void make_corpus(const RunOptions& o, const RunLayout& p) {
     std::printf("wrote %zu utterances to %s\n", manifest.utterances.size(), p.corpus.c_str());
   }
   const CorpusStats stats = compute_corpus_stats(p.corpus, CorpusStatsOptions{});
-  std::fputs(format_corpus_stats(stats).c_str(), stdout);
+  std::fputs(format_corpus_stats_summary(stats).c_str(), stdout);
   write_file(p.out / "corpus-stats.json", corpus_stats_json(stats).dump(2) + "\n");
 }
 
@@ -65,9 +65,9 @@ void prepare(const RunLayout& p) {
   const VisualPrepareResult visual = prepare_visual(p.corpus, p.work, VisualPrepareOptions{});
   for (const std::string& warning : visual.warnings)
     std::fprintf(stderr, "lasyn: warning: %s\n", warning.c_str());
-  std::fputs(format_visual_prepare_report(visual).c_str(), stdout);
+  std::fputs(format_visual_prepare_summary(visual).c_str(), stdout);
   std::fputs(
-      format_audio_prepare_report(prepare_audio(p.corpus, p.work, AudioPrepareOptions{})).c_str(),
+      format_audio_prepare_summary(prepare_audio(p.corpus, p.work, AudioPrepareOptions{})).c_str(),
       stdout);
 }
 
@@ -78,7 +78,7 @@ void train(const RunLayout& p) {
     options.training.progress = [](const std::string& line) {
       std::fprintf(stderr, "%s\n", line.c_str());
     };
-    std::fputs(format_voice_training_report(train_modality(p.work, options)).c_str(), stdout);
+    std::fputs(format_voice_training_summary(train_modality(p.work, options)).c_str(), stdout);
   }
 }
 
@@ -87,12 +87,12 @@ void synthesize(const RunLayout& p) {
   visual.corpus = p.corpus;
   const VisualSynthesisResult motion = synthesize_visual(p.work, p.synth_motion, visual);
   write_file(p.synth_motion / "scores.csv", visual_synthesis_scores_csv(motion));
-  std::fputs(format_visual_synthesis_report(motion).c_str(), stdout);
+  std::fputs(format_visual_synthesis_summary(motion).c_str(), stdout);
   AudioSynthesisOptions audio;
   audio.corpus = p.corpus;
   const AudioSynthesisResult laughter = synthesize_audio(p.work, p.synth_audio, audio);
   write_file(p.synth_audio / "scores.csv", audio_synthesis_scores_csv(laughter));
-  std::fputs(format_audio_synthesis_report(laughter).c_str(), stdout);
+  std::fputs(format_audio_synthesis_summary(laughter).c_str(), stdout);
 }
 
 RenderOverrides render_overrides(const RunOptions& o) {
@@ -118,15 +118,15 @@ std::string render_description(const RunOptions& o) {
                                    : " (half the scene's size)");
 }
 
-StimuliReport make_run_stimuli(const RunOptions& o, const RunLayout& p) {
+StimuliResult make_run_stimuli(const RunOptions& o, const RunLayout& p) {
   StimuliOptions s;
   s.sources = {p.corpus, p.work, p.synth_motion, p.synth_audio};
   s.out = p.stimuli;
   s.scene = o.scene;
   s.overrides = render_overrides(o);
-  const StimuliReport report = make_stimuli(s);
-  std::fputs(format_stimuli_report(report).c_str(), stdout);
-  return report;
+  const StimuliResult result = make_stimuli(s);
+  std::fputs(format_stimuli_summary(result).c_str(), stdout);
+  return result;
 }
 
 // One grid per laugh of the manifest (the first `limit`), remade when its stimuli changed.
@@ -148,12 +148,12 @@ bool make_grids(const RunOptions& o, const RunLayout& p) {
     if (fs::exists(video) && fs::exists(sheet) && fs::exists(stamp) &&
         read_file(stamp) == keys[name])
       continue;
-    GridJob job;
-    job.stimuli = p.stimuli;
-    job.utterance = name;
-    job.out = video;
-    job.sheet = sheet;
-    std::fputs(format_grid_report(make_comparison_grid(job)).c_str(), stdout);
+    GridOptions grid;
+    grid.stimuli = p.stimuli;
+    grid.utterance = name;
+    grid.out = video;
+    grid.sheet = sheet;
+    std::fputs(format_grid_summary(make_comparison_grid(grid)).c_str(), stdout);
     write_file(stamp, keys[name]);
     made = true;
   }
@@ -203,7 +203,7 @@ std::vector<StageTiming> run_pipeline(const RunOptions& o) {
 
   std::printf("== stimuli\n");
   Stopwatch clock;
-  const StimuliReport stimuli = make_run_stimuli(o, p);
+  const StimuliResult stimuli = make_run_stimuli(o, p);
   stages.record("stimuli", clock.seconds(), stimuli.videos_made == 0);
   std::printf("== grids\n");
   clock.restart();

@@ -17,7 +17,7 @@
 #include <filesystem>
 #include <optional>
 
-#include "rendering/render_settings.hpp"
+#include "rendering/render_overrides.hpp"
 #include "run/run_stages.hpp"
 
 namespace lasyn {

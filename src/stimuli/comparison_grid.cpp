@@ -16,7 +16,7 @@
 #include "stimuli/stimulus_conditions.hpp"
 #include "render/video/audio_resample.hpp"
 #include "render/video/video_reader.hpp"
-#include "render/video/video_settings.hpp"
+#include "render/video/video_options.hpp"
 #include "render/video/video_writer.hpp"
 
 namespace lasyn {
@@ -267,10 +267,10 @@ struct SheetLayout {
   int row_y(int c) const { return kSheetHeaderHeight + c * (thumb_height + kSheetGap); }
 };
 
-SheetLayout sheet_layout(const GridJob& job, const StimulusFormat& f) {
+SheetLayout sheet_layout(const GridOptions& options, const StimulusFormat& f) {
   SheetLayout layout;
-  layout.frames = sheet_frame_indices(job.sheet_frames, f.frames);
-  layout.thumb_width = std::min(job.thumbnail_width, f.width);
+  layout.frames = sheet_frame_indices(options.sheet_frames, f.frames);
+  layout.thumb_width = std::min(options.thumbnail_width, f.width);
   layout.thumb_height = std::max(1, static_cast<int>(std::lround(static_cast<double>(f.height) *
                                                                  layout.thumb_width / f.width)));
   return layout;
@@ -333,14 +333,14 @@ std::string audio_name(GridAudio audio) {
   return audio == GridAudio::Turns ? "turns" : condition_name(audio_turns(audio)[0]);
 }
 
-void check_job(const GridJob& job) {
-  if (job.utterance.empty()) throw Error("grid: no utterance name given");
-  if (job.out.empty()) throw Error("grid: no output video given");
-  if (job.sheet_frames < 1)
-    throw Error(fmt::format("grid: the sheet needs at least 1 frame, not {}", job.sheet_frames));
-  if (job.thumbnail_width < 16)
+void check_job(const GridOptions& options) {
+  if (options.utterance.empty()) throw Error("grid: no utterance name given");
+  if (options.out.empty()) throw Error("grid: no output video given");
+  if (options.sheet_frames < 1)
+    throw Error(fmt::format("grid: the sheet needs at least 1 frame, not {}", options.sheet_frames));
+  if (options.thumbnail_width < 16)
     throw Error(
-        fmt::format("grid: thumbnails of {} px are too narrow (16 at least)", job.thumbnail_width));
+        fmt::format("grid: thumbnails of {} px are too narrow (16 at least)", options.thumbnail_width));
 }
 
 }  // namespace
@@ -386,36 +386,36 @@ Image8 grid_picture(const std::array<const Image8*, 4>& frames, int heard) {
   return grid;
 }
 
-GridReport make_comparison_grid(const GridJob& job) {
-  check_job(job);
-  const std::array<fs::path, 4> files = condition_files(job.stimuli, job.utterance);
+GridResult make_comparison_grid(const GridOptions& options) {
+  check_job(options);
+  const std::array<fs::path, 4> files = condition_files(options.stimuli, options.utterance);
   const StimulusFormat format = check_stimuli(files);
-  const std::vector<int> turns = audio_turns(job.audio);
-  const bool highlight = job.audio == GridAudio::Turns;
+  const std::vector<int> turns = audio_turns(options.audio);
+  const bool highlight = options.audio == GridAudio::Turns;
 
-  GridReport report;
-  report.out = job.out;
-  report.sheet = job.sheet.empty() ? fs::path(job.out).replace_extension(".png") : job.sheet;
-  report.width = 2 * format.width;
-  report.height = 2 * format.height;
-  report.stimulus_frames = format.frames;
-  report.frames = format.frames * static_cast<int>(turns.size());
-  report.fps_numerator = format.fps_numerator;
-  report.fps_denominator = format.fps_denominator;
-  report.audio = job.audio;
+  GridResult result;
+  result.out = options.out;
+  result.sheet = options.sheet.empty() ? fs::path(options.out).replace_extension(".png") : options.sheet;
+  result.width = 2 * format.width;
+  result.height = 2 * format.height;
+  result.stimulus_frames = format.frames;
+  result.frames = format.frames * static_cast<int>(turns.size());
+  result.fps_numerator = format.fps_numerator;
+  result.fps_denominator = format.fps_denominator;
+  result.audio = options.audio;
 
-  const VideoSettings settings{.width = report.width,
-                               .height = report.height,
+  const VideoOptions settings{.width = result.width,
+                               .height = result.height,
                                .fps_numerator = format.fps_numerator,
                                .fps_denominator = format.fps_denominator,
-                               .crf = job.crf,
-                               .preset = job.preset};
-  VideoWriter writer(job.out, settings, grid_sound(files, turns, format));
-  if (writer.frames_expected() != report.frames)
-    throw Error(job.out.string(), fmt::format("the sound covers {} frames, not {}",
-                                              writer.frames_expected(), report.frames));
+                               .crf = options.crf,
+                               .preset = options.preset};
+  VideoWriter writer(options.out, settings, grid_sound(files, turns, format));
+  if (writer.frames_expected() != result.frames)
+    throw Error(options.out.string(), fmt::format("the sound covers {} frames, not {}",
+                                              writer.frames_expected(), result.frames));
 
-  const SheetLayout layout = sheet_layout(job, format);
+  const SheetLayout layout = sheet_layout(options, format);
   std::array<std::vector<Image8>, 4> thumbs;
   for (std::size_t t = 0; t < turns.size(); ++t) {
     std::array<std::unique_ptr<VideoReader>, 4> readers;
@@ -443,15 +443,15 @@ GridReport make_comparison_grid(const GridJob& job) {
   }
   writer.finish();
 
-  const Image8 sheet = contact_sheet(layout, thumbs, format, job.utterance);
-  write_png(report.sheet, sheet);
-  report.sheet_width = sheet.width;
-  report.sheet_height = sheet.height;
-  report.sheet_columns = static_cast<int>(layout.frames.size());
-  return report;
+  const Image8 sheet = contact_sheet(layout, thumbs, format, options.utterance);
+  write_png(result.sheet, sheet);
+  result.sheet_width = sheet.width;
+  result.sheet_height = sheet.height;
+  result.sheet_columns = static_cast<int>(layout.frames.size());
+  return result;
 }
 
-std::string format_grid_report(const GridReport& r) {
+std::string format_grid_summary(const GridResult& r) {
   return fmt::format(
       "grid: {} ({}x{}, {} frames at {}/{} fps, sound {})\n"
       "sheet: {} ({}x{}, {} frames of each condition)\n",

@@ -38,7 +38,7 @@ enum class GridAudio { C1, C2, C3, C4, Turns };
 // "C1" .. "C4" or "turns"; throws Error for anything else.
 GridAudio parse_grid_audio(const std::string& text);
 
-struct GridJob {
+struct GridOptions {
   std::filesystem::path stimuli;  // holds C1/ .. C4/
   std::string utterance;          // NAME of NAME.mp4
   std::filesystem::path out;      // the grid video (MP4)
@@ -50,7 +50,7 @@ struct GridJob {
   std::string preset = "medium";
 };
 
-struct GridReport {
+struct GridResult {
   std::filesystem::path out, sheet;
   int width = 0, height = 0;  // of the grid video
   int frames = 0;             // of the grid video (4 x the stimuli's in turns mode)
@@ -73,8 +73,8 @@ std::pair<std::string, std::string> condition_words(int condition);
 
 // Writes the grid video and the contact sheet. Throws Error naming the file at fault: a missing
 // or undecodable stimulus, one that differs from C1, an unwritable output.
-GridReport make_comparison_grid(const GridJob& job);
-std::string format_grid_report(const GridReport& report);
+GridResult make_comparison_grid(const GridOptions& options);
+std::string format_grid_summary(const GridResult& result);
 
 // One grid picture from the four conditions' frames (each W x H): 2W x 2H with the labels;
 // `heard` (0..3, or -1 for none) is framed and captioned.

@@ -36,14 +36,14 @@ class Batch {
  public:
   const StimuliOptions& options;
   SceneDescription scene;
-  VideoSettings video;
+  VideoOptions video;
   double fps = 0;
   fs::path neutral;  // WORK/visual/model.json, or empty: each motion's first frame
   std::string recipe;
   std::string visual_voice, audio_voice, visual_model;
 
   explicit Batch(const StimuliOptions& o)
-      : options(o), scene(load_scene(o.scene, o.overrides)), video(video_settings(scene.render)) {
+      : options(o), scene(load_scene(o.scene, o.overrides)), video(video_options(scene.render)) {
     fps = static_cast<double>(video.fps_numerator) / video.fps_denominator;
     const fs::path& work = o.sources.work;
     if (fs::is_regular_file(work / "visual" / "model.json"))
@@ -147,12 +147,12 @@ class LaughRecords {
 };
 
 EncodedTrack render_picture(const Batch& b, const StimulusLaugh& laugh, const fs::path& motion,
-                            const fs::path& label, RenderReport& report) {
+                            const fs::path& label, RenderResult& result) {
   Stopwatch setup_clock;
   const AvatarAnimation animation(b.avatar(), b.scene.blinks, read_face_motion(motion), b.neutral,
                                   laugh.seconds);
   VideoEncoder encoder(b.video, label);
-  RenderReport one;
+  RenderResult one;
   one.seconds_setup = setup_clock.seconds();
   const auto frames = static_cast<std::size_t>(frames_for(laugh.seconds, b.video));
   render_frames(
@@ -161,7 +161,7 @@ EncodedTrack render_picture(const Batch& b, const StimulusLaugh& laugh, const fs
   Stopwatch finish_clock;
   EncodedTrack track = encoder.finish();
   one.seconds_encode += finish_clock.seconds();
-  report += one;
+  result += one;
   return track;
 }
 
@@ -190,7 +190,7 @@ void remove_leftovers(const Batch& b, const StimulusLaugh& laugh) {
 
 class BatchRun {
  public:
-  BatchRun(const Batch& batch, StimuliReport& report) : b_(batch), report_(report) {}
+  BatchRun(const Batch& batch, StimuliResult& result) : b_(batch), result_(result) {}
 
   void make(const StimulusLaugh& laugh) {
     remove_leftovers(b_, laugh);
@@ -204,11 +204,11 @@ class BatchRun {
         Stopwatch check_clock;
         StimulusRecord want = records.expected(c);
         std::optional<StimulusRecord> found = records.current(c, want);
-        report_.seconds_checks += check_clock.seconds();
+        result_.seconds_checks += check_clock.seconds();
         if (found) {
           videos_[{laugh.name, c.name}] = *found;
           sibling = std::move(found);
-          ++report_.videos_current;
+          ++result_.videos_current;
         } else {
           missing.emplace_back(c, std::move(want));
         }
@@ -221,7 +221,7 @@ class BatchRun {
         if (!sound)
           sound = encode_sound(b_, laugh, record.audio_source, b_.video_path(c, laugh.name));
         write(c, picture, *sound, record);
-        report_.seconds_sound += sound_clock.seconds();
+        result_.seconds_sound += sound_clock.seconds();
       }
     }
   }
@@ -243,13 +243,13 @@ class BatchRun {
       const std::optional<StimulusRecord>& sibling,
       const std::vector<std::pair<StimulusCondition, StimulusRecord>>& missing) {
     if (sibling) {
-      ++report_.tracks_reused;
+      ++result_.tracks_reused;
       return read_mp4_tracks(b_.options.out / sibling->file).video;
     }
-    ++report_.renders;
+    ++result_.renders;
     const fs::path motion = synthesized_motion ? laugh.synthesized_motion : laugh.original_motion;
     return render_picture(b_, laugh, motion, b_.video_path(missing.front().first, laugh.name),
-                          report_.render);
+                          result_.render);
   }
 
   void write(const StimulusCondition& c, const EncodedTrack& picture, const EncodedTrack& sound,
@@ -266,11 +266,11 @@ class BatchRun {
     record.sha256 = sha256_file(video);
     write_file(b_.record_path(c, record.utterance), stimulus_record_json(record).dump(2) + "\n");
     videos_[{record.utterance, c.name}] = record;
-    ++report_.videos_made;
+    ++result_.videos_made;
   }
 
   const Batch& b_;
-  StimuliReport& report_;
+  StimuliResult& result_;
   bool manifest_withdrawn_ = false;
   std::map<std::pair<std::string, std::string_view>, StimulusRecord> videos_;  // laugh, condition
 };
@@ -314,53 +314,53 @@ fs::path write_manifest(const Batch& b, const StimulusPlan& plan,
   return b.options.out / "manifest.json";
 }
 
-void count_plan(const StimulusPlan& plan, StimuliReport& report) {
-  report.utterances = plan.utterances;
-  report.eligible = plan.laughs.size();
+void count_plan(const StimulusPlan& plan, StimuliResult& result) {
+  result.utterances = plan.utterances;
+  result.eligible = plan.laughs.size();
 }
 
 }  // namespace
 
-StimuliReport make_stimuli(const StimuliOptions& options) {
+StimuliResult make_stimuli(const StimuliOptions& options) {
   Stopwatch clock;
   const Batch batch(options);
   const StimulusPlan plan = plan_stimuli(options.sources);
-  StimuliReport report;
-  count_plan(plan, report);
+  StimuliResult result;
+  count_plan(plan, result);
   const std::vector<std::size_t> mine = shard_laughs(plan, options.shard, options.shards);
-  report.laughs = mine.size();
-  BatchRun run(batch, report);
+  result.laughs = mine.size();
+  BatchRun run(batch, result);
   for (std::size_t i = 0; i < mine.size(); ++i) {
     const StimulusLaugh& laugh = plan.laughs[mine[i]];
-    const std::size_t made = report.videos_made, renders = report.renders;
+    const std::size_t made = result.videos_made, renders = result.renders;
     Stopwatch laugh_clock;
     run.make(laugh);
     std::printf("%s (%zu/%zu): %s\n", laugh.name.c_str(), i + 1, mine.size(),
-                report.videos_made == made
+                result.videos_made == made
                     ? "up to date"
-                    : fmt::format("{} written, {} render{}, {:.1f} s", report.videos_made - made,
-                                  report.renders - renders,
-                                  report.renders - renders == 1 ? "" : "s", laugh_clock.seconds())
+                    : fmt::format("{} written, {} render{}, {:.1f} s", result.videos_made - made,
+                                  result.renders - renders,
+                                  result.renders - renders == 1 ? "" : "s", laugh_clock.seconds())
                           .c_str());
     std::fflush(stdout);
   }
-  if (options.shards == 1) report.manifest = write_manifest(batch, plan, run.videos(plan));
-  report.seconds_total = clock.seconds();
-  return report;
+  if (options.shards == 1) result.manifest = write_manifest(batch, plan, run.videos(plan));
+  result.seconds_total = clock.seconds();
+  return result;
 }
 
-StimuliReport merge_stimuli(const StimuliOptions& options) {
+StimuliResult merge_stimuli(const StimuliOptions& options) {
   Stopwatch clock;
   const Batch batch(options);
   const StimulusPlan plan = plan_stimuli(options.sources);
-  StimuliReport report;
-  count_plan(plan, report);
-  report.manifest = write_manifest(batch, plan, current_videos(batch, plan));
-  report.seconds_checks = report.seconds_total = clock.seconds();
-  return report;
+  StimuliResult result;
+  count_plan(plan, result);
+  result.manifest = write_manifest(batch, plan, current_videos(batch, plan));
+  result.seconds_checks = result.seconds_total = clock.seconds();
+  return result;
 }
 
-std::string format_stimuli_report(const StimuliReport& r) {
+std::string format_stimuli_summary(const StimuliResult& r) {
   std::string text = fmt::format(
       "{} utterances, {} eligible ({} left out); this run: {} laughs, {} videos written, {} "
       "already up to date\n",

@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "rendering/avatar_frames.hpp"
-#include "rendering/render_settings.hpp"
+#include "rendering/render_overrides.hpp"
 #include "stimuli/stimulus_conditions.hpp"
 #include "stimuli/stimulus_plan.hpp"
 
@@ -36,22 +36,22 @@ struct StimuliOptions {
   int shard = 1, shards = 1;
 };
 
-struct StimuliReport {
+struct StimuliResult {
   std::size_t utterances = 0, eligible = 0;
   std::size_t laughs = 0;  // in this shard
   std::size_t videos_made = 0, videos_current = 0;
   std::size_t renders = 0, tracks_reused = 0;
-  RenderReport render;        // every render of this run
+  RenderResult render;        // every render of this run
   double seconds_sound = 0;   // sound encoding and muxing
   double seconds_checks = 0;  // hashing sources and existing videos
   double seconds_total = 0;
   std::optional<std::filesystem::path> manifest;  // written when this run covered the batch
 };
 
-StimuliReport make_stimuli(const StimuliOptions& options);
+StimuliResult make_stimuli(const StimuliOptions& options);
 // The manifest of a batch whose shards are all done. Throws Error when a video is missing or
 // out of date, naming how many and the first.
-StimuliReport merge_stimuli(const StimuliOptions& options);
-std::string format_stimuli_report(const StimuliReport& report);
+StimuliResult merge_stimuli(const StimuliOptions& options);
+std::string format_stimuli_summary(const StimuliResult& result);
 
 }  // namespace lasyn

@@ -116,7 +116,7 @@ void truncate(AudioTrack& a, AudioTrack& b) {
 }
 
 // The HNR of the frames whose centre lies inside the waveform.
-HarmonicNoiseSummary buzziness(const std::vector<float>& samples, const AudioVoice& v,
+HarmonicNoiseTotals buzziness(const std::vector<float>& samples, const AudioVoice& v,
                                std::vector<double> f0, double max_voiced_frequency) {
   const auto hop = static_cast<std::size_t>(v.model.frame_period);
   f0.resize(std::min(f0.size(), (samples.size() + hop - 1) / hop));

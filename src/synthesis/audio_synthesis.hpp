@@ -40,8 +40,8 @@ struct AudioSynthesisOptions {
 
 struct AudioScores {
   AudioDistortion synthesized, baseline;
-  HarmonicNoiseSummary original;
-  std::vector<HarmonicNoiseSummary> vocoded;  // per excitation, in the options' order
+  HarmonicNoiseTotals original;
+  std::vector<HarmonicNoiseTotals> vocoded;  // per excitation, in the options' order
 
   AudioScores& operator+=(const AudioScores& other);
 };
@@ -76,7 +76,7 @@ AudioSynthesisResult synthesize_audio(const std::filesystem::path& work,
                                       const std::filesystem::path& out,
                                       const AudioSynthesisOptions& options);
 
-std::string format_audio_synthesis_report(const AudioSynthesisResult& result);
+std::string format_audio_synthesis_summary(const AudioSynthesisResult& result);
 // One row per measured utterance.
 std::string audio_synthesis_scores_csv(const AudioSynthesisResult& result);
 

@@ -55,7 +55,7 @@ VisualSynthesisResult synthesize_visual(const std::filesystem::path& work,
                                         const std::filesystem::path& out,
                                         const VisualSynthesisOptions& options);
 
-std::string format_visual_synthesis_report(const VisualSynthesisResult& result);
+std::string format_visual_synthesis_summary(const VisualSynthesisResult& result);
 // One row per scored utterance: RMSEs of the synthesis and both baselines, and the jumps.
 std::string visual_synthesis_scores_csv(const VisualSynthesisResult& result);
 

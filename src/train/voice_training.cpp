@@ -87,7 +87,7 @@ std::string split_csv(const VoiceData& data, const std::vector<std::string>& hel
 void write_voice_dir(const fs::path& dir, const VoiceData& data,
                      const std::vector<std::vector<Label>>& full, const TrainingData& training,
                      const std::vector<HtsQuestion>& questions, const VoiceTrainingResult& r) {
-  VoiceSettings settings;
+  VoiceExportOptions settings;
   settings.sampling_frequency = data.sampling_rate;
   settings.frame_period = data.frame_period;
   settings.stream_options = data.stream_options;

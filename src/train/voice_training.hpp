@@ -51,7 +51,7 @@ struct VoiceTrainingResult {
 VoiceTrainingResult train_modality(const std::filesystem::path& work,
                                    const VoiceTrainingOptions& options);
 
-std::string format_voice_training_report(const VoiceTrainingResult& result);
+std::string format_voice_training_summary(const VoiceTrainingResult& result);
 nlohmann::json voice_training_json(const VoiceTrainingResult& result);
 
 // The seeded split: `count` of the names (sorted order in, drawn by a seeded shuffle) held out.

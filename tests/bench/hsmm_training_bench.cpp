@@ -80,7 +80,7 @@ const lasyn::VoiceData& voice_data() {
   return data;
 }
 
-// The trainable utterances, in name order, loaded as pipeline/voice_training.cpp loads them.
+// The trainable utterances, in name order, loaded as train/voice_training.cpp loads them.
 const lasyn::TrainingData& all_trainable() {
   static const lasyn::TrainingData training = [] {
     const lasyn::VoiceData& data = voice_data();
@@ -296,7 +296,7 @@ const std::vector<std::vector<lasyn::Label>>& generation_labels() {
 }
 
 void BM_GenerateVisual(benchmark::State& state) {
-  lasyn::VoiceSettings settings;
+  lasyn::VoiceExportOptions settings;
   settings.frame_period =
       static_cast<int>(std::lround(settings.sampling_frequency / voice_data().frame_rate));
   const lasyn::HtsVoice voice = lasyn::export_voice(trained_voice(), settings);

@@ -31,7 +31,7 @@
 #include "render/film/tone_map.hpp"
 #include "formats/audio_file.hpp"
 #include "rendering/avatar_animation.hpp"
-#include "rendering/render_job.hpp"
+#include "rendering/render_video.hpp"
 #include "render/raytracer/camera.hpp"
 #include "render/raytracer/integrator.hpp"
 #include "render/raytracer/renderer.hpp"
@@ -192,19 +192,19 @@ void quality(const SceneDescription& scene, const AvatarAnimation& animation,
 }
 
 void laugh_video(const Laugh& laugh) {
-  RenderJob job;
-  job.motion = laugh.bvh;
-  job.audio = laugh.wav;
-  job.out = kDir / "laugh.mp4";
-  job.first_frame = 0;
-  job.last_frame = 49;
-  const RenderReport report = render_video(job);
+  RenderOptions render;
+  render.motion = laugh.bvh;
+  render.audio = laugh.wav;
+  render.out = kDir / "laugh.mp4";
+  render.first_frame = 0;
+  render.last_frame = 49;
+  const RenderResult result = render_video(render);
   std::printf("\n== render_video, first 2 s of %s (%.1f s long), default scene\n%s",
-              laugh.bvh.filename().c_str(), laugh.seconds, format_render_report(report).c_str());
+              laugh.bvh.filename().c_str(), laugh.seconds, format_render_summary(result).c_str());
   const double per_frame =
-      (report.seconds_render + report.seconds_film + report.seconds_encode) / report.frames;
+      (result.seconds_render + result.seconds_film + result.seconds_encode) / result.frames;
   std::printf("  a 10 s laugh (250 frames): %.1f min\n",
-              (report.seconds_setup + 250 * per_frame) / 60);
+              (result.seconds_setup + 250 * per_frame) / 60);
 }
 
 }  // namespace

@@ -39,21 +39,21 @@ class AudioCli : public testing::Test {
     ASSERT_EQ(c.exit_code, 0) << c.err;
     const auto p = prepare(work(), "--threads 2");
     ASSERT_EQ(p.exit_code, 0) << p.err;
-    *prepare_report() = p.out;
+    *prepare_summary() = p.out;
     const auto t = train(work(), "--hold-out 0.2 --iterations 2 --threads 2");
     ASSERT_EQ(t.exit_code, 0) << t.err;
-    *train_report() = t.out;
+    *train_summary() = t.out;
   }
   static void TearDownTestSuite() { delete dir_; }
 
   static fs::path corpus() { return dir_->path() / "corpus"; }
   static fs::path work() { return dir_->path() / "work"; }
   static fs::path voice_dir() { return work() / "audio" / "voice"; }
-  static std::string* prepare_report() {
+  static std::string* prepare_summary() {
     static std::string text;
     return &text;
   }
-  static std::string* train_report() {
+  static std::string* train_summary() {
     static std::string text;
     return &text;
   }
@@ -90,7 +90,7 @@ TEST_F(AudioCli, PrepareWritesTheSameBytesWhateverTheThreadCount) {
     if (name.rfind("voice", 0) == 0) continue;  // the trained voice is only in work()
     EXPECT_TRUE(two.count(name) && two.at(name) == bytes) << name;
   }
-  EXPECT_THAT(*prepare_report(),
+  EXPECT_THAT(*prepare_summary(),
               HasSubstr("cheaptrick envelope, mel-cepstrum of order 34 (alpha 0.42)"));
   // 35 coefficients and log F0, each with two deltas, every 5 ms.
   const std::string cmp = read_file(work() / "audio" / "cmp" / "laugh_001.cmp");
@@ -115,7 +115,7 @@ TEST_F(AudioCli, TheMcepMethodGivesOtherSpectraAndTheSameF0) {
 }
 
 TEST_F(AudioCli, TrainWritesAVoiceWithItsEigenresidual) {
-  EXPECT_THAT(*train_report(), HasSubstr("DSM eigenresidual"));
+  EXPECT_THAT(*train_summary(), HasSubstr("DSM eigenresidual"));
   const HtsVoice voice = read_htsvoice(voice_dir() / "voice.htsvoice");
   EXPECT_EQ(voice.sampling_frequency, 16000);
   EXPECT_EQ(voice.frame_period, 80);

@@ -57,7 +57,7 @@ Audio tone(double hz, int samples) {
 }
 
 void write_stimulus(const fs::path& file, int condition, int frames = kFrames, int width = kWidth) {
-  const VideoSettings settings{.width = width, .height = kHeight, .preset = "veryfast"};
+  const VideoOptions settings{.width = width, .height = kHeight, .preset = "veryfast"};
   VideoWriter writer(file, settings, tone(kTones[condition], frames * 48000 / kFps));
   for (int k = 0; k < frames; ++k) writer.write_frame(stimulus_frame(condition, k, width));
   writer.finish();

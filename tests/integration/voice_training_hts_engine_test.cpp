@@ -199,7 +199,7 @@ const Trained& trained() {
   static const Trained t = [] {
     Trained out{make_corpus(30, 2024), {}, {}};
     out.trained = train_voice(out.corpus.data, laughter_questions(out.corpus.data.contexts), {});
-    VoiceSettings settings;
+    VoiceExportOptions settings;
     settings.sampling_frequency = kSamplingFrequency;
     settings.frame_period = kFramePeriod;
     settings.comment = "voice_training_hts_engine_test";

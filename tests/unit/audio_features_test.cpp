@@ -28,7 +28,7 @@ constexpr double kRate = 16000;
 // 0.3 s of a 200 Hz KLGLOTT88 vowel through /a/-like formants, then 0.2 s of silence.
 std::vector<float> vowel_then_silence() {
   Rng rng(11);
-  GlottalSettings settings;
+  GlottalOptions settings;
   settings.jitter = 0.002;
   settings.shimmer_db = 0.1;
   GlottalSource source(kRate, settings);

@@ -88,8 +88,8 @@ TEST_F(AudioFile, WriteThenReadIsWithinOneStep) {
   const Audio audio{22050, test_signal()};
   const fs::path path = dir_ / "out" / "a.wav";
   EXPECT_EQ(write_wav16(path, audio), 0u);
-  AudioReadReport report;
-  const Audio back = read_audio(path, 22050.0, &report);
+  AudioReadResult result;
+  const Audio back = read_audio(path, 22050.0, &result);
   EXPECT_EQ(back.sample_rate, 22050);
   ASSERT_EQ(back.samples.size(), audio.samples.size());
   for (std::size_t i = 0; i < audio.samples.size(); ++i) {
@@ -97,10 +97,10 @@ TEST_F(AudioFile, WriteThenReadIsWithinOneStep) {
     EXPECT_EQ(back.samples[i], quantized(audio.samples[i])) << i;
   }
   EXPECT_DOUBLE_EQ(back.duration(), 1006.0 / 22050);
-  EXPECT_EQ(report.channels, 1);
-  EXPECT_EQ(report.format, "WAV 16-bit PCM");
-  EXPECT_FALSE(report.mixed_down);
-  EXPECT_EQ(report.describe(), "mono");
+  EXPECT_EQ(result.channels, 1);
+  EXPECT_EQ(result.format, "WAV 16-bit PCM");
+  EXPECT_FALSE(result.mixed_down);
+  EXPECT_EQ(result.describe(), "mono");
 }
 
 TEST_F(AudioFile, WriteIsDeterministic) {
@@ -144,12 +144,12 @@ TEST_F(AudioFile, MixesStereoDownByAveraging) {
   // Left, right: 0.5 and -0.5; 0.25 and 0.75; -1 and -1; 100 and 301 steps.
   write_with_libsndfile<short>(path, SF_FORMAT_WAV | SF_FORMAT_PCM_16, 2, 16000,
                                {16384, -16384, 8192, 24576, -32768, -32768, 100, 301});
-  AudioReadReport report;
-  const Audio audio = read_audio(path, 16000.0, &report);
+  AudioReadResult result;
+  const Audio audio = read_audio(path, 16000.0, &result);
   EXPECT_THAT(audio.samples, ElementsAre(0.0f, 0.5f, -1.0f, 200.5f / 32768));
-  EXPECT_EQ(report.channels, 2);
-  EXPECT_TRUE(report.mixed_down);
-  EXPECT_EQ(report.describe(), "2 channels mixed down to mono");
+  EXPECT_EQ(result.channels, 2);
+  EXPECT_TRUE(result.mixed_down);
+  EXPECT_EQ(result.describe(), "2 channels mixed down to mono");
 }
 
 TEST_F(AudioFile, DurationFromTheHeaderMatchesTheDecodedSamples) {
@@ -166,31 +166,31 @@ TEST_F(AudioFile, ReadsTwentyFourBitPcm) {
   // libsndfile passes 24-bit samples left-justified in 32-bit ints.
   write_with_libsndfile<int>(path, SF_FORMAT_WAV | SF_FORMAT_PCM_24, 1, 48000,
                              {0x123456 << 8, -(0x400000 << 8), 1 << 8, 0x7FFFFF << 8});
-  AudioReadReport report;
-  const Audio audio = read_audio(path, std::nullopt, &report);
+  AudioReadResult result;
+  const Audio audio = read_audio(path, std::nullopt, &result);
   EXPECT_EQ(audio.sample_rate, 48000);
   EXPECT_THAT(audio.samples,
               ElementsAre(0x123456 / 8388608.0f, -0.5f, 1 / 8388608.0f, 0x7FFFFF / 8388608.0f));
-  EXPECT_EQ(report.format, "WAV 24-bit PCM");
+  EXPECT_EQ(result.format, "WAV 24-bit PCM");
 }
 
 TEST_F(AudioFile, ReadsFloatFilesKeepingTheirValues) {
   const fs::path path = dir_ / "f.aiff";
   write_with_libsndfile<float>(path, SF_FORMAT_AIFF | SF_FORMAT_FLOAT, 1, 8000,
                                {0.1f, -1.5f, 2.0f, 1e-30f});
-  AudioReadReport report;
-  EXPECT_THAT(read_audio(path, 8000.0, &report).samples, ElementsAre(0.1f, -1.5f, 2.0f, 1e-30f));
-  EXPECT_EQ(report.format, "AIFF 32-bit float");
+  AudioReadResult result;
+  EXPECT_THAT(read_audio(path, 8000.0, &result).samples, ElementsAre(0.1f, -1.5f, 2.0f, 1e-30f));
+  EXPECT_EQ(result.format, "AIFF 32-bit float");
 }
 
 TEST_F(AudioFile, ReadsFlac) {
   const fs::path path = dir_ / "a.flac";
   write_with_libsndfile<short>(path, SF_FORMAT_FLAC | SF_FORMAT_PCM_16, 1, 16000,
                                {0, 1, -1, 16384, -32768});
-  AudioReadReport report;
-  EXPECT_THAT(read_audio(path, 16000.0, &report).samples,
+  AudioReadResult result;
+  EXPECT_THAT(read_audio(path, 16000.0, &result).samples,
               ElementsAre(0.0f, 1.0f / 32768, -1.0f / 32768, 0.5f, -1.0f));
-  EXPECT_EQ(report.format, "FLAC 16-bit PCM");
+  EXPECT_EQ(result.format, "FLAC 16-bit PCM");
 }
 
 TEST_F(AudioFile, RejectsNanAndInfinityInFloatFiles) {
@@ -250,7 +250,7 @@ TEST_F(AudioFile, ParseFromMemoryMatchesReadingTheFile) {
   const fs::path path = dir_ / "stereo.aiff";
   write_with_libsndfile<short>(path, SF_FORMAT_AIFF | SF_FORMAT_PCM_16, 3, 11025,
                                {3, 6, 9, -300, 0, 0, 32767, 32767, 32767});
-  AudioReadReport from_file, from_memory;
+  AudioReadResult from_file, from_memory;
   const Audio a = read_audio(path, std::nullopt, &from_file);
   const Audio b = parse_audio(read_file(path), "stereo.aiff", std::nullopt, &from_memory);
   EXPECT_EQ(a.samples, b.samples);

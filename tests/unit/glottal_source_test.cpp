@@ -87,7 +87,7 @@ TEST(GlottalSource, ShimmerIsUnderOneDecibel) {
 // The glottis is open for the open quotient of each cycle: the flow derivative is silent for
 // the rest (up to the tilt filter's short decay).
 TEST(GlottalSource, OpenPhaseIsBreathyLong) {
-  GlottalSettings settings;
+  GlottalOptions settings;
   settings.jitter = 0;
   settings.shimmer_db = 0;
   GlottalSource source(192000, settings);
@@ -105,7 +105,7 @@ TEST(GlottalSource, OpenPhaseIsBreathyLong) {
 // pulse_harmonic agrees with the DFT of the generated pulses, and a longer open phase gives the
 // larger H1-H2 of breathy voice.
 TEST(GlottalSource, HarmonicsMatchTheirSeries) {
-  GlottalSettings settings;
+  GlottalOptions settings;
   settings.jitter = 0;
   settings.shimmer_db = 0;
   for (double rate : {16000.0, 48000.0}) {
@@ -121,9 +121,9 @@ TEST(GlottalSource, HarmonicsMatchTheirSeries) {
           << "harmonic " << k << " at " << rate;
     }
   }
-  GlottalSettings modal = settings;
+  GlottalOptions modal = settings;
   modal.open_quotient = 0.5;
-  const auto h1_h2 = [](const GlottalSettings& s) {
+  const auto h1_h2 = [](const GlottalOptions& s) {
     return testing::db(pulse_harmonic(s, 1, 200) / pulse_harmonic(s, 2, 200));
   };
   EXPECT_GT(h1_h2(settings), h1_h2(modal) + 3);
@@ -141,7 +141,7 @@ TEST(GlottalSource, AspirationFollowsTheCycle) {
     for (int i = 0; i < n; ++i) {
       const double a = source.next(200, rng).aspiration;
       all += a * a;
-      const bool is_open = source.phase() < GlottalSettings{}.open_quotient;
+      const bool is_open = source.phase() < GlottalOptions{}.open_quotient;
       (is_open ? open : closed) += a * a;
       ++(is_open ? open_count : closed_count);
     }

@@ -65,7 +65,7 @@ double predicted_db(double harmonic, double noise, double share) {
   return 10 * std::log10((harmonic + share * noise) / ((1 - share) * noise));
 }
 
-HarmonicNoiseSummary constant_track(const std::vector<float>& x, double f0,
+HarmonicNoiseTotals constant_track(const std::vector<float>& x, double f0,
                                     const HarmonicNoiseOptions& options = {}) {
   return harmonic_noise_ratio_track(x, kRate, std::vector<double>(x.size() / kHop, f0), kHop,
                                     options);
@@ -79,7 +79,7 @@ TEST(HarmonicNoiseRatio, PureHarmonicsReadHigh) {
     ASSERT_TRUE(hnr.has_value());
     EXPECT_GT(*hnr, 20) << f0;
     EXPECT_LT(*hnr, 30) << f0;  // the 6-period Hann window's ceiling, about 22 dB
-    const HarmonicNoiseSummary track = constant_track(x, f0);
+    const HarmonicNoiseTotals track = constant_track(x, f0);
     EXPECT_EQ(track.frames, kSecond / 2 / kHop);
     EXPECT_GT(track.mean_db(), 20) << f0;
   }
@@ -142,16 +142,16 @@ TEST(HarmonicNoiseRatio, TrackSkipsUnvoicedAndCountsSilentFrames) {
   x.insert(x.end(), voiced.begin(), voiced.end());
   std::vector<double> f0(100, 200.0);
   std::fill(f0.begin() + 50, f0.begin() + 60, 0.0);
-  const HarmonicNoiseSummary summary = harmonic_noise_ratio_track(x, kRate, f0, kHop);
+  const HarmonicNoiseTotals summary = harmonic_noise_ratio_track(x, kRate, f0, kHop);
   // 480-sample windows: frames 0..37 end by sample 37 * 80 + 240 = 3200, in the silence.
   EXPECT_EQ(summary.silent_frames, 38u);
   EXPECT_EQ(summary.frames, 100u - 10u - 38u);
 
-  HarmonicNoiseSummary pooled = summary;
+  HarmonicNoiseTotals pooled = summary;
   pooled += summary;
   EXPECT_EQ(pooled.frames, 2 * summary.frames);
   EXPECT_DOUBLE_EQ(pooled.mean_db(), summary.mean_db());
-  EXPECT_TRUE(std::isnan(HarmonicNoiseSummary{}.mean_db()));
+  EXPECT_TRUE(std::isnan(HarmonicNoiseTotals{}.mean_db()));
 }
 
 TEST(HarmonicNoiseRatio, BadInputIsRejected) {

@@ -107,7 +107,7 @@ TEST(HsmmTraining, EmStagesNeverLowerTheLikelihood) {
       EXPECT_GE(stage.log_likelihood[i], stage.log_likelihood[i - 1] - 1e-9)
           << stage.name << " " << i;
   }
-  for (const UnitReport& unit : voice().units)
+  for (const UnitTrainingResult& unit : voice().units)
     for (std::size_t i = 1; i < unit.log_likelihood.size(); ++i)
       EXPECT_GE(unit.log_likelihood[i], unit.log_likelihood[i - 1] - 1e-9) << unit.unit;
   // Context-dependent models explain the next-unit effect that monophones cannot.

@@ -94,7 +94,7 @@ TEST(VoiceExport, HtsTreeWalksReachTheTrainersLeaves) {
 }
 
 TEST(VoiceExport, TheFileReadsBackToTheSameVoice) {
-  VoiceSettings settings;
+  VoiceExportOptions settings;
   settings.sampling_frequency = 16000;
   settings.frame_period = 80;
   settings.stream_options = {"ALPHA=0.42"};

@@ -28,7 +28,7 @@ std::array<std::complex<double>, 4> moments(double a) {
 
 // The mean over a cycle of the squared aspiration modulation c + (1 - c) sin(pi x) (open
 // phase, x = phase / OQ) or c (closed phase); the mean of sin is 2 / pi, that of sin^2 1 / 2.
-double mean_square_modulation(const GlottalSettings& settings) {
+double mean_square_modulation(const GlottalOptions& settings) {
   const double c = settings.closed_aspiration, oq = settings.open_quotient;
   const double open = c * c + 2 * c * (1 - c) * 2 / std::numbers::pi + (1 - c) * (1 - c) / 2;
   return oq * open + (1 - oq) * c * c;
@@ -36,7 +36,7 @@ double mean_square_modulation(const GlottalSettings& settings) {
 
 }  // namespace
 
-double pulse_harmonic(const GlottalSettings& settings, int k, double f0) {
+double pulse_harmonic(const GlottalOptions& settings, int k, double f0) {
   // Flow over one cycle: U(phase) = x^2 (1 - x), x = phase / OQ, during the open phase. Its
   // Fourier coefficient is c_k = OQ * integral of (x^2 - x^3) e^{-j 2 pi k OQ x} dx; the output,
   // OQ dU/dphase, has coefficients j 2 pi k OQ c_k, and a real harmonic twice that magnitude.
@@ -47,7 +47,7 @@ double pulse_harmonic(const GlottalSettings& settings, int k, double f0) {
   return 2 * derivative * tilt;
 }
 
-GlottalSource::GlottalSource(double sample_rate, const GlottalSettings& settings)
+GlottalSource::GlottalSource(double sample_rate, const GlottalOptions& settings)
     : sample_rate_(sample_rate),
       settings_(settings),
       tilt_pole_(std::exp(-2 * std::numbers::pi * settings.tilt_hz / sample_rate)),

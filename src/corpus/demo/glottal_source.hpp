@@ -7,7 +7,7 @@
 namespace lasyn {
 
 // How the vocal folds of a laughing man vibrate.
-struct GlottalSettings {
+struct GlottalOptions {
   // Fraction of each cycle the glottis is open. Modal speech is around 0.5-0.6; laughter
   // vowels are breathy, with longer open phases and so a weaker upper spectrum.
   double open_quotient = 0.72;
@@ -37,7 +37,7 @@ struct GlottalSample {
 // modulated by the cycle, strongest while the glottis is open.
 class GlottalSource {
  public:
-  explicit GlottalSource(double sample_rate, const GlottalSettings& settings = {});
+  explicit GlottalSource(double sample_rate, const GlottalOptions& settings = {});
 
   // The next sample at fundamental frequency `f0` (Hz, positive). Jitter is drawn per cycle,
   // so over many cycles the pulse rate is exactly the mean of f0.
@@ -53,7 +53,7 @@ class GlottalSource {
   double flow(double phase) const;
 
   double sample_rate_;
-  GlottalSettings settings_;
+  GlottalOptions settings_;
   double tilt_pole_;
   double noise_scale_;
   double phase_ = 0;
@@ -68,6 +68,6 @@ class GlottalSource {
 // that the vocal tract then shapes, so that loudness can be set before synthesis. (At a given
 // rate the digital tilt is a little brighter and the per-sample averaging a little duller; the
 // two nearly cancel.)
-double pulse_harmonic(const GlottalSettings& settings, int k, double f0);
+double pulse_harmonic(const GlottalOptions& settings, int k, double f0);
 
 }  // namespace lasyn

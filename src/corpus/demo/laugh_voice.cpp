@@ -66,7 +66,7 @@ std::string phone_label(const LaughPlan& plan, std::size_t i) {
 
 // The gain that gives voiced pulses at `f0` unit RMS through `shape`: the harmonics' power.
 double voice_loudness(const TractShape& shape, double f0) {
-  const GlottalSettings source;
+  const GlottalOptions source;
   double power = 0;
   for (int k = 1; k * f0 < kLoudnessBand; ++k) {
     const double amplitude = pulse_harmonic(source, k, f0) * tract_gain(shape, k * f0);

@@ -56,9 +56,9 @@ class UtteranceMeter {
 
   UtteranceStats run(const std::optional<fs::path>& visual_dir) {
     const FaceMotion motion = read_corpus_motion(dir_ / u_.bvh, manifest_);
-    AudioReadReport report;
-    const Audio audio = read_audio(dir_ / u_.wav, manifest_.audio_rate, &report);
-    if (report.mixed_down) s_.audio_conversion = report.describe();
+    AudioReadResult result;
+    const Audio audio = read_audio(dir_ / u_.wav, manifest_.audio_rate, &result);
+    if (result.mixed_down) s_.audio_conversion = result.describe();
     s_.motion_seconds = motion.duration();
     s_.audio_seconds = audio.duration();
     const fs::path lab_path = dir_ / u_.lab;

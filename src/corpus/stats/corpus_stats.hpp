@@ -60,7 +60,7 @@ struct CorpusStats {
 CorpusStats compute_corpus_stats(const std::filesystem::path& corpus_dir,
                                  const CorpusStatsOptions& options);
 
-std::string format_corpus_stats(const CorpusStats& stats);  // human-readable report
+std::string format_corpus_stats_summary(const CorpusStats& stats);  // human-readable summary
 nlohmann::json corpus_stats_json(const CorpusStats& stats);
 
 }  // namespace lasyn

@@ -162,7 +162,7 @@ TEST(Denoiser, DependsOnlyOnTheForegroundAndNotOnEarlierFrames) {
 
 TEST(Denoiser, IsTheSameForAnyThreadCount) {
   const Scene s = make_scene(0.3, 0, 5);
-  DenoiserSettings one, two, many;
+  DenoiserOptions one, two, many;
   one.threads = 1;
   two.threads = 2;
   many.threads = 7;
@@ -191,7 +191,7 @@ TEST(Denoiser, RejectsBadInput) {
   FrameBuffers nan_depth = s.noisy;
   nan_depth.depth[s.noisy.index(10, 50)] = std::nanf("");
   EXPECT_THROW(denoise(nan_depth), Error);
-  DenoiserSettings bad;
+  DenoiserOptions bad;
   bad.iterations = 11;
   EXPECT_THROW(denoise(s.noisy, bad), Error);
   bad = {};

@@ -31,7 +31,7 @@ Audio tone(double hz, double seconds) {
 }
 
 EncodedTrack moving_picture(int frames) {
-  VideoEncoder encoder(VideoSettings{.width = 96, .height = 64}, "picture.mp4");
+  VideoEncoder encoder(VideoOptions{.width = 96, .height = 64}, "picture.mp4");
   for (int k = 0; k < frames; ++k) {
     Image8 image{96, 64, std::vector<std::uint8_t>(3 * 96 * 64)};
     for (std::size_t i = 0; i < image.rgb.size(); ++i)

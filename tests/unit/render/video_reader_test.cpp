@@ -57,7 +57,7 @@ Audio two_tones(double seconds) {
 // Writes a video of `frames` moving-pattern frames whose audio lasts exactly as long.
 fs::path write_video(const ScratchDir& dir, int frames) {
   const fs::path path = dir / "in.mp4";
-  const VideoSettings settings{.width = kWidth, .height = kHeight, .preset = "veryfast"};
+  const VideoOptions settings{.width = kWidth, .height = kHeight, .preset = "veryfast"};
   VideoWriter writer(path, settings, two_tones(frames / 25.0));
   for (int k = 0; k < writer.frames_expected(); ++k) writer.write_frame(moving_pattern(k));
   writer.finish();

@@ -75,7 +75,7 @@ Image8 moving_pattern(int width, int height, int k) {
   return image;
 }
 
-void encode(const fs::path& path, const VideoSettings& settings, const Audio& audio,
+void encode(const fs::path& path, const VideoOptions& settings, const Audio& audio,
             const std::function<Image8(int)>& frame) {
   VideoWriter writer(path, settings, audio);
   for (int k = 0; k < writer.frames_expected(); ++k) writer.write_frame(frame(k));
@@ -107,18 +107,18 @@ std::vector<std::string> top_level_boxes(const std::string& bytes) {
 }
 
 TEST(VideoWriter, FramesForCoversTheAudio) {
-  const VideoSettings pal{.width = 64, .height = 48};
+  const VideoOptions pal{.width = 64, .height = 48};
   EXPECT_EQ(frames_for(3.0, pal), 75);
   EXPECT_EQ(frames_for(3.001, pal), 76);
   EXPECT_EQ(frames_for(2.999, pal), 75);
   EXPECT_EQ(frames_for(0.0, pal), 0);
-  const VideoSettings ntsc{
+  const VideoOptions ntsc{
       .width = 64, .height = 48, .fps_numerator = 30000, .fps_denominator = 1001};
   EXPECT_EQ(frames_for(10.01, ntsc), 300);
   EXPECT_EQ(frames_for(10.0, ntsc), 300);  // 299.7 frames
   EXPECT_THROW(frames_for(-1.0, pal), Error);
   EXPECT_THROW(
-      frames_for(1.0, VideoSettings{.width = 64, .height = 48, .fps_numerator = 0}),
+      frames_for(1.0, VideoOptions{.width = 64, .height = 48, .fps_numerator = 0}),
       Error);
 }
 
@@ -147,7 +147,7 @@ TEST(VideoWriter, ResamplingKeepsTimingAndLevel) {
 
 TEST(VideoWriter, WritesTaggedFaststartMp4OfTheAudiosLengthReproducibly) {
   ScratchDir dir("format");
-  const VideoSettings settings{.width = 160, .height = 120};
+  const VideoOptions settings{.width = 160, .height = 120};
   const Audio audio = tone(3.01);
   const auto frame = [&](int k) { return moving_pattern(160, 120, k); };
   encode(dir / "a.mp4", settings, audio, frame);
@@ -200,7 +200,7 @@ TEST(VideoWriter, WritesTaggedFaststartMp4OfTheAudiosLengthReproducibly) {
 TEST(VideoWriter, FlashAndClickAreDecodedAtTheSameTime) {
   ScratchDir dir("sync");
   constexpr int kFlash = 23;  // 0.92 s
-  const VideoSettings settings{.width = 64, .height = 48, .preset = "veryfast"};
+  const VideoOptions settings{.width = 64, .height = 48, .preset = "veryfast"};
   Audio audio;
   audio.sample_rate = 16000;
   audio.samples.assign(32000, 0.0f);
@@ -256,7 +256,7 @@ TEST(VideoWriter, ColoursDecodeToTheirBt709Values) {
   for (int y = 0; y < 64; ++y)
     for (int x = 0; x < 64; ++x)
       std::copy_n(colours[(y / 32) * 2 + x / 32].begin(), 3, &image.rgb[3u * (y * 64 + x)]);
-  const VideoSettings settings{.width = 64, .height = 64};
+  const VideoOptions settings{.width = 64, .height = 64};
   encode(dir / "colour.mp4", settings, tone(0.2), [&](int) { return image; });
 
   const std::string yuv = decoded_video(dir / "colour.mp4", "yuv420p");
@@ -284,28 +284,28 @@ TEST(VideoWriter, BadSettingsFailAndLeaveNothingBehind) {
   ScratchDir dir("bad");
   const Audio audio = tone(0.2);
   const fs::path out = dir / "out.mp4";
-  EXPECT_THAT([&] { VideoWriter(out, VideoSettings{.width = 63, .height = 48}, audio); },
+  EXPECT_THAT([&] { VideoWriter(out, VideoOptions{.width = 63, .height = 48}, audio); },
               ThrowsMessage<Error>(HasSubstr("must be even")));
   EXPECT_THAT(
       [&] {
-        VideoWriter(out, VideoSettings{.width = 64, .height = 48, .fps_numerator = 0}, audio);
+        VideoWriter(out, VideoOptions{.width = 64, .height = 48, .fps_numerator = 0}, audio);
       },
       ThrowsMessage<Error>(HasSubstr("frame rate 0/1")));
   EXPECT_THAT(
       [&] {
-        VideoWriter(out, VideoSettings{.width = 64, .height = 48, .preset = "fastest"}, audio);
+        VideoWriter(out, VideoOptions{.width = 64, .height = 48, .preset = "fastest"}, audio);
       },
       ThrowsMessage<Error>(HasSubstr("preset 'fastest'")));
-  EXPECT_THAT([&] { VideoWriter(out, VideoSettings{.width = 64, .height = 48}, Audio{}); },
+  EXPECT_THAT([&] { VideoWriter(out, VideoOptions{.width = 64, .height = 48}, Audio{}); },
               ThrowsMessage<Error>(HasSubstr("no samples")));
   write_file(dir / "plain", "a file, not a directory");
   EXPECT_THAT(
       [&] {
-        VideoWriter(dir / "plain" / "out.mp4", VideoSettings{.width = 64, .height = 48}, audio);
+        VideoWriter(dir / "plain" / "out.mp4", VideoOptions{.width = 64, .height = 48}, audio);
       },
       ThrowsMessage<Error>(HasSubstr((dir / "plain" / "out.mp4").string())));
   {
-    VideoWriter abandoned(out, VideoSettings{.width = 64, .height = 48}, audio);
+    VideoWriter abandoned(out, VideoOptions{.width = 64, .height = 48}, audio);
     abandoned.write_frame(flat(64, 48, {1, 2, 3}));
     EXPECT_THAT(
         [&] {

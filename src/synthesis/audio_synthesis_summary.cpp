@@ -34,7 +34,7 @@ std::string csv_distortion(const AudioDistortion& d) {
 
 }  // namespace
 
-std::string format_audio_synthesis_report(const AudioSynthesisResult& r) {
+std::string format_audio_synthesis_summary(const AudioSynthesisResult& r) {
   const double seconds = double(r.samples) / r.sample_rate;
   std::string out = fmt::format(
       "audio synthesis -> {}\n  {} utterances, {} frames ({:.1f} s of audio at {:g} Hz) written "
@@ -71,7 +71,7 @@ std::string audio_synthesis_scores_csv(const AudioSynthesisResult& r) {
     out += fmt::format("{},{},{},{}", u.name, u.set, u.frames, u.samples);
     out += csv_distortion(u.scores->synthesized) + csv_distortion(u.scores->baseline);
     out += fmt::format(",{:.3f}", u.scores->original.mean_db());
-    for (const HarmonicNoiseSummary& h : u.scores->vocoded)
+    for (const HarmonicNoiseTotals& h : u.scores->vocoded)
       out += fmt::format(",{:.3f}", h.mean_db());
     out += "\n";
   }

@@ -27,7 +27,7 @@ std::size_t leaves(const std::vector<ContextTree>& trees) {
 
 }  // namespace
 
-std::string format_voice_training_report(const VoiceTrainingResult& r) {
+std::string format_voice_training_summary(const VoiceTrainingResult& r) {
   const TrainedVoice& v = r.voice;
   std::string out = "voice training -> " + r.voice_dir.string() + "\n";
   out += "  utterances: " + std::to_string(r.training.size()) + " train (" +
@@ -37,7 +37,7 @@ std::string format_voice_training_report(const VoiceTrainingResult& r) {
          ", full contexts: " + std::to_string(v.contexts) +
          ", questions: " + std::to_string(r.questions) +
          (r.default_questions ? " (default set, questions.hed)" : " (given)") + "\n";
-  for (const UnitReport& u : v.units)
+  for (const UnitTrainingResult& u : v.units)
     out += "    " + u.unit + ": " + std::to_string(u.segments) + " segments, segmental k-means " +
            format("%.4f -> %.4f per frame in %.0f iterations\n", u.log_likelihood.front(),
                   u.log_likelihood.back(), double(u.log_likelihood.size()));
@@ -81,7 +81,7 @@ nlohmann::json voice_training_json(const VoiceTrainingResult& r) {
   j["questions"] = r.questions;
   j["default_questions"] = r.default_questions;
   j["full_contexts"] = v.contexts;
-  for (const UnitReport& u : v.units)
+  for (const UnitTrainingResult& u : v.units)
     j["units"].push_back({{"unit", u.unit},
                           {"segments", u.segments},
                           {"frames", u.frames},

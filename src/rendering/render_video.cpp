@@ -1,4 +1,4 @@
-#include "rendering/render_job.hpp"
+#include "rendering/render_video.hpp"
 
 #include <fmt/format.h>
 
@@ -35,39 +35,39 @@ std::string frame_file(const std::filesystem::path& dir, std::size_t frame, cons
 
 }  // namespace
 
-RenderReport render_video(const RenderJob& job) {
+RenderResult render_video(const RenderOptions& options) {
   Stopwatch setup_clock;
-  const SceneDescription scene = load_scene(job.scene, job.overrides);
-  const Audio audio = read_audio(job.audio);
-  const AvatarAnimation animation(rig_scene_avatar(scene, scene_name(job.scene)), scene.blinks,
-                                  read_face_motion(job.motion), job.neutral, audio.duration());
+  const SceneDescription scene = load_scene(options.scene, options.overrides);
+  const Audio audio = read_audio(options.audio);
+  const AvatarAnimation animation(rig_scene_avatar(scene, scene_name(options.scene)), scene.blinks,
+                                  read_face_motion(options.motion), options.neutral, audio.duration());
 
-  const VideoSettings video = video_settings(scene.render);
+  const VideoOptions video = video_options(scene.render);
   const std::size_t total = static_cast<std::size_t>(frames_for(audio.duration(), video));
-  const std::size_t first = job.first_frame.value_or(0);
-  const std::size_t last = std::min(job.last_frame.value_or(total - 1), total - 1);
+  const std::size_t first = options.first_frame.value_or(0);
+  const std::size_t last = std::min(options.last_frame.value_or(total - 1), total - 1);
   if (first > last) {
     throw Error(fmt::format("--frames {}:{} is outside the video's frames 0:{}", first,
-                            job.last_frame.value_or(total - 1), total - 1));
+                            options.last_frame.value_or(total - 1), total - 1));
   }
   std::optional<VideoWriter> writer;
-  if (!job.out.empty())
-    writer.emplace(job.out, video, audio_for_frames(audio, first, last, scene.render.fps));
-  RenderReport report;
-  report.seconds_setup = setup_clock.seconds();
+  if (!options.out.empty())
+    writer.emplace(options.out, video, audio_for_frames(audio, first, last, scene.render.fps));
+  RenderResult result;
+  result.seconds_setup = setup_clock.seconds();
 
   const double fps = static_cast<double>(video.fps_numerator) / video.fps_denominator;
   const auto sink = [&](std::size_t k, const FrameBuffers& buffers, const Image8& image) {
     if (writer) writer->write_frame(image);
-    if (!job.png_dir.empty()) write_png(frame_file(job.png_dir, k, "png"), image);
-    if (!job.exr_dir.empty()) write_exr(frame_file(job.exr_dir, k, "exr"), buffers);
+    if (!options.png_dir.empty()) write_png(frame_file(options.png_dir, k, "png"), image);
+    if (!options.exr_dir.empty()) write_exr(frame_file(options.exr_dir, k, "exr"), buffers);
   };
-  render_frames(scene, animation, first, last, fps, "rendering " + job.motion.filename().string(),
-                sink, report);
+  render_frames(scene, animation, first, last, fps, "rendering " + options.motion.filename().string(),
+                sink, result);
   Stopwatch finish_clock;
   if (writer) writer->finish();
-  report.seconds_encode += finish_clock.seconds();
-  return report;
+  result.seconds_encode += finish_clock.seconds();
+  return result;
 }
 
 }  // namespace lasyn

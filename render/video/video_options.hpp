@@ -6,7 +6,7 @@
 
 namespace lasyn {
 
-struct VideoSettings {
+struct VideoOptions {
   int width = 0, height = 0;  // even, at most 16384
   int fps_numerator = 25, fps_denominator = 1;
   int crf = 18;                   // libx264 constant rate factor, 0 (lossless) .. 51
@@ -16,10 +16,10 @@ struct VideoSettings {
 
 // Throws Error naming `file` for an odd or out-of-range size, a non-positive rate, a CRF
 // outside 0..51, an unknown preset or a bitrate outside 8000..288000.
-void check_video_settings(const VideoSettings& settings, const std::filesystem::path& file);
+void check_video_options(const VideoOptions& settings, const std::filesystem::path& file);
 
 // The frames so that the video lasts as long as `seconds` of audio: ceil(seconds * fps),
 // ignoring a 1e-9 frame excess from rounding. Throws Error for bad fps or seconds.
-int frames_for(double seconds, const VideoSettings& settings);
+int frames_for(double seconds, const VideoOptions& settings);
 
 }  // namespace lasyn

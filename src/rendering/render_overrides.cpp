@@ -1,4 +1,4 @@
-#include "rendering/render_settings.hpp"
+#include "rendering/render_overrides.hpp"
 
 #include <fmt/format.h>
 
@@ -28,8 +28,8 @@ std::string scene_name(const std::filesystem::path& scene) {
   return scene.empty() ? "the built-in scene" : scene.string();
 }
 
-VideoSettings video_settings(const SceneRender& render) {
-  VideoSettings settings;
+VideoOptions video_options(const SceneRender& render) {
+  VideoOptions settings;
   settings.width = render.width;
   settings.height = render.height;
   settings.fps_denominator = render.fps == std::round(render.fps) ? 1 : 1001;

@@ -189,7 +189,7 @@ void format_f0(std::string& out, const CorpusStats& stats, const Summary& s) {
 
 }  // namespace
 
-std::string format_corpus_stats(const CorpusStats& stats) {
+std::string format_corpus_stats_summary(const CorpusStats& stats) {
   const Summary s = summarize(stats);
   std::string out;
   format_durations(out, stats, s);

@@ -26,7 +26,7 @@ double percent(std::size_t part, std::size_t whole) {
   return whole == 0 ? 0.0 : 100.0 * static_cast<double>(part) / static_cast<double>(whole);
 }
 
-std::string truth_report(const VisualLabelScore& s) {
+std::string truth_summary(const VisualLabelScore& s) {
   std::string out = fmt::format("  against truth/visual: {:.1f}% of {} frames agree\n",
                                 100 * s.agreement(), s.frames());
   out += "    confusion (frames)   found N     found B     found L\n";
@@ -59,7 +59,7 @@ nlohmann::json truth_json(const VisualLabelScore& s) {
 
 }  // namespace
 
-std::string format_visual_prepare_report(const VisualPrepareResult& r) {
+std::string format_visual_prepare_summary(const VisualPrepareResult& r) {
   const double rate = r.frames / std::max(1.0, r.seconds_reading);
   std::string out =
       fmt::format("visual preparation of {} -> {}\n", r.corpus_dir.string(), r.visual_dir.string());
@@ -86,7 +86,7 @@ std::string format_visual_prepare_report(const VisualPrepareResult& r) {
       "  transcriptions: {} written (segments of at least {} frames); {} with fewer than three "
       "classes are left out of training (utterances.csv)\n",
       r.utterances.size(), r.min_segment_frames, untrainable(r));
-  if (r.truth) out += truth_report(*r.truth);
+  if (r.truth) out += truth_summary(*r.truth);
   out += fmt::format(
       "  time: reading {:.2f} s ({:.0f} frames/s), PCA {:.2f} s, GMM {:.2f} s, writing {:.2f} s\n",
       r.seconds_reading, rate, r.seconds_pca, r.seconds_gmm, r.seconds_writing);

@@ -28,7 +28,7 @@ std::string csv_values(const ScoreTotals& t) {
 
 }  // namespace
 
-std::string format_visual_synthesis_report(const VisualSynthesisResult& r) {
+std::string format_visual_synthesis_summary(const VisualSynthesisResult& r) {
   char buffer[256];
   std::snprintf(buffer, sizeof buffer,
                 "visual synthesis -> %s\n  %zu utterances, %zu frames (%.1f s of motion) written "

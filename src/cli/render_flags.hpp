@@ -2,7 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "rendering/render_settings.hpp"
+#include "rendering/render_overrides.hpp"
 
 namespace lasyn {
 

@@ -1,4 +1,4 @@
-#include "render/video/video_settings.hpp"
+#include "render/video/video_options.hpp"
 
 #include <algorithm>
 #include <array>
@@ -16,7 +16,7 @@ constexpr std::array<const char*, 10> kPresets = {"ultrafast", "superfast", "ver
 
 }  // namespace
 
-void check_video_settings(const VideoSettings& s, const std::filesystem::path& path) {
+void check_video_options(const VideoOptions& s, const std::filesystem::path& path) {
   const std::string file = path.string();
   if (s.width <= 0 || s.height <= 0 || s.width > 16384 || s.height > 16384)
     throw Error(file, "video size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
@@ -36,7 +36,7 @@ void check_video_settings(const VideoSettings& s, const std::filesystem::path& p
                           " b/s is not within 8000 .. 288000");
 }
 
-int frames_for(double seconds, const VideoSettings& settings) {
+int frames_for(double seconds, const VideoOptions& settings) {
   if (settings.fps_numerator <= 0 || settings.fps_denominator <= 0)
     throw Error("frame rate " + std::to_string(settings.fps_numerator) + "/" +
                 std::to_string(settings.fps_denominator) + " is not positive");

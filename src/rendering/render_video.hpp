@@ -6,14 +6,14 @@
 #include <string>
 
 #include "rendering/avatar_frames.hpp"
-#include "rendering/render_settings.hpp"
+#include "rendering/render_overrides.hpp"
 
 namespace lasyn {
 
 // `lasyn render`: a facial motion (corpus BVH, original or synthesized) and an audio track
 // become a video of the scene's avatar laughing, with sound (avatar_frames.hpp renders the
 // frames). The video lasts as long as the audio.
-struct RenderJob {
+struct RenderOptions {
   std::filesystem::path motion, audio;
   std::filesystem::path scene;             // empty: the built-in defaults (scenes/default.json)
   std::filesystem::path out;               // MP4; empty: no video (PNG/EXR frames only)
@@ -25,6 +25,6 @@ struct RenderJob {
   std::optional<std::size_t> first_frame, last_frame;
 };
 
-RenderReport render_video(const RenderJob& job);
+RenderResult render_video(const RenderOptions& options);
 
 }  // namespace lasyn

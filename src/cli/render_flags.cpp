@@ -1,4 +1,4 @@
-#include "cli/render_overrides.hpp"
+#include "cli/render_flags.hpp"
 
 namespace lasyn {
 

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "formats/scene_file.hpp"
-#include "render/video/video_settings.hpp"
+#include "render/video/video_options.hpp"
 
 namespace lasyn {
 
@@ -22,6 +22,6 @@ SceneDescription load_scene(const std::filesystem::path& scene, const RenderOver
 std::string scene_name(const std::filesystem::path& scene);  // for messages
 
 // Rates such as 29.97 become 30000/1001.
-VideoSettings video_settings(const SceneRender& render);
+VideoOptions video_options(const SceneRender& render);
 
 }  // namespace lasyn

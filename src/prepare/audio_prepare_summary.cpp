@@ -7,7 +7,7 @@
 
 namespace lasyn {
 
-std::string format_audio_prepare_report(const AudioPrepareResult& r) {
+std::string format_audio_prepare_summary(const AudioPrepareResult& r) {
   const AudioModel& m = r.model;
   const auto untrainable = std::count_if(r.utterances.begin(), r.utterances.end(),
                                          [](const AudioUtterance& u) { return !u.trainable; });

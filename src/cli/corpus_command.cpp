@@ -28,9 +28,9 @@ void run_stats(const CorpusArguments& a) {
   CorpusStatsOptions options;
   options.threads = a.generate.threads;
   if (!a.visual_labels.empty()) options.visual_labels = a.visual_labels;
-  const CorpusStats stats = compute_corpus_stats(a.stats_dir, options);
+  const CorpusStats stats = compute_corpus_stats(WorkLayout::of_work(a.stats_dir, {}), options);
   std::fputs(format_corpus_stats_summary(stats).c_str(), stdout);
-  if (!a.stats_json.empty()) write_file(a.stats_json, corpus_stats_json(stats).dump(2) + "\n");
+  if (!a.stats_json.empty()) write_corpus_stats(a.stats_json, summarize_corpus_stats(stats));
 }
 
 }  // namespace

@@ -22,7 +22,7 @@ void run_visual(const PrepareArguments& a) {
   options.threads = a.threads;
   if (a.variance_target > 0) options.variance_target = a.variance_target;
   if (!a.dump.empty()) options.dump_dir = a.dump;
-  const VisualPrepareResult result = prepare_visual(a.corpus, a.work, options);
+  const VisualPrepareResult result = prepare_visual(WorkLayout::of_work(a.corpus, a.work), options);
   for (const std::string& warning : result.warnings) {
     std::fprintf(stderr, "lasyn: warning: %s\n", warning.c_str());
   }
@@ -33,7 +33,8 @@ void run_audio(const PrepareArguments& a) {
   AudioPrepareOptions options = a.audio;
   options.threads = a.threads;
   options.features.spectrum = spectrum_method_from_name(a.spectrum);
-  std::fputs(format_audio_prepare_summary(prepare_audio(a.corpus, a.work, options)).c_str(), stdout);
+  const AudioPrepareResult result = prepare_audio(WorkLayout::of_work(a.corpus, a.work), options);
+  std::fputs(format_audio_prepare_summary(result).c_str(), stdout);
 }
 
 void add_visual_options(CLI::App& prepare, PrepareArguments& a) {

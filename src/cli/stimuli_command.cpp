@@ -11,14 +11,24 @@ namespace {
 
 struct StimuliArguments {
   StimuliOptions options;
+  std::string corpus, work, out, synth_motion, synth_audio;
   std::string shard, conditions = "C1,C2,C3,C4";
   bool merge = false;
 };
 
+WorkLayout layout(const StimuliArguments& a) {
+  WorkLayout layout = WorkLayout::of_work(a.corpus, a.work);
+  if (!a.synth_motion.empty()) layout.synth_visual = a.synth_motion;
+  if (!a.synth_audio.empty()) layout.synth_audio = a.synth_audio;
+  layout.stimuli = a.out;
+  return layout;
+}
+
 void run(StimuliArguments& a) {
   a.options.conditions = parse_conditions(a.conditions);
   if (!a.shard.empty()) std::tie(a.options.shard, a.options.shards) = parse_shard(a.shard);
-  const StimuliResult result = a.merge ? merge_stimuli(a.options) : make_stimuli(a.options);
+  const StimuliResult result =
+      a.merge ? merge_stimuli(layout(a), a.options) : make_stimuli(layout(a), a.options);
   std::fputs(format_stimuli_summary(result).c_str(), stdout);
 }
 
@@ -31,14 +41,13 @@ void add_stimuli_command(CLI::App& app) {
       "stimuli",
       "Render the perception test's videos: C1..C4 (original or synthesized motion, with "
       "original or synthesized audio) for every eligible laugh, and their manifest");
-  stimuli->add_option("--corpus", o.sources.corpus, "Corpus directory")->required();
-  stimuli->add_option("--work", o.sources.work, "Work directory (lasyn prepare, train)")
+  stimuli->add_option("--corpus", args->corpus, "Corpus directory")->required();
+  stimuli->add_option("--work", args->work, "Work directory (lasyn prepare, train)")->required();
+  stimuli->add_option("--out", args->out, "Stimuli directory: C1/NAME.mp4 .. C4/NAME.mp4, manifest")
       ->required();
-  stimuli->add_option("--out", o.out, "Stimuli directory: C1/NAME.mp4 .. C4/NAME.mp4, manifest")
-      ->required();
-  stimuli->add_option("--synth-motion", o.sources.synthesized_motion,
+  stimuli->add_option("--synth-motion", args->synth_motion,
                       "Synthesized motions NAME.bvh (default: WORK/synth/visual)");
-  stimuli->add_option("--synth-audio", o.sources.synthesized_audio,
+  stimuli->add_option("--synth-audio", args->synth_audio,
                       "Synthesized laughter NAME.wav (default: WORK/synth/audio)");
   stimuli->add_option("--scene", o.scene,
                       "Scene file (default: the built-in scene, as scenes/default.json)");

@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <memory>
 
-#include "core/files.hpp"
 #include "synthesis/audio_synthesis.hpp"
 #include "synthesis/visual_synthesis.hpp"
 
@@ -19,15 +18,21 @@ struct SynthArguments {
   std::uint64_t seed = 1;
 };
 
+// The corpus is there only when the originals are to be scored.
+WorkLayout layout(const SynthArguments& a) {
+  WorkLayout layout;
+  layout.corpus = a.corpus;
+  layout.work = a.work;
+  layout.synth_visual = layout.synth_audio = a.out;
+  return layout;
+}
+
 void run_visual(const SynthArguments& a) {
   VisualSynthesisOptions options;
   options.utterances = a.utterances;
   options.use_gv = !a.no_gv;
   options.threads = a.threads;
-  if (!a.corpus.empty()) options.corpus = a.corpus;
-  const VisualSynthesisResult result = synthesize_visual(a.work, a.out, options);
-  if (!result.scores.empty())
-    write_file(std::filesystem::path(a.out) / "scores.csv", visual_synthesis_scores_csv(result));
+  const VisualSynthesisResult result = synthesize_visual(layout(a), options);
   std::fputs(format_visual_synthesis_summary(result).c_str(), stdout);
 }
 
@@ -45,10 +50,7 @@ void run_audio(const SynthArguments& a) {
   options.max_voiced_frequency = a.max_voiced_frequency;
   options.seed = a.seed;
   options.write_parameters = a.parameters;
-  if (!a.corpus.empty()) options.corpus = a.corpus;
-  const AudioSynthesisResult result = synthesize_audio(a.work, a.out, options);
-  if (!result.scores.empty())
-    write_file(std::filesystem::path(a.out) / "scores.csv", audio_synthesis_scores_csv(result));
+  const AudioSynthesisResult result = synthesize_audio(layout(a), options);
   std::fputs(format_audio_synthesis_summary(result).c_str(), stdout);
 }
 

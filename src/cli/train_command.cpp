@@ -21,7 +21,9 @@ void run_train(const TrainArguments& a) {
   options.training.progress = [](const std::string& line) {
     std::fprintf(stderr, "%s\n", line.c_str());
   };
-  std::fputs(format_voice_training_summary(train_modality(a.work, options)).c_str(), stdout);
+  std::fputs(format_voice_training_summary(train_modality(WorkLayout::of_work({}, a.work), options))
+                 .c_str(),
+             stdout);
 }
 
 }  // namespace

@@ -29,9 +29,4 @@ Distribution summarize(std::vector<double> values) {
   return d;
 }
 
-nlohmann::json to_json(const Distribution& d) {
-  return {{"count", d.count},   {"mean", d.mean}, {"min", d.min}, {"p5", d.p5},  {"p25", d.p25},
-          {"median", d.median}, {"p75", d.p75},   {"p95", d.p95}, {"max", d.max}};
-}
-
 }  // namespace lasyn

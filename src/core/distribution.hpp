@@ -1,7 +1,6 @@
 #pragma once
 
 #include <cstddef>
-#include <nlohmann/json.hpp>
 #include <vector>
 
 namespace lasyn {
@@ -14,6 +13,5 @@ struct Distribution {
 };
 
 Distribution summarize(std::vector<double> values);
-nlohmann::json to_json(const Distribution& d);
 
 }  // namespace lasyn

@@ -59,6 +59,31 @@ double JsonNode::number() const {
   return value_.get<double>();
 }
 
+double JsonNode::real() const {
+  if (value_.is_null()) return std::numeric_limits<double>::quiet_NaN();
+  if (!value_.is_number()) fail("must be a number");
+  return value_.get<double>();
+}
+
+std::size_t JsonNode::count() const {
+  const double value = number();
+  if (value != std::floor(value) || value < 0 || value > 9007199254740992.0)
+    fail("must be a whole number, 0 or more");
+  return static_cast<std::size_t>(value);
+}
+
+std::vector<double> JsonNode::reals() const {
+  std::vector<double> values;
+  for (const JsonNode& element : elements(-1, "")) values.push_back(element.real());
+  return values;
+}
+
+std::vector<std::string> JsonNode::strings() const {
+  std::vector<std::string> values;
+  for (const JsonNode& element : elements(-1, "")) values.push_back(element.string());
+  return values;
+}
+
 double JsonNode::positive() const {
   const double value = number();
   if (!(value > 0)) fail("must be positive");
@@ -84,6 +109,11 @@ std::string JsonNode::text() const {
   if (!value_.is_string() || value_.get_ref<const std::string&>().empty()) {
     fail("must be a non-empty string");
   }
+  return value_.get<std::string>();
+}
+
+std::string JsonNode::string() const {
+  if (!value_.is_string()) fail("must be a string");
   return value_.get<std::string>();
 }
 

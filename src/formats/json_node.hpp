@@ -32,14 +32,20 @@ class JsonNode {
   // error message ("(one per marker coordinate)").
   std::vector<JsonNode> elements(std::ptrdiff_t size, const std::string& why) const;
   double number() const;                 // a finite number
+  double real() const;                   // a number, or null (how NaN is written) as NaN
+  std::size_t count() const;             // a whole number >= 0
   double positive() const;               // a finite number > 0
   int integer() const;                   // a whole number that fits an int
   int integer(int low, int high) const;  // a whole number in [low, high]
   std::string text() const;              // a non-empty string
+  std::string string() const;            // any string, empty too
   bool boolean() const;                  // true or false
   bool is_object() const { return value_.is_object(); }
   // The members of an object, by name.
   std::vector<std::pair<std::string, JsonNode>> members() const;
+  // An array of numbers (null as NaN) or of strings, of any length.
+  std::vector<double> reals() const;
+  std::vector<std::string> strings() const;
   [[noreturn]] void fail(const std::string& message) const;
 
  private:

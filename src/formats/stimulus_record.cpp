@@ -53,7 +53,10 @@ std::string provenance(const JsonNode& root, const char* key) {
 
 StimulusRecord parse_stimulus_record(std::string_view text, const std::string& file) {
   const nlohmann::json document = parse_json_document(text, file);
-  const JsonNode root(document, "", file, "a stimulus record");
+  return read_stimulus_record(JsonNode(document, "", file, "a stimulus record"));
+}
+
+StimulusRecord read_stimulus_record(const JsonNode& root) {
   root.only({"condition",    "utterance",   "file",        "motion", "audio",   "motion_source",
              "audio_source", "recipe",      "sha256",      "bytes",  "seconds", "frames",
              "width",        "height",      "spp",         "fps",    "scene",   "lasyn_version",

@@ -11,6 +11,8 @@
 #include <string>
 #include <string_view>
 
+#include "formats/json_node.hpp"
+
 namespace lasyn {
 
 struct StimulusRecord {
@@ -35,5 +37,7 @@ struct StimulusRecord {
 nlohmann::json stimulus_record_json(const StimulusRecord& record);
 // Throws Error naming the file and the field.
 StimulusRecord parse_stimulus_record(std::string_view text, const std::string& file);
+// One record inside a larger document (the stimuli's manifest).
+StimulusRecord read_stimulus_record(const JsonNode& node);
 
 }  // namespace lasyn

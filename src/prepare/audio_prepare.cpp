@@ -53,7 +53,8 @@ HtkParameters observation_file(const Eigen::MatrixXd& observations, int frame_pe
 
 UtteranceAnalysis analyse_utterance(const fs::path& corpus_dir, const CorpusManifest& manifest,
                                     const CorpusUtterance& u, const AudioModel& model,
-                                    const AudioFeatureOptions& features, const fs::path& staging) {
+                                    const AudioFeatureOptions& features,
+                                    const ModalityFiles& staging) {
   const Audio audio = read_audio(corpus_dir / u.wav, manifest.audio_rate);
   const fs::path lab = corpus_dir / u.lab;
   const std::vector<Label> labels = read_labels(lab);
@@ -66,9 +67,9 @@ UtteranceAnalysis analyse_utterance(const fs::path& corpus_dir, const CorpusMani
   } catch (const Error& e) {
     throw Error((corpus_dir / u.wav).string() + ": " + e.what());
   }
-  write_labels(staging / "lab" / (u.name + ".lab"), labels);
+  write_labels(staging.label(u.name), labels);
   write_htk_parameters(
-      staging / "cmp" / (u.name + ".cmp"),
+      staging.observation(u.name),
       observation_file(audio_observations(f), model.frame_period, model.sample_rate));
   UtteranceAnalysis out;
   out.summary = {u.name, f.f0.size(), 0, labels.size(), false};
@@ -112,11 +113,11 @@ std::string utterance_table(const std::vector<AudioUtterance>& utterances) {
 
 }  // namespace
 
-AudioPrepareResult prepare_audio(const fs::path& corpus_dir, const fs::path& work_dir,
-                                 const AudioPrepareOptions& options) {
+AudioPrepareResult prepare_audio(const WorkLayout& layout, const AudioPrepareOptions& options) {
+  const fs::path& corpus_dir = layout.corpus;
   AudioPrepareResult r;
   r.corpus_dir = corpus_dir;
-  r.audio_dir = work_dir / "audio";
+  r.audio_dir = layout.audio().dir;
   const CorpusManifest manifest = read_corpus_manifest(corpus_dir);
   r.model = make_model(corpus_dir, manifest, options);
   AudioFeatureOptions features = options.features;
@@ -124,7 +125,8 @@ AudioPrepareResult prepare_audio(const fs::path& corpus_dir, const fs::path& wor
   features.threads = 1;  // the utterances run in parallel instead
 
   Stopwatch clock;
-  write_directory_atomically(r.audio_dir, [&](const fs::path& staging) {
+  write_directory_atomically(r.audio_dir, [&](const fs::path& staging_dir) {
+    const ModalityFiles staging{staging_dir};
     const std::vector<CorpusUtterance>& list = manifest.utterances;
     std::vector<UtteranceAnalysis> analyses(list.size());
     Progress progress("analysing audio", list.size());
@@ -145,9 +147,9 @@ AudioPrepareResult prepare_audio(const fs::path& corpus_dir, const fs::path& wor
     }
     r.audio_seconds = double(r.frames) / r.model.frame_rate();
     r.f0 = summarize(std::move(f0));
-    write_audio_model(staging / "model.json", r.model);
-    write_file(staging / "utterances.csv", utterance_table(r.utterances));
-    write_file(staging / "summary.json", audio_prepare_json(r).dump(2) + "\n");
+    write_audio_model(staging.model(), r.model);
+    write_file(staging.dir / "utterances.csv", utterance_table(r.utterances));
+    write_file(staging.summary(), audio_prepare_json(r).dump(2) + "\n");
   });
   r.seconds_analysing = clock.seconds();
   return r;

@@ -16,8 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "formats/audio_model.hpp"
 #include "core/distribution.hpp"
+#include "formats/audio_model.hpp"
+#include "formats/work_layout.hpp"
 #include "synth/audio_features.hpp"
 
 namespace lasyn {
@@ -43,9 +44,7 @@ struct AudioPrepareResult {
   double audio_seconds = 0, seconds_analysing = 0;
 };
 
-AudioPrepareResult prepare_audio(const std::filesystem::path& corpus_dir,
-                                 const std::filesystem::path& work_dir,
-                                 const AudioPrepareOptions& options);
+AudioPrepareResult prepare_audio(const WorkLayout& layout, const AudioPrepareOptions& options);
 
 std::string format_audio_prepare_summary(const AudioPrepareResult& result);
 nlohmann::json audio_prepare_json(const AudioPrepareResult& result);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "formats/distribution_json.hpp"
 #include "prepare/audio_prepare.hpp"
 
 namespace lasyn {

@@ -11,13 +11,13 @@
 #include "core/parallel.hpp"
 #include "core/stopwatch.hpp"
 #include "core/svg_plot.hpp"
+#include "face/face_corpus.hpp"
 #include "face/head_pose_features.hpp"
 #include "face/marker_set.hpp"
 #include "formats/htk_label.hpp"
 #include "formats/htk_parameters.hpp"
 #include "formats/npy.hpp"
 #include "formats/visual_model.hpp"
-#include "face/face_corpus.hpp"
 #include "prepare/visual_plots.hpp"
 #include "prepare/visual_tables.hpp"
 #include "synth/dynamic_features.hpp"
@@ -150,9 +150,10 @@ VisualModel make_model(const CorpusManifest& manifest, const Pca& pca, int k,
   return m;
 }
 
-std::optional<VisualLabelScore> score_against_truth(const FaceCorpus& corpus,
+std::optional<VisualLabelScore> score_against_truth(const WorkLayout& layout,
+                                                    const FaceCorpus& corpus,
                                                     const std::vector<UtteranceOutput>& outputs) {
-  const fs::path truth = corpus.directory / "truth" / "visual";
+  const fs::path truth = layout.corpus_truth() / "visual";
   if (!fs::is_directory(truth)) return std::nullopt;
   VisualLabelScore score;
   for (const UtteranceOutput& out : outputs) {
@@ -183,14 +184,14 @@ void write_dump(const fs::path& dir, const FaceCorpus& corpus, const StackedFram
 }
 
 // The transcription and observation file of every utterance, written in parallel.
-std::vector<UtteranceOutput> write_utterances(const fs::path& staging, const FaceCorpus& corpus,
-                                              const StackedFrames& frames,
+std::vector<UtteranceOutput> write_utterances(const ModalityFiles& staging,
+                                              const FaceCorpus& corpus, const StackedFrames& frames,
                                               const Eigen::MatrixXd& scores,
                                               const Eigen::MatrixXd& posteriors, int min_frames,
                                               unsigned threads) {
   const double rate = corpus.manifest.motion_rate;
-  fs::create_directories(staging / "cmp");
-  fs::create_directories(staging / "lab");
+  fs::create_directories(staging.observations());
+  fs::create_directories(staging.labels());
   std::vector<UtteranceOutput> outputs(corpus.utterances.size());
   parallel_for(
       corpus.utterances.size(),
@@ -198,9 +199,9 @@ std::vector<UtteranceOutput> write_utterances(const fs::path& staging, const Fac
         const std::string& name = corpus.utterances[u].name;
         const Eigen::Index first = frames.first(u), rows = frames.rows(u);
         outputs[u] = transcribe(name, posteriors.middleRows(first, rows), min_frames, rate);
-        write_labels(staging / "lab" / (name + ".lab"), outputs[u].labels);
+        write_labels(staging.label(name), outputs[u].labels);
         write_htk_parameters(
-            staging / "cmp" / (name + ".cmp"),
+            staging.observation(name),
             observation(scores.middleRows(first, rows), frames.head.middleRows(first, rows), rate));
       },
       threads);
@@ -219,38 +220,37 @@ void write_plots(const fs::path& staging, const VisualPrepareResult& r,
 }
 
 // Writes everything of WORK/visual into `staging`, and completes `r` with the transcriptions.
-void write_visual_dir(const fs::path& staging, const FaceCorpus& corpus,
-                      const StackedFrames& frames, const Pca& pca, const Eigen::MatrixXd& scores,
-                      const GaussianMixture& gmm, const Eigen::MatrixXd& posteriors,
-                      const VisualPrepareOptions& options, VisualPrepareResult& r) {
+void write_visual_dir(const WorkLayout& layout, const ModalityFiles& staging,
+                      const FaceCorpus& corpus, const StackedFrames& frames, const Pca& pca,
+                      const Eigen::MatrixXd& scores, const GaussianMixture& gmm,
+                      const Eigen::MatrixXd& posteriors, const VisualPrepareOptions& options,
+                      VisualPrepareResult& r) {
   r.min_segment_frames = std::max(
       1, static_cast<int>(std::lround(options.min_segment_seconds * corpus.manifest.motion_rate)));
-  fs::remove_all(staging);
+  fs::remove_all(staging.dir);
   const std::vector<UtteranceOutput> outputs = write_utterances(
       staging, corpus, frames, scores, posteriors, r.min_segment_frames, options.threads);
   for (const UtteranceOutput& out : outputs) r.utterances.push_back(out.transcription);
-  r.truth = score_against_truth(corpus, outputs);
-  write_visual_model(staging / "model.json",
-                     make_model(corpus.manifest, pca, r.components, frames, gmm, r.classes,
-                                options.min_segment_seconds));
-  write_file(staging / "pca.csv", pca_table(r));
-  write_file(staging / "utterances.csv", utterance_table(r.utterances));
-  write_file(staging / "gmm_log_likelihood.csv", log_likelihood_table(r.gmm_log_likelihood));
-  write_plots(staging, r, scores, outputs);
+  r.truth = score_against_truth(layout, corpus, outputs);
+  write_visual_model(staging.model(), make_model(corpus.manifest, pca, r.components, frames, gmm,
+                                                 r.classes, options.min_segment_seconds));
+  write_file(staging.dir / "pca.csv", pca_table(r));
+  write_file(staging.dir / "utterances.csv", utterance_table(r.utterances));
+  write_file(staging.dir / "gmm_log_likelihood.csv", log_likelihood_table(r.gmm_log_likelihood));
+  write_plots(staging.dir, r, scores, outputs);
   if (options.dump_dir) write_dump(*options.dump_dir, corpus, frames, scores, r.classes, outputs);
-  write_file(staging / "summary.json", visual_prepare_json(r).dump(2) + "\n");
+  write_visual_summary(staging.summary(), summarize_visual_prepare(r));
 }
 
 }  // namespace
 
-VisualPrepareResult prepare_visual(const fs::path& corpus_dir, const fs::path& work_dir,
-                                   const VisualPrepareOptions& options) {
+VisualPrepareResult prepare_visual(const WorkLayout& layout, const VisualPrepareOptions& options) {
   VisualPrepareResult r;
-  r.corpus_dir = corpus_dir;
-  r.visual_dir = work_dir / "visual";
+  r.corpus_dir = layout.corpus;
+  r.visual_dir = layout.visual().dir;
 
   Stopwatch clock;
-  const FaceCorpus corpus = read_face_corpus(corpus_dir, options.threads);
+  const FaceCorpus corpus = read_face_corpus(layout.corpus, options.threads);
   r.warnings = corpus.warnings;
   const StackedFrames frames = stack_frames(corpus, options.threads);
   r.frames = frames.offsets.back();
@@ -287,7 +287,8 @@ VisualPrepareResult prepare_visual(const fs::path& corpus_dir, const fs::path& w
 
   clock.restart();
   write_directory_atomically(r.visual_dir, [&](const fs::path& staging) {
-    write_visual_dir(staging, corpus, frames, pca, scores, fit.model, posteriors, options, r);
+    write_visual_dir(layout, {staging}, corpus, frames, pca, scores, fit.model, posteriors, options,
+                     r);
   });
   r.seconds_writing = clock.seconds();
   return r;

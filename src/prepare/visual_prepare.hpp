@@ -4,11 +4,12 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "formats/visual_summary_file.hpp"
+#include "formats/work_layout.hpp"
 #include "prepare/visual_classes.hpp"
 #include "prepare/visual_label_score.hpp"
 
@@ -72,11 +73,10 @@ struct VisualPrepareResult {
   double seconds_reading = 0, seconds_pca = 0, seconds_gmm = 0, seconds_writing = 0;
 };
 
-VisualPrepareResult prepare_visual(const std::filesystem::path& corpus_dir,
-                                   const std::filesystem::path& work_dir,
-                                   const VisualPrepareOptions& options);
+VisualPrepareResult prepare_visual(const WorkLayout& layout, const VisualPrepareOptions& options);
 
 std::string format_visual_prepare_summary(const VisualPrepareResult& result);
-nlohmann::json visual_prepare_json(const VisualPrepareResult& result);
+// What WORK/visual/summary.json holds (formats/visual_summary_file.hpp).
+VisualPrepareSummary summarize_visual_prepare(const VisualPrepareResult& result);
 
 }  // namespace lasyn

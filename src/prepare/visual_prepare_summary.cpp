@@ -43,18 +43,18 @@ std::string truth_summary(const VisualLabelScore& s) {
   return out;
 }
 
-nlohmann::json truth_json(const VisualLabelScore& s) {
-  nlohmann::json confusion = nlohmann::json::array();
-  for (const auto& row : s.confusion) confusion.push_back(row);
-  return {{"frames", s.frames()},
-          {"agreement", s.agreement()},
-          {"confusion", confusion},
-          {"reference_boundaries", s.reference_boundaries},
-          {"found_boundaries", s.found_boundaries},
-          {"unmatched_boundaries", s.unmatched_boundaries},
-          {"boundaries_within_100ms", s.boundaries_within(0.1)},
-          {"boundaries_within_50ms", s.boundaries_within(0.05)},
-          {"boundary_offset_seconds", to_json(summarize(s.boundary_offsets))}};
+VisualTruthSummary truth_summary_of(const VisualLabelScore& s) {
+  VisualTruthSummary t;
+  t.frames = s.frames();
+  t.agreement = s.agreement();
+  t.confusion = s.confusion;
+  t.reference_boundaries = s.reference_boundaries;
+  t.found_boundaries = s.found_boundaries;
+  t.unmatched_boundaries = s.unmatched_boundaries;
+  t.boundaries_within_100ms = s.boundaries_within(0.1);
+  t.boundaries_within_50ms = s.boundaries_within(0.05);
+  t.boundary_offset_seconds = summarize(s.boundary_offsets);
+  return t;
 }
 
 }  // namespace
@@ -93,40 +93,29 @@ std::string format_visual_prepare_summary(const VisualPrepareResult& r) {
   return out;
 }
 
-nlohmann::json visual_prepare_json(const VisualPrepareResult& r) {
-  nlohmann::json classes = nlohmann::json::object();
-  for (int c = 0; c < 3; ++c) {
-    classes[std::string(kVisualClassNames[c])] = {{"component", r.classes.component[c]},
-                                                  {"spread_cm2", r.classes.spread[c]},
-                                                  {"magnitude_cm", r.classes.magnitude[c]},
-                                                  {"frames", class_frames(r)[c]}};
-  }
-  nlohmann::json untrained = nlohmann::json::array();
-  for (const UtteranceTranscription& u : r.utterances) {
-    if (!u.trainable) untrained.push_back(u.name);
-  }
-  nlohmann::json j = {
-      {"corpus", r.corpus_dir.string()},
-      {"frames", r.frames},
-      {"utterances", r.utterances.size()},
-      {"pca",
-       {{"components", r.components},
-        {"variance_kept", r.variance_kept},
-        {"cumulative_contribution",
-         std::vector<double>(r.cumulative_contribution.begin(), r.cumulative_contribution.end())},
-        {"rmse_cm", std::vector<double>(r.rmse.begin(), r.rmse.end())}}},
-      {"gmm",
-       {{"restart", r.gmm_restart},
-        {"converged", r.gmm_converged},
-        {"iterations", r.gmm_log_likelihood.size() - 1},
-        {"mean_log_likelihood", r.gmm_log_likelihood.back()},
-        {"restart_log_likelihoods", r.restart_log_likelihoods}}},
-      {"classes", classes},
-      {"min_segment_frames", r.min_segment_frames},
-      {"left_out_of_training", untrained},
-      {"warnings", r.warnings}};
-  if (r.truth) j["truth"] = truth_json(*r.truth);
-  return j;
+VisualPrepareSummary summarize_visual_prepare(const VisualPrepareResult& r) {
+  VisualPrepareSummary s;
+  s.corpus = r.corpus_dir.string();
+  s.frames = r.frames;
+  s.utterances = r.utterances.size();
+  s.components = r.components;
+  s.variance_kept = r.variance_kept;
+  s.cumulative_contribution = {r.cumulative_contribution.begin(), r.cumulative_contribution.end()};
+  s.rmse_cm = {r.rmse.begin(), r.rmse.end()};
+  s.gmm_restart = r.gmm_restart;
+  s.gmm_converged = r.gmm_converged;
+  s.gmm_iterations = r.gmm_log_likelihood.size() - 1;
+  s.gmm_mean_log_likelihood = r.gmm_log_likelihood.back();
+  s.restart_log_likelihoods = r.restart_log_likelihoods;
+  const std::array<std::size_t, 3> frames = class_frames(r);
+  for (int c = 0; c < 3; ++c)
+    s.classes[c] = {r.classes.component[c], r.classes.spread[c], r.classes.magnitude[c], frames[c]};
+  s.min_segment_frames = r.min_segment_frames;
+  for (const UtteranceTranscription& u : r.utterances)
+    if (!u.trainable) s.left_out_of_training.push_back(u.name);
+  s.warnings = r.warnings;
+  if (r.truth) s.truth = truth_summary_of(*r.truth);
+  return s;
 }
 
 }  // namespace lasyn

@@ -9,10 +9,15 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "core/error.hpp"
 #include "core/files.hpp"
+#include "formats/corpus_stats_file.hpp"
+#include "formats/run_timings_file.hpp"
+#include "formats/visual_summary_file.hpp"
+#include "formats/voice_summary_file.hpp"
 #include "report/run_report_html.hpp"
 #include "report/run_report_inputs.hpp"
 #include "report/run_report_scores.hpp"
@@ -25,6 +30,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr std::size_t kTrajectoryExamples = 2;
+constexpr std::array<const char*, 3> kClassNames{"N", "B", "L"};
 
 using Facts = std::vector<std::pair<std::string, std::string>>;
 
@@ -39,146 +45,131 @@ std::string figure(const std::string& svg, const std::string& id, const std::str
          "</figcaption></figure>\n";
 }
 
-std::string run_section(const JsonFields& t) {
-  const Facts facts = {
-      {"lasyn version", markup_escape(t.text_at("/lasyn_version"))},
-      {"corpus", markup_escape(t.text_at("/corpus"))},
-      {"utterances", format_number(t.number_at("/utterances"), 0)},
-      {"renders", t.has("/render") ? markup_escape(t.text_at("/render")) : "not recorded"}};
+std::string run_section(const RunTimings& t) {
+  const Facts facts = {{"lasyn version", markup_escape(t.lasyn_version)},
+                       {"corpus", markup_escape(t.corpus)},
+                       {"utterances", format_number(static_cast<double>(t.utterances), 0)},
+                       {"renders", t.render.empty() ? "not recorded" : markup_escape(t.render)}};
   HtmlTable stages{{"Stage", "Seconds", ""}, {}, ""};
   double total = 0;
-  const nlohmann::json& list = t.at("/stages");
-  for (std::size_t i = 0; i < list.size(); ++i) {
-    const std::string at = "/stages/" + std::to_string(i);
-    const bool skipped = t.at(at + "/skipped").is_boolean() && t.at(at + "/skipped").get<bool>();
-    const double seconds = t.number_at(at + "/seconds");
-    if (std::isfinite(seconds)) total += seconds;
-    stages.rows.push_back({markup_escape(t.text_at(at + "/name")), format_number(seconds, 1),
-                           skipped ? "skipped (outputs up to date)" : ""});
+  for (const StageTiming& s : t.stages) {
+    if (std::isfinite(s.seconds)) total += s.seconds;
+    stages.rows.push_back({markup_escape(s.name), format_number(s.seconds, 1),
+                           s.skipped ? "skipped (outputs up to date)" : ""});
   }
   stages.rows.push_back({"<b>total</b>", "<b>" + format_number(total, 1) + "</b>", ""});
   return html_section("run", "The run", facts_table(facts) + format_html_table(stages));
 }
 
-std::string spread(const JsonFields& s, const std::string& at, const char* unit, int decimals) {
-  return fmt::format("median {} {} (p5 {}, p95 {}; {} values)",
-                     format_number(s.number_at(at + "/median"), decimals), unit,
-                     format_number(s.number_at(at + "/p5"), decimals),
-                     format_number(s.number_at(at + "/p95"), decimals),
-                     format_number(s.number_at(at + "/count"), 0));
+std::string spread(const Distribution& d, const char* unit, int decimals) {
+  return fmt::format("median {} {} (p5 {}, p95 {}; {} values)", format_number(d.median, decimals),
+                     unit, format_number(d.p5, decimals), format_number(d.p95, decimals),
+                     format_number(static_cast<double>(d.count), 0));
 }
 
-std::string corpus_section(const JsonFields& s) {
-  const double syllables = s.number_at("/syllables");
+std::string count(std::size_t n) { return format_number(static_cast<double>(n), 0); }
+
+Facts corpus_facts(const CorpusStatsSummary& s) {
+  const double syllables = static_cast<double>(s.syllables);
+  const std::array<Distribution, 3>& head = s.head_rotation_range_degrees;
   Facts facts = {
-      {"corpus", markup_escape(s.text_at("/corpus"))},
-      {"utterances", format_number(s.number_at("/utterances"), 0) + " (" +
-                         format_number(s.number_at("/silent_utterances"), 0) + " without sound)"},
-      {"rates", format_number(s.number_at("/audio_rate"), 0) + " Hz audio, " +
-                    format_number(s.number_at("/motion_rate"), 0) + " Hz motion"},
-      {"visual laughter", format_number(s.number_at("/visual_seconds/total") / 60, 1) +
-                              " min in all; per utterance " +
-                              spread(s, "/visual_seconds/per_utterance", "s", 2)},
-      {"audible laughter", format_number(s.number_at("/audible_seconds/total") / 60, 1) +
+      {"corpus", markup_escape(s.corpus)},
+      {"utterances", count(s.utterances) + " (" + count(s.silent_utterances) + " without sound)"},
+      {"rates", format_number(s.audio_rate, 0) + " Hz audio, " + format_number(s.motion_rate, 0) +
+                    " Hz motion"},
+      {"visual laughter", format_number(s.visual_seconds / 60, 1) + " min in all; per utterance " +
+                              spread(s.visual_seconds_per_utterance, "s", 2)},
+      {"audible laughter", format_number(s.audible_seconds / 60, 1) +
                                " min in all; per utterance with sound " +
-                               spread(s, "/audible_seconds/per_sounding_utterance", "s", 2)},
+                               spread(s.audible_seconds_per_sounding_utterance, "s", 2)},
       {"bouts, syllables",
-       format_number(s.number_at("/bouts"), 0) + " bouts, " + format_number(syllables, 0) +
-           " syllables (" +
-           format_percent(syllables > 0 ? s.number_at("/voiceless_syllables") / syllables : NAN) +
+       count(s.bouts) + " bouts, " + count(s.syllables) + " syllables (" +
+           format_percent(syllables > 0 ? static_cast<double>(s.voiceless_syllables) / syllables
+                                        : NAN) +
            " voiceless)"},
-      {"syllable rate per bout", spread(s, "/syllable_rate", "syllables/s", 2)},
-      {"inhalations", spread(s, "/inhalation_seconds", "s", 2)},
-      {"F0 (estimated)", spread(s, "/f0", "Hz", 0) + "; " +
-                             format_percent(s.number_at("/voiced_fraction_of_audible_frames")) +
+      {"syllable rate per bout", spread(s.syllable_rate, "syllables/s", 2)},
+      {"inhalations", spread(s.inhalation_seconds, "s", 2)},
+      {"F0 (estimated)", spread(s.f0, "Hz", 0) + "; " +
+                             format_percent(s.voiced_fraction_of_audible_frames) +
                              " of audible frames voiced"},
-      {"head rotation range per utterance",
-       "median pitch " +
-           format_number(s.number_at("/head_rotation_range_degrees/pitch/median"), 1) + ", yaw " +
-           format_number(s.number_at("/head_rotation_range_degrees/yaw/median"), 1) + ", roll " +
-           format_number(s.number_at("/head_rotation_range_degrees/roll/median"), 1) + " degrees"}};
-  if (s.has("/f0_against_truth")) {
-    facts.push_back({"F0 against the truth",
-                     format_percent(s.number_at("/f0_against_truth/gross_error_rate")) +
-                         " gross errors (&gt;20%); voicing agrees on " +
-                         format_percent(s.number_at("/f0_against_truth/voicing_agreement"))});
+      {"head rotation range per utterance", "median pitch " + format_number(head[0].median, 1) +
+                                                ", yaw " + format_number(head[1].median, 1) +
+                                                ", roll " + format_number(head[2].median, 1) +
+                                                " degrees"}};
+  if (const auto& truth = s.f0_against_truth) {
+    facts.push_back({"F0 against the truth", format_percent(truth->gross_error_rate) +
+                                                 " gross errors (&gt;20%); voicing agrees on " +
+                                                 format_percent(truth->voicing_agreement)});
   }
-  std::string body = facts_table(facts);
+  return facts;
+}
 
-  if (s.has("/visual_classes")) {
-    HtmlTable classes{{"Visual class", "Frames", "Lip gap cm (median)", "p5", "p95"}, {}, ""};
-    for (const char* c : {"N", "B", "L"}) {
-      const std::string gap = std::string("/visual_classes/lip_gap_cm/") + c;
-      classes.rows.push_back(
-          {c, format_percent(s.number_at(std::string("/visual_classes/frame_fraction/") + c)),
-           format_number(s.number_at(gap + "/median"), 2),
-           format_number(s.number_at(gap + "/p5"), 2),
-           format_number(s.number_at(gap + "/p95"), 2)});
-    }
-    body += format_html_table(classes);
-    body += "<p class=\"small\">" +
-            format_number(s.number_at("/visual_classes/fewer_than_three_classes"), 0) +
-            " utterances show fewer than three classes.</p>\n";
-  } else {
-    body += missing_note("No visual class statistics (corpus stats ran without visual labels).");
+std::string class_table(const CorpusStatsSummary::VisualClasses& v) {
+  HtmlTable classes{{"Visual class", "Frames", "Lip gap cm (median)", "p5", "p95"}, {}, ""};
+  for (int c = 0; c < 3; ++c) {
+    const Distribution& gap = v.lip_gap_cm[c];
+    classes.rows.push_back({std::string(kClassNames[c]), format_percent(v.frame_fraction[c]),
+                            format_number(gap.median, 2), format_number(gap.p5, 2),
+                            format_number(gap.p95, 2)});
   }
+  return format_html_table(classes) + "<p class=\"small\">" + count(v.fewer_than_three_classes) +
+         " utterances show fewer than three classes.</p>\n";
+}
 
+std::string corpus_section(const CorpusStatsSummary& s) {
+  std::string body = facts_table(corpus_facts(s));
+  body +=
+      s.visual_classes
+          ? class_table(*s.visual_classes)
+          : missing_note("No visual class statistics (corpus stats ran without visual labels).");
   HtmlTable phones{{"Phone", "Count", "Seconds", "Mean ms"}, {}, ""};
-  for (const auto& item : s.at("/phones").items()) {
-    const std::string& phone = item.key();
-    const std::string at = (nlohmann::json::json_pointer("/phones") / phone).to_string();
-    const double count = s.number_at(at + "/count"), seconds = s.number_at(at + "/seconds");
-    phones.rows.push_back({markup_escape(phone), format_number(count, 0), format_number(seconds, 1),
-                           format_number(count > 0 ? 1000 * seconds / count : NAN, 0)});
+  for (const auto& [phone, tally] : s.phones) {
+    const double n = static_cast<double>(tally.count);
+    phones.rows.push_back({markup_escape(phone), format_number(n, 0),
+                           format_number(tally.seconds, 1),
+                           format_number(n > 0 ? 1000 * tally.seconds / n : NAN, 0)});
   }
   body += format_html_table(phones);
   return html_section("corpus", "Corpus", body);
 }
 
-std::string truth_part(const JsonFields& v) {
-  if (!v.has("/truth"))
+std::string truth_part(const VisualPrepareSummary& v) {
+  if (!v.truth)
     return missing_note(
         "No ground truth in this corpus (corpus/truth/visual): the clustering "
         "is not scored.");
+  const VisualTruthSummary& t = *v.truth;
   const Facts facts = {
-      {"frames agreeing with the truth", format_percent(v.number_at("/truth/agreement"))},
-      {"boundaries",
-       format_number(v.number_at("/truth/found_boundaries"), 0) + " found, " +
-           format_number(v.number_at("/truth/reference_boundaries"), 0) + " in the truth, " +
-           format_number(v.number_at("/truth/unmatched_boundaries"), 0) + " unmatched"},
+      {"frames agreeing with the truth", format_percent(t.agreement)},
+      {"boundaries", count(t.found_boundaries) + " found, " + count(t.reference_boundaries) +
+                         " in the truth, " + count(t.unmatched_boundaries) + " unmatched"},
       {"boundaries within 50 ms, 100 ms",
-       format_percent(v.number_at("/truth/boundaries_within_50ms")) + ", " +
-           format_percent(v.number_at("/truth/boundaries_within_100ms"))},
-      {"boundary offset", spread(v, "/truth/boundary_offset_seconds", "s", 3)}};
+       format_percent(t.boundaries_within_50ms) + ", " + format_percent(t.boundaries_within_100ms)},
+      {"boundary offset", spread(t.boundary_offset_seconds, "s", 3)}};
   HtmlTable confusion{{"Frames", "found N", "found B", "found L"}, {}, ""};
   const char* names[] = {"truth N", "truth B", "truth L"};
-  for (int t = 0; t < 3; ++t) {
-    std::vector<std::string> row = {names[t]};
-    for (int f = 0; f < 3; ++f)
-      row.push_back(format_number(v.number_at(fmt::format("/truth/confusion/{}/{}", t, f)), 0));
+  for (int r = 0; r < 3; ++r) {
+    std::vector<std::string> row = {names[r]};
+    for (int f = 0; f < 3; ++f) row.push_back(count(t.confusion[r][f]));
     confusion.rows.push_back(std::move(row));
   }
   return "<h3>Clustering against the ground truth</h3>\n" + facts_table(facts) +
          format_html_table(confusion);
 }
 
-std::string visual_section(const fs::path& out) {
-  const fs::path dir = out / "work" / "visual";
-  const nlohmann::json summary = read_required_json(dir / "summary.json");
-  const JsonFields v(summary, dir / "summary.json");
-  const int components = static_cast<int>(v.number_at("/pca/components"));
-  const std::vector<double> rmse = v.numbers_at("/pca/rmse_cm");
+std::string visual_section(const WorkLayout& layout) {
+  const fs::path dir = layout.visual().dir;
+  const VisualPrepareSummary v = read_visual_summary(layout.visual().summary());
+  const int components = v.components;
   std::string body = fmt::format(
       "<p>{} frames of {} utterances. PCA keeps {} components: {} of the variance, "
       "reconstruction RMSE {} cm. GMM: {} EM iterations, mean log-likelihood {} per "
       "frame.</p>\n",
-      format_number(v.number_at("/frames"), 0), format_number(v.number_at("/utterances"), 0),
-      components, format_percent(v.number_at("/pca/variance_kept")),
-      components >= 1 && components <= static_cast<int>(rmse.size())
-          ? format_number(rmse[components - 1], 4)
+      count(v.frames), count(v.utterances), components, format_percent(v.variance_kept),
+      components >= 1 && components <= static_cast<int>(v.rmse_cm.size())
+          ? format_number(v.rmse_cm[components - 1], 4)
           : "&ndash;",
-      format_number(v.number_at("/gmm/iterations"), 0),
-      format_number(v.number_at("/gmm/mean_log_likelihood"), 4));
+      count(v.gmm_iterations), format_number(v.gmm_mean_log_likelihood, 4));
   body += "<div class=\"figures\">\n" +
           figure(read_required_text(dir / "pca_contribution.svg"), "pca-contribution",
                  "Cumulative contribution of the principal components (the paper's Figure 3).") +
@@ -188,13 +179,11 @@ std::string visual_section(const fs::path& out) {
 
   HtmlTable classes{
       {"Class", "GMM component", "Frames", "Magnitude cm", "Spread cm&sup2;"}, {}, ""};
-  for (const char* c : {"N", "B", "L"}) {
-    const std::string at = std::string("/classes/") + c;
-    if (!v.has(at)) continue;
-    classes.rows.push_back({c, format_number(v.number_at(at + "/component"), 0),
-                            format_number(v.number_at(at + "/frames"), 0),
-                            format_number(v.number_at(at + "/magnitude_cm"), 3),
-                            format_number(v.number_at(at + "/spread_cm2"), 3)});
+  for (int c = 0; c < 3; ++c) {
+    const VisualClassSummary& k = v.classes[c];
+    classes.rows.push_back({std::string(kClassNames[c]), format_number(k.component, 0),
+                            count(k.frames), format_number(k.magnitude_cm, 3),
+                            format_number(k.spread_cm2, 3)});
   }
   body += "<h3>Visual classes</h3>\n" + format_html_table(classes) + truth_part(v);
   const std::optional<std::string> clusters = read_optional_text(dir / "clusters.svg");
@@ -205,11 +194,10 @@ std::string visual_section(const fs::path& out) {
 }
 
 // One or two laughs with stimuli, held-out ones (not seen in training) first.
-std::vector<std::string> trajectory_examples(const fs::path& out,
+std::vector<std::string> trajectory_examples(const WorkLayout& layout,
                                              const std::vector<std::string>& laughs) {
-  const fs::path file = out / "work" / "visual" / "voice" / "summary.json";
-  const nlohmann::json summary = read_required_json(file);
-  const std::vector<std::string> held_out = JsonFields(summary, file).texts_at("/held_out");
+  const std::vector<std::string> held_out =
+      read_voice_summary(layout.visual().voice().summary()).held_out;
   std::vector<std::string> chosen;
   for (const std::string& laugh : laughs)
     if (std::find(held_out.begin(), held_out.end(), laugh) != held_out.end())
@@ -220,8 +208,8 @@ std::vector<std::string> trajectory_examples(const fs::path& out,
   return chosen;
 }
 
-std::string trajectories_section(const fs::path& out, const std::vector<std::string>& laughs) {
-  const std::vector<std::string> examples = trajectory_examples(out, laughs);
+std::string trajectories_section(const WorkLayout& layout, const std::vector<std::string>& laughs) {
+  const std::vector<std::string> examples = trajectory_examples(layout, laughs);
   if (examples.empty())
     return html_section("trajectories", "Trajectories",
                         missing_note("No eligible laugh to show trajectories of."));
@@ -229,11 +217,10 @@ std::string trajectories_section(const fs::path& out, const std::vector<std::str
       "trajectories", "Trajectories: original against synthesized",
       "<p>Eligible laughs, held-out first: the capture (corpus/bvh) and the motion synthesized "
       "from its transcription (work/synth/visual).</p>\n" +
-          trajectory_figures(out / "corpus" / "bvh", out / "work" / "synth" / "visual", examples,
-                             "trajectory-"));
+          trajectory_figures(layout, examples, "trajectory-"));
 }
 
-std::size_t count(const std::string& text, const std::string& what) {
+std::size_t occurrences(const std::string& text, const std::string& what) {
   std::size_t n = 0;
   for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
   return n;
@@ -276,7 +263,8 @@ window.addEventListener('load', function () {
 )";
 
 std::string page(const std::string& corpus, const std::string& body) {
-  const std::size_t figures = count(body, "<svg class=\"figure\""), images = count(body, "<img ");
+  const std::size_t figures = occurrences(body, "<svg class=\"figure\""),
+                    images = occurrences(body, "<img ");
   return fmt::format(
       "<!DOCTYPE html>\n<html lang=\"en\" data-figures=\"{}\" data-images=\"{}\">\n<head>\n"
       "<meta charset=\"utf-8\">\n<title>lasyn run: {}</title>\n<style>{}</style>\n"
@@ -289,18 +277,16 @@ std::string page(const std::string& corpus, const std::string& body) {
 
 }  // namespace
 
-void write_run_report(const fs::path& out) {
-  const nlohmann::json timings = read_required_json(out / "timings.json");
-  const JsonFields t(timings, out / "timings.json");
-  const nlohmann::json stats = read_required_json(out / "corpus-stats.json");
-  const StimuliSection stimuli = stimuli_section(out);
-  const std::string body = run_section(t) +
-                           corpus_section(JsonFields(stats, out / "corpus-stats.json")) +
-                           visual_section(out) + trajectories_section(out, stimuli.laughs) +
-                           html_section("scores", "Objective scores", scores_html(out)) +
-                           html_section("voices", "Voice training", voices_html(out)) +
+void write_run_report(const WorkLayout& layout) {
+  const RunTimings timings = read_run_timings(layout.timings());
+  const CorpusStatsSummary stats = read_corpus_stats(layout.corpus_stats());
+  const StimuliSection stimuli = stimuli_section(layout);
+  const std::string body = run_section(timings) + corpus_section(stats) + visual_section(layout) +
+                           trajectories_section(layout, stimuli.laughs) +
+                           html_section("scores", "Objective scores", scores_html(layout)) +
+                           html_section("voices", "Voice training", voices_html(layout)) +
                            html_section("stimuli", "Stimuli", stimuli.html);
-  write_file(out / "report.html", page(t.text_at("/corpus"), body));
+  write_file(layout.report(), page(timings.corpus, body));
 }
 
 }  // namespace lasyn

@@ -1,6 +1,6 @@
 #pragma once
 
-#include <filesystem>
+#include "formats/work_layout.hpp"
 
 namespace lasyn {
 
@@ -12,6 +12,6 @@ namespace lasyn {
 // wrote, and is the same bytes for the same files (no clock, no paths of the machine).
 // Missing optional inputs (grids, ground truth, a voice's curve) leave their place saying so;
 // a missing required file throws Error naming it, and report.html is then left as it was.
-void write_run_report(const std::filesystem::path& out);
+void write_run_report(const WorkLayout& layout);
 
 }  // namespace lasyn

@@ -6,7 +6,6 @@
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/text_lines.hpp"
-#include "formats/json_document.hpp"
 
 namespace lasyn {
 namespace {
@@ -31,11 +30,6 @@ std::vector<std::string> split_fields(std::string_view line) {
 
 }  // namespace
 
-nlohmann::json read_required_json(const fs::path& path) {
-  require(path);
-  return parse_json_document(read_file(path), path.string());
-}
-
 std::string read_required_text(const fs::path& path) {
   require(path);
   return read_file(path);
@@ -44,50 +38,6 @@ std::string read_required_text(const fs::path& path) {
 std::optional<std::string> read_optional_text(const fs::path& path) {
   if (!fs::is_regular_file(path)) return std::nullopt;
   return read_file(path);
-}
-
-bool JsonFields::has(const std::string& pointer) const {
-  return document_.contains(nlohmann::json::json_pointer(pointer));
-}
-
-const nlohmann::json& JsonFields::at(const std::string& pointer) const {
-  if (!has(pointer)) fail(pointer, "missing");
-  return document_.at(nlohmann::json::json_pointer(pointer));
-}
-
-double JsonFields::number_at(const std::string& pointer) const {
-  const nlohmann::json& value = at(pointer);
-  if (value.is_null()) return std::numeric_limits<double>::quiet_NaN();
-  if (!value.is_number()) fail(pointer, "expected a number");
-  return value.get<double>();
-}
-
-std::string JsonFields::text_at(const std::string& pointer) const {
-  const nlohmann::json& value = at(pointer);
-  if (!value.is_string()) fail(pointer, "expected a string");
-  return value.get<std::string>();
-}
-
-std::vector<double> JsonFields::numbers_at(const std::string& pointer) const {
-  const nlohmann::json& value = at(pointer);
-  if (!value.is_array()) fail(pointer, "expected an array");
-  std::vector<double> out;
-  for (std::size_t i = 0; i < value.size(); ++i)
-    out.push_back(number_at(pointer + "/" + std::to_string(i)));
-  return out;
-}
-
-std::vector<std::string> JsonFields::texts_at(const std::string& pointer) const {
-  const nlohmann::json& value = at(pointer);
-  if (!value.is_array()) fail(pointer, "expected an array");
-  std::vector<std::string> out;
-  for (std::size_t i = 0; i < value.size(); ++i)
-    out.push_back(text_at(pointer + "/" + std::to_string(i)));
-  return out;
-}
-
-void JsonFields::fail(const std::string& pointer, const std::string& message) const {
-  throw Error(file_.string(), pointer + ": " + message);
 }
 
 CsvTable::CsvTable(const fs::path& path) : path_(path) {

@@ -1,43 +1,21 @@
 #pragma once
 
-// Reading the files of a finished run for its report. The report only reads: a required file
-// that is missing, or a field that is not what its writer writes, is an Error naming the file
-// (and the field), never a crash or a silently empty section.
+// Reading the files of a finished run for its report, besides the JSON summaries that have
+// their own readers in formats/. The report only reads: a required file that is missing, or a
+// field that is not what its writer writes, is an Error naming the file (and the line), never a
+// crash or a silently empty section.
 #include <cstddef>
 #include <filesystem>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace lasyn {
 
-// A required JSON file, parsed.
-nlohmann::json read_required_json(const std::filesystem::path& path);
 // A required text file (an SVG figure), whole.
 std::string read_required_text(const std::filesystem::path& path);
 // An optional file: nothing when it does not exist.
 std::optional<std::string> read_optional_text(const std::filesystem::path& path);
-
-// A field of a parsed document by JSON pointer ("/pca/rmse_cm"). Errors name `file` and the
-// pointer. number_at reads null (how NaN is written) as NaN.
-class JsonFields {
- public:
-  JsonFields(const nlohmann::json& document, std::filesystem::path file)
-      : document_(document), file_(std::move(file)) {}
-
-  bool has(const std::string& pointer) const;
-  const nlohmann::json& at(const std::string& pointer) const;
-  double number_at(const std::string& pointer) const;
-  std::string text_at(const std::string& pointer) const;
-  std::vector<double> numbers_at(const std::string& pointer) const;
-  std::vector<std::string> texts_at(const std::string& pointer) const;
-  [[noreturn]] void fail(const std::string& pointer, const std::string& message) const;
-
- private:
-  const nlohmann::json& document_;
-  std::filesystem::path file_;
-};
 
 // A CSV file with a header line, as the stages write them (no quoting). Every row must have
 // as many fields as the header.

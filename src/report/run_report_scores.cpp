@@ -7,6 +7,7 @@
 #include <map>
 #include <vector>
 
+#include "formats/voice_summary_file.hpp"
 #include "report/run_report_html.hpp"
 #include "report/run_report_inputs.hpp"
 
@@ -143,28 +144,25 @@ std::string names(const std::vector<std::string>& list) {
   return out;
 }
 
-std::string voice(const fs::path& out, const std::string& modality) {
-  const fs::path dir = out / "work" / modality / "voice";
-  const nlohmann::json summary = read_required_json(dir / "summary.json");
-  const JsonFields s(summary, dir / "summary.json");
+std::string voice(const WorkLayout& layout, const std::string& modality) {
+  const VoiceFiles files = layout.modality(modality).voice();
+  const VoiceTrainingSummary s = read_voice_summary(files.summary());
   HtmlTable table{{"", ""}, {}, "facts"};
   const auto add = [&](const std::string& what, const std::string& value) {
     table.rows.push_back({markup_escape(what), value});
   };
-  add("training utterances", std::to_string(s.at("/training").size()) + " (" +
-                                 format_number(s.number_at("/training_frames"), 0) + " frames)");
-  add("held out", names(s.texts_at("/held_out")));
-  add("untrainable", names(s.texts_at("/untrainable")));
-  add("failed", names(s.texts_at("/failed")));
+  add("training utterances", std::to_string(s.training.size()) + " (" +
+                                 format_number(static_cast<double>(s.training_frames), 0) +
+                                 " frames)");
+  add("held out", names(s.held_out));
+  add("untrainable", names(s.untrainable));
+  add("failed", names(s.failed));
   add("units, full contexts, questions",
-      fmt::format("{}, {}, {}", s.at("/units").size(),
-                  format_number(s.number_at("/full_contexts"), 0),
-                  format_number(s.number_at("/questions"), 0)));
-  const nlohmann::json& stages = s.at("/stages");
-  for (std::size_t i = 0; i < stages.size(); ++i) {
-    const std::string at = "/stages/" + std::to_string(i);
-    const std::vector<double> curve = s.numbers_at(at + "/log_likelihood");
-    add("log-likelihood per frame, " + s.text_at(at + "/name"),
+      fmt::format("{}, {}, {}", s.units.size(), format_number(s.full_contexts, 0),
+                  format_number(s.questions, 0)));
+  for (const VoiceStageSummary& stage : s.stages) {
+    const std::vector<double>& curve = stage.log_likelihood;
+    add("log-likelihood per frame, " + stage.name,
         curve.empty()
             ? "&ndash;"
             : format_number(curve.front(), 3) + " &rarr; " + format_number(curve.back(), 3) +
@@ -172,7 +170,7 @@ std::string voice(const fs::path& out, const std::string& modality) {
   }
   std::string html = "<h3>" + markup_escape(modality) + " voice</h3>\n<div class=\"figures\">\n" +
                      format_html_table(table);
-  const std::optional<std::string> svg = read_optional_text(dir / "log_likelihood.svg");
+  const std::optional<std::string> svg = read_optional_text(files.likelihood_plot());
   html += svg ? "<figure>" + inline_svg(*svg, "voice-" + modality + "-") +
                     "<figcaption>Training log-likelihood per frame.</figcaption></figure>\n"
               : missing_note("No log_likelihood.svg in work/" + modality + "/voice.");
@@ -181,11 +179,13 @@ std::string voice(const fs::path& out, const std::string& modality) {
 
 }  // namespace
 
-std::string scores_html(const fs::path& out) {
-  return visual_scores(out / "work" / "synth" / "visual" / "scores.csv") +
-         audio_scores(out / "work" / "synth" / "audio" / "scores.csv");
+std::string scores_html(const WorkLayout& layout) {
+  return visual_scores(layout.synth_visual / "scores.csv") +
+         audio_scores(layout.synth_audio / "scores.csv");
 }
 
-std::string voices_html(const fs::path& out) { return voice(out, "visual") + voice(out, "audio"); }
+std::string voices_html(const WorkLayout& layout) {
+  return voice(layout, "visual") + voice(layout, "audio");
+}
 
 }  // namespace lasyn

@@ -7,22 +7,15 @@
 #include <optional>
 
 #include "core/error.hpp"
+#include "formats/stimulus_manifest.hpp"
 #include "render/film/png_file.hpp"
-#include "report/run_report_html.hpp"
-#include "report/run_report_inputs.hpp"
 #include "render/video/video_reader.hpp"
+#include "report/run_report_html.hpp"
 
 namespace lasyn {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Video {
-  std::string file;  // relative to the stimuli directory
-  double seconds = 0, bytes = 0;
-  int frames = 0;
-  std::string sha256;
-};
 
 std::int64_t frame_count(const fs::path& path) {
   VideoReader reader(path);
@@ -50,20 +43,29 @@ std::string link(const std::string& href, const std::string& text) {
   return "<a href=\"" + markup_escape(href) + "\">" + text + "</a>";
 }
 
-std::string condition_cell(const fs::path& stimuli, const Video& v, const std::string& alt) {
-  const Image8 small = thumbnail(middle_frame(stimuli / v.file), kThumbnailWidth);
-  const std::string image =
-      png_image_tag(encode_png(small, (stimuli / v.file).string()), small.width, small.height, alt);
-  return link("stimuli/" + v.file, image) + "<br><span class=\"small\">" + format_bytes(v.bytes) +
-         " &middot; <code>" + markup_escape(v.sha256.substr(0, 12)) + "</code></span>";
+// A link from report.html (in the run's directory) to `file`.
+std::string href(const WorkLayout& layout, const fs::path& file) {
+  return file.lexically_relative(layout.run).generic_string();
 }
 
-std::string grid_cell(const fs::path& out, const std::string& laugh) {
+std::string condition_cell(const WorkLayout& layout, const StimulusRecord& v,
+                           const std::string& alt) {
+  const fs::path video = layout.stimuli / v.file;
+  const Image8 small = thumbnail(middle_frame(video), kThumbnailWidth);
+  const std::string image =
+      png_image_tag(encode_png(small, video.string()), small.width, small.height, alt);
+  return link(href(layout, video), image) + "<br><span class=\"small\">" +
+         format_bytes(static_cast<double>(v.bytes)) + " &middot; <code>" +
+         markup_escape(v.sha256.substr(0, 12)) + "</code></span>";
+}
+
+std::string grid_cell(const WorkLayout& layout, const std::string& laugh) {
   std::vector<std::string> links;
   for (const char* ext : {".mp4", ".png"}) {
-    const std::string relative = "stimuli/grids/" + laugh + ext;
-    if (fs::is_regular_file(out / relative))
-      links.push_back(link(relative, ext == std::string(".mp4") ? "grid video" : "contact sheet"));
+    const fs::path file = layout.grids / (laugh + ext);
+    if (fs::is_regular_file(file))
+      links.push_back(
+          link(href(layout, file), ext == std::string(".mp4") ? "grid video" : "contact sheet"));
   }
   if (links.empty()) return "<span class=\"small\">none</span>";
   std::string cell = links.front();
@@ -71,17 +73,15 @@ std::string grid_cell(const fs::path& out, const std::string& laugh) {
   return cell;
 }
 
-std::string left_out_table(const JsonFields& m) {
-  const nlohmann::json& left = m.at("/left_out");
-  if (left.empty()) return "<p>No laugh was left out.</p>\n";
+std::string left_out_table(const StimulusManifest& m) {
+  if (m.left_out.empty()) return "<p>No laugh was left out.</p>\n";
   HtmlTable table{{"Left out", "Reason"}, {}, ""};
-  for (std::size_t i = 0; i < left.size(); ++i) {
-    const std::string at = "/left_out/" + std::to_string(i);
-    table.rows.push_back(
-        {markup_escape(m.text_at(at + "/utterance")), markup_escape(m.text_at(at + "/reason"))});
-  }
+  for (const LeftOutUtterance& u : m.left_out)
+    table.rows.push_back({markup_escape(u.name), markup_escape(u.reason)});
   return format_html_table(table);
 }
+
+const char* provenance(bool synthesized) { return synthesized ? "synthesized" : "original"; }
 
 }  // namespace
 
@@ -106,63 +106,52 @@ Image8 thumbnail(const Image8& image, int width) {
   return small;
 }
 
-StimuliSection stimuli_section(const fs::path& out) {
-  const fs::path stimuli = out / "stimuli";
-  const nlohmann::json manifest = read_required_json(stimuli / "manifest.json");
-  const JsonFields m(manifest, stimuli / "manifest.json");
-
-  std::vector<std::string> conditions;
-  for (std::size_t i = 0; i < m.at("/conditions").size(); ++i)
-    conditions.push_back(m.text_at("/conditions/" + std::to_string(i) + "/name"));
-  std::map<std::string, std::map<std::string, Video>> laughs;
-  const nlohmann::json& rows = m.at("/stimuli");
+StimuliSection stimuli_section(const WorkLayout& layout) {
+  const StimulusManifest m = read_stimulus_manifest(layout.stimuli_manifest());
+  std::map<std::string, std::map<std::string, const StimulusRecord*>> laughs;
   double total_bytes = 0;
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const std::string at = "/stimuli/" + std::to_string(i);
-    Video v{m.text_at(at + "/file"), m.number_at(at + "/seconds"), m.number_at(at + "/bytes"),
-            static_cast<int>(m.number_at(at + "/frames")), m.text_at(at + "/sha256")};
-    total_bytes += v.bytes;
-    laughs[m.text_at(at + "/utterance")][m.text_at(at + "/condition")] = v;
+  for (const StimulusRecord& v : m.videos) {
+    total_bytes += static_cast<double>(v.bytes);
+    laughs[v.utterance][v.condition] = &v;
   }
 
   StimuliSection section;
   HtmlTable table{{"Laugh"}, {}, "stimuli"};
-  for (const std::string& c : conditions) table.header.push_back(markup_escape(c));
+  for (const ManifestCondition& c : m.conditions) table.header.push_back(markup_escape(c.name));
   table.header.push_back("Grid");
   std::size_t thumbnail_bytes = 0;
   for (const auto& [laugh, videos] : laughs) {
     section.laughs.push_back(laugh);
-    const Video& first = videos.begin()->second;
+    const StimulusRecord& first = *videos.begin()->second;
     std::vector<std::string> row = {
         "<b>" + markup_escape(laugh) + "</b><br><span class=\"small\">" +
         format_number(first.seconds, 1) + " s, " + std::to_string(first.frames) + " frames</span>"};
-    for (const std::string& c : conditions) {
-      const auto found = videos.find(c);
+    for (const ManifestCondition& c : m.conditions) {
+      const auto found = videos.find(c.name);
       if (found == videos.end()) {
         row.push_back("&ndash;");
         continue;
       }
-      row.push_back(condition_cell(stimuli, found->second, c + " " + laugh));
+      row.push_back(condition_cell(layout, *found->second, c.name + " " + laugh));
       thumbnail_bytes += row.back().size();
       ++section.thumbnails;
     }
-    row.push_back(grid_cell(out, laugh));
+    row.push_back(grid_cell(layout, laugh));
     table.rows.push_back(std::move(row));
   }
 
   std::string legend;
-  for (std::size_t i = 0; i < conditions.size(); ++i) {
-    const std::string at = "/conditions/" + std::to_string(i);
-    legend += (i ? ", " : "") + markup_escape(conditions[i]) + " = " +
-              markup_escape(m.text_at(at + "/motion")) + " motion with " +
-              markup_escape(m.text_at(at + "/audio")) + " audio";
+  for (std::size_t i = 0; i < m.conditions.size(); ++i) {
+    const ManifestCondition& c = m.conditions[i];
+    legend += (i ? ", " : "") + markup_escape(c.name) + " = " + provenance(c.synthesized_motion) +
+              " motion with " + provenance(c.synthesized_audio) + " audio";
   }
   section.html = fmt::format(
       "<p>{} of {} laughs eligible; {} videos, {} in all. {}.</p>\n"
       "<p class=\"small\">Thumbnails: the middle frame of each video, at most {} px wide; they "
       "take {} per laugh in this page. Click one to play its video.</p>\n",
-      laughs.size(), static_cast<int>(m.number_at("/utterances")), rows.size(),
-      format_bytes(total_bytes), legend, kThumbnailWidth,
+      laughs.size(), m.utterances, m.videos.size(), format_bytes(total_bytes), legend,
+      kThumbnailWidth,
       format_bytes(laughs.empty() ? 0.0 : double(thumbnail_bytes) / double(laughs.size())));
   section.html += format_html_table(table) + left_out_table(m);
   return section;

@@ -1,13 +1,13 @@
 #pragma once
 
-// The report's stimuli section, from OUT/stimuli/manifest.json: one row per laugh with a
+// The report's stimuli section, from STIMULI/manifest.json: one row per laugh with a
 // thumbnail of each condition's video (its middle frame, at most kThumbnailWidth pixels wide,
 // as an inline PNG) linked to the video, the durations, sizes and shortened hashes, links to
 // the laugh's comparison grid when one was made, and the laughs left out with their reasons.
-#include <filesystem>
 #include <string>
 #include <vector>
 
+#include "formats/work_layout.hpp"
 #include "render/film/frame_buffers.hpp"
 
 namespace lasyn {
@@ -23,8 +23,8 @@ struct StimuliSection {
   std::size_t thumbnails = 0;
 };
 
-// `out` is the run's directory; links are relative to it (the report sits in it). Throws Error
-// naming manifest.json when it is missing or malformed, or a listed video that cannot be read.
-StimuliSection stimuli_section(const std::filesystem::path& out);
+// Links are relative to the layout's run directory (the report sits in it). Throws Error naming
+// manifest.json when it is missing or malformed, or a listed video that cannot be read.
+StimuliSection stimuli_section(const WorkLayout& layout);
 
 }  // namespace lasyn

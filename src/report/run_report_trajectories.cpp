@@ -4,6 +4,7 @@
 #include "core/svg_plot.hpp"
 #include "face/face_bvh.hpp"
 #include "face/marker_set.hpp"
+#include "formats/corpus_manifest.hpp"
 #include "report/run_report_html.hpp"
 
 namespace lasyn {
@@ -18,6 +19,14 @@ FaceMotion read_motion(const fs::path& bvh) {
   if (!fs::is_regular_file(bvh))
     throw Error(bvh.string(), "missing: the run report draws its trajectory");
   return read_face_motion(bvh);
+}
+
+const std::string& corpus_bvh(const fs::path& corpus, const CorpusManifest& manifest,
+                              const std::string& name) {
+  for (const CorpusUtterance& u : manifest.utterances)
+    if (u.name == name) return u.bvh;
+  throw Error((corpus / kCorpusManifestName).string(),
+              "no utterance '" + name + "' to draw the trajectory of");
 }
 
 std::vector<double> lip_opening(const FaceMotion& motion) {
@@ -64,13 +73,14 @@ std::string figure(const Plot& plot, const std::string& id, const std::string& c
 
 }  // namespace
 
-std::string trajectory_figures(const fs::path& corpus_bvh, const fs::path& synth_bvh,
-                               const std::vector<std::string>& utterances,
+std::string trajectory_figures(const WorkLayout& layout, const std::vector<std::string>& utterances,
                                const std::string& id_prefix) {
+  const CorpusManifest manifest = read_corpus_manifest(layout.corpus);
   std::string out;
   for (const std::string& name : utterances) {
-    const FaceMotion original = read_motion(corpus_bvh / (name + ".bvh"));
-    const FaceMotion synthesized = read_motion(synth_bvh / (name + ".bvh"));
+    const FaceMotion original =
+        read_motion(layout.corpus / corpus_bvh(layout.corpus, manifest, name));
+    const FaceMotion synthesized = read_motion(layout.synth_visual / (name + ".bvh"));
     const Plot lips = comparison(name + ": lip opening", "cm", original, synthesized, lip_opening);
     const Plot head =
         comparison(name + ": head pitch", "degrees", original, synthesized, head_pitch);

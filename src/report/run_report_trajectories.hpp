@@ -7,14 +7,14 @@
 #include <string>
 #include <vector>
 
+#include "formats/work_layout.hpp"
+
 namespace lasyn {
 
-// The HTML of the figures for `utterances`: two SVG plots per laugh, read from
-// CORPUS/bvh/NAME.bvh and SYNTH/NAME.bvh. `id_prefix` keeps the figures' ids unique in the page.
-// Throws Error naming a BVH that is missing or unreadable.
-std::string trajectory_figures(const std::filesystem::path& corpus_bvh,
-                               const std::filesystem::path& synth_bvh,
-                               const std::vector<std::string>& utterances,
+// The HTML of the figures for `utterances`: two SVG plots per laugh, read from the layout's
+// corpus (the BVH corpus.json names) and SYNTH_VISUAL/NAME.bvh. `id_prefix` keeps the figures'
+// ids unique in the page. Throws Error naming a BVH that is missing or unreadable.
+std::string trajectory_figures(const WorkLayout& layout, const std::vector<std::string>& utterances,
                                const std::string& id_prefix);
 
 }  // namespace lasyn

@@ -3,20 +3,20 @@
 #include <fmt/format.h>
 
 #include <cstdio>
-#include <nlohmann/json.hpp>
 
 #include "core/files.hpp"
 #include "core/sha256.hpp"
 #include "core/stopwatch.hpp"
 #include "corpus/demo/demo_corpus.hpp"
-#include "formats/corpus_manifest.hpp"
-#include "prepare/audio_prepare.hpp"
-#include "synthesis/audio_synthesis.hpp"
-#include "stimuli/comparison_grid.hpp"
 #include "corpus/stats/corpus_stats.hpp"
-#include "report/run_report.hpp"
-#include "stimuli/stimulus_batch.hpp"
+#include "formats/corpus_manifest.hpp"
+#include "formats/stimulus_manifest.hpp"
+#include "prepare/audio_prepare.hpp"
 #include "prepare/visual_prepare.hpp"
+#include "report/run_report.hpp"
+#include "stimuli/comparison_grid.hpp"
+#include "stimuli/stimulus_batch.hpp"
+#include "synthesis/audio_synthesis.hpp"
 #include "synthesis/visual_synthesis.hpp"
 #include "train/voice_training.hpp"
 
@@ -24,19 +24,6 @@ namespace lasyn {
 namespace fs = std::filesystem;
 
 namespace {
-
-struct RunLayout {
-  fs::path out, corpus, work, synth_motion, synth_audio, stimuli, grids;
-
-  RunLayout(const RunOptions& o)
-      : out(o.out),
-        corpus(o.corpus.value_or(o.out / "corpus")),
-        work(o.out / "work"),
-        synth_motion(work / "synth" / "visual"),
-        synth_audio(work / "synth" / "audio"),
-        stimuli(o.out / "stimuli"),
-        grids(stimuli / "grids") {}
-};
 
 // A given corpus is as current as its files' contents.
 std::string given_corpus_key(const fs::path& corpus) {
@@ -49,49 +36,42 @@ std::string given_corpus_key(const fs::path& corpus) {
   return hash.hex_digest();
 }
 
-void make_corpus(const RunOptions& o, const RunLayout& p) {
+void make_corpus(const RunOptions& o, const WorkLayout& p) {
   if (!o.corpus) {
     DemoCorpusOptions demo;
     demo.utterances = o.utterances.value_or(o.quick ? kQuickRunUtterances : kDefaultRunUtterances);
     const CorpusManifest manifest = write_demo_corpus(p.corpus, demo);
     std::printf("wrote %zu utterances to %s\n", manifest.utterances.size(), p.corpus.c_str());
   }
-  const CorpusStats stats = compute_corpus_stats(p.corpus, CorpusStatsOptions{});
+  const CorpusStats stats = compute_corpus_stats(p, CorpusStatsOptions{});
   std::fputs(format_corpus_stats_summary(stats).c_str(), stdout);
-  write_file(p.out / "corpus-stats.json", corpus_stats_json(stats).dump(2) + "\n");
+  write_corpus_stats(p.corpus_stats(), summarize_corpus_stats(stats));
 }
 
-void prepare(const RunLayout& p) {
-  const VisualPrepareResult visual = prepare_visual(p.corpus, p.work, VisualPrepareOptions{});
+void prepare(const WorkLayout& p) {
+  const VisualPrepareResult visual = prepare_visual(p, VisualPrepareOptions{});
   for (const std::string& warning : visual.warnings)
     std::fprintf(stderr, "lasyn: warning: %s\n", warning.c_str());
   std::fputs(format_visual_prepare_summary(visual).c_str(), stdout);
-  std::fputs(
-      format_audio_prepare_summary(prepare_audio(p.corpus, p.work, AudioPrepareOptions{})).c_str(),
-      stdout);
+  const AudioPrepareResult audio = prepare_audio(p, AudioPrepareOptions{});
+  std::fputs(format_audio_prepare_summary(audio).c_str(), stdout);
 }
 
-void train(const RunLayout& p) {
+void train(const WorkLayout& p) {
   for (const char* modality : {"visual", "audio"}) {
     VoiceTrainingOptions options;
     options.modality = modality;
     options.training.progress = [](const std::string& line) {
       std::fprintf(stderr, "%s\n", line.c_str());
     };
-    std::fputs(format_voice_training_summary(train_modality(p.work, options)).c_str(), stdout);
+    std::fputs(format_voice_training_summary(train_modality(p, options)).c_str(), stdout);
   }
 }
 
-void synthesize(const RunLayout& p) {
-  VisualSynthesisOptions visual;
-  visual.corpus = p.corpus;
-  const VisualSynthesisResult motion = synthesize_visual(p.work, p.synth_motion, visual);
-  write_file(p.synth_motion / "scores.csv", visual_synthesis_scores_csv(motion));
+void synthesize(const WorkLayout& p) {
+  const VisualSynthesisResult motion = synthesize_visual(p, VisualSynthesisOptions{});
   std::fputs(format_visual_synthesis_summary(motion).c_str(), stdout);
-  AudioSynthesisOptions audio;
-  audio.corpus = p.corpus;
-  const AudioSynthesisResult laughter = synthesize_audio(p.work, p.synth_audio, audio);
-  write_file(p.synth_audio / "scores.csv", audio_synthesis_scores_csv(laughter));
+  const AudioSynthesisResult laughter = synthesize_audio(p, AudioSynthesisOptions{});
   std::fputs(format_audio_synthesis_summary(laughter).c_str(), stdout);
 }
 
@@ -118,26 +98,22 @@ std::string render_description(const RunOptions& o) {
                                    : " (half the scene's size)");
 }
 
-StimuliResult make_run_stimuli(const RunOptions& o, const RunLayout& p) {
+StimuliResult make_run_stimuli(const RunOptions& o, const WorkLayout& p) {
   StimuliOptions s;
-  s.sources = {p.corpus, p.work, p.synth_motion, p.synth_audio};
-  s.out = p.stimuli;
   s.scene = o.scene;
   s.overrides = render_overrides(o);
-  const StimuliResult result = make_stimuli(s);
+  const StimuliResult result = make_stimuli(p, s);
   std::fputs(format_stimuli_summary(result).c_str(), stdout);
   return result;
 }
 
 // One grid per laugh of the manifest (the first `limit`), remade when its stimuli changed.
-bool make_grids(const RunOptions& o, const RunLayout& p) {
-  const nlohmann::json manifest = nlohmann::json::parse(read_file(p.stimuli / "manifest.json"));
+bool make_grids(const RunOptions& o, const WorkLayout& p) {
   std::map<std::string, std::string> keys;  // utterance -> its four videos' hashes
   std::vector<std::string> order;
-  for (const nlohmann::json& video : manifest["stimuli"]) {
-    const std::string name = video["utterance"];
-    if (!keys.count(name)) order.push_back(name);
-    keys[name] += video["sha256"].get<std::string>() + "\n";
+  for (const StimulusRecord& video : read_stimulus_manifest(p.stimuli_manifest()).videos) {
+    if (!keys.count(video.utterance)) order.push_back(video.utterance);
+    keys[video.utterance] += video.sha256 + "\n";
   }
   const std::size_t limit = o.grids.value_or(o.quick ? 2 : order.size());
   bool made = false;
@@ -149,36 +125,28 @@ bool make_grids(const RunOptions& o, const RunLayout& p) {
         read_file(stamp) == keys[name])
       continue;
     GridOptions grid;
-    grid.stimuli = p.stimuli;
     grid.utterance = name;
     grid.out = video;
     grid.sheet = sheet;
-    std::fputs(format_grid_summary(make_comparison_grid(grid)).c_str(), stdout);
+    std::fputs(format_grid_summary(make_comparison_grid(p, grid)).c_str(), stdout);
     write_file(stamp, keys[name]);
     made = true;
   }
   return made;
 }
 
-void write_timings(const RunOptions& o, const RunLayout& p,
+void write_timings(const RunOptions& o, const WorkLayout& p,
                    const std::vector<StageTiming>& stages) {
-  nlohmann::json list = nlohmann::json::array();
-  for (const StageTiming& s : stages)
-    list.push_back({{"name", s.name}, {"seconds", s.seconds}, {"skipped", s.skipped}});
-  const nlohmann::json timings{{"lasyn_version", LASYN_VERSION},
-                               {"corpus", p.corpus.string()},
-                               {"utterances", read_corpus_manifest(p.corpus).utterances.size()},
-                               {"quick", o.quick},
-                               {"render", render_description(o)},
-                               {"stages", list}};
-  write_file(p.out / "timings.json", timings.dump(2) + "\n");
+  write_run_timings(p.timings(), {LASYN_VERSION, p.corpus.string(),
+                                  read_corpus_manifest(p.corpus).utterances.size(), o.quick,
+                                  render_description(o), stages});
 }
 
 }  // namespace
 
 std::vector<StageTiming> run_pipeline(const RunOptions& o) {
-  const RunLayout p(o);
-  RunStages stages(p.out);
+  const WorkLayout p = WorkLayout::of_run(o.out, o.corpus);
+  RunStages stages(p.stage_keys());
   std::string key;
   if (o.corpus) {
     key = given_corpus_key(*o.corpus);
@@ -187,18 +155,15 @@ std::vector<StageTiming> run_pipeline(const RunOptions& o) {
                       o.utterances.value_or(o.quick ? kQuickRunUtterances : kDefaultRunUtterances),
                       LASYN_VERSION);
   }
-  stages.run("corpus", key, {p.corpus / kCorpusManifestName, p.out / "corpus-stats.json"},
+  stages.run("corpus", key, {p.corpus / kCorpusManifestName, p.corpus_stats()},
              [&] { make_corpus(o, p); });
   key = next_stage_key(key, "prepare: defaults");
-  stages.run("prepare", key, {p.work / "visual" / "model.json", p.work / "audio" / "model.json"},
-             [&] { prepare(p); });
+  stages.run("prepare", key, {p.visual().model(), p.audio().model()}, [&] { prepare(p); });
   key = next_stage_key(key, "train: defaults");
-  stages.run("train", key,
-             {p.work / "visual" / "voice" / "voice.htsvoice",
-              p.work / "audio" / "voice" / "voice.htsvoice"},
+  stages.run("train", key, {p.visual().voice().htsvoice(), p.audio().voice().htsvoice()},
              [&] { train(p); });
   key = next_stage_key(key, "synth: defaults, DSM");
-  stages.run("synth", key, {p.synth_motion / "scores.csv", p.synth_audio / "scores.csv"},
+  stages.run("synth", key, {p.synth_visual / "scores.csv", p.synth_audio / "scores.csv"},
              [&] { synthesize(p); });
 
   std::printf("== stimuli\n");
@@ -212,8 +177,8 @@ std::vector<StageTiming> run_pipeline(const RunOptions& o) {
 
   std::printf("== report\n");
   write_timings(o, p, stages.timings());
-  write_run_report(p.out);
-  std::printf("wrote %s\n", (p.out / "report.html").c_str());
+  write_run_report(p);
+  std::printf("wrote %s\n", p.report().c_str());
   return stages.timings();
 }
 

@@ -10,9 +10,7 @@
 namespace lasyn {
 namespace fs = std::filesystem;
 
-fs::path RunStages::stamp(const std::string& name) const {
-  return out_ / "stages" / (name + ".key");
-}
+fs::path RunStages::stamp(const std::string& name) const { return dir_ / (name + ".key"); }
 
 bool RunStages::run(const std::string& name, const std::string& key,
                     const std::vector<fs::path>& outputs, const std::function<void()>& work) {

@@ -9,21 +9,17 @@
 // after it stay current.
 #include <filesystem>
 #include <functional>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-namespace lasyn {
+#include "formats/run_timings_file.hpp"
 
-struct StageTiming {
-  std::string name;
-  double seconds = 0;
-  bool skipped = false;
-};
+namespace lasyn {
 
 class RunStages {
  public:
-  explicit RunStages(std::filesystem::path out) : out_(std::move(out)) {}
+  // `dir` holds the stages' keys (the layout's stage_keys()).
+  explicit RunStages(std::filesystem::path dir) : dir_(std::move(dir)) {}
 
   // Runs `work` unless the stage is current; prints a heading either way. Returns whether it ran.
   bool run(const std::string& name, const std::string& key,
@@ -35,7 +31,7 @@ class RunStages {
 
  private:
   std::filesystem::path stamp(const std::string& name) const;
-  std::filesystem::path out_;
+  std::filesystem::path dir_;
   std::vector<StageTiming> timings_;
 };
 

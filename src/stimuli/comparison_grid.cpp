@@ -10,14 +10,14 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "formats/audio_file.hpp"
 #include "render/film/png_file.hpp"
 #include "render/film/text_label.hpp"
-#include "formats/audio_file.hpp"
-#include "stimuli/stimulus_conditions.hpp"
 #include "render/video/audio_resample.hpp"
-#include "render/video/video_reader.hpp"
 #include "render/video/video_options.hpp"
+#include "render/video/video_reader.hpp"
 #include "render/video/video_writer.hpp"
+#include "stimuli/stimulus_conditions.hpp"
 
 namespace lasyn {
 namespace {
@@ -333,14 +333,15 @@ std::string audio_name(GridAudio audio) {
   return audio == GridAudio::Turns ? "turns" : condition_name(audio_turns(audio)[0]);
 }
 
-void check_job(const GridOptions& options) {
+void check_options(const GridOptions& options) {
   if (options.utterance.empty()) throw Error("grid: no utterance name given");
   if (options.out.empty()) throw Error("grid: no output video given");
   if (options.sheet_frames < 1)
-    throw Error(fmt::format("grid: the sheet needs at least 1 frame, not {}", options.sheet_frames));
-  if (options.thumbnail_width < 16)
     throw Error(
-        fmt::format("grid: thumbnails of {} px are too narrow (16 at least)", options.thumbnail_width));
+        fmt::format("grid: the sheet needs at least 1 frame, not {}", options.sheet_frames));
+  if (options.thumbnail_width < 16)
+    throw Error(fmt::format("grid: thumbnails of {} px are too narrow (16 at least)",
+                            options.thumbnail_width));
 }
 
 }  // namespace
@@ -386,16 +387,17 @@ Image8 grid_picture(const std::array<const Image8*, 4>& frames, int heard) {
   return grid;
 }
 
-GridResult make_comparison_grid(const GridOptions& options) {
-  check_job(options);
-  const std::array<fs::path, 4> files = condition_files(options.stimuli, options.utterance);
+GridResult make_comparison_grid(const WorkLayout& work, const GridOptions& options) {
+  check_options(options);
+  const std::array<fs::path, 4> files = condition_files(work.stimuli, options.utterance);
   const StimulusFormat format = check_stimuli(files);
   const std::vector<int> turns = audio_turns(options.audio);
   const bool highlight = options.audio == GridAudio::Turns;
 
   GridResult result;
   result.out = options.out;
-  result.sheet = options.sheet.empty() ? fs::path(options.out).replace_extension(".png") : options.sheet;
+  result.sheet =
+      options.sheet.empty() ? fs::path(options.out).replace_extension(".png") : options.sheet;
   result.width = 2 * format.width;
   result.height = 2 * format.height;
   result.stimulus_frames = format.frames;
@@ -405,15 +407,15 @@ GridResult make_comparison_grid(const GridOptions& options) {
   result.audio = options.audio;
 
   const VideoOptions settings{.width = result.width,
-                               .height = result.height,
-                               .fps_numerator = format.fps_numerator,
-                               .fps_denominator = format.fps_denominator,
-                               .crf = options.crf,
-                               .preset = options.preset};
+                              .height = result.height,
+                              .fps_numerator = format.fps_numerator,
+                              .fps_denominator = format.fps_denominator,
+                              .crf = options.crf,
+                              .preset = options.preset};
   VideoWriter writer(options.out, settings, grid_sound(files, turns, format));
   if (writer.frames_expected() != result.frames)
     throw Error(options.out.string(), fmt::format("the sound covers {} frames, not {}",
-                                              writer.frames_expected(), result.frames));
+                                                  writer.frames_expected(), result.frames));
 
   const SheetLayout layout = sheet_layout(options, format);
   std::array<std::vector<Image8>, 4> thumbs;

@@ -29,6 +29,7 @@
 #include <string>
 #include <utility>
 
+#include "formats/work_layout.hpp"
 #include "render/film/frame_buffers.hpp"
 
 namespace lasyn {
@@ -39,9 +40,8 @@ enum class GridAudio { C1, C2, C3, C4, Turns };
 GridAudio parse_grid_audio(const std::string& text);
 
 struct GridOptions {
-  std::filesystem::path stimuli;  // holds C1/ .. C4/
-  std::string utterance;          // NAME of NAME.mp4
-  std::filesystem::path out;      // the grid video (MP4)
+  std::string utterance;      // NAME of the layout's STIMULI/Cn/NAME.mp4
+  std::filesystem::path out;  // the grid video (MP4)
   GridAudio audio = GridAudio::C1;
   std::filesystem::path sheet;  // contact sheet PNG; empty: `out` with the extension .png
   int sheet_frames = 6;         // K, at least 1
@@ -73,7 +73,7 @@ std::pair<std::string, std::string> condition_words(int condition);
 
 // Writes the grid video and the contact sheet. Throws Error naming the file at fault: a missing
 // or undecodable stimulus, one that differs from C1, an unwritable output.
-GridResult make_comparison_grid(const GridOptions& options);
+GridResult make_comparison_grid(const WorkLayout& layout, const GridOptions& options);
 std::string format_grid_summary(const GridResult& result);
 
 // One grid picture from the four conditions' frames (each W x H): 2W x 2H with the labels;

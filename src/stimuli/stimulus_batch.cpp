@@ -14,7 +14,6 @@
 #include "face/face_bvh.hpp"
 #include "formats/audio_file.hpp"
 #include "formats/stimulus_record.hpp"
-#include "stimuli/stimulus_manifest.hpp"
 #include "render/video/audio_encoder.hpp"
 #include "render/video/mp4_file.hpp"
 #include "render/video/video_encoder.hpp"
@@ -34,6 +33,7 @@ std::string short_hash(const fs::path& file) {
 // the actor's neutral face and the part of each recipe that follows from them.
 class Batch {
  public:
+  const WorkLayout& layout;
   const StimuliOptions& options;
   SceneDescription scene;
   VideoOptions video;
@@ -42,14 +42,15 @@ class Batch {
   std::string recipe;
   std::string visual_voice, audio_voice, visual_model;
 
-  explicit Batch(const StimuliOptions& o)
-      : options(o), scene(load_scene(o.scene, o.overrides)), video(video_options(scene.render)) {
+  Batch(const WorkLayout& l, const StimuliOptions& o)
+      : layout(l),
+        options(o),
+        scene(load_scene(o.scene, o.overrides)),
+        video(video_options(scene.render)) {
     fps = static_cast<double>(video.fps_numerator) / video.fps_denominator;
-    const fs::path& work = o.sources.work;
-    if (fs::is_regular_file(work / "visual" / "model.json"))
-      neutral = work / "visual" / "model.json";
-    visual_voice = short_hash(work / "visual" / "voice" / "voice.htsvoice");
-    audio_voice = short_hash(work / "audio" / "voice" / "voice.htsvoice");
+    if (fs::is_regular_file(l.visual().model())) neutral = l.visual().model();
+    visual_voice = short_hash(l.visual().voice().htsvoice());
+    audio_voice = short_hash(l.audio().voice().htsvoice());
     const std::string neutral_hash = neutral.empty() ? "" : sha256_file(neutral);
     visual_model = neutral_hash.substr(0, 16);
     const SceneRender& r = scene.render;
@@ -62,10 +63,10 @@ class Batch {
   }
 
   fs::path video_path(const StimulusCondition& c, const std::string& name) const {
-    return options.out / c.name / (name + ".mp4");
+    return layout.stimuli / c.name / (name + ".mp4");
   }
   fs::path record_path(const StimulusCondition& c, const std::string& name) const {
-    return options.out / "records" / c.name / (name + ".json");
+    return layout.stimuli / "records" / c.name / (name + ".json");
   }
 
   // Built at the first render: a batch with nothing to render never builds it.
@@ -244,7 +245,7 @@ class BatchRun {
       const std::vector<std::pair<StimulusCondition, StimulusRecord>>& missing) {
     if (sibling) {
       ++result_.tracks_reused;
-      return read_mp4_tracks(b_.options.out / sibling->file).video;
+      return read_mp4_tracks(b_.layout.stimuli / sibling->file).video;
     }
     ++result_.renders;
     const fs::path motion = synthesized_motion ? laugh.synthesized_motion : laugh.original_motion;
@@ -256,8 +257,8 @@ class BatchRun {
              StimulusRecord& record) {
     if (!manifest_withdrawn_) {
       // A manifest beside changed videos would vouch for files it does not describe.
-      fs::remove(b_.options.out / "manifest.json");
-      fs::remove(b_.options.out / "manifest.csv");
+      fs::remove(b_.layout.stimuli / "manifest.json");
+      fs::remove(b_.layout.stimuli / "manifest.csv");
       manifest_withdrawn_ = true;
     }
     const fs::path video = b_.video_path(c, record.utterance);
@@ -294,7 +295,7 @@ std::vector<StimulusRecord> current_videos(const Batch& b, const StimulusPlan& p
   }
   if (missing > 0)
     throw Error(
-        b.options.out.string(),
+        b.layout.stimuli.string(),
         fmt::format("{} of {} videos are missing or out of date (the first: {}); run "
                     "the batch's shards (again) before merging",
                     missing, plan.laughs.size() * b.options.conditions.size(), first_missing));
@@ -304,14 +305,17 @@ std::vector<StimulusRecord> current_videos(const Batch& b, const StimulusPlan& p
 fs::path write_manifest(const Batch& b, const StimulusPlan& plan,
                         std::vector<StimulusRecord> videos) {
   StimulusManifest manifest;
-  manifest.corpus = b.options.sources.corpus.string();
-  manifest.work = b.options.sources.work.string();
+  manifest.corpus = b.layout.corpus.string();
+  manifest.work = b.layout.work.string();
   manifest.scene = b.options.scene.empty() ? "built-in" : b.options.scene.string();
-  manifest.conditions = b.options.conditions;
-  manifest.plan = plan;
+  for (const StimulusCondition& c : b.options.conditions)
+    manifest.conditions.push_back({std::string(c.name), c.synthesized_motion, c.synthesized_audio});
+  manifest.utterances = plan.utterances;
+  manifest.eligible = plan.laughs.size();
+  manifest.left_out = plan.left_out;
   manifest.videos = std::move(videos);
-  write_stimulus_manifest(b.options.out, manifest);
-  return b.options.out / "manifest.json";
+  write_stimulus_manifest(b.layout.stimuli, manifest);
+  return b.layout.stimuli / "manifest.json";
 }
 
 void count_plan(const StimulusPlan& plan, StimuliResult& result) {
@@ -321,10 +325,10 @@ void count_plan(const StimulusPlan& plan, StimuliResult& result) {
 
 }  // namespace
 
-StimuliResult make_stimuli(const StimuliOptions& options) {
+StimuliResult make_stimuli(const WorkLayout& layout, const StimuliOptions& options) {
   Stopwatch clock;
-  const Batch batch(options);
-  const StimulusPlan plan = plan_stimuli(options.sources);
+  const Batch batch(layout, options);
+  const StimulusPlan plan = plan_stimuli(layout);
   StimuliResult result;
   count_plan(plan, result);
   const std::vector<std::size_t> mine = shard_laughs(plan, options.shard, options.shards);
@@ -349,10 +353,10 @@ StimuliResult make_stimuli(const StimuliOptions& options) {
   return result;
 }
 
-StimuliResult merge_stimuli(const StimuliOptions& options) {
+StimuliResult merge_stimuli(const WorkLayout& layout, const StimuliOptions& options) {
   Stopwatch clock;
-  const Batch batch(options);
-  const StimulusPlan plan = plan_stimuli(options.sources);
+  const Batch batch(layout, options);
+  const StimulusPlan plan = plan_stimuli(layout);
   StimuliResult result;
   count_plan(plan, result);
   result.manifest = write_manifest(batch, plan, current_videos(batch, plan));

@@ -12,8 +12,8 @@
 // into place; a rerun with the same arguments keeps a video whose record is current
 // (formats/stimulus_record.hpp) and redoes the rest, reusing a current sibling's picture track
 // instead of rendering it again. A batch split with --shard I/N renders one share on each
-// node (shard_laughs); merge_stimuli then writes the manifest (stimulus_manifest.hpp), which
-// an unsharded run writes itself.
+// node (shard_laughs); merge_stimuli then writes the manifest (formats/stimulus_manifest.hpp),
+// which an unsharded run writes itself.
 #include <cstddef>
 #include <filesystem>
 #include <optional>
@@ -27,9 +27,8 @@
 
 namespace lasyn {
 
+// The layout's corpus, work directory, synthesized tracks and stimuli directory are used.
 struct StimuliOptions {
-  StimulusSources sources;
-  std::filesystem::path out;
   std::filesystem::path scene;  // empty: the built-in scene
   RenderOverrides overrides;
   std::vector<StimulusCondition> conditions{kStimulusConditions.begin(), kStimulusConditions.end()};
@@ -48,10 +47,10 @@ struct StimuliResult {
   std::optional<std::filesystem::path> manifest;  // written when this run covered the batch
 };
 
-StimuliResult make_stimuli(const StimuliOptions& options);
+StimuliResult make_stimuli(const WorkLayout& layout, const StimuliOptions& options);
 // The manifest of a batch whose shards are all done. Throws Error when a video is missing or
 // out of date, naming how many and the first.
-StimuliResult merge_stimuli(const StimuliOptions& options);
+StimuliResult merge_stimuli(const WorkLayout& layout, const StimuliOptions& options);
 std::string format_stimuli_summary(const StimuliResult& result);
 
 }  // namespace lasyn

@@ -45,21 +45,16 @@ fs::path required(const fs::path& path, const std::string& made_by) {
 
 }  // namespace
 
-StimulusPlan plan_stimuli(const StimulusSources& s) {
-  const CorpusManifest manifest = read_corpus_manifest(s.corpus);
-  const fs::path motion_dir =
-      s.synthesized_motion.empty() ? s.work / "synth" / "visual" : s.synthesized_motion;
-  const fs::path audio_dir =
-      s.synthesized_audio.empty() ? s.work / "synth" / "audio" : s.synthesized_audio;
+StimulusPlan plan_stimuli(const WorkLayout& layout) {
+  const CorpusManifest manifest = read_corpus_manifest(layout.corpus);
   StimulusPlan plan;
   plan.utterances = manifest.utterances.size();
   for (const CorpusUtterance& u : manifest.utterances) {
-    if (!has_sound(s.corpus / u.lab, manifest.phones)) {
+    if (!has_sound(layout.corpus / u.lab, manifest.phones)) {
       plan.left_out.push_back({u.name, "no sound: its phonetic transcription is silence only"});
       continue;
     }
-    const std::set<std::string> classes =
-        visual_classes(s.work / "visual" / "lab" / (u.name + ".lab"));
+    const std::set<std::string> classes = visual_classes(layout.visual().label(u.name));
     if (classes.size() < 3) {
       plan.left_out.push_back(
           {u.name, fmt::format("its visual transcription has {} class{} ({}), fewer than three",
@@ -68,12 +63,12 @@ StimulusPlan plan_stimuli(const StimulusSources& s) {
     }
     StimulusLaugh laugh;
     laugh.name = u.name;
-    laugh.original_motion = s.corpus / u.bvh;
-    laugh.original_audio = s.corpus / u.wav;
+    laugh.original_motion = layout.corpus / u.bvh;
+    laugh.original_audio = layout.corpus / u.wav;
     laugh.synthesized_motion =
-        required(motion_dir / (u.name + ".bvh"), "lasyn synth --modality visual");
+        required(layout.synth_visual / (u.name + ".bvh"), "lasyn synth --modality visual");
     laugh.synthesized_audio =
-        required(audio_dir / (u.name + ".wav"), "lasyn synth --modality audio");
+        required(layout.synth_audio / (u.name + ".wav"), "lasyn synth --modality audio");
     laugh.seconds = read_audio_duration(laugh.original_audio);
     if (!(laugh.seconds > 0)) throw Error(laugh.original_audio.string(), "holds no samples");
     plan.laughs.push_back(std::move(laugh));

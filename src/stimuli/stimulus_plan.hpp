@@ -15,22 +15,15 @@
 #include <string>
 #include <vector>
 
-namespace lasyn {
+#include "formats/stimulus_manifest.hpp"
+#include "formats/work_layout.hpp"
 
-struct StimulusSources {
-  std::filesystem::path corpus, work;
-  std::filesystem::path synthesized_motion;  // NAME.bvh; empty: WORK/synth/visual
-  std::filesystem::path synthesized_audio;   // NAME.wav; empty: WORK/synth/audio
-};
+namespace lasyn {
 
 struct StimulusLaugh {
   std::string name;
   std::filesystem::path original_motion, original_audio, synthesized_motion, synthesized_audio;
   double seconds = 0;  // the original audio's duration
-};
-
-struct LeftOutUtterance {
-  std::string name, reason;
 };
 
 struct StimulusPlan {
@@ -41,7 +34,7 @@ struct StimulusPlan {
 
 // Throws Error naming the file for an unreadable transcription or audio, or a synthesized file
 // missing for an eligible laugh.
-StimulusPlan plan_stimuli(const StimulusSources& sources);
+StimulusPlan plan_stimuli(const WorkLayout& layout);
 
 // The laughs (indices into plan.laughs, ascending) of shard `index` of `count` (1-based).
 // Laughs are dealt longest first to the least-loaded shard (ties: the lower shard), so shards

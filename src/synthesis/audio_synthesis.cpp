@@ -16,10 +16,10 @@
 #include "formats/corpus_manifest.hpp"
 #include "formats/eigenresidual_file.hpp"
 #include "formats/htsvoice.hpp"
+#include "synth/voice_generation.hpp"
 #include "synthesis/audio_synthesis_score.hpp"
 #include "synthesis/synthesis_selection.hpp"
 #include "train/voice_data.hpp"
-#include "synth/voice_generation.hpp"
 
 namespace lasyn {
 
@@ -45,19 +45,19 @@ struct AudioVoice {
   std::map<std::string, std::string> split;
 };
 
-AudioVoice read_audio_voice(const fs::path& work, const AudioSynthesisOptions& options) {
-  AudioVoice v{read_voice_data(work, "audio"), {}, {}, {}, {}};
-  v.model = read_audio_model(v.data.dir / "model.json");
-  const fs::path voice_dir = v.data.dir / "voice";
-  v.voice = read_htsvoice(voice_dir / "voice.htsvoice");
+AudioVoice read_audio_voice(const WorkLayout& layout, const AudioSynthesisOptions& options) {
+  AudioVoice v{read_voice_data(layout, "audio"), {}, {}, {}, {}};
+  v.model = read_audio_model(v.data.files.model());
+  const VoiceFiles voice = v.data.files.voice();
+  v.voice = read_htsvoice(voice.htsvoice());
   if (std::count(options.excitations.begin(), options.excitations.end(), Excitation::Dsm))
-    v.eigenresidual = read_eigenresidual(voice_dir / "eigenresidual.txt");
-  v.split = voice_split(voice_dir);
+    v.eigenresidual = read_eigenresidual(voice.eigenresidual());
+  v.split = voice_split(voice);
   return v;
 }
 
 AudioTrack generate_track(const AudioVoice& v, std::size_t u, bool use_gv) {
-  const std::string file = (v.data.dir / "lab" / (v.data.names[u] + ".lab")).string();
+  const std::string file = v.data.files.label(v.data.names[u]).string();
   GenerationOptions options;
   options.use_gv = use_gv;
   const GeneratedParameters p = generate_from_voice(
@@ -117,7 +117,7 @@ void truncate(AudioTrack& a, AudioTrack& b) {
 
 // The HNR of the frames whose centre lies inside the waveform.
 HarmonicNoiseTotals buzziness(const std::vector<float>& samples, const AudioVoice& v,
-                               std::vector<double> f0, double max_voiced_frequency) {
+                              std::vector<double> f0, double max_voiced_frequency) {
   const auto hop = static_cast<std::size_t>(v.model.frame_period);
   f0.resize(std::min(f0.size(), (samples.size() + hop - 1) / hop));
   HarmonicNoiseOptions options;
@@ -191,14 +191,15 @@ struct UtteranceTimes {
 
 }  // namespace
 
-AudioSynthesisResult synthesize_audio(const fs::path& work, const fs::path& out,
+AudioSynthesisResult synthesize_audio(const WorkLayout& layout,
                                       const AudioSynthesisOptions& options) {
   const Stopwatch clock;
   if (options.excitations.empty()) throw Error("audio synthesis: no excitation chosen");
-  const AudioVoice v = read_audio_voice(work, options);
+  const AudioVoice v = read_audio_voice(layout, options);
   const std::vector<std::size_t> which = chosen_utterances(v.data, options.utterances);
+  const fs::path& out = layout.synth_audio;
   std::optional<Originals> originals;
-  if (options.corpus) originals = read_originals(*options.corpus, v, options.threads);
+  if (!layout.corpus.empty()) originals = read_originals(layout.corpus, v, options.threads);
 
   AudioSynthesisResult r;
   r.out_dir = out;
@@ -247,6 +248,7 @@ AudioSynthesisResult synthesize_audio(const fs::path& work, const fs::path& out,
       r.seconds_vocoding[e] += times[i].vocoding[e];
   }
   r.scores = pool_scores(r.utterances);
+  if (originals) write_file(out / "scores.csv", audio_synthesis_scores_csv(r));
   r.seconds_total = clock.seconds();
   return r;
 }

@@ -8,19 +8,21 @@
 // end, to the sample), so it lines up with the visual track. With both excitations the files go
 // to OUT/pulse/NAME.wav and OUT/dsm/NAME.wav, otherwise to OUT/NAME.wav. On request the
 // generated parameters are written too, as hts_engine's -om and -of write them: OUT/NAME.mcp
-// (float32, frames x (order + 1)) and OUT/NAME.lf0 (float32, -1e10 where unvoiced).
+// (float32, frames x (order + 1)) and OUT/NAME.lf0 (float32, -1e10 where unvoiced). OUT is the
+// layout's synth_audio.
 //
-// With the corpus, every synthesis is also measured against the original recording on the
-// frames of its laughter phones (audio_synthesis_score.hpp): mel-cepstral distortion, F0 RMSE
-// and voicing error of the generated parameters, next to the phone-mean baseline, and
-// buzziness, the harmonic-to-noise ratio above the maximum voiced frequency in voiced frames,
-// of the original and of each excitation's waveform.
+// With the corpus (when the layout names one), every synthesis is also measured against the
+// original recording on the frames of its laughter phones (audio_synthesis_score.hpp): mel-cepstral
+// distortion, F0 RMSE and voicing error of the generated parameters, next to the phone-mean
+// baseline, and buzziness, the harmonic-to-noise ratio above the maximum voiced frequency in voiced
+// frames, of the original and of each excitation's waveform; the scores go to OUT/scores.csv.
 
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "formats/work_layout.hpp"
 #include "synth/audio_distortion.hpp"
 #include "synth/harmonic_noise_ratio.hpp"
 #include "synth/vocoder.hpp"
@@ -30,7 +32,6 @@ namespace lasyn {
 struct AudioSynthesisOptions {
   std::vector<std::string> utterances;  // empty: all of them
   std::vector<Excitation> excitations{Excitation::Dsm};
-  std::optional<std::filesystem::path> corpus;  // measure against its recordings
   bool use_gv = true;
   bool write_parameters = false;       // OUT/NAME.mcp and OUT/NAME.lf0
   double max_voiced_frequency = 4000;  // Hz: DSM's split, and where buzziness is measured
@@ -72,8 +73,7 @@ struct AudioSynthesisResult {
   double seconds_total = 0;
 };
 
-AudioSynthesisResult synthesize_audio(const std::filesystem::path& work,
-                                      const std::filesystem::path& out,
+AudioSynthesisResult synthesize_audio(const WorkLayout& layout,
                                       const AudioSynthesisOptions& options);
 
 std::string format_audio_synthesis_summary(const AudioSynthesisResult& result);

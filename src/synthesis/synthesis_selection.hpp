@@ -14,7 +14,7 @@
 namespace lasyn {
 
 // Utterance -> "train" / "held-out" from the voice's summary.json; the rest are untrainable.
-std::map<std::string, std::string> voice_split(const std::filesystem::path& voice_dir);
+std::map<std::string, std::string> voice_split(const VoiceFiles& voice);
 
 // The set of one utterance under that split.
 std::string utterance_set(const std::map<std::string, std::string>& split, const std::string& name);

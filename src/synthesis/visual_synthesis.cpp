@@ -10,14 +10,14 @@
 #include "core/progress.hpp"
 #include "core/stopwatch.hpp"
 #include "face/face_bvh.hpp"
+#include "face/face_corpus.hpp"
 #include "formats/corpus_manifest.hpp"
 #include "formats/htsvoice.hpp"
 #include "formats/visual_model.hpp"
-#include "face/face_corpus.hpp"
+#include "synth/voice_generation.hpp"
 #include "synthesis/synthesis_selection.hpp"
 #include "synthesis/visual_motion_synthesis.hpp"
 #include "train/voice_data.hpp"
-#include "synth/voice_generation.hpp"
 
 namespace lasyn {
 
@@ -27,7 +27,7 @@ namespace {
 
 FaceMotion generate_motion(const HtsVoice& voice, const VisualModel& model, const VoiceData& data,
                            std::size_t u, bool use_gv) {
-  const std::string file = (data.dir / "lab" / (data.names[u] + ".lab")).string();
+  const std::string file = data.files.label(data.names[u]).string();
   GenerationOptions options;
   options.use_gv = use_gv;
   const GeneratedParameters p =
@@ -93,21 +93,24 @@ std::vector<SetScores> pool_scores(const std::vector<UtteranceSynthesis>& uttera
 
 }  // namespace
 
-VisualSynthesisResult synthesize_visual(const fs::path& work, const fs::path& out,
+VisualSynthesisResult synthesize_visual(const WorkLayout& layout,
                                         const VisualSynthesisOptions& options) {
   const Stopwatch clock;
-  const VoiceData data = read_voice_data(work, "visual");
-  const VisualModel model = read_visual_model(data.dir / "model.json");
-  const HtsVoice voice = read_htsvoice(data.dir / "voice" / "voice.htsvoice");
-  const std::map<std::string, std::string> split = voice_split(data.dir / "voice");
+  const VoiceData data = read_voice_data(layout, "visual");
+  const VisualModel model = read_visual_model(data.files.model());
+  const HtsVoice voice = read_htsvoice(data.files.voice().htsvoice());
+  const std::map<std::string, std::string> split = voice_split(data.files.voice());
   const std::vector<std::size_t> which = chosen_utterances(data, options.utterances);
+  const fs::path& out = layout.synth_visual;
+  const fs::path& corpus = layout.corpus;
+  const bool scoring = !corpus.empty();
 
   Originals originals;
   ClassMeans means;
-  if (options.corpus) {
-    originals.manifest = read_corpus_manifest(*options.corpus);
+  if (scoring) {
+    originals.manifest = read_corpus_manifest(corpus);
     for (const CorpusUtterance& u : originals.manifest.utterances) originals.bvh[u.name] = u.bvh;
-    means = training_class_means(model, data, split, *options.corpus, originals, options.threads);
+    means = training_class_means(model, data, split, corpus, originals, options.threads);
   }
 
   VisualSynthesisResult r;
@@ -129,8 +132,7 @@ VisualSynthesisResult synthesize_visual(const fs::path& work, const fs::path& ou
         seconds[i] = generation.seconds();
         s.frames = motion.frames();
         write_face_motion(out / (s.name + ".bvh"), motion);
-        if (options.corpus)
-          score(s, motion, originals.read(*options.corpus, s.name), model, means, data.mono[u]);
+        if (scoring) score(s, motion, originals.read(corpus, s.name), model, means, data.mono[u]);
         progress.advance();
       },
       options.threads);
@@ -139,6 +141,7 @@ VisualSynthesisResult synthesize_visual(const fs::path& work, const fs::path& ou
     r.seconds_generating += seconds[i];
   }
   r.scores = pool_scores(r.utterances);
+  if (scoring) write_file(out / "scores.csv", visual_synthesis_scores_csv(r));
   r.seconds_total = clock.seconds();
   return r;
 }

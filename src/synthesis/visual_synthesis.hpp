@@ -7,23 +7,24 @@
 // head pose, written as OUT/NAME.bvh in the corpus's BVH layout (values to 1e-4 cm and degree,
 // as the corpus stores them; the scores are of what is written).
 //
-// With the corpus, every synthesized motion is also scored against the original one, next to
-// two baselines (visual_synthesis_score.hpp): the neutral face throughout, and each frame its
-// class's mean face; both from the training utterances' original motions. Scores are pooled
-// over the held-out utterances (the voice never saw them) and, separately, the training ones.
+// With the corpus (when the layout names one), every synthesized motion is also scored against the
+// original one, next to two baselines (visual_synthesis_score.hpp): the neutral face throughout,
+// and each frame its class's mean face; both from the training utterances' original motions. Scores
+// are pooled over the held-out utterances (the voice never saw them) and, separately, the training
+// ones, and written as OUT/scores.csv (OUT: the layout's synth_visual).
 
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "formats/work_layout.hpp"
 #include "synthesis/visual_synthesis_score.hpp"
 
 namespace lasyn {
 
 struct VisualSynthesisOptions {
-  std::vector<std::string> utterances;          // empty: all of them
-  std::optional<std::filesystem::path> corpus;  // score against its original motion
+  std::vector<std::string> utterances;  // empty: all of them
   bool use_gv = true;
   unsigned threads = 0;
 };
@@ -51,8 +52,7 @@ struct VisualSynthesisResult {
   double seconds_total = 0;
 };
 
-VisualSynthesisResult synthesize_visual(const std::filesystem::path& work,
-                                        const std::filesystem::path& out,
+VisualSynthesisResult synthesize_visual(const WorkLayout& layout,
                                         const VisualSynthesisOptions& options);
 
 std::string format_visual_synthesis_summary(const VisualSynthesisResult& result);

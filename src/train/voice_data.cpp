@@ -36,16 +36,16 @@ std::vector<std::string> transcribed_utterances(const fs::path& lab_dir) {
 }
 
 void read_transcriptions(VoiceData& data) {
-  data.names = transcribed_utterances(data.dir / "lab");
+  data.names = transcribed_utterances(data.files.labels());
   for (const std::string& name : data.names)
-    data.mono.push_back(read_labels(data.dir / "lab" / (name + ".lab")));
+    data.mono.push_back(read_labels(data.files.label(name)));
 }
 
-VoiceData read_visual_data(const fs::path& dir) {
+VoiceData read_visual_data(const ModalityFiles& files) {
   VoiceData data;
   data.modality = "visual";
-  data.dir = dir;
-  const VisualModel model = read_visual_model(dir / "model.json");
+  data.files = files;
+  const VisualModel model = read_visual_model(files.model());
   data.frame_rate = model.frame_rate;
   data.frame_period = static_cast<int>(std::lround(data.sampling_rate / data.frame_rate));
   data.layout.streams = {{"FACE", model.components(), false}, {"HEAD", 6, false}};
@@ -59,11 +59,11 @@ VoiceData read_visual_data(const fs::path& dir) {
   return data;
 }
 
-VoiceData read_audio_data(const fs::path& dir) {
+VoiceData read_audio_data(const ModalityFiles& files) {
   VoiceData data;
   data.modality = "audio";
-  data.dir = dir;
-  const AudioModel model = read_audio_model(dir / "model.json");
+  data.files = files;
+  const AudioModel model = read_audio_model(files.model());
   data.sampling_rate = model.sample_rate;
   data.frame_period = model.frame_period;
   data.frame_rate = model.frame_rate();
@@ -82,15 +82,14 @@ VoiceData read_audio_data(const fs::path& dir) {
 
 }  // namespace
 
-VoiceData read_voice_data(const fs::path& work, const std::string& modality) {
-  if (modality == "visual") return read_visual_data(work / "visual");
-  if (modality == "audio") return read_audio_data(work / "audio");
-  throw Error("unknown modality '" + modality + "' (visual or audio)");
+VoiceData read_voice_data(const WorkLayout& layout, const std::string& modality) {
+  const ModalityFiles files = layout.modality(modality);
+  return modality == "visual" ? read_visual_data(files) : read_audio_data(files);
 }
 
 TrainingUtterance load_training_utterance(const VoiceData& data, std::size_t index) {
   const std::string& name = data.names[index];
-  const fs::path file = data.dir / "cmp" / (name + ".cmp");
+  const fs::path file = data.files.observation(name);
   const HtkParameters p = read_htk_parameters(file);
   if (p.dimension != data.layout.width())
     throw Error(file.string() + ": " + std::to_string(p.dimension) + " values per frame, the " +
@@ -105,7 +104,7 @@ TrainingUtterance load_training_utterance(const VoiceData& data, std::size_t ind
   for (const Label& label : data.mono[index]) {
     const int start = label_frame(label.start, data);
     if (start >= utt.frames.rows())
-      throw Error((data.dir / "lab" / (name + ".lab")).string() + ": label '" + label.name +
+      throw Error(data.files.label(name).string() + ": label '" + label.name +
                   "' starts at frame " + std::to_string(start) + ", past the " +
                   std::to_string(utt.frames.rows()) + " frames of " + file.string());
     utt.label_starts.push_back(start);

@@ -17,13 +17,14 @@
 
 #include "formats/htk_label.hpp"
 #include "formats/laughter_context.hpp"
+#include "formats/work_layout.hpp"
 #include "synth/embedded_reestimation.hpp"
 
 namespace lasyn {
 
 struct VoiceData {
   std::string modality;
-  std::filesystem::path dir;  // WORK/<modality>
+  ModalityFiles files;  // WORK/<modality>
   double frame_rate = 100;
   // What the voice file declares to hts_engine: frame_rate = sampling_rate / frame_period. The
   // visual voice claims 48 kHz, the audio voice the corpus's rate.
@@ -44,7 +45,7 @@ struct VoiceData {
   std::vector<bool> trainable;
 };
 
-VoiceData read_voice_data(const std::filesystem::path& work, const std::string& modality);
+VoiceData read_voice_data(const WorkLayout& layout, const std::string& modality);
 
 // The observations of utterance `index` and where its labels start. Throws Error naming the
 // file when the frame width disagrees with the layout or the labels run past the frames.

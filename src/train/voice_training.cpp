@@ -11,9 +11,9 @@
 #include "core/svg_plot.hpp"
 #include "formats/audio_model.hpp"
 #include "formats/question_file.hpp"
+#include "synth/voice_export.hpp"
 #include "train/voice_data.hpp"
 #include "train/voice_eigenresidual.hpp"
-#include "synth/voice_export.hpp"
 
 namespace lasyn {
 
@@ -84,22 +84,22 @@ std::string split_csv(const VoiceData& data, const std::vector<std::string>& hel
   return out;
 }
 
-void write_voice_dir(const fs::path& dir, const VoiceData& data,
+void write_voice_dir(const VoiceFiles& files, const VoiceData& data,
                      const std::vector<std::vector<Label>>& full, const TrainingData& training,
                      const std::vector<HtsQuestion>& questions, const VoiceTrainingResult& r) {
-  VoiceExportOptions settings;
-  settings.sampling_frequency = data.sampling_rate;
-  settings.frame_period = data.frame_period;
-  settings.stream_options = data.stream_options;
+  VoiceExportOptions exported;
+  exported.sampling_frequency = data.sampling_rate;
+  exported.frame_period = data.frame_period;
+  exported.stream_options = data.stream_options;
   if (data.gv_without_pauses)
     for (const std::string& unit : data.context.pause_units)
-      settings.gv_off_context.push_back("*-" + unit + "+*");
-  settings.comment = "lasyn " + data.modality + " voice";
-  write_htsvoice(dir / "voice.htsvoice", export_voice(r.voice, settings));
-  write_question_file(dir / "questions.hed", questions);
+      exported.gv_off_context.push_back("*-" + unit + "+*");
+  exported.comment = "lasyn " + data.modality + " voice";
+  write_htsvoice(files.htsvoice(), export_voice(r.voice, exported));
+  write_question_file(files.dir / "questions.hed", questions);
   std::vector<std::string> full_list, mono_list, scp;
   for (std::size_t u = 0; u < data.names.size(); ++u) {
-    write_labels(dir / "full" / (data.names[u] + ".lab"), full[u]);
+    write_labels(files.dir / "full" / (data.names[u] + ".lab"), full[u]);
     for (const Label& l : full[u]) full_list.push_back(l.name);
     for (const Label& l : data.mono[u]) mono_list.push_back(l.name);
   }
@@ -109,15 +109,14 @@ void write_voice_dir(const fs::path& dir, const VoiceData& data,
     std::sort(list->begin(), list->end());
     list->erase(std::unique(list->begin(), list->end()), list->end());
   }
-  write_file(dir / "lists" / "full.list", lines(full_list));
-  write_file(dir / "lists" / "mono.list", lines(mono_list));
-  write_file(dir / "train.scp", lines(scp));
-  write_file(dir / "split.csv", split_csv(data, r.held_out));
-  write_file(dir / "training.csv", training_csv(r.voice));
-  write_file(dir / "log_likelihood.svg", format_svg_plot(likelihood_plot(r.voice)));
-  write_file(dir / "summary.json", voice_training_json(r).dump(2) + "\n");
-  if (r.eigenresidual)
-    write_eigenresidual(dir / "eigenresidual.txt", r.eigenresidual->eigenresidual);
+  write_file(files.dir / "lists" / "full.list", lines(full_list));
+  write_file(files.dir / "lists" / "mono.list", lines(mono_list));
+  write_file(files.dir / "train.scp", lines(scp));
+  write_file(files.dir / "split.csv", split_csv(data, r.held_out));
+  write_file(files.dir / "training.csv", training_csv(r.voice));
+  write_file(files.likelihood_plot(), format_svg_plot(likelihood_plot(r.voice)));
+  write_voice_summary(files.summary(), summarize_voice_training(r));
+  if (r.eigenresidual) write_eigenresidual(files.eigenresidual(), r.eigenresidual->eigenresidual);
 }
 
 // The training utterances' observations, units and full contexts.
@@ -143,11 +142,11 @@ TrainingData load_training_data(const VoiceData& data, const std::vector<std::ve
 
 }  // namespace
 
-VoiceTrainingResult train_modality(const fs::path& work, const VoiceTrainingOptions& options) {
+VoiceTrainingResult train_modality(const WorkLayout& layout, const VoiceTrainingOptions& options) {
   Stopwatch clock;
-  const VoiceData data = read_voice_data(work, options.modality);
+  const VoiceData data = read_voice_data(layout, options.modality);
   VoiceTrainingResult r;
-  r.voice_dir = data.dir / "voice";
+  r.voice_dir = data.files.voice().dir;
   std::vector<std::string> trainable;
   for (std::size_t u = 0; u < data.names.size(); ++u)
     (data.trainable[u] ? trainable : r.untrainable).push_back(data.names[u]);
@@ -155,13 +154,14 @@ VoiceTrainingResult train_modality(const fs::path& work, const VoiceTrainingOpti
   std::vector<std::vector<Label>> full(data.names.size());
   std::vector<std::size_t> train_index;
   for (std::size_t u = 0; u < data.names.size(); ++u) {
-    full[u] = full_context_labels(data.mono[u], data.context,
-                                  (data.dir / "lab" / (data.names[u] + ".lab")).string());
+    full[u] =
+        full_context_labels(data.mono[u], data.context, data.files.label(data.names[u]).string());
     if (data.trainable[u] &&
         !std::binary_search(r.held_out.begin(), r.held_out.end(), data.names[u]))
       train_index.push_back(u);
   }
-  if (train_index.empty()) throw Error(data.dir.string() + ": no trainable utterance to train on");
+  if (train_index.empty())
+    throw Error(data.files.dir.string() + ": no trainable utterance to train on");
 
   const TrainingData training =
       load_training_data(data, full, train_index, options.training.estep.threads);
@@ -181,12 +181,12 @@ VoiceTrainingResult train_modality(const fs::path& work, const VoiceTrainingOpti
   r.seconds_training = clock.seconds();
   if (data.modality == "audio") {
     clock.restart();
-    r.eigenresidual = learn_voice_eigenresidual(data, read_audio_model(data.dir / "model.json"),
+    r.eigenresidual = learn_voice_eigenresidual(data, read_audio_model(data.files.model()),
                                                 train_index, options.training.estep.threads);
     r.seconds_eigenresidual = clock.seconds();
   }
   write_directory_atomically(r.voice_dir, [&](const fs::path& staging) {
-    write_voice_dir(staging, data, full, training, questions, r);
+    write_voice_dir({staging}, data, full, training, questions, r);
   });
   return r;
 }

@@ -16,11 +16,12 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "formats/voice_summary_file.hpp"
+#include "formats/work_layout.hpp"
 #include "synth/eigenresidual.hpp"
 #include "synth/hsmm_training.hpp"
 
@@ -48,11 +49,11 @@ struct VoiceTrainingResult {
   double seconds_loading = 0, seconds_training = 0, seconds_eigenresidual = 0;
 };
 
-VoiceTrainingResult train_modality(const std::filesystem::path& work,
-                                   const VoiceTrainingOptions& options);
+VoiceTrainingResult train_modality(const WorkLayout& layout, const VoiceTrainingOptions& options);
 
 std::string format_voice_training_summary(const VoiceTrainingResult& result);
-nlohmann::json voice_training_json(const VoiceTrainingResult& result);
+// What WORK/<modality>/voice/summary.json holds (formats/voice_summary_file.hpp).
+VoiceTrainingSummary summarize_voice_training(const VoiceTrainingResult& result);
 
 // The seeded split: `count` of the names (sorted order in, drawn by a seeded shuffle) held out.
 std::vector<std::string> held_out_names(const std::vector<std::string>& names, double fraction,

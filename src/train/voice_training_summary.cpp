@@ -1,4 +1,4 @@
-// The report `lasyn train` prints and its summary.json.
+// The summary `lasyn train` prints, and what its summary.json holds.
 
 #include <cstdio>
 
@@ -67,35 +67,29 @@ std::string format_voice_training_summary(const VoiceTrainingResult& r) {
   return out;
 }
 
-nlohmann::json voice_training_json(const VoiceTrainingResult& r) {
+VoiceTrainingSummary summarize_voice_training(const VoiceTrainingResult& r) {
   const TrainedVoice& v = r.voice;
-  nlohmann::json j;
-  j["training"] = r.training;
-  j["held_out"] = r.held_out;
-  j["untrainable"] = r.untrainable;
-  j["training_frames"] = r.training_frames;
+  VoiceTrainingSummary s;
+  s.training = r.training;
+  s.held_out = r.held_out;
+  s.untrainable = r.untrainable;
+  s.failed = v.failed;
+  s.training_frames = r.training_frames;
   if (r.eigenresidual)
-    j["eigenresidual"] = {{"frames", r.eigenresidual->frames},
-                          {"glottal_closures", r.eigenresidual->gcis},
-                          {"explained_variance", r.eigenresidual->explained_variance}};
-  j["questions"] = r.questions;
-  j["default_questions"] = r.default_questions;
-  j["full_contexts"] = v.contexts;
+    s.eigenresidual = {r.eigenresidual->frames, r.eigenresidual->gcis,
+                       r.eigenresidual->explained_variance};
+  s.questions = r.questions;
+  s.default_questions = r.default_questions;
+  s.full_contexts = v.contexts;
   for (const UnitTrainingResult& u : v.units)
-    j["units"].push_back({{"unit", u.unit},
-                          {"segments", u.segments},
-                          {"frames", u.frames},
-                          {"log_likelihood", u.log_likelihood}});
-  for (const StageLog& s : v.stages)
-    j["stages"].push_back({{"name", s.name}, {"log_likelihood", s.log_likelihood}});
-  for (std::size_t s = 0; s < v.trees.size(); ++s) {
-    std::vector<std::size_t> per_state;
-    for (const ContextTree& t : v.trees[s]) per_state.push_back(t.leaves().size());
-    j["tree_leaves"][v.models.layout.streams[s].name] = per_state;
+    s.units.push_back({u.unit, u.segments, u.frames, u.log_likelihood});
+  for (const StageLog& stage : v.stages) s.stages.push_back({stage.name, stage.log_likelihood});
+  for (std::size_t stream = 0; stream < v.trees.size(); ++stream) {
+    std::vector<std::size_t>& per_state = s.tree_leaves[v.models.layout.streams[stream].name];
+    for (const ContextTree& t : v.trees[stream]) per_state.push_back(t.leaves().size());
   }
-  j["tree_leaves"]["duration"] = v.duration_tree.leaves().size();
-  j["failed"] = v.failed;
-  return j;
+  s.duration_tree_leaves = v.duration_tree.leaves().size();
+  return s;
 }
 
 }  // namespace lasyn

@@ -57,10 +57,10 @@
 #include "formats/htk_label.hpp"
 #include "formats/htsvoice.hpp"
 #include "prepare/audio_prepare.hpp"
-#include "train/voice_training.hpp"
 #include "synth/audio_features.hpp"
 #include "synth/vocoder.hpp"
 #include "synth/voice_generation.hpp"
+#include "train/voice_training.hpp"
 
 extern char** environ;
 
@@ -120,14 +120,14 @@ const fs::path& work() {
       std::printf("preparing the audio of %s into %s...\n", corpus().c_str(), w.c_str());
       lasyn::AudioPrepareOptions prepare;
       prepare.threads = kSetupThreads;
-      lasyn::prepare_audio(corpus(), w, prepare);
+      lasyn::prepare_audio(lasyn::WorkLayout::of_work(corpus(), w), prepare);
       std::printf("prepared in %.1f s; training the audio voice...\n", seconds_since(start));
       start = std::chrono::steady_clock::now();
       lasyn::VoiceTrainingOptions train;
       train.modality = "audio";
       train.hold_out = 0;
       train.training.estep.threads = kSetupThreads;
-      lasyn::train_modality(w, train);
+      lasyn::train_modality(lasyn::WorkLayout::of_work({}, w), train);
       std::printf("trained in %.1f s\n", seconds_since(start));
       lasyn::write_file(stamp, source);
     }

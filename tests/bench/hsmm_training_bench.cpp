@@ -28,10 +28,10 @@
 #include "formats/laughter_context.hpp"
 #include "formats/question_file.hpp"
 #include "prepare/visual_prepare.hpp"
-#include "train/voice_data.hpp"
 #include "synth/hsmm_training.hpp"
 #include "synth/voice_export.hpp"
 #include "synth/voice_generation.hpp"
+#include "train/voice_data.hpp"
 
 namespace {
 
@@ -67,7 +67,7 @@ const fs::path& work() {
       std::printf("preparing %s into %s...\n", corpus().c_str(), w.c_str());
       lasyn::VisualPrepareOptions options;
       options.threads = kSetupThreads;
-      lasyn::prepare_visual(corpus(), w, options);
+      lasyn::prepare_visual(lasyn::WorkLayout::of_work(corpus(), w), options);
       lasyn::write_file(stamp, source);
     }
     return w;
@@ -76,7 +76,8 @@ const fs::path& work() {
 }
 
 const lasyn::VoiceData& voice_data() {
-  static const lasyn::VoiceData data = lasyn::read_voice_data(work(), "visual");
+  static const lasyn::VoiceData data =
+      lasyn::read_voice_data(lasyn::WorkLayout::of_work({}, work()), "visual");
   return data;
 }
 
@@ -96,7 +97,7 @@ const lasyn::TrainingData& all_trainable() {
         kSetupThreads);
     for (std::size_t u : index) {
       const std::vector<lasyn::Label> full = lasyn::full_context_labels(
-          data.mono[u], data.context, (data.dir / "lab" / (data.names[u] + ".lab")).string());
+          data.mono[u], data.context, data.files.label(data.names[u]).string());
       t.units.emplace_back();
       t.contexts.emplace_back();
       for (std::size_t l = 0; l < full.size(); ++l) {
@@ -288,8 +289,8 @@ const std::vector<std::vector<lasyn::Label>>& generation_labels() {
     const lasyn::VoiceData& data = voice_data();
     std::vector<std::vector<lasyn::Label>> out;
     for (std::size_t u = 0; u < data.names.size(); ++u)
-      out.push_back(lasyn::full_context_labels(
-          data.mono[u], data.context, (data.dir / "lab" / (data.names[u] + ".lab")).string()));
+      out.push_back(lasyn::full_context_labels(data.mono[u], data.context,
+                                               data.files.label(data.names[u]).string()));
     return out;
   }();
   return labels;

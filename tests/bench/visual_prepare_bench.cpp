@@ -31,7 +31,8 @@ void BM_PrepareVisual(benchmark::State& state) {
   lasyn::VisualPrepareOptions options;
   options.threads = static_cast<unsigned>(state.range(0));
   lasyn::VisualPrepareResult r;
-  for (auto _ : state) r = lasyn::prepare_visual(corpus(), scratch() / "work", options);
+  for (auto _ : state)
+    r = lasyn::prepare_visual(lasyn::WorkLayout::of_work(corpus(), scratch() / "work"), options);
   state.counters["frames"] = static_cast<double>(r.frames);
   state.counters["reading_s"] = r.seconds_reading;
   state.counters["pca_s"] = r.seconds_pca;

@@ -8,10 +8,10 @@
 #include <set>
 
 #include "core/error.hpp"
+#include "corpus/stats/corpus_stats.hpp"
 #include "face/face_bvh.hpp"
 #include "formats/audio_file.hpp"
 #include "formats/htk_label.hpp"
-#include "corpus/stats/corpus_stats.hpp"
 #include "test_support.hpp"
 
 namespace lasyn {
@@ -92,7 +92,8 @@ TEST(DemoCorpus, OtherSampleRates) {
 TEST(DemoCorpus, FullSizeMatchesThePublishedStatistics) {
   TempDir dir("corpus_full");
   write_demo_corpus(dir.path(), {});
-  const nlohmann::json s = corpus_stats_json(compute_corpus_stats(dir.path(), {}));
+  const nlohmann::json s = corpus_stats_json(
+      summarize_corpus_stats(compute_corpus_stats(WorkLayout::of_work(dir.path(), {}), {})));
   EXPECT_EQ(s["utterances"], 251);
   EXPECT_EQ(s["silent_utterances"], 46);
   EXPECT_EQ(s["visual_classes"]["fewer_than_three_classes"], 61);

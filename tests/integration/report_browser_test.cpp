@@ -27,6 +27,7 @@ using testing::HasSubstr;
 using testing::Not;
 using testing_support::lasyn_command;
 using testing_support::run;
+using testing_support::run_checked;
 using testing_support::RunResult;
 using testing_support::shared_fixture;
 using testing_support::TempDir;
@@ -205,7 +206,7 @@ TEST_F(RunReport, ARerunSkipsEveryStageAndSaysSo) {
 
 TEST_F(RunReport, IsTheSameBytesWhenWrittenAgain) {
   const fs::path copy = copy_of_run("again");
-  write_run_report(copy);
+  write_run_report(WorkLayout::of_run(copy, std::nullopt));
   EXPECT_TRUE(read_file(copy / "report.html") == *html_);
 }
 
@@ -213,14 +214,14 @@ TEST_F(RunReport, NamesAMissingRequiredFile) {
   const fs::path copy = copy_of_run("broken");
   fs::remove(copy / "work" / "visual" / "summary.json");
   try {
-    write_run_report(copy);
+    write_run_report(WorkLayout::of_run(copy, std::nullopt));
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr((copy / "work" / "visual" / "summary.json").string()));
     EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
   }
   EXPECT_FALSE(fs::exists(copy / "report.html"));
-  EXPECT_THROW(write_run_report(dir_->path() / "nothing"), Error);
+  EXPECT_THROW(write_run_report(WorkLayout::of_run(dir_->path() / "nothing", std::nullopt)), Error);
 }
 
 TEST_F(RunReport, SaysSoWhenOptionalInputsAreMissing) {
@@ -230,7 +231,7 @@ TEST_F(RunReport, SaysSoWhenOptionalInputsAreMissing) {
   nlohmann::json j = nlohmann::json::parse(read_file(summary));
   j.erase("truth");
   write_file(summary, j.dump(2));
-  write_run_report(copy);
+  write_run_report(WorkLayout::of_run(copy, std::nullopt));
   const std::string html = read_file(copy / "report.html");
   EXPECT_THAT(html, HasSubstr("No ground truth in this corpus"));
   EXPECT_THAT(html, Not(HasSubstr("stimuli/grids/")));
@@ -247,6 +248,27 @@ std::string chromium(const fs::path& profile, const std::string& arguments) {
          " --headless --no-sandbox --disable-gpu --no-first-run --disable-extensions "
          "--user-data-dir=" +
          profile.string() + " " + arguments;
+}
+
+// A user's corpus lives where they keep it: `lasyn run --corpus DIR` reads it there, writes
+// nothing into it and nothing of it into OUT, and the report draws its trajectories from it.
+TEST(RunOnAGivenCorpus, ReadsTheCorpusWhereItIs) {
+  TempDir dir("run_given_corpus");
+  const fs::path corpus = dir / "elsewhere" / "laughs", out = dir / "run";
+  run_checked(lasyn_command("corpus --out " + corpus.string() + " --utterances 5"));
+  const std::string before = read_file(corpus / "corpus.json");
+  const RunResult r =
+      run(lasyn_command("run --quick --corpus " + corpus.string() + " --out " + out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(out / "corpus"));
+  EXPECT_EQ(read_file(corpus / "corpus.json"), before);
+  EXPECT_EQ(std::distance(fs::directory_iterator(corpus), fs::directory_iterator()), 5);
+  const std::string html = read_file(out / "report.html");
+  EXPECT_THAT(html, HasSubstr("<h1>lasyn run: " + corpus.string() + "</h1>"));
+  EXPECT_THAT(html, HasSubstr("Trajectories: original against synthesized"));
+  EXPECT_GE(count(html, "id=\"trajectory-"), 2u);
+  for (const std::string& href : attribute_values(html, "href"))
+    if (!href.starts_with("#")) EXPECT_TRUE(fs::is_regular_file(out / href)) << href;
 }
 
 TEST_F(RunReport, LoadsInChromiumWithEveryFigureShown) {

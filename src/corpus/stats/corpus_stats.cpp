@@ -5,18 +5,18 @@
 #include <algorithm>
 #include <cmath>
 
-#include "corpus/stats/bout_structure.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/parallel.hpp"
 #include "core/progress.hpp"
 #include "core/text_lines.hpp"
+#include "corpus/stats/bout_structure.hpp"
 #include "face/face_bvh.hpp"
+#include "face/face_corpus.hpp"
 #include "face/marker_set.hpp"
+#include "face/visual_segments.hpp"
 #include "formats/audio_file.hpp"
 #include "formats/htk_label.hpp"
-#include "face/face_corpus.hpp"
-#include "face/visual_segments.hpp"
 #include "synth/f0_estimator.hpp"
 
 namespace lasyn {
@@ -178,21 +178,24 @@ class UtteranceMeter {
   UtteranceStats s_;
 };
 
-std::optional<fs::path> visual_label_dir(const fs::path& dir, const CorpusStatsOptions& options) {
+std::optional<fs::path> visual_label_dir(const WorkLayout& layout,
+                                         const CorpusStatsOptions& options) {
   if (options.visual_labels) return options.visual_labels;
-  if (fs::is_directory(dir / "truth" / "visual")) return dir / "truth" / "visual";
+  const fs::path truth = layout.corpus_truth() / "visual";
+  if (fs::is_directory(truth)) return truth;
   return std::nullopt;
 }
 
 }  // namespace
 
-CorpusStats compute_corpus_stats(const fs::path& corpus_dir, const CorpusStatsOptions& options) {
+CorpusStats compute_corpus_stats(const WorkLayout& layout, const CorpusStatsOptions& options) {
+  const fs::path& corpus_dir = layout.corpus;
   CorpusStats stats;
   stats.directory = corpus_dir;
   stats.manifest = read_corpus_manifest(corpus_dir);
-  const std::optional<fs::path> visual = visual_label_dir(corpus_dir, options);
+  const std::optional<fs::path> visual = visual_label_dir(layout, options);
   if (visual) stats.visual_source = visual->string();
-  stats.has_f0_truth = fs::is_directory(corpus_dir / "truth" / "f0");
+  stats.has_f0_truth = fs::is_directory(layout.corpus_truth() / "f0");
   const std::size_t count = stats.manifest.utterances.size();
   stats.utterances.resize(count);
   Progress progress("measuring corpus", count);

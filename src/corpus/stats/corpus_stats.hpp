@@ -3,13 +3,14 @@
 #include <array>
 #include <filesystem>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "formats/corpus_manifest.hpp"
 #include "core/distribution.hpp"
+#include "formats/corpus_manifest.hpp"
+#include "formats/corpus_stats_file.hpp"
+#include "formats/work_layout.hpp"
 
 namespace lasyn {
 
@@ -22,11 +23,6 @@ struct CorpusStatsOptions {
   // corpus's truth/visual when it has one (a real corpus has none until `lasyn prepare`).
   std::optional<std::filesystem::path> visual_labels;
   unsigned threads = 0;
-};
-
-struct PhoneTally {
-  std::size_t count = 0;
-  double seconds = 0;
 };
 
 // Per-utterance measurements, merged into CorpusStats.
@@ -57,10 +53,10 @@ struct CorpusStats {
   std::vector<UtteranceStats> utterances;
 };
 
-CorpusStats compute_corpus_stats(const std::filesystem::path& corpus_dir,
-                                 const CorpusStatsOptions& options);
+CorpusStats compute_corpus_stats(const WorkLayout& layout, const CorpusStatsOptions& options);
 
 std::string format_corpus_stats_summary(const CorpusStats& stats);  // human-readable summary
-nlohmann::json corpus_stats_json(const CorpusStats& stats);
+// What corpus-stats.json holds (formats/corpus_stats_file.hpp).
+CorpusStatsSummary summarize_corpus_stats(const CorpusStats& stats);
 
 }  // namespace lasyn

@@ -92,6 +92,25 @@ Summary summarize(const CorpusStats& stats) {
   return s;
 }
 
+// part / whole, 0 for nothing at all.
+double fraction(std::size_t part, std::size_t whole) {
+  return whole ? static_cast<double>(part) / static_cast<double>(whole) : 0.0;
+}
+
+CorpusStatsSummary::VisualClasses visual_classes(const CorpusStats& stats, const Summary& s) {
+  const double frames =
+      static_cast<double>(s.class_frames[0] + s.class_frames[1] + s.class_frames[2]);
+  CorpusStatsSummary::VisualClasses classes;
+  classes.source = stats.visual_source;
+  classes.fewer_than_three_classes = s.fewer_than_three_classes;
+  for (int c = 0; c < 3; ++c) {
+    classes.frame_fraction[c] = frames > 0 ? static_cast<double>(s.class_frames[c]) / frames : 0.0;
+    classes.lip_gap_cm[c] = s.lip_gap[c];
+  }
+  classes.sequences = s.sequences;
+  return classes;
+}
+
 double percent(std::size_t part, std::size_t whole) {
   return whole == 0 ? 0.0 : 100.0 * static_cast<double>(part) / static_cast<double>(whole);
 }
@@ -199,65 +218,37 @@ std::string format_corpus_stats_summary(const CorpusStats& stats) {
   return out;
 }
 
-nlohmann::json corpus_stats_json(const CorpusStats& stats) {
+CorpusStatsSummary summarize_corpus_stats(const CorpusStats& stats) {
   const Summary s = summarize(stats);
-  nlohmann::json phones = nlohmann::json::object();
-  for (const auto& [name, tally] : s.phones)
-    phones[name] = {{"count", tally.count}, {"seconds", tally.seconds}};
-  nlohmann::json j = {
-      {"corpus", stats.manifest.name},
-      {"utterances", s.utterances},
-      {"audio_rate", stats.manifest.audio_rate},
-      {"motion_rate", stats.manifest.motion_rate},
-      {"visual_seconds", {{"total", s.motion_total}, {"per_utterance", to_json(s.motion_seconds)}}},
-      {"audible_seconds",
-       {{"total", s.audible_total},
-        {"per_utterance", to_json(s.audible_seconds)},
-        {"per_sounding_utterance", to_json(s.audible_seconds_when_sounding)}}},
-      {"silent_utterances", s.silent},
-      {"duration_mismatches", s.duration_mismatches},
-      {"audio_mixed_down", s.mixed_down},
-      {"phones", phones},
-      {"bouts", s.bouts},
-      {"syllables", s.syllables},
-      {"voiceless_syllables", s.voiceless},
-      {"syllable_rate", to_json(s.syllable_rate)},
-      {"inhalation_seconds", to_json(s.inhalation_seconds)},
-      {"f0", to_json(s.f0)},
-      {"voiced_fraction_of_audible_frames",
-       s.audible_frames
-           ? static_cast<double>(s.voiced_frames) / static_cast<double>(s.audible_frames)
-           : 0.0},
-      {"head_rotation_range_degrees",
-       {{"pitch", to_json(s.head_range[0])},
-        {"yaw", to_json(s.head_range[1])},
-        {"roll", to_json(s.head_range[2])}}},
-  };
-  if (has_classes(stats)) {
-    const double frames =
-        static_cast<double>(s.class_frames[0] + s.class_frames[1] + s.class_frames[2]);
-    nlohmann::json classes = {{"source", stats.visual_source},
-                              {"fewer_than_three_classes", s.fewer_than_three_classes}};
-    for (int c = 0; c < 3; ++c) {
-      classes["frame_fraction"][kVisualClassNames[c]] =
-          frames > 0 ? static_cast<double>(s.class_frames[c]) / frames : 0.0;
-      classes["lip_gap_cm"][kVisualClassNames[c]] = to_json(s.lip_gap[c]);
-    }
-    classes["sequences"] = s.sequences;
-    j["visual_classes"] = classes;
-  }
+  CorpusStatsSummary out;
+  out.corpus = stats.manifest.name;
+  out.utterances = s.utterances;
+  out.audio_rate = stats.manifest.audio_rate;
+  out.motion_rate = stats.manifest.motion_rate;
+  out.visual_seconds = s.motion_total;
+  out.visual_seconds_per_utterance = s.motion_seconds;
+  out.audible_seconds = s.audible_total;
+  out.audible_seconds_per_utterance = s.audible_seconds;
+  out.audible_seconds_per_sounding_utterance = s.audible_seconds_when_sounding;
+  out.silent_utterances = s.silent;
+  out.duration_mismatches = s.duration_mismatches;
+  out.audio_mixed_down = s.mixed_down;
+  out.phones = s.phones;
+  out.bouts = s.bouts;
+  out.syllables = s.syllables;
+  out.voiceless_syllables = s.voiceless;
+  out.syllable_rate = s.syllable_rate;
+  out.inhalation_seconds = s.inhalation_seconds;
+  out.f0 = s.f0;
+  out.voiced_fraction_of_audible_frames = fraction(s.voiced_frames, s.audible_frames);
+  out.head_rotation_range_degrees = s.head_range;
+  if (has_classes(stats)) out.visual_classes = visual_classes(stats, s);
   if (stats.has_f0_truth) {
-    j["f0_against_truth"] = {
-        {"frames", s.truth_frames},
-        {"both_voiced", s.truth_both_voiced},
-        {"gross_error_rate", s.truth_both_voiced ? static_cast<double>(s.truth_gross) /
-                                                       static_cast<double>(s.truth_both_voiced)
-                                                 : 0.0},
-        {"voicing_agreement",
-         s.truth_frames ? static_cast<double>(s.truth_agree) / static_cast<double>(s.truth_frames)
-                        : 0.0}};
+    out.f0_against_truth = {s.truth_frames, s.truth_both_voiced,
+                            fraction(s.truth_gross, s.truth_both_voiced),
+                            fraction(s.truth_agree, s.truth_frames)};
   }
-  return j;
+  return out;
 }
 
 }  // namespace lasyn

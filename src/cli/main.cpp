@@ -10,9 +10,12 @@
 #include "cli/run_command.hpp"
 #include "cli/stimuli_command.hpp"
 #include "cli/synth_command.hpp"
+#include "cli/terminal_console.hpp"
 #include "cli/train_command.hpp"
 
 int main(int argc, char** argv) {
+  lasyn::TerminalConsole terminal;
+  lasyn::set_console(&terminal);
   CLI::App app{"lasyn: HMM-based audio-visual laughter synthesis"};
   app.set_version_flag("--version", "lasyn " LASYN_VERSION);
   app.require_subcommand(1);

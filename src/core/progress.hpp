@@ -8,8 +8,9 @@
 
 namespace lasyn {
 
-// Progress of a long loop on stderr: a bar with ETA redrawn in place on a terminal, and one
-// line every few seconds otherwise (logs, CI). Safe to advance from several threads.
+// Progress of a long loop, shown by the console (core/console.hpp): every step and the end
+// are passed on, one at a time, however many threads advance it. A loop left unfinished (an
+// error is on its way to the user) reports its end with fewer steps done than its total.
 class Progress {
  public:
   Progress(std::string label, std::size_t total);
@@ -20,15 +21,13 @@ class Progress {
   void advance(std::size_t steps = 1);
 
  private:
-  void draw(std::size_t done, bool final);
+  void show(std::size_t done, bool finished);
 
   std::string label_;
   std::size_t total_;
-  bool terminal_;
   std::atomic<std::size_t> done_{0};
   std::mutex mutex_;
   std::chrono::steady_clock::time_point start_;
-  std::chrono::steady_clock::time_point last_draw_;
 };
 
 }  // namespace lasyn

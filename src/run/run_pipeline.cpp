@@ -2,8 +2,7 @@
 
 #include <fmt/format.h>
 
-#include <cstdio>
-
+#include "core/console.hpp"
 #include "core/files.hpp"
 #include "core/sha256.hpp"
 #include "core/stopwatch.hpp"
@@ -41,38 +40,36 @@ void make_corpus(const RunOptions& o, const WorkLayout& p) {
     DemoCorpusOptions demo;
     demo.utterances = o.utterances.value_or(o.quick ? kQuickRunUtterances : kDefaultRunUtterances);
     const CorpusManifest manifest = write_demo_corpus(p.corpus, demo);
-    std::printf("wrote %zu utterances to %s\n", manifest.utterances.size(), p.corpus.c_str());
+    console().print(fmt::format("wrote {} utterances to {}\n", manifest.utterances.size(), p.corpus.string()));
   }
   const CorpusStats stats = compute_corpus_stats(p, CorpusStatsOptions{});
-  std::fputs(format_corpus_stats_summary(stats).c_str(), stdout);
+  console().print(format_corpus_stats_summary(stats));
   write_corpus_stats(p.corpus_stats(), summarize_corpus_stats(stats));
 }
 
 void prepare(const WorkLayout& p) {
   const VisualPrepareResult visual = prepare_visual(p, VisualPrepareOptions{});
   for (const std::string& warning : visual.warnings)
-    std::fprintf(stderr, "lasyn: warning: %s\n", warning.c_str());
-  std::fputs(format_visual_prepare_summary(visual).c_str(), stdout);
+    console().note("lasyn: warning: " + warning);
+  console().print(format_visual_prepare_summary(visual));
   const AudioPrepareResult audio = prepare_audio(p, AudioPrepareOptions{});
-  std::fputs(format_audio_prepare_summary(audio).c_str(), stdout);
+  console().print(format_audio_prepare_summary(audio));
 }
 
 void train(const WorkLayout& p) {
   for (const char* modality : {"visual", "audio"}) {
     VoiceTrainingOptions options;
     options.modality = modality;
-    options.training.progress = [](const std::string& line) {
-      std::fprintf(stderr, "%s\n", line.c_str());
-    };
-    std::fputs(format_voice_training_summary(train_modality(p, options)).c_str(), stdout);
+    options.training.progress = [](const std::string& line) { console().note(line); };
+    console().print(format_voice_training_summary(train_modality(p, options)));
   }
 }
 
 void synthesize(const WorkLayout& p) {
   const VisualSynthesisResult motion = synthesize_visual(p, VisualSynthesisOptions{});
-  std::fputs(format_visual_synthesis_summary(motion).c_str(), stdout);
+  console().print(format_visual_synthesis_summary(motion));
   const AudioSynthesisResult laughter = synthesize_audio(p, AudioSynthesisOptions{});
-  std::fputs(format_audio_synthesis_summary(laughter).c_str(), stdout);
+  console().print(format_audio_synthesis_summary(laughter));
 }
 
 RenderOverrides render_overrides(const RunOptions& o) {
@@ -103,7 +100,7 @@ StimuliResult make_run_stimuli(const RunOptions& o, const WorkLayout& p) {
   s.scene = o.scene;
   s.overrides = render_overrides(o);
   const StimuliResult result = make_stimuli(p, s);
-  std::fputs(format_stimuli_summary(result).c_str(), stdout);
+  console().print(format_stimuli_summary(result));
   return result;
 }
 
@@ -128,7 +125,7 @@ bool make_grids(const RunOptions& o, const WorkLayout& p) {
     grid.utterance = name;
     grid.out = video;
     grid.sheet = sheet;
-    std::fputs(format_grid_summary(make_comparison_grid(p, grid)).c_str(), stdout);
+    console().print(format_grid_summary(make_comparison_grid(p, grid)));
     write_file(stamp, keys[name]);
     made = true;
   }
@@ -166,19 +163,19 @@ std::vector<StageTiming> run_pipeline(const RunOptions& o) {
   stages.run("synth", key, {p.synth_visual / "scores.csv", p.synth_audio / "scores.csv"},
              [&] { synthesize(p); });
 
-  std::printf("== stimuli\n");
+  console().print("== stimuli\n");
   Stopwatch clock;
   const StimuliResult stimuli = make_run_stimuli(o, p);
   stages.record("stimuli", clock.seconds(), stimuli.videos_made == 0);
-  std::printf("== grids\n");
+  console().print("== grids\n");
   clock.restart();
   const bool grids = make_grids(o, p);
   stages.record("grids", clock.seconds(), !grids);
 
-  std::printf("== report\n");
+  console().print("== report\n");
   write_timings(o, p, stages.timings());
   write_run_report(p);
-  std::printf("wrote %s\n", p.report().c_str());
+  console().print(fmt::format("wrote {}\n", p.report().string()));
   return stages.timings();
 }
 

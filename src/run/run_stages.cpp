@@ -1,7 +1,8 @@
 #include "run/run_stages.hpp"
 
-#include <cstdio>
+#include <fmt/format.h>
 
+#include "core/console.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/sha256.hpp"
@@ -18,12 +19,11 @@ bool RunStages::run(const std::string& name, const std::string& key,
   bool current = fs::is_regular_file(file) && read_file(file) == key + "\n";
   for (const fs::path& output : outputs) current = current && fs::exists(output);
   if (current) {
-    std::printf("== %s: up to date\n", name.c_str());
+    console().print(fmt::format("== {}: up to date\n", name));
     timings_.push_back({name, 0.0, true});
     return false;
   }
-  std::printf("== %s\n", name.c_str());
-  std::fflush(stdout);
+  console().print(fmt::format("== {}\n", name));
   fs::remove(file);  // until the stage is done again
   Stopwatch clock;
   work();

@@ -4,9 +4,9 @@
 
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <map>
 
+#include "core/console.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/sha256.hpp"
@@ -339,14 +339,13 @@ StimuliResult make_stimuli(const WorkLayout& layout, const StimuliOptions& optio
     const std::size_t made = result.videos_made, renders = result.renders;
     Stopwatch laugh_clock;
     run.make(laugh);
-    std::printf("%s (%zu/%zu): %s\n", laugh.name.c_str(), i + 1, mine.size(),
-                result.videos_made == made
-                    ? "up to date"
-                    : fmt::format("{} written, {} render{}, {:.1f} s", result.videos_made - made,
-                                  result.renders - renders,
-                                  result.renders - renders == 1 ? "" : "s", laugh_clock.seconds())
-                          .c_str());
-    std::fflush(stdout);
+    console().print(fmt::format(
+        "{} ({}/{}): {}\n", laugh.name, i + 1, mine.size(),
+        result.videos_made == made
+            ? "up to date"
+            : fmt::format("{} written, {} render{}, {:.1f} s", result.videos_made - made,
+                          result.renders - renders, result.renders - renders == 1 ? "" : "s",
+                          laugh_clock.seconds())));
   }
   if (options.shards == 1) result.manifest = write_manifest(batch, plan, run.videos(plan));
   result.seconds_total = clock.seconds();

@@ -14,7 +14,6 @@ if(LASYN_FUZZ)
 endif()
 
 find_package(embree 3 REQUIRED)
-find_package(TBB REQUIRED)
 # Debian's OpenImageIO and Imath CMake packages name programs and Python modules that their -dev
 # packages do not install, so both libraries come through pkg-config.
 pkg_check_modules(OPENIMAGEIO REQUIRED IMPORTED_TARGET OpenImageIO)
@@ -23,4 +22,4 @@ pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET
   libavcodec libavformat libavutil libswscale libswresample)
 lasyn_library(film film PUBLIC lasyn_core PRIVATE PkgConfig::OPENIMAGEIO PkgConfig::OPENEXR)
 lasyn_library(video video PUBLIC lasyn_film lasyn_formats PRIVATE PkgConfig::LIBAV)
-lasyn_library(raytracer raytracer PUBLIC lasyn_avatar lasyn_film PRIVATE embree TBB::tbb)
+lasyn_library(raytracer raytracer PUBLIC lasyn_avatar lasyn_film PRIVATE embree)

@@ -3,7 +3,7 @@
 #   face, synth ← corpus/stats, prepare        formats, synth ← train ← synthesis
 #   face, render/* ← rendering ← stimuli       everything ← report ← run ← cli
 lasyn_library(core core
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads PRIVATE TBB::tbb)
 lasyn_library(formats formats PUBLIC lasyn_core PRIVATE PkgConfig::SNDFILE)
 lasyn_library(face face PUBLIC lasyn_formats)
 if(LASYN_FUZZ)
@@ -15,7 +15,7 @@ lasyn_library(prepare prepare PUBLIC lasyn_face lasyn_synth)
 lasyn_library(train train PUBLIC lasyn_formats lasyn_synth)
 lasyn_library(synthesis synthesis PUBLIC lasyn_train lasyn_face)
 lasyn_library(rendering rendering
-  PUBLIC lasyn_face lasyn_avatar lasyn_rig lasyn_film lasyn_video PRIVATE lasyn_raytracer)
+  PUBLIC lasyn_face lasyn_avatar lasyn_rig lasyn_film lasyn_video lasyn_raytracer)
 lasyn_library(stimuli stimuli PUBLIC lasyn_rendering)
 lasyn_library(report report PUBLIC lasyn_face lasyn_film lasyn_video)
 lasyn_library(run run

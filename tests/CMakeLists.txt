@@ -22,6 +22,7 @@ endif()
 
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(embree 3 REQUIRED)  # the render benchmark's raw Embree reference
 find_package(assimp REQUIRED)
 include(GoogleTest)
 
@@ -65,5 +66,5 @@ file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS bench/*_bench.cpp)
 foreach(source ${BENCH_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE lasyn_run lasyn_demo_corpus lasyn_corpus_stats lasyn_prepare lasyn_train lasyn_synthesis lasyn_stimuli lasyn_report lasyn_raytracer assimp::assimp benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE lasyn_run lasyn_demo_corpus lasyn_corpus_stats lasyn_prepare lasyn_train lasyn_synthesis lasyn_stimuli lasyn_report lasyn_raytracer assimp::assimp benchmark::benchmark embree)
 endforeach()

@@ -7,7 +7,7 @@
 
 namespace lasyn {
 
-AreaLight::AreaLight(const SceneLight& light) {
+AreaLight::AreaLight(const AreaLightOptions& light) {
   const std::string what = "light '" + light.name + "'";
   if (!light.position.allFinite() || !light.look_at.allFinite() || !light.color.allFinite() ||
       !std::isfinite(light.intensity) || !std::isfinite(light.width) ||

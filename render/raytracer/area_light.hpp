@@ -2,8 +2,7 @@
 
 #include <Eigen/Core>
 #include <optional>
-
-#include "formats/scene_file.hpp"
+#include <string>
 
 namespace lasyn {
 
@@ -21,11 +20,19 @@ struct LightSample {
   float pdf = 0.0f;  // solid angle; 0 when the light faces away
 };
 
+struct AreaLightOptions {
+  std::string name;  // for messages
+  Eigen::Vector3d position = Eigen::Vector3d::Zero(), look_at = Eigen::Vector3d::Zero();
+  double width = 0, height = 0;
+  Eigen::Vector3d color = Eigen::Vector3d::Ones();  // linear RGB, scaled by intensity
+  double intensity = 1;
+};
+
 class AreaLight {
  public:
   // Throws Error naming the light unless its vectors are finite, position and look_at differ,
   // width and height are positive and color and intensity non-negative.
-  explicit AreaLight(const SceneLight& light);
+  explicit AreaLight(const AreaLightOptions& light);
 
   const Eigen::Vector3f& radiance() const { return radiance_; }
   const Eigen::Vector3f& normal() const { return normal_; }

@@ -8,7 +8,7 @@
 
 namespace lasyn {
 
-PinholeCamera::PinholeCamera(const SceneCamera& camera, int width, int height) {
+PinholeCamera::PinholeCamera(const PinholeCameraOptions& camera, int width, int height) {
   if (width <= 0 || height <= 0) throw Error("camera: the image size must be positive");
   if (!camera.position.allFinite() || !camera.look_at.allFinite() || !camera.up.allFinite()) {
     throw Error("camera: position, look_at and up must be finite");

@@ -2,8 +2,6 @@
 
 #include <Eigen/Core>
 
-#include "formats/scene_file.hpp"
-
 namespace lasyn {
 
 // A pinhole camera on an image of width x height pixels. It sits at `position` looking toward
@@ -12,11 +10,17 @@ namespace lasyn {
 // top-left pixel, (width, height) the bottom-right corner, so pixel (x, y) covers
 // [x, x + 1) x [y, y + 1) and its centre is (x + 0.5, y + 0.5). Image right is forward x up,
 // so a camera in front of the face (+z) looking at it sees the subject's left (+x) on the right.
+struct PinholeCameraOptions {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero(), look_at = -Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d up = Eigen::Vector3d::UnitY();
+  double vertical_fov_deg = 30.0;
+};
+
 class PinholeCamera {
  public:
   // Throws Error unless the image size is positive, the vectors finite, look_at distinct from
   // position, up not parallel to the view direction and the fov in (0, 180) degrees.
-  PinholeCamera(const SceneCamera& camera, int width, int height);
+  PinholeCamera(const PinholeCameraOptions& camera, int width, int height);
 
   const Eigen::Vector3f& origin() const { return origin_; }
   const Eigen::Vector3f& forward() const { return forward_; }

@@ -75,6 +75,10 @@ EmbreeScene::EmbreeScene(const std::vector<Eigen::Vector3f>& positions,
 
 EmbreeScene::~EmbreeScene() = default;
 
+const std::vector<Eigen::Vector3f>& EmbreeScene::positions() const { return impl_->positions; }
+
+const std::vector<Eigen::Vector3i>& EmbreeScene::triangles() const { return impl_->triangles; }
+
 void EmbreeScene::update(const std::vector<Eigen::Vector3f>& positions) {
   if (positions.size() != impl_->positions.size()) {
     throw Error("embree scene: " + std::to_string(positions.size()) + " positions for " +
@@ -105,16 +109,6 @@ RTCRay make_ray(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float
 }
 
 }  // namespace
-
-bool EmbreeScene::intersect_raw(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  RTCRayHit ray_hit{};
-  ray_hit.ray = make_ray(origin, dir, 0.0f, std::numeric_limits<float>::infinity());
-  ray_hit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(impl_->scene, &context, &ray_hit);
-  return ray_hit.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-}
 
 RayHit EmbreeScene::intersect(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir,
                               float t_near, float t_far) const {

@@ -38,13 +38,15 @@ class EmbreeScene {
   // New vertex positions for the same topology (same count).
   void update(const std::vector<Eigen::Vector3f>& positions);
 
+  // The mesh as it stands: the one copy the renderer shades from.
+  const std::vector<Eigen::Vector3f>& positions() const;
+  const std::vector<Eigen::Vector3i>& triangles() const;
+
   RayHit intersect(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float t_near,
                    float t_far) const;
   // True when something lies between t_near and t_far along the ray.
   bool occluded(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float t_near,
                 float t_far) const;
-  // Embree's own nearest-hit query without the recomputation: for raw throughput figures.
-  bool intersect_raw(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir) const;
 
  private:
   struct Impl;

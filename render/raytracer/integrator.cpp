@@ -29,14 +29,14 @@ struct SurfacePoint {
 
 SurfacePoint surface_point(const ShadingScene& scene, const Eigen::Vector3f& origin,
                            const Eigen::Vector3f& dir, const RayHit& hit) {
-  const Eigen::Vector3i& tri = (*scene.triangles)[hit.triangle];
+  const Eigen::Vector3i& tri = scene.geometry.triangles()[hit.triangle];
   const float w0 = 1.0f - hit.u - hit.v;
   SurfacePoint point;
   point.position = origin + hit.t * dir;
   point.geometric_normal = hit.geometric_normal.dot(dir) > 0.0f
                                ? Eigen::Vector3f(-hit.geometric_normal)
                                : hit.geometric_normal;
-  const auto& normals = *scene.normals;
+  const auto& normals = scene.surface.normals;
   Eigen::Vector3f shading =
       w0 * normals[tri[0]] + hit.u * normals[tri[1]] + hit.v * normals[tri[2]];
   if (shading.dot(point.geometric_normal) < 0.0f) shading = -shading;  // seen from inside
@@ -45,11 +45,11 @@ SurfacePoint surface_point(const ShadingScene& scene, const Eigen::Vector3f& ori
   point.shading_normal = length > 0.0f && shading.dot(dir) < 0.0f
                              ? Eigen::Vector3f(shading / length)
                              : point.geometric_normal;
-  const auto& albedo = *scene.albedo;
+  const auto& albedo = scene.surface.albedo;
   point.albedo = w0 * albedo[tri[0]] + hit.u * albedo[tri[1]] + hit.v * albedo[tri[2]];
-  point.material = (*scene.materials)[hit.triangle];
+  point.material = scene.surface.materials[hit.triangle];
   const int nearest = w0 >= hit.u && w0 >= hit.v ? 0 : (hit.u >= hit.v ? 1 : 2);
-  point.region = (*scene.regions)[tri[nearest]];
+  point.region = scene.surface.regions[tri[nearest]];
   // Far enough off the surface to clear float rounding at the point's magnitude.
   const float offset = 2e-4f * (1.0f + point.position.cwiseAbs().maxCoeff());
   point.ray_origin = point.position + offset * point.geometric_normal;
@@ -60,7 +60,7 @@ Eigen::Vector3f light_sampling(const ShadingScene& scene, const SurfacePoint& po
                                const Bsdf& bsdf, const PixelSampler& sampler, int sample,
                                RayCounts& counts) {
   Eigen::Vector3f sum = Eigen::Vector3f::Zero();
-  const auto& lights = *scene.lights;
+  const auto& lights = scene.lights;
   for (std::size_t k = 0; k < lights.size(); ++k) {
     const LightSample ls =
         lights[k].sample(point.position, sampler.get_2d(sample, kFirstLightDimension + k));
@@ -74,7 +74,7 @@ Eigen::Vector3f light_sampling(const ShadingScene& scene, const SurfacePoint& po
     const Eigen::Vector3f reflectance = diffuse.array() + specular;
     if (reflectance.maxCoeff() <= 0.0f) continue;
     ++counts.shadow;
-    if (scene.geometry->occluded(point.ray_origin, ls.direction, 0.0f, ls.distance * 0.999f)) {
+    if (scene.geometry.occluded(point.ray_origin, ls.direction, 0.0f, ls.distance * 0.999f)) {
       continue;
     }
     sum += (lights[k].radiance().array() * reflectance.array()).matrix() / ls.pdf;
@@ -94,11 +94,11 @@ Eigen::Vector3f specular_sampling(const ShadingScene& scene, const SurfacePoint&
   const float pdf = bsdf.specular_pdf(wi);
   if (!(value > 0.0f && pdf > 0.0f)) return sum;
   // Each light is its own integral, so the direction counts for every light it meets.
-  for (const AreaLight& light : *scene.lights) {
+  for (const AreaLight& light : scene.lights) {
     const std::optional<float> distance = light.intersect(point.position, wi);
     if (!distance) continue;
     ++counts.specular;
-    if (scene.geometry->occluded(point.ray_origin, wi, 0.0f, *distance * 0.999f)) continue;
+    if (scene.geometry.occluded(point.ray_origin, wi, 0.0f, *distance * 0.999f)) continue;
     const float light_pdf = light.pdf(point.position, wi);
     sum += light.radiance() * (value * power_heuristic(pdf, light_pdf) / pdf);
   }
@@ -114,7 +114,7 @@ Eigen::Vector3f ambient(const ShadingScene& scene, const SurfacePoint& point, co
   // Below the true surface the sky is hidden by the surface itself.
   if (point.geometric_normal.dot(wi) <= 0.0f) return Eigen::Vector3f::Zero();
   ++counts.ambient;
-  if (scene.geometry->occluded(point.ray_origin, wi, 0.0f, kAmbientDistance)) {
+  if (scene.geometry.occluded(point.ray_origin, wi, 0.0f, kAmbientDistance)) {
     return Eigen::Vector3f::Zero();
   }
   return (scene.environment.array() * bsdf.ambient_reflectance().array()).matrix();
@@ -128,7 +128,7 @@ CameraSample trace_camera_ray(const ShadingScene& scene, const Eigen::Vector3f& 
   CameraSample result;
   ++counts.primary;
   const RayHit hit =
-      scene.geometry->intersect(origin, dir, 0.0f, std::numeric_limits<float>::infinity());
+      scene.geometry.intersect(origin, dir, 0.0f, std::numeric_limits<float>::infinity());
   if (!hit.hit()) {
     result.radiance = scene.background;
     return result;

@@ -30,15 +30,20 @@ namespace lasyn {
 inline constexpr int kPixelDimension = 0;
 inline constexpr float kAmbientDistance = 10.0f;  // cm
 
-// The scene as the integrator sees it: geometry, per-vertex shading data and the lights.
+// What a surface looks like besides its shape, per vertex or per triangle of the mesh.
+struct SurfaceShading {
+  std::vector<Eigen::Vector3f> normals;  // per vertex, unit
+  std::vector<Eigen::Vector3f> albedo;   // per vertex
+  std::vector<Material> materials;       // per triangle
+  std::vector<std::int8_t> regions;      // per vertex
+};
+
+// The scene as the integrator sees it: the geometry (EmbreeScene holds the mesh), its shading
+// data, the lights, the sky and the background.
 struct ShadingScene {
-  const EmbreeScene* geometry = nullptr;
-  const std::vector<Eigen::Vector3i>* triangles = nullptr;
-  const std::vector<Eigen::Vector3f>* normals = nullptr;  // per vertex, unit
-  const std::vector<Eigen::Vector3f>* albedo = nullptr;   // per vertex
-  const std::vector<Material>* materials = nullptr;       // per triangle
-  const std::vector<std::int8_t>* regions = nullptr;      // per vertex
-  const std::vector<AreaLight>* lights = nullptr;
+  const EmbreeScene& geometry;
+  const SurfaceShading& surface;
+  const std::vector<AreaLight>& lights;
   Eigen::Vector3f environment = Eigen::Vector3f::Zero();
   Eigen::Vector3f background = Eigen::Vector3f::Zero();
 };

@@ -1,17 +1,11 @@
 #include "render/raytracer/renderer.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/parallel_reduce.h>
-
 #include <cmath>
 #include <limits>
 #include <string>
 
 #include "core/error.hpp"
-#include "render/raytracer/area_light.hpp"
-#include "render/raytracer/camera.hpp"
-#include "render/raytracer/integrator.hpp"
+#include "core/parallel.hpp"
 #include "render/raytracer/sampler.hpp"
 #include "render/raytracer/tile_film.hpp"
 
@@ -46,40 +40,38 @@ struct Renderer::Tile {
   int x0, y0, x1, y1;
 };
 
-Renderer::Renderer(const SceneDescription& scene, const AvatarMesh& mesh,
-                   std::vector<std::int8_t> vertex_regions, GeometryUpdate update)
-    : width_(scene.render.width),
-      height_(scene.render.height),
-      seed_(scene.render.seed),
-      background_(checked_colour(scene.background, "background")),
-      environment_(checked_colour(scene.environment, "environment")),
-      camera_(std::make_unique<PinholeCamera>(scene.camera, width_, height_)),
-      triangles_(mesh.triangles),
-      albedo_(mesh.albedo),
-      materials_(mesh.materials),
-      regions_(std::move(vertex_regions)) {
+Renderer::Renderer(const RendererOptions& options, const AvatarMesh& mesh,
+                   std::vector<std::int8_t> vertex_regions)
+    : width_(options.width),
+      height_(options.height),
+      seed_(options.seed),
+      background_(checked_colour(options.background, "background")),
+      environment_(checked_colour(options.environment, "environment")),
+      camera_(std::make_unique<PinholeCamera>(options.camera, width_, height_)) {
   validate_avatar_mesh(mesh, "renderer");
-  if (regions_.size() != mesh.vertex_count()) {
-    throw Error("renderer: " + std::to_string(regions_.size()) + " vertex regions for " +
+  if (vertex_regions.size() != mesh.vertex_count()) {
+    throw Error("renderer: " + std::to_string(vertex_regions.size()) + " vertex regions for " +
                 std::to_string(mesh.vertex_count()) + " vertices");
   }
-  for (const SceneLight& light : scene.lights) lights_.emplace_back(light);
-  normals_ = vertex_normals(mesh.positions, triangles_);
-  geometry_ = std::make_unique<EmbreeScene>(mesh.positions, triangles_, update);
+  for (const AreaLightOptions& light : options.lights) lights_.emplace_back(light);
+  surface_.normals = vertex_normals(mesh.positions, mesh.triangles);
+  surface_.albedo = mesh.albedo;
+  surface_.materials = mesh.materials;
+  surface_.regions = std::move(vertex_regions);
+  geometry_ = std::make_unique<EmbreeScene>(mesh.positions, mesh.triangles, options.update);
 }
 
 Renderer::~Renderer() = default;
 
 void Renderer::set_positions(const std::vector<Eigen::Vector3f>& positions) {
-  check_positions(positions, albedo_.size());
-  normals_ = vertex_normals(positions, triangles_);
+  check_positions(positions, surface_.albedo.size());
+  surface_.normals = vertex_normals(positions, geometry_->triangles());
   geometry_->update(positions);
 }
 
 void Renderer::render_tile(const Tile& tile, int spp, std::uint64_t frame, FrameBuffers& buffers,
                            TileFilm& film, RayCounts& counts) const {
-  const ShadingScene scene{geometry_.get(), &triangles_, &normals_,    &albedo_,   &materials_,
-                           &regions_,       &lights_,    environment_, background_};
+  const ShadingScene scene{*geometry_, surface_, lights_, environment_, background_};
   for (int y = tile.y0; y < tile.y1; ++y) {
     for (int x = tile.x0; x < tile.x1; ++x) {
       const PixelSampler sampler(seed_, frame, static_cast<std::uint32_t>(x),
@@ -111,7 +103,7 @@ void Renderer::render_tile(const Tile& tile, int spp, std::uint64_t frame, Frame
   }
 }
 
-FrameBuffers Renderer::render(int spp, std::uint64_t frame) const {
+RenderedFrame Renderer::render(int spp, std::uint64_t frame) const {
   if (spp < 1 || spp > kMaxSpp) {
     throw Error("renderer: samples per pixel must be in [1, " + std::to_string(kMaxSpp) + "]");
   }
@@ -130,12 +122,9 @@ FrameBuffers Renderer::render(int spp, std::uint64_t frame) const {
     }
   }
   std::vector<RayCounts> counts(tiles.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tiles.size(), 1),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t t = range.begin(); t != range.end(); ++t) {
-                        render_tile(tiles[t], spp, frame, buffers, films[t], counts[t]);
-                      }
-                    });
+  parallel_for(tiles.size(), [&](std::size_t t) {
+    render_tile(tiles[t], spp, frame, buffers, films[t], counts[t]);
+  });
   std::vector<Eigen::Vector3f> weighted(buffers.pixels(), Eigen::Vector3f::Zero());
   std::vector<float> weights(buffers.pixels(), 0.0f);
   RayCounts total;
@@ -147,37 +136,7 @@ FrameBuffers Renderer::render(int spp, std::uint64_t frame) const {
     // Every pixel holds its own samples, whose weights are positive: the sum never vanishes.
     buffers.beauty[i] = weighted[i] / weights[i];
   }
-  {
-    const std::lock_guard lock(counts_mutex_);
-    last_counts_ = total;
-  }
-  return buffers;
-}
-
-RayCounts Renderer::last_ray_counts() const {
-  const std::lock_guard lock(counts_mutex_);
-  return last_counts_;
-}
-
-std::uint64_t Renderer::cast_rays(const std::vector<Eigen::Vector3f>& origins,
-                                  const std::vector<Eigen::Vector3f>& directions,
-                                  std::optional<float> occlusion_length) const {
-  if (origins.size() != directions.size()) {
-    throw Error("cast_rays: " + std::to_string(origins.size()) + " origins for " +
-                std::to_string(directions.size()) + " directions");
-  }
-  return tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, origins.size(), 1024), std::uint64_t{0},
-      [&](const tbb::blocked_range<std::size_t>& range, std::uint64_t hits) {
-        for (std::size_t i = range.begin(); i != range.end(); ++i) {
-          const bool hit = occlusion_length ? geometry_->occluded(origins[i], directions[i], 0.0f,
-                                                                  *occlusion_length)
-                                            : geometry_->intersect_raw(origins[i], directions[i]);
-          hits += hit ? 1 : 0;
-        }
-        return hits;
-      },
-      [](std::uint64_t a, std::uint64_t b) { return a + b; });
+  return {std::move(buffers), total};
 }
 
 }  // namespace lasyn

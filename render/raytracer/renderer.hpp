@@ -3,28 +3,45 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
-#include <mutex>
-#include <optional>
 #include <vector>
 
 #include "render/avatar/avatar_mesh.hpp"
 #include "render/film/frame_buffers.hpp"
-#include "formats/scene_file.hpp"
+#include "render/raytracer/area_light.hpp"
+#include "render/raytracer/camera.hpp"
 #include "render/raytracer/embree_scene.hpp"
+#include "render/raytracer/integrator.hpp"
 #include "render/raytracer/ray_counts.hpp"
 
 namespace lasyn {
 
-class AreaLight;
 class PinholeCamera;
 class TileFilm;
 
-// The avatar renderer: an Embree scene of the mesh, updated per frame, seen by the scene's
-// pinhole camera under its area lights and uniform sky (integrator.hpp for the light
-// transport). The image is cut into 16 x 16 tiles rendered in parallel with TBB on all cores
-// (or as many as a tbb::global_control allows); each pixel's samples are a pure function of
-// (scene.render.seed, frame, pixel), and tiles are merged in a fixed order, so the same inputs
-// give bit-identical pixels for any thread count.
+// What the renderer is given besides the mesh: the image, the camera, the lights, the sky and
+// the background, and the sampling seed. The renderer knows no file format; a scene file
+// becomes these options in src/rendering (scene_setup.hpp).
+struct RendererOptions {
+  int width = 0, height = 0;
+  std::uint64_t seed = 1;  // of pixel sampling
+  PinholeCameraOptions camera;
+  std::vector<AreaLightOptions> lights;
+  Eigen::Vector3d background = Eigen::Vector3d::Zero();   // linear RGB seen behind the avatar
+  Eigen::Vector3d environment = Eigen::Vector3d::Zero();  // uniform sky radiance, occluded (AO)
+  GeometryUpdate update = GeometryUpdate::Refit;
+};
+
+// A rendered frame and the rays it took.
+struct RenderedFrame {
+  FrameBuffers buffers;
+  RayCounts rays;
+};
+
+// The avatar renderer: an Embree scene of the mesh, updated per frame, seen by a pinhole camera
+// under area lights and a uniform sky (integrator.hpp for the light transport). The image is
+// cut into 16 x 16 tiles rendered in parallel on the thread pool (core/parallel.hpp); each
+// pixel's samples are a pure function of (seed, frame, pixel), and tiles are merged in a fixed
+// order, so the same inputs give bit-identical pixels for any thread count.
 //
 // The beauty pass is reconstructed with a Blackman-Harris filter of radius 1.5 px
 // (reconstruction_filter.hpp). The AOVs come from the pixel's own samples, not filtered
@@ -35,8 +52,8 @@ class Renderer {
  public:
   // vertex_regions: per vertex, the marker region id for the region AOV (-1: none).
   // Throws Error on an invalid mesh, camera or light, or a region list of the wrong size.
-  Renderer(const SceneDescription& scene, const AvatarMesh& mesh,
-           std::vector<std::int8_t> vertex_regions, GeometryUpdate update = GeometryUpdate::Refit);
+  Renderer(const RendererOptions& options, const AvatarMesh& mesh,
+           std::vector<std::int8_t> vertex_regions);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
@@ -44,19 +61,9 @@ class Renderer {
   // A new frame's vertices (same count as the mesh, finite); recomputes the smooth normals.
   void set_positions(const std::vector<Eigen::Vector3f>& positions);
 
-  // Renders the current frame at the scene's width x height with `spp` samples per pixel;
-  // `frame` decorrelates the sampling of successive frames (seed = scene.render.seed, frame).
-  FrameBuffers render(int spp, std::uint64_t frame) const;
-  // The rays cast by the last render().
-  RayCounts last_ray_counts() const;
-
-  // For the benchmark: casts every (origin, direction) ray through the same Embree scene with
-  // Embree's nearest-hit query alone, or with its occlusion query up to `occlusion_length` (as
-  // shadow and ambient rays are cast) when given, and returns how many hit, so that raw
-  // throughput is measured on the renderer's own BVH.
-  std::uint64_t cast_rays(const std::vector<Eigen::Vector3f>& origins,
-                          const std::vector<Eigen::Vector3f>& directions,
-                          std::optional<float> occlusion_length = std::nullopt) const;
+  // Renders the current frame at width x height with `spp` samples per pixel; `frame`
+  // decorrelates the sampling of successive frames (with the seed).
+  RenderedFrame render(int spp, std::uint64_t frame) const;
 
  private:
   struct Tile;
@@ -68,14 +75,8 @@ class Renderer {
   Eigen::Vector3f background_, environment_;
   std::unique_ptr<PinholeCamera> camera_;
   std::vector<AreaLight> lights_;
-  std::vector<Eigen::Vector3i> triangles_;
-  std::vector<Eigen::Vector3f> albedo_;
-  std::vector<Material> materials_;
-  std::vector<std::int8_t> regions_;
-  std::vector<Eigen::Vector3f> normals_;
+  SurfaceShading surface_;
   std::unique_ptr<EmbreeScene> geometry_;
-  mutable std::mutex counts_mutex_;
-  mutable RayCounts last_counts_;
 };
 
 }  // namespace lasyn

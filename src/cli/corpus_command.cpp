@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "cli/threads_flag.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "corpus/demo/demo_corpus.hpp"
@@ -49,8 +50,7 @@ void add_corpus_command(CLI::App& app) {
       ->add_option("--rate", args->generate.audio_rate,
                    "Audio sample rate in Hz (16000, 22050, 32000, 44100, 48000)")
       ->capture_default_str();
-  corpus->add_option("--threads", args->generate.threads, "Worker threads (0: one per core)")
-      ->capture_default_str();
+  add_threads_option(*corpus, args->generate.threads);
   corpus->require_subcommand(0, 1);
 
   CLI::App* stats =
@@ -60,7 +60,7 @@ void add_corpus_command(CLI::App& app) {
   stats->add_option(
       "--visual-labels", args->visual_labels,
       "Directory of N/B/L visual transcriptions (default: the corpus's truth/visual)");
-  stats->add_option("--threads", args->generate.threads, "Worker threads (0: one per core)");
+  add_threads_option(*stats, args->generate.threads);
 
   stats->callback([args] { run_stats(*args); });
   corpus->callback([args, corpus] {

@@ -4,6 +4,8 @@
 #include <memory>
 #include <string>
 
+#include "cli/threads_flag.hpp"
+#include "core/parallel.hpp"
 #include "stimuli/comparison_grid.hpp"
 
 namespace lasyn {
@@ -12,12 +14,14 @@ namespace {
 struct GridArguments {
   GridOptions options;
   std::string stimuli, audio = "C1";
+  unsigned threads = 0;
 };
 
 void run(GridArguments& a) {
   a.options.audio = parse_grid_audio(a.audio);
   WorkLayout layout;
   layout.stimuli = a.stimuli;
+  const ThreadLimit limit(a.threads);
   const GridResult result = make_comparison_grid(layout, a.options);
   std::fputs(format_grid_summary(result).c_str(), stdout);
 }
@@ -44,6 +48,7 @@ void add_grid_command(CLI::App& app) {
   grid->add_option("--sheet-frames", options.sheet_frames, "Frames per condition on the sheet")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
+  add_threads_option(*grid, args->threads);
   grid->callback([args] { run(*args); });
 }
 

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "cli/threads_flag.hpp"
 #include "prepare/audio_prepare.hpp"
 #include "prepare/visual_prepare.hpp"
 
@@ -103,8 +104,7 @@ void add_prepare_command(CLI::App& app) {
   prepare->add_option("--modality", args->modality, "What to prepare: visual, audio or both")
       ->capture_default_str()
       ->check(CLI::IsMember({"visual", "audio", "both"}));
-  prepare->add_option("--threads", args->threads, "Worker threads (0: one per core)")
-      ->capture_default_str();
+  add_threads_option(*prepare, args->threads);
   add_visual_options(*prepare, *args);
   add_audio_options(*prepare, *args);
   prepare->callback([args] {

@@ -5,6 +5,8 @@
 #include <regex>
 
 #include "cli/render_flags.hpp"
+#include "cli/threads_flag.hpp"
+#include "core/parallel.hpp"
 #include "rendering/render_video.hpp"
 
 namespace lasyn {
@@ -13,6 +15,7 @@ namespace {
 struct RenderArguments {
   RenderOptions options;
   std::string frames;
+  unsigned threads = 0;
 };
 
 // "A:B" (inclusive), "A:" (to the end) or "A" (one frame).
@@ -36,6 +39,7 @@ void run(RenderArguments& a) {
     throw CLI::ValidationError("render", "give --out V.mp4, --png DIR or --exr DIR");
   }
   if (!a.frames.empty()) parse_frames(a.frames, a.options);
+  const ThreadLimit limit(a.threads);
   const RenderResult result = render_video(a.options);
   std::fputs(format_render_summary(result).c_str(), stdout);
 }
@@ -64,6 +68,7 @@ void add_render_command(CLI::App& app) {
   add_render_overrides(*render, options.overrides);
   render->add_option("--frames", args->frames,
                      "Only video frames A to B (inclusive), e.g. 0:24, 100: or 50");
+  add_threads_option(*render, args->threads);
   render->callback([args] { run(*args); });
 }
 

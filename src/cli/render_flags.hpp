@@ -2,7 +2,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "rendering/render_overrides.hpp"
+#include "rendering/scene_setup.hpp"
 
 namespace lasyn {
 

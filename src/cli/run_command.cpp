@@ -2,10 +2,11 @@
 
 #include <fmt/format.h>
 
-#include <cstdio>
 #include <memory>
 
 #include "cli/render_flags.hpp"
+#include "cli/threads_flag.hpp"
+#include "core/parallel.hpp"
 #include "run/run_pipeline.hpp"
 
 namespace lasyn {
@@ -16,6 +17,7 @@ struct RunArguments {
   std::string corpus;
   int utterances = 0;
   int grids = -1;
+  unsigned threads = 0;
 };
 
 void run(RunArguments& a) {
@@ -26,6 +28,7 @@ void run(RunArguments& a) {
   }
   if (a.utterances > 0) a.options.utterances = a.utterances;
   if (a.grids >= 0) a.options.grids = static_cast<std::size_t>(a.grids);
+  const ThreadLimit limit(a.threads);
   double total = 0;
   std::string summary;
   for (const StageTiming& stage : run_pipeline(a.options)) {
@@ -33,7 +36,7 @@ void run(RunArguments& a) {
     summary += fmt::format("  {:<8} {}\n", stage.name,
                            stage.skipped ? "up to date" : fmt::format("{:.1f} s", stage.seconds));
   }
-  std::printf("stages:\n%s  in all   %.1f min\n", summary.c_str(), total / 60);
+  fmt::print("stages:\n{}  in all   {:.1f} min\n", summary, total / 60);
 }
 
 }  // namespace
@@ -63,6 +66,7 @@ void add_run_command(CLI::App& app) {
   run_app->add_option("--scene", o.scene,
                       "Scene file (default: the built-in scene, as scenes/default.json)");
   add_render_overrides(*run_app, o.overrides);
+  add_threads_option(*run_app, args->threads);
   run_app->callback([args] { run(*args); });
 }
 

@@ -4,6 +4,8 @@
 #include <memory>
 
 #include "cli/render_flags.hpp"
+#include "cli/threads_flag.hpp"
+#include "core/parallel.hpp"
 #include "stimuli/stimulus_batch.hpp"
 
 namespace lasyn {
@@ -14,6 +16,7 @@ struct StimuliArguments {
   std::string corpus, work, out, synth_motion, synth_audio;
   std::string shard, conditions = "C1,C2,C3,C4";
   bool merge = false;
+  unsigned threads = 0;
 };
 
 WorkLayout layout(const StimuliArguments& a) {
@@ -27,6 +30,7 @@ WorkLayout layout(const StimuliArguments& a) {
 void run(StimuliArguments& a) {
   a.options.conditions = parse_conditions(a.conditions);
   if (!a.shard.empty()) std::tie(a.options.shard, a.options.shards) = parse_shard(a.shard);
+  const ThreadLimit limit(a.threads);
   const StimuliResult result =
       a.merge ? merge_stimuli(layout(a), a.options) : make_stimuli(layout(a), a.options);
   std::fputs(format_stimuli_summary(result).c_str(), stdout);
@@ -61,6 +65,7 @@ void add_stimuli_command(CLI::App& app) {
   shard->excludes(merge);
   merge->excludes(shard);
   add_render_overrides(*stimuli, o.overrides);
+  add_threads_option(*stimuli, args->threads);
   stimuli->callback([args] { run(*args); });
 }
 

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "cli/threads_flag.hpp"
 #include "synthesis/audio_synthesis.hpp"
 #include "synthesis/visual_synthesis.hpp"
 
@@ -89,8 +90,7 @@ void add_synth_command(CLI::App& app) {
                   "Audio: also write the generated NAME.mcp and NAME.lf0 (as hts_engine -om, -of)");
   synth->add_option("--seed", args->seed, "Audio: seed of the excitation noise")
       ->capture_default_str();
-  synth->add_option("--threads", args->threads, "Worker threads (0: one per core)")
-      ->capture_default_str();
+  add_threads_option(*synth, args->threads);
   synth->callback([args, one, all] {
     if (one->count() == 0 && all->count() == 0)
       throw CLI::ValidationError("synth", "give --utterance NAME or --all");

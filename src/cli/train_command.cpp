@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "cli/threads_flag.hpp"
 #include "train/voice_training.hpp"
 
 namespace lasyn {
@@ -62,8 +63,7 @@ void add_train_command(CLI::App& app) {
                    "Frames a label boundary may move in embedded training")
       ->capture_default_str()
       ->check(CLI::Range(0, 1000));
-  train->add_option("--threads", t.estep.threads, "Worker threads (0: one per core)")
-      ->capture_default_str();
+  add_threads_option(*train, t.estep.threads);
   train->callback([args] { run_train(*args); });
 }
 

@@ -9,6 +9,7 @@
 #include "render/film/denoiser.hpp"
 #include "render/film/tone_map.hpp"
 #include "render/raytracer/renderer.hpp"
+#include "rendering/scene_setup.hpp"
 
 namespace lasyn {
 
@@ -31,7 +32,7 @@ void render_frames(const SceneDescription& scene, const AvatarAnimation& animati
                    std::size_t first, std::size_t last, double fps, const std::string& label,
                    const FrameSink& sink, RenderResult& result) {
   Stopwatch setup_clock;
-  Renderer renderer(scene, animation.avatar(), animation.rig().vertex_regions());
+  Renderer renderer(renderer_options(scene), animation.avatar(), animation.rig().vertex_regions());
   const SceneRender& settings = scene.render;
   result.width = settings.width;
   result.height = settings.height;
@@ -46,8 +47,9 @@ void render_frames(const SceneDescription& scene, const AvatarAnimation& animati
     Stopwatch render_clock;
     animation.positions(static_cast<double>(k) / fps, positions);
     renderer.set_positions(positions);
-    const FrameBuffers buffers = renderer.render(settings.spp, k);
-    result.rays += renderer.last_ray_counts().total();
+    const RenderedFrame frame = renderer.render(settings.spp, k);
+    const FrameBuffers& buffers = frame.buffers;
+    result.rays += frame.rays.total();
     result.seconds_render += render_clock.seconds();
 
     Stopwatch film_clock;

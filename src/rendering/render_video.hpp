@@ -6,7 +6,7 @@
 #include <string>
 
 #include "rendering/avatar_frames.hpp"
-#include "rendering/render_overrides.hpp"
+#include "rendering/scene_setup.hpp"
 
 namespace lasyn {
 

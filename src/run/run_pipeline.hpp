@@ -17,7 +17,7 @@
 #include <filesystem>
 #include <optional>
 
-#include "rendering/render_overrides.hpp"
+#include "rendering/scene_setup.hpp"
 #include "run/run_stages.hpp"
 
 namespace lasyn {

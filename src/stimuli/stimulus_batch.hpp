@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "rendering/avatar_frames.hpp"
-#include "rendering/render_overrides.hpp"
+#include "rendering/scene_setup.hpp"
 #include "stimuli/stimulus_conditions.hpp"
 #include "stimuli/stimulus_plan.hpp"
 

@@ -1,7 +1,7 @@
 // Speed and quality of the renderer on the default head, at the default scene's 640 x 480:
 //   geometry update  Embree refit against a fast rebuild per frame (set_positions: deformed
 //                    vertices, normals, BVH), and the render time that follows each;
-//   ray throughput   Embree's raw throughput on the same BVH (Renderer::cast_rays) for each
+//   ray throughput   Embree's raw throughput on the same BVH (raw_embree_rays.hpp) for each
 //                    kind of ray the renderer casts: coherent camera rays (nearest hit), and
 //                    incoherent rays leaving the skin in random outward directions as shadow
 //                    rays (occlusion up to the lights, 100 cm), ambient rays (occlusion up to
@@ -26,15 +26,17 @@
 #include "core/stopwatch.hpp"
 #include "corpus/demo/demo_corpus.hpp"
 #include "face/face_bvh.hpp"
+#include "formats/audio_file.hpp"
 #include "render/film/denoiser.hpp"
 #include "render/film/image_quality.hpp"
 #include "render/film/tone_map.hpp"
-#include "formats/audio_file.hpp"
-#include "rendering/avatar_animation.hpp"
-#include "rendering/render_video.hpp"
 #include "render/raytracer/camera.hpp"
 #include "render/raytracer/integrator.hpp"
 #include "render/raytracer/renderer.hpp"
+#include "rendering/avatar_animation.hpp"
+#include "rendering/render_video.hpp"
+#include "rendering/scene_setup.hpp"
+#include "tests/bench/raw_embree_rays.hpp"
 
 namespace lasyn {
 namespace {
@@ -79,7 +81,9 @@ void geometry_update(const SceneDescription& scene, const AvatarAnimation& anima
               animation.avatar().triangle_count());
   std::vector<Eigen::Vector3f> positions;
   for (const GeometryUpdate update : {GeometryUpdate::Refit, GeometryUpdate::Rebuild}) {
-    Renderer renderer(scene, animation.avatar(), animation.rig().vertex_regions(), update);
+    RendererOptions options = renderer_options(scene);
+    options.update = update;
+    Renderer renderer(options, animation.avatar(), animation.rig().vertex_regions());
     double update_seconds = 0, render_seconds = 0;
     for (int k = 0; k < 25; ++k) {
       animation.positions(seconds * k / 25, positions);
@@ -101,7 +105,8 @@ struct Rays {
 };
 
 Rays camera_rays(const SceneDescription& scene) {
-  const PinholeCamera camera(scene.camera, scene.render.width, scene.render.height);
+  const PinholeCamera camera(renderer_options(scene).camera, scene.render.width,
+                             scene.render.height);
   Rays rays;
   for (int y = 0; y < scene.render.height; ++y) {
     for (int x = 0; x < scene.render.width; ++x) {
@@ -130,26 +135,26 @@ Rays incoherent_rays(const std::vector<Eigen::Vector3f>& positions, const Avatar
   return rays;
 }
 
-double rays_per_second(const Renderer& renderer, const Rays& rays,
+double rays_per_second(const RawEmbreeRays& embree, const Rays& rays,
                        std::optional<float> occlusion_length = std::nullopt) {
   Stopwatch clock;
-  renderer.cast_rays(rays.origins, rays.directions, occlusion_length);
+  embree.cast(rays.origins, rays.directions, occlusion_length);
   return rays.origins.size() / clock.seconds();
 }
 
 void ray_throughput(const SceneDescription& scene, const AvatarAnimation& animation,
                     const std::vector<Eigen::Vector3f>& positions) {
-  Renderer renderer(scene, animation.avatar(), animation.rig().vertex_regions());
+  Renderer renderer(renderer_options(scene), animation.avatar(), animation.rig().vertex_regions());
   renderer.set_positions(positions);
-  const double coherent = rays_per_second(renderer, camera_rays(scene));
+  const RawEmbreeRays embree(positions, animation.avatar().triangles);
+  const double coherent = rays_per_second(embree, camera_rays(scene));
   const Rays scattered = incoherent_rays(positions, animation.avatar(), 2'000'000);
-  const double incoherent = rays_per_second(renderer, scattered);
-  const double shadow = rays_per_second(renderer, scattered, 100.0f);
-  const double ambient = rays_per_second(renderer, scattered, kAmbientDistance);
+  const double incoherent = rays_per_second(embree, scattered);
+  const double shadow = rays_per_second(embree, scattered, 100.0f);
+  const double ambient = rays_per_second(embree, scattered, kAmbientDistance);
   Stopwatch clock;
-  renderer.render(scene.render.spp, 0);
+  const RayCounts counts = renderer.render(scene.render.spp, 0).rays;
   const double seconds = clock.seconds();
-  const RayCounts counts = renderer.last_ray_counts();
   const double casting = counts.primary / coherent + counts.shadow / shadow +
                          counts.ambient / ambient + counts.specular / incoherent;
   std::printf("\n== ray throughput (Mrays/s, all cores)\n");
@@ -170,12 +175,12 @@ void ray_throughput(const SceneDescription& scene, const AvatarAnimation& animat
 
 void quality(const SceneDescription& scene, const AvatarAnimation& animation,
              const std::vector<Eigen::Vector3f>& positions) {
-  Renderer renderer(scene, animation.avatar(), animation.rig().vertex_regions());
+  Renderer renderer(renderer_options(scene), animation.avatar(), animation.rig().vertex_regions());
   renderer.set_positions(positions);
   const char* env = std::getenv("LASYN_BENCH_REFERENCE_SPP");
   const int reference_spp = env ? std::atoi(env) : 1024;
   Stopwatch clock;
-  const Image8 reference = finished(renderer.render(reference_spp, 0), false);
+  const Image8 reference = finished(renderer.render(reference_spp, 0).buffers, false);
   std::printf("\n== quality against %d spp (%.0f s to render) at %dx%d\n", reference_spp,
               clock.seconds(), scene.render.width, scene.render.height);
   std::printf("  %5s %9s %10s %8s %7s\n", "spp", "denoised", "s/frame", "PSNR dB", "SSIM");
@@ -183,7 +188,7 @@ void quality(const SceneDescription& scene, const AvatarAnimation& animation,
     for (const bool denoised : {true, false}) {
       if (!denoised && spp != 16) continue;
       clock.restart();
-      const Image8 image = finished(renderer.render(spp, 1), denoised);
+      const Image8 image = finished(renderer.render(spp, 1).buffers, denoised);
       const double seconds = clock.seconds();
       std::printf("  %5d %9s %10.3f %8.2f %7.4f\n", spp, denoised ? "yes" : "no", seconds,
                   psnr(image, reference), ssim(image, reference));

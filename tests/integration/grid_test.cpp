@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "render/film/png_file.hpp"
 #include "formats/audio_file.hpp"
-#include "test_support.hpp"
+#include "render/film/png_file.hpp"
 #include "render/video/video_writer.hpp"
+#include "test_support.hpp"
 
 namespace lasyn {
 namespace {
@@ -168,6 +168,23 @@ TEST(GridCli, QuadrantsHoldTheirConditionsAndTheChosenSound) {
       EXPECT_NEAR(mean(sheet, x + kMarkerX, y + kMarkerY)[1], marker_level(shown[j]), 5.0)
           << "sheet row C" << c + 1 << " column " << j;
     }
+}
+
+TEST(GridCli, TheSameBytesOnOneThreadAsOnTwo) {
+  TempDir dir("grid_threads");
+  write_stimuli(dir / "stim");
+  std::string grids[2], sheets[2];
+  for (const unsigned threads : {1u, 2u}) {
+    const fs::path out = dir / ("grid" + std::to_string(threads) + ".mp4");
+    const RunResult r = run(lasyn_command("grid --stimuli " + (dir / "stim").string() +
+                                          " --utterance laugh --audio turns --threads " +
+                                          std::to_string(threads) + " --out " + out.string()));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    grids[threads - 1] = read_file(out);
+    sheets[threads - 1] = read_file(fs::path(out).replace_extension(".png"));
+  }
+  EXPECT_TRUE(grids[0] == grids[1]);
+  EXPECT_TRUE(sheets[0] == sheets[1]);
 }
 
 TEST(GridCli, TurnsPlayEachConditionsSoundWithItsQuadrantHighlighted) {

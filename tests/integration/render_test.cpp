@@ -8,8 +8,8 @@
 #include "../unit/render/ict_facekit_scene.hpp"
 #include "face/face_bvh.hpp"
 #include "face/marker_set.hpp"
-#include "render/film/png_file.hpp"
 #include "formats/audio_file.hpp"
+#include "render/film/png_file.hpp"
 #include "test_support.hpp"
 
 namespace lasyn {
@@ -141,6 +141,19 @@ TEST_F(Render, FramesAndAovsGoToPngAndExrFiles) {
   const fs::path again = *dir_ / "again";
   ASSERT_EQ(run(lasyn_command(render_args("--frames 25 --png " + again.string()))).exit_code, 0);
   EXPECT_EQ(read_file(png / "frame_00025.png"), read_file(again / "frame_00025.png"));
+}
+
+TEST_F(Render, TheSameBytesOnOneThreadAsOnTwo) {
+  std::string videos[2];
+  for (const unsigned threads : {1u, 2u}) {
+    const fs::path video = *dir_ / ("threads" + std::to_string(threads) + ".mp4");
+    const RunResult r = run(lasyn_command(render_args(
+        "--frames 20:30 --threads " + std::to_string(threads) + " --out " + video.string())));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    videos[threads - 1] = read_file(video);
+  }
+  EXPECT_FALSE(videos[0].empty());
+  EXPECT_TRUE(videos[0] == videos[1]);
 }
 
 TEST_F(Render, TheNeutralFaceComesFromTheMotionOrFromAnotherFile) {

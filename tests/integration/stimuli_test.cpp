@@ -247,6 +247,14 @@ TEST_F(StimuliBatch, ShardsTogetherMakeTheUnshardedBatchByteForByte) {
   EXPECT_LE(std::abs(load_a - load_b), longest);
 }
 
+TEST_F(StimuliBatch, OneThreadMakesTheSameBatchAsAll) {
+  const fs::path out = scratch_.path() / "one-thread";
+  const RunResult r = stimuli(out, " --threads 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_file(out / "manifest.json"), read_file(full() / "manifest.json"));
+  EXPECT_EQ(read_file(out / "manifest.csv"), read_file(full() / "manifest.csv"));
+}
+
 TEST_F(StimuliBatch, AKilledBatchResumesWithoutRedoingFinishedVideos) {
   const fs::path out = scratch_.path() / "killed";
   const std::string command = "exec " + lasyn_command(batch_arguments(out)) + " >/dev/null 2>&1";

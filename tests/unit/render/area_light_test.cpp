@@ -11,8 +11,8 @@
 namespace lasyn {
 namespace {
 
-SceneLight overhead_light(double width, double height, double distance) {
-  SceneLight light;
+AreaLightOptions overhead_light(double width, double height, double distance) {
+  AreaLightOptions light;
   light.name = "test";
   light.position = {0.0, 0.0, distance};
   light.look_at = {0.0, 0.0, 0.0};
@@ -83,7 +83,7 @@ TEST(AreaLight, IsOneSided) {
 }
 
 TEST(AreaLight, RejectsBadLights) {
-  SceneLight light = overhead_light(10.0, 10.0, 10.0);
+  AreaLightOptions light = overhead_light(10.0, 10.0, 10.0);
   light.width = 0.0;
   EXPECT_THROW(AreaLight{light}, Error);
   light = overhead_light(10.0, 10.0, 10.0);

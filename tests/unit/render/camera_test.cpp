@@ -16,10 +16,13 @@ double angle_deg(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
          180.0 / std::numbers::pi;
 }
 
-SceneCamera default_camera() { return SceneCamera{}; }  // (0, -3, 78) looking at (0, -6, 0)
+// The default scene's camera: (0, -3, 78) looking at (0, -6, 0), 30 degrees.
+PinholeCameraOptions default_camera() {
+  return {{0.0, -3.0, 78.0}, {0.0, -6.0, 0.0}, {0.0, 1.0, 0.0}, 30.0};
+}
 
 TEST(PinholeCamera, CentreRayGoesThroughLookAt) {
-  const SceneCamera c = default_camera();
+  const PinholeCameraOptions c = default_camera();
   const PinholeCamera camera(c, 64, 48);
   const Eigen::Vector3f dir = camera.direction(32.0f, 24.0f);
   const Eigen::Vector3f to_target = (c.look_at - c.position).cast<float>().normalized();
@@ -28,7 +31,7 @@ TEST(PinholeCamera, CentreRayGoesThroughLookAt) {
 }
 
 TEST(PinholeCamera, EdgesSpanTheFieldOfView) {
-  SceneCamera c = default_camera();
+  PinholeCameraOptions c = default_camera();
   c.vertical_fov_deg = 40.0;
   const PinholeCamera camera(c, 80, 40);  // aspect 2
   const Eigen::Vector3f top = camera.direction(40.0f, 0.0f);
@@ -42,7 +45,7 @@ TEST(PinholeCamera, EdgesSpanTheFieldOfView) {
 }
 
 TEST(PinholeCamera, ImageRightIsTheSubjectsLeftAndTopIsUp) {
-  SceneCamera c;
+  PinholeCameraOptions c = default_camera();
   c.position = {0.0, 0.0, 100.0};
   c.look_at = {0.0, 0.0, 0.0};
   const PinholeCamera camera(c, 64, 64);
@@ -51,14 +54,14 @@ TEST(PinholeCamera, ImageRightIsTheSubjectsLeftAndTopIsUp) {
 }
 
 TEST(PinholeCamera, RejectsDegenerateSetups) {
-  SceneCamera c;
+  PinholeCameraOptions c = default_camera();
   EXPECT_THROW(PinholeCamera(c, 0, 10), Error);
   c.look_at = c.position;
   EXPECT_THROW(PinholeCamera(c, 10, 10), Error);
-  c = SceneCamera{};
+  c = default_camera();
   c.up = Eigen::Vector3d(0.0, -3.0, -78.0);  // parallel to the view direction
   EXPECT_THROW(PinholeCamera(c, 10, 10), Error);
-  c = SceneCamera{};
+  c = default_camera();
   c.vertical_fov_deg = 180.0;
   EXPECT_THROW(PinholeCamera(c, 10, 10), Error);
   c.vertical_fov_deg = std::nan("");

@@ -8,8 +8,9 @@
 #include <numbers>
 #include <vector>
 
-#include "render/avatar/avatar_mesh.hpp"
 #include "formats/scene_file.hpp"
+#include "render/avatar/avatar_mesh.hpp"
+#include "render/raytracer/renderer.hpp"
 
 namespace lasyn::test {
 
@@ -88,18 +89,23 @@ inline AvatarMesh open_box_mesh(float half, float depth, Material material,
 
 // A scene with no lights, no environment and a black background, looking down -z from
 // `height` at the origin.
-inline SceneDescription empty_scene(int width, int height, double camera_height, double fov) {
-  SceneDescription scene;
+inline RendererOptions empty_scene(int width, int height, double camera_height, double fov) {
+  RendererOptions scene;
   scene.camera.position = {0.0, 0.0, camera_height};
   scene.camera.look_at = {0.0, 0.0, 0.0};
   scene.camera.up = {0.0, 1.0, 0.0};
   scene.camera.vertical_fov_deg = fov;
-  scene.lights.clear();
-  scene.background = Eigen::Vector3d::Zero();
-  scene.environment = Eigen::Vector3d::Zero();
-  scene.render.width = width;
-  scene.render.height = height;
+  scene.width = width;
+  scene.height = height;
   return scene;
+}
+
+// The default scene's three-point rig (formats/scene_file.hpp), as the renderer takes lights.
+inline std::vector<AreaLightOptions> default_rig() {
+  std::vector<AreaLightOptions> lights;
+  for (const SceneLight& l : default_lights())
+    lights.push_back({l.name, l.position, l.look_at, l.width, l.height, l.color, l.intensity});
+  return lights;
 }
 
 // The form factor from a point to a parallel rectangle of half-sides (a, b) centred straight

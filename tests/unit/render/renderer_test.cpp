@@ -1,12 +1,12 @@
 #include "render/raytracer/renderer.hpp"
 
 #include <gtest/gtest.h>
-#include <tbb/global_control.h>
 
 #include <cmath>
 #include <numbers>
 
 #include "core/error.hpp"
+#include "core/parallel.hpp"
 #include "raytracer_test_scenes.hpp"
 
 namespace lasyn {
@@ -14,13 +14,13 @@ namespace {
 
 // A skin-coloured sphere in front of a cloth backdrop, under the default three-point rig.
 struct SphereScene {
-  SceneDescription scene;
+  RendererOptions scene;
   AvatarMesh mesh;
   std::vector<std::int8_t> regions;
 
   SphereScene(int width, int height) {
     scene = test::empty_scene(width, height, 40.0, 30.0);
-    scene.lights = default_lights();
+    scene.lights = test::default_rig();
     scene.environment = {0.10, 0.10, 0.11};
     scene.background = {0.18, 0.19, 0.21};
     mesh = test::sphere_mesh(Eigen::Vector3f::Zero(), 5.0f, 24, 48, Material::Skin,
@@ -69,11 +69,13 @@ void expect_identical(const FrameBuffers& a, const FrameBuffers& b) {
 
 TEST(Renderer, RefitAndRebuildGiveIdenticalPixels) {
   const SphereScene s(48, 36);
-  Renderer refit(s.scene, s.mesh, s.regions, GeometryUpdate::Refit);
-  Renderer rebuild(s.scene, s.mesh, s.regions, GeometryUpdate::Rebuild);
+  RendererOptions rebuilt = s.scene;
+  rebuilt.update = GeometryUpdate::Rebuild;
+  Renderer refit(s.scene, s.mesh, s.regions);
+  Renderer rebuild(rebuilt, s.mesh, s.regions);
   refit.set_positions(s.deformed());
   rebuild.set_positions(s.deformed());
-  expect_identical(refit.render(4, 2), rebuild.render(4, 2));
+  expect_identical(refit.render(4, 2).buffers, rebuild.render(4, 2).buffers);
 }
 
 TEST(Renderer, SamePixelsForAnyThreadCountAndAcrossRenders) {
@@ -81,17 +83,17 @@ TEST(Renderer, SamePixelsForAnyThreadCountAndAcrossRenders) {
   const Renderer renderer(s.scene, s.mesh, s.regions);
   FrameBuffers one, two;
   {
-    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-    one = renderer.render(4, 5);
+    const ThreadLimit limit(1);
+    one = renderer.render(4, 5).buffers;
   }
   {
-    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-    two = renderer.render(4, 5);
+    const ThreadLimit limit(2);
+    two = renderer.render(4, 5).buffers;
   }
   expect_identical(one, two);
-  expect_identical(one, renderer.render(4, 5));
+  expect_identical(one, renderer.render(4, 5).buffers);
   // Another frame samples differently.
-  const FrameBuffers other = renderer.render(4, 6);
+  const FrameBuffers other = renderer.render(4, 6).buffers;
   int differing = 0;
   for (std::size_t i = 0; i < one.pixels(); ++i) differing += one.beauty[i] != other.beauty[i];
   EXPECT_GT(differing, static_cast<int>(one.pixels() / 4));
@@ -100,9 +102,9 @@ TEST(Renderer, SamePixelsForAnyThreadCountAndAcrossRenders) {
 TEST(Renderer, RayCountsFollowSamplesAndPixels) {
   // A matte plane filling the view with all lights in front of it: every camera ray hits,
   // and casts one AO ray and one shadow ray per light; matte surfaces cast no specular rays.
-  SceneDescription scene = test::empty_scene(20, 12, 30.0, 30.0);
+  RendererOptions scene = test::empty_scene(20, 12, 30.0, 30.0);
   scene.environment = {0.1, 0.1, 0.1};
-  for (SceneLight light : default_lights()) {
+  for (AreaLightOptions light : test::default_rig()) {
     light.position.z() = std::abs(light.position.z());
     light.look_at = Eigen::Vector3d::Zero();
     scene.lights.push_back(light);
@@ -110,8 +112,7 @@ TEST(Renderer, RayCountsFollowSamplesAndPixels) {
   const AvatarMesh plane =
       test::plane_mesh(200.0f, 0.0f, 2, Material::Cloth, Eigen::Vector3f::Constant(0.5f));
   const Renderer renderer(scene, plane, std::vector<std::int8_t>(plane.vertex_count(), -1));
-  renderer.render(9, 0);
-  const RayCounts counts = renderer.last_ray_counts();
+  const RayCounts counts = renderer.render(9, 0).rays;
   const std::uint64_t primary = 9 * 20 * 12;
   EXPECT_EQ(counts.primary, primary);
   EXPECT_EQ(counts.ambient, primary);
@@ -123,8 +124,7 @@ TEST(Renderer, RayCountsFollowSamplesAndPixels) {
 TEST(Renderer, SkinCastsSpecularRaysOnlyWhenTheyReachALight) {
   const SphereScene s(32, 24);
   const Renderer renderer(s.scene, s.mesh, s.regions);
-  renderer.render(4, 0);
-  const RayCounts counts = renderer.last_ray_counts();
+  const RayCounts counts = renderer.render(4, 0).rays;
   EXPECT_EQ(counts.primary, 4u * 32 * 24);
   EXPECT_GT(counts.specular, 0u);
   EXPECT_LT(counts.specular, counts.primary);
@@ -137,12 +137,12 @@ TEST(Renderer, SphereSilhouetteHasTheProjectedArea) {
   // image plane a disc of radius tan(asin(r / d)), i.e. r / sqrt(d^2 - r^2).
   const int width = 64, height = 48;
   const double r = 6.0, d = 30.0, fov = 30.0;
-  SceneDescription scene = test::empty_scene(width, height, d, fov);
+  const RendererOptions scene = test::empty_scene(width, height, d, fov);
   const AvatarMesh sphere = test::sphere_mesh(Eigen::Vector3f::Zero(), static_cast<float>(r), 64,
                                               128, Material::Cloth, Eigen::Vector3f::Ones());
   std::vector<std::int8_t> regions;
   for (const Eigen::Vector3f& p : sphere.positions) regions.push_back(p.x() > 0.0f ? 3 : 1);
-  const FrameBuffers image = Renderer(scene, sphere, regions).render(16, 0);
+  const FrameBuffers image = Renderer(scene, sphere, regions).render(16, 0).buffers;
   double coverage = 0.0;
   for (const Eigen::Vector3f& a : image.albedo) coverage += a.x();
   const double pixels_per_unit = height / (2.0 * std::tan(fov / 2.0 * std::numbers::pi / 180.0));
@@ -160,7 +160,7 @@ TEST(Renderer, SphereSilhouetteHasTheProjectedArea) {
 
 TEST(Renderer, DefaultRigExposesSkinAtMidGrey) {
   const SphereScene s(32, 24);
-  const FrameBuffers image = Renderer(s.scene, s.mesh, s.regions).render(16, 0);
+  const FrameBuffers image = Renderer(s.scene, s.mesh, s.regions).render(16, 0).buffers;
   const Eigen::Vector3f centre = image.beauty[image.index(16, 12)];
   const float luminance = 0.2126f * centre.x() + 0.7152f * centre.y() + 0.0722f * centre.z();
   EXPECT_GT(luminance, 0.18f);
@@ -176,20 +176,9 @@ TEST(Renderer, RejectsBadInput) {
   bad[3].x() = std::nanf("");
   EXPECT_THROW(renderer.set_positions(bad), Error);
   EXPECT_THROW(renderer.render(0, 0), Error);
-  EXPECT_THROW(renderer.cast_rays({Eigen::Vector3f::Zero()}, {}), Error);
-  SceneDescription dark = s.scene;
+  RendererOptions dark = s.scene;
   dark.environment = {-1.0, 0.0, 0.0};
   EXPECT_THROW(Renderer(dark, s.mesh, s.regions), Error);
-}
-
-TEST(Renderer, CastRaysCountsHits) {
-  const SphereScene s(16, 16);
-  const Renderer renderer(s.scene, s.mesh, s.regions);
-  // Toward the sphere from the front (hit), and away from everything (miss).
-  const std::vector<Eigen::Vector3f> origins(10, Eigen::Vector3f(0.0f, 0.0f, 30.0f));
-  std::vector<Eigen::Vector3f> directions(10, Eigen::Vector3f(0.0f, 0.0f, -1.0f));
-  for (int i = 0; i < 4; ++i) directions[i] = Eigen::Vector3f(0.0f, 0.0f, 1.0f);
-  EXPECT_EQ(renderer.cast_rays(origins, directions), 6u);
 }
 
 }  // namespace

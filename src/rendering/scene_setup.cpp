@@ -1,4 +1,4 @@
-#include "rendering/render_overrides.hpp"
+#include "rendering/scene_setup.hpp"
 
 #include <fmt/format.h>
 
@@ -29,15 +29,29 @@ std::string scene_name(const std::filesystem::path& scene) {
 }
 
 VideoOptions video_options(const SceneRender& render) {
-  VideoOptions settings;
-  settings.width = render.width;
-  settings.height = render.height;
-  settings.fps_denominator = render.fps == std::round(render.fps) ? 1 : 1001;
-  settings.fps_numerator = static_cast<int>(std::lround(render.fps * settings.fps_denominator));
-  settings.crf = render.crf;
-  settings.preset = render.preset;
-  settings.audio_bitrate = render.audio_bitrate;
-  return settings;
+  VideoOptions video;
+  video.width = render.width;
+  video.height = render.height;
+  video.fps_denominator = render.fps == std::round(render.fps) ? 1 : 1001;
+  video.fps_numerator = static_cast<int>(std::lround(render.fps * video.fps_denominator));
+  video.crf = render.crf;
+  video.preset = render.preset;
+  video.audio_bitrate = render.audio_bitrate;
+  return video;
+}
+
+RendererOptions renderer_options(const SceneDescription& scene) {
+  RendererOptions r;
+  r.width = scene.render.width;
+  r.height = scene.render.height;
+  r.seed = scene.render.seed;
+  r.camera = {scene.camera.position, scene.camera.look_at, scene.camera.up,
+              scene.camera.vertical_fov_deg};
+  for (const SceneLight& l : scene.lights)
+    r.lights.push_back({l.name, l.position, l.look_at, l.width, l.height, l.color, l.intensity});
+  r.background = scene.background;
+  r.environment = scene.environment;
+  return r;
 }
 
 }  // namespace lasyn

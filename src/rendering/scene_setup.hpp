@@ -1,12 +1,15 @@
 #pragma once
 
-// The scene a render uses, with the command line's overrides of its render settings, and the
-// encoder settings that follow from it; shared by `lasyn render` and `lasyn stimuli`.
+// The scene a render uses, with the command line's overrides of its render settings, and what
+// follows from it for the parts that render (pbrt's Create pattern: the scene file is read in
+// formats/, each part gets its own options here, and no part knows the file format); shared by
+// `lasyn render` and `lasyn stimuli`.
 #include <filesystem>
 #include <optional>
 #include <string>
 
 #include "formats/scene_file.hpp"
+#include "render/raytracer/renderer.hpp"
 #include "render/video/video_options.hpp"
 
 namespace lasyn {
@@ -21,7 +24,9 @@ struct RenderOverrides {
 SceneDescription load_scene(const std::filesystem::path& scene, const RenderOverrides& overrides);
 std::string scene_name(const std::filesystem::path& scene);  // for messages
 
-// Rates such as 29.97 become 30000/1001.
+// The encoder's options; rates such as 29.97 become 30000/1001.
 VideoOptions video_options(const SceneRender& render);
+// The ray tracer's options: image, camera, lights, sky, background, seed.
+RendererOptions renderer_options(const SceneDescription& scene);
 
 }  // namespace lasyn

@@ -1,23 +1,9 @@
-// The voice summary: whatever parses must write back to JSON that parses to the same values, and so
-// writes the same JSON again, since the run report reads what the stages wrote.
-#include <cstdint>
-#include <cstdlib>
-#include <string_view>
-
-#include "core/error.hpp"
+// The voice summary (WORK/MODALITY/voice/summary.json), read back as the run report reads it
+// (json_round_trip.hpp).
 #include "formats/voice_summary_file.hpp"
+#include "tests/fuzz/json_round_trip.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const std::string_view text(reinterpret_cast<const char*>(data), size);
-  lasyn::VoiceTrainingSummary parsed;
-  try {
-    parsed = lasyn::parse_voice_summary(text, "summary.json");
-  } catch (const lasyn::Error&) {
-    return 0;
-  }
-  const std::string written = lasyn::voice_summary_json(parsed).dump();
-  if (lasyn::voice_summary_json(lasyn::parse_voice_summary(written, "summary.json")).dump() !=
-      written)
-    std::abort();
-  return 0;
+  return lasyn::json_round_trip(data, size, "summary.json", lasyn::parse_voice_summary,
+                                lasyn::voice_summary_json);
 }

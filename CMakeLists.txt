@@ -15,6 +15,12 @@ endif()
 option(LASYN_FUZZ "Build the libFuzzer targets (clang only)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# CI turns warnings into errors; off by default so that a user's newer compiler, with warnings
+# this tree has never met, still builds ci/demo.
+option(LASYN_WERROR "Treat compiler warnings as errors" OFF)
+if(LASYN_WERROR)
+  add_compile_options(-Werror)
+endif()
 add_compile_definitions(LASYN_VERSION="${PROJECT_VERSION}")
 
 find_package(Threads REQUIRED)

@@ -41,11 +41,18 @@ endif()
 include_directories(${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 
 # lasyn_library(NAME DIR [PUBLIC ...] [PRIVATE ...]): lasyn_NAME from DIR/*.cpp (relative to the
-# calling CMakeLists.txt), linking what follows.
+# calling CMakeLists.txt), linking what follows. The global property lasyn_library_in_FOLDER
+# names the library of each folder (src/ left out: formats, synth, render/rig), so that
+# tests/unit/FOLDER can link it.
 function(lasyn_library name dir)
   file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
   add_library(lasyn_${name} STATIC ${sources})
   target_link_libraries(lasyn_${name} ${ARGN})
+  cmake_path(ABSOLUTE_PATH dir BASE_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} NORMALIZE
+    OUTPUT_VARIABLE folder)
+  cmake_path(RELATIVE_PATH folder BASE_DIRECTORY ${PROJECT_SOURCE_DIR})
+  string(REGEX REPLACE "^src/|/$" "" folder ${folder})
+  set_property(GLOBAL PROPERTY lasyn_library_in_${folder} lasyn_${name})
 endfunction()
 
 enable_testing()

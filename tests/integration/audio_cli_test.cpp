@@ -15,27 +15,34 @@
 #include "formats/htk_label.hpp"
 #include "formats/htk_parameters.hpp"
 #include "formats/htsvoice.hpp"
-#include "hts_engine_oracle.hpp"
-#include "test_support.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/lasyn_program.hpp"
+#include "tests/support/float32_file.hpp"
+#include "tests/support/file_tree.hpp"
+#include "tests/support/hts_engine_oracle.hpp"
+#include "tests/support/oracles.hpp"
 
 namespace lasyn {
 namespace {
+using testing_support::oracle_missing;
+using testing_support::missing_programs;
 
 namespace fs = std::filesystem;
 using testing::HasSubstr;
 using testing_support::expect_one_line_error;
 using testing_support::lasyn_command;
 using testing_support::read_float32;
-using testing_support::run;
-using testing_support::TempDir;
+using testing_support::run_command;
+using testing_support::ScratchDir;
 using testing_support::tree_contents;
 
 class AudioCli : public testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new TempDir("audio_cli");
+    dir_ = new ScratchDir("audio_cli");
     const auto c =
-        run(lasyn_command("corpus --out " + corpus().string() + " --utterances 16 --seed 5"));
+        run_command(lasyn_command("corpus --out " + corpus().string() + " --utterances 16 --seed 5"));
     ASSERT_EQ(c.exit_code, 0) << c.err;
     const auto p = prepare(work(), "--threads 2");
     ASSERT_EQ(p.exit_code, 0) << p.err;
@@ -58,15 +65,15 @@ class AudioCli : public testing::Test {
     return &text;
   }
 
-  static testing_support::RunResult prepare(const fs::path& work, const std::string& extra) {
-    return run(lasyn_command("prepare --modality audio --corpus " + corpus().string() + " --work " +
+  static testing_support::CommandResult prepare(const fs::path& work, const std::string& extra) {
+    return run_command(lasyn_command("prepare --modality audio --corpus " + corpus().string() + " --work " +
                              work.string() + " " + extra));
   }
-  static testing_support::RunResult train(const fs::path& work, const std::string& extra) {
-    return run(lasyn_command("train --modality audio --work " + work.string() + " " + extra));
+  static testing_support::CommandResult train(const fs::path& work, const std::string& extra) {
+    return run_command(lasyn_command("train --modality audio --work " + work.string() + " " + extra));
   }
-  static testing_support::RunResult synth(const fs::path& out, const std::string& extra) {
-    return run(lasyn_command("synth --modality audio --work " + work().string() + " --out " +
+  static testing_support::CommandResult synth(const fs::path& out, const std::string& extra) {
+    return run_command(lasyn_command("synth --modality audio --work " + work().string() + " --out " +
                              out.string() + " " + extra));
   }
 
@@ -75,10 +82,10 @@ class AudioCli : public testing::Test {
         .get<std::vector<std::string>>();
   }
 
-  static TempDir* dir_;
+  static ScratchDir* dir_;
 };
 
-TempDir* AudioCli::dir_ = nullptr;
+ScratchDir* AudioCli::dir_ = nullptr;
 
 TEST_F(AudioCli, PrepareWritesTheSameBytesWhateverTheThreadCount) {
   const auto r = prepare(dir_->path() / "work1", "--threads 1");
@@ -136,13 +143,14 @@ TEST_F(AudioCli, TrainWritesAVoiceWithItsEigenresidual) {
 }
 
 TEST_F(AudioCli, HtsEngineGeneratesTheSameParametersFromTheVoice) {
+  if (oracle_missing(missing_programs({testing_support::kHtsEngine}))) return;
   const std::string name = held_out().front();
   const fs::path out = dir_->path() / "synth_parameters";
   const auto r = synth(out, "--utterance " + name + " --parameters --vocoder pulse");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const TempDir hts("audio_cli_hts");
+  const ScratchDir hts("audio_cli_hts");
   const auto h =
-      testing_support::run_hts_engine_into(hts, (voice_dir() / "voice.htsvoice").string(),
+      testing_support::run_hts_engine_into(hts.path(), (voice_dir() / "voice.htsvoice").string(),
                                            voice_dir() / "full" / (name + ".lab"), "-vp");
   ASSERT_EQ(h.run.exit_code, 0) << h.run.err;
   const std::vector<float> om = read_float32(h.spectrum), of = read_float32(h.lf0);
@@ -221,7 +229,7 @@ TEST_F(AudioCli, BadInputNamesTheFileAndKeepsEarlierResults) {
   fs::create_directories(bad_work);
   fs::copy(work() / "audio", bad_work / "audio", fs::copy_options::recursive);
   const auto before = tree_contents(bad_work / "audio");
-  expect_one_line_error(run(lasyn_command("prepare --modality audio --corpus " +
+  expect_one_line_error(run_command(lasyn_command("prepare --modality audio --corpus " +
                                           bad_corpus.string() + " --work " + bad_work.string())),
                         lab.string() + ":2: label starts at");
   EXPECT_TRUE(tree_contents(bad_work / "audio") == before);
@@ -232,14 +240,14 @@ TEST_F(AudioCli, BadInputNamesTheFileAndKeepsEarlierResults) {
   fs::remove(w / "audio" / "voice" / "eigenresidual.txt");
   const std::string name = held_out().front();
   expect_one_line_error(
-      run(lasyn_command("synth --modality audio --work " + w.string() + " --out " +
+      run_command(lasyn_command("synth --modality audio --work " + w.string() + " --out " +
                         (dir_->path() / "x").string() + " --utterance " + name)),
       (w / "audio" / "voice" / "eigenresidual.txt").string());
-  EXPECT_EQ(run(lasyn_command("synth --modality audio --vocoder pulse --work " + w.string() +
+  EXPECT_EQ(run_command(lasyn_command("synth --modality audio --vocoder pulse --work " + w.string() +
                               " --out " + (dir_->path() / "x").string() + " --utterance " + name))
                 .exit_code,
             0);
-  EXPECT_EQ(run(lasyn_command("prepare --modality audio --corpus a --work b --spectrum straight"))
+  EXPECT_EQ(run_command(lasyn_command("prepare --modality audio --corpus a --work b --spectrum straight"))
                 .exit_code,
             2);
 }

@@ -7,7 +7,10 @@
 
 #include "core/files.hpp"
 #include "formats/audio_file.hpp"
-#include "test_support.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/lasyn_program.hpp"
+#include "tests/support/oracles.hpp"
 
 namespace lasyn {
 namespace {
@@ -15,15 +18,19 @@ namespace {
 using testing::HasSubstr;
 using testing_support::expect_one_line_error;
 using testing_support::lasyn_command;
-using testing_support::run;
-using testing_support::TempDir;
+using testing_support::missing_programs;
+using testing_support::oracle_missing;
+using testing_support::run_checked;
+using testing_support::shell_quoted;
+using testing_support::run_command;
+using testing_support::ScratchDir;
 
 // A corpus generated once for all the tests in this file.
 class CliTest : public testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new TempDir("cli");
-    const auto r = run(lasyn_command("corpus --out " + (dir_->path() / "corpus").string() +
+    dir_ = new ScratchDir("cli");
+    const auto r = run_command(lasyn_command("corpus --out " + (dir_->path() / "corpus").string() +
                                      " --utterances 4 --seed 9"));
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
@@ -38,24 +45,24 @@ class CliTest : public testing::Test {
     return target;
   }
 
-  static TempDir* dir_;
+  static ScratchDir* dir_;
 };
 
-TempDir* CliTest::dir_ = nullptr;
+ScratchDir* CliTest::dir_ = nullptr;
 
 TEST_F(CliTest, VersionAndHelp) {
-  EXPECT_EQ(run(lasyn_command("--version")).out, "lasyn " LASYN_VERSION "\n");
-  const auto help = run(lasyn_command("corpus --help"));
+  EXPECT_EQ(run_command(lasyn_command("--version")).out, "lasyn " LASYN_VERSION "\n");
+  const auto help = run_command(lasyn_command("corpus --help"));
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_THAT(help.out, HasSubstr("--utterances"));
-  EXPECT_EQ(run(lasyn_command("")).exit_code, 2);
-  EXPECT_EQ(run(lasyn_command("bogus")).exit_code, 2);
-  EXPECT_EQ(run(lasyn_command("corpus --utterances x --out /tmp/y")).exit_code, 2);
+  EXPECT_EQ(run_command(lasyn_command("")).exit_code, 2);
+  EXPECT_EQ(run_command(lasyn_command("bogus")).exit_code, 2);
+  EXPECT_EQ(run_command(lasyn_command("corpus --utterances x --out /tmp/y")).exit_code, 2);
 }
 
 TEST_F(CliTest, StatsPrintsAndWritesJson) {
   const auto json_path = dir_->path() / "stats.json";
-  const auto r = run(lasyn_command("corpus stats " + (dir_->path() / "corpus").string() +
+  const auto r = run_command(lasyn_command("corpus stats " + (dir_->path() / "corpus").string() +
                                    " --json " + json_path.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("utterances  4"));
@@ -67,9 +74,9 @@ TEST_F(CliTest, StatsPrintsAndWritesJson) {
 
 TEST_F(CliTest, GeneratorArgumentsAreChecked) {
   expect_one_line_error(
-      run(lasyn_command("corpus --out " + (dir_->path() / "x").string() + " --rate 12345")),
+      run_command(lasyn_command("corpus --out " + (dir_->path() / "x").string() + " --rate 12345")),
       "unsupported audio rate 12345 Hz");
-  expect_one_line_error(run(lasyn_command("corpus")), "--out DIR is required");
+  expect_one_line_error(run_command(lasyn_command("corpus")), "--out DIR is required");
   EXPECT_FALSE(std::filesystem::exists(dir_->path() / "x" / "corpus.json"));
 }
 
@@ -79,14 +86,14 @@ TEST_F(CliTest, TruncatedBvhIsReportedWithFileAndLine) {
   std::string text = read_file(bvh);
   text.resize(text.size() * 2 / 3);
   write_file(bvh, text);
-  expect_one_line_error(run(lasyn_command("corpus stats " + corpus.string())), bvh.string() + ":");
+  expect_one_line_error(run_command(lasyn_command("corpus stats " + corpus.string())), bvh.string() + ":");
 }
 
 TEST_F(CliTest, OverlappingLabelsAreReportedWithFileAndLine) {
   const auto corpus = copy("overlap");
   const auto lab = corpus / "lab" / "laugh_001.lab";
   write_file(lab, "0 5000000 sil\n4000000 9000000 h\n");
-  expect_one_line_error(run(lasyn_command("corpus stats " + corpus.string())),
+  expect_one_line_error(run_command(lasyn_command("corpus stats " + corpus.string())),
                         lab.string() + ":2:");
 }
 
@@ -96,30 +103,32 @@ TEST_F(CliTest, WrongSampleRateIsReported) {
   Audio audio = read_audio(wav);
   audio.sample_rate = 22050;
   write_wav16(wav, audio);
-  const auto r = run(lasyn_command("corpus stats " + corpus.string()));
+  const auto r = run_command(lasyn_command("corpus stats " + corpus.string()));
   expect_one_line_error(r, wav.string());
   EXPECT_THAT(r.err, HasSubstr("22050"));
   EXPECT_THAT(r.err, HasSubstr("16000"));
 }
 
 TEST_F(CliTest, StereoAudioIsMixedDownAndSaidSo) {
+  if (oracle_missing(missing_programs({"sox"}))) return;
   const auto corpus = copy("stereo");
   const auto wav = corpus / "wav" / "laugh_001.wav";
   const auto stereo = corpus / "stereo.wav";
-  ASSERT_EQ(run("sox '" + wav.string() + "' '" + stereo.string() + "' remix 1 1").exit_code, 0);
+  run_checked("sox " + shell_quoted(wav.string()) + " " + shell_quoted(stereo.string()) +
+              " remix 1 1");
   std::filesystem::rename(stereo, wav);
-  const auto r = run(lasyn_command("corpus stats " + corpus.string()));
+  const auto r = run_command(lasyn_command("corpus stats " + corpus.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out,
               HasSubstr("note: 1 audio files had several channels and were mixed down to mono"));
 }
 
 TEST_F(CliTest, MissingOrBrokenManifest) {
-  expect_one_line_error(run(lasyn_command("corpus stats " + (dir_->path() / "nothing").string())),
+  expect_one_line_error(run_command(lasyn_command("corpus stats " + (dir_->path() / "nothing").string())),
                         "corpus.json: cannot open");
   const auto corpus = copy("manifest");
   write_file(corpus / "corpus.json", "{\"utterances\": [{\"name\": \"laugh_001\"},]}");
-  expect_one_line_error(run(lasyn_command("corpus stats " + corpus.string())), "corpus.json: byte");
+  expect_one_line_error(run_command(lasyn_command("corpus stats " + corpus.string())), "corpus.json: byte");
 }
 
 }  // namespace

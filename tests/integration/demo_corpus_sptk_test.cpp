@@ -4,11 +4,14 @@
 
 #include <cstdio>
 
+#include "core/files.hpp"
 #include "core/text_lines.hpp"
 #include "corpus/demo/demo_corpus.hpp"
 #include "formats/audio_file.hpp"
-#include "sptk_pitch.hpp"
-#include "test_support.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/pitch_score.hpp"
+#include "tests/support/sptk_pitch.hpp"
+#include "tests/support/oracles.hpp"
 
 namespace lasyn {
 namespace {
@@ -26,7 +29,8 @@ std::vector<double> read_truth(const fs::path& path) {
 }
 
 TEST(DemoCorpusSptk, F0TruthIsWhatRaptAndSwipeFind) {
-  TempDir dir("corpus_sptk");
+  if (oracle_missing(missing_programs({"sptk"}))) return;
+  ScratchDir dir("corpus_sptk");
   const CorpusManifest manifest = write_demo_corpus(dir.path(), {.utterances = 12, .seed = 4});
   PitchScore rapt, swipe;
   for (const CorpusUtterance& u : manifest.utterances) {

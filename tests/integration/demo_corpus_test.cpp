@@ -1,5 +1,6 @@
 // The demo corpus generator end to end: bytes, layout, consistency between audio, motion and
 // transcriptions, and the published statistics of AV-LASYN at full size.
+#include "core/files.hpp"
 #include "corpus/demo/demo_corpus.hpp"
 
 #include <gtest/gtest.h>
@@ -12,16 +13,17 @@
 #include "formats/audio_file.hpp"
 #include "formats/htk_label.hpp"
 #include "corpus/stats/corpus_stats.hpp"
-#include "test_support.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/file_tree.hpp"
 
 namespace lasyn {
 namespace {
 
-using testing_support::TempDir;
+using testing_support::ScratchDir;
 using testing_support::tree_contents;
 
 TEST(DemoCorpus, SameSeedSameBytesWhateverTheThreadCount) {
-  TempDir one("corpus_t1"), two("corpus_t2"), other("corpus_seed");
+  ScratchDir one("corpus_t1"), two("corpus_t2"), other("corpus_seed");
   write_demo_corpus(one.path(), {.utterances = 8, .seed = 5, .threads = 1});
   write_demo_corpus(two.path(), {.utterances = 8, .seed = 5, .threads = 2});
   write_demo_corpus(other.path(), {.utterances = 8, .seed = 6, .threads = 2});
@@ -34,7 +36,7 @@ TEST(DemoCorpus, SameSeedSameBytesWhateverTheThreadCount) {
 }
 
 TEST(DemoCorpus, AudioMotionAndTranscriptionsAgree) {
-  TempDir dir("corpus_consistency");
+  ScratchDir dir("corpus_consistency");
   const CorpusManifest manifest = write_demo_corpus(dir.path(), {.utterances = 10, .seed = 2});
   ASSERT_EQ(manifest.utterances.size(), 10u);
   const CorpusManifest reread = read_corpus_manifest(dir.path());
@@ -75,7 +77,7 @@ TEST(DemoCorpus, AudioMotionAndTranscriptionsAgree) {
 }
 
 TEST(DemoCorpus, OtherSampleRates) {
-  TempDir dir("corpus_44k");
+  ScratchDir dir("corpus_44k");
   write_demo_corpus(dir.path(), {.utterances = 2, .seed = 3, .audio_rate = 44100});
   const CorpusManifest m = read_corpus_manifest(dir.path());
   EXPECT_EQ(m.audio_rate, 44100);
@@ -90,7 +92,7 @@ TEST(DemoCorpus, OtherSampleRates) {
 // visual and 13 min of audible laughter, 46 without sound, 15 more with fewer than three
 // visual classes.
 TEST(DemoCorpus, FullSizeMatchesThePublishedStatistics) {
-  TempDir dir("corpus_full");
+  ScratchDir dir("corpus_full");
   write_demo_corpus(dir.path(), {});
   const nlohmann::json s = corpus_stats_json(compute_corpus_stats(dir.path(), {}));
   EXPECT_EQ(s["utterances"], 251);

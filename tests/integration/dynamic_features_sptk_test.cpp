@@ -11,15 +11,21 @@
 #include "core/files.hpp"
 #include "core/rng.hpp"
 #include "synth/dynamic_features.hpp"
-#include "test_support.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/oracles.hpp"
 
 namespace lasyn {
 namespace {
+using testing_support::run_command;
+using testing_support::oracle_missing;
+using testing_support::missing_programs;
+using testing_support::CommandResult;
 
-using testing_support::TempDir;
+using testing_support::ScratchDir;
 
 // SPTK's output for `statics` (T x d, rounded to float), T x 3d.
-Eigen::MatrixXd sptk_delta(const Eigen::MatrixXf& statics, const TempDir& dir) {
+Eigen::MatrixXd sptk_delta(const Eigen::MatrixXf& statics, const ScratchDir& dir) {
   const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = statics;
   std::string bytes(static_cast<std::size_t>(rows.size()) * sizeof(float), '\0');
   std::memcpy(bytes.data(), rows.data(), bytes.size());
@@ -27,7 +33,7 @@ Eigen::MatrixXd sptk_delta(const Eigen::MatrixXf& statics, const TempDir& dir) {
   const std::string command = "/usr/libexec/sptk/bin/delta -m " +
                               std::to_string(statics.cols() - 1) + " -d -0.5 0 0.5 -d 1 -2 1 " +
                               (dir / "statics.f").string();
-  const testing_support::RunResult r = testing_support::run(command);
+  const CommandResult r = run_command(command);
   EXPECT_EQ(r.exit_code, 0) << command << ": " << r.err;
   const Eigen::Index width = 3 * statics.cols();
   EXPECT_EQ(r.out.size(), static_cast<std::size_t>(statics.rows() * width) * sizeof(float));
@@ -37,7 +43,8 @@ Eigen::MatrixXd sptk_delta(const Eigen::MatrixXf& statics, const TempDir& dir) {
 }
 
 TEST(DynamicFeaturesSptk, MatchesSptkDelta) {
-  const TempDir dir("dynamic_features_sptk");
+  if (oracle_missing(missing_programs({"/usr/libexec/sptk/bin/delta"}))) return;
+  const ScratchDir dir("dynamic_features_sptk");
   Rng rng(2024);
   for (const auto& [frames, d] :
        std::vector<std::pair<int, int>>{{1, 1}, {2, 3}, {7, 1}, {500, 4}, {300, 12}}) {

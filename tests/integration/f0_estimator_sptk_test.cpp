@@ -15,7 +15,6 @@
 //  - on the frames where RAPT and SWIPE' agree (both unvoiced, or both voiced within 20 %),
 //    voicing agreement over 95 % and gross errors under 2 %.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -23,6 +22,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -32,13 +32,21 @@
 #include "core/files.hpp"
 #include "formats/audio_file.hpp"
 #include "synth/f0_estimator.hpp"
-#include "test_support.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/float32_file.hpp"
+#include "tests/support/oracles.hpp"
+#include "tests/support/pitch_score.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
 
-using testing_support::read_floats;
+using testing_support::missing_programs;
+using testing_support::oracle_missing;
+using testing_support::PitchScore;
+using testing_support::read_float32_as_double;
 using testing_support::run_checked;
+using testing_support::ScratchDir;
 
 namespace fs = std::filesystem;
 
@@ -69,37 +77,6 @@ const std::vector<Utterance> kUtterances = {
 
 bool gross_error(double a, double b) { return std::abs(a / b - 1) > 0.2; }
 
-struct Agreement {
-  std::size_t frames = 0;        // compared
-  std::size_t same_voicing = 0;  // both voiced or both unvoiced
-  std::size_t both_voiced = 0;
-  std::size_t gross_errors = 0;  // both voiced, F0 more than 20 % apart
-  double log_error = 0;          // sum of |ln(ours / theirs)| where both are voiced
-
-  void add(const Agreement& other) {
-    frames += other.frames;
-    same_voicing += other.same_voicing;
-    both_voiced += other.both_voiced;
-    gross_errors += other.gross_errors;
-    log_error += other.log_error;
-  }
-  void count(double mine, double reference) {
-    ++frames;
-    same_voicing += (mine > 0) == (reference > 0);
-    if (mine > 0 && reference > 0) {
-      ++both_voiced;
-      gross_errors += gross_error(mine, reference);
-      log_error += std::abs(std::log(mine / reference));
-    }
-  }
-  double voicing() const { return static_cast<double>(same_voicing) / static_cast<double>(frames); }
-  double gpe() const {
-    return static_cast<double>(gross_errors) /
-           static_cast<double>(std::max<std::size_t>(1, both_voiced));
-  }
-  double mean_log_error() const { return log_error / static_cast<double>(both_voiced); }
-};
-
 // theirs[i - offset], or nothing outside their track.
 const double* frame_at(const std::vector<double>& theirs, std::size_t i, int offset) {
   const auto j = static_cast<std::ptrdiff_t>(i) - offset;
@@ -108,8 +85,8 @@ const double* frame_at(const std::vector<double>& theirs, std::size_t i, int off
 }
 
 // ours[i] against theirs[i - offset], over the frames both have.
-Agreement compare(const std::vector<double>& ours, const std::vector<double>& theirs, int offset) {
-  Agreement a;
+PitchScore compare(const std::vector<double>& ours, const std::vector<double>& theirs, int offset) {
+  PitchScore a;
   for (std::size_t i = 0; i < ours.size(); ++i) {
     if (const double* reference = frame_at(theirs, i, offset)) a.count(ours[i], *reference);
   }
@@ -123,8 +100,8 @@ struct Tracks {
 };
 
 // Ours against the frames where RAPT and SWIPE' agree, taking their mean F0 there.
-Agreement compare_consensus(const Tracks& t) {
-  Agreement a;
+PitchScore compare_consensus(const Tracks& t) {
+  PitchScore a;
   for (std::size_t i = 0; i < t.ours.size(); ++i) {
     const double* r = frame_at(t.rapt, i, kRaptOffset);
     const double* s = frame_at(t.swipe, i, kSwipeOffset);
@@ -137,24 +114,15 @@ Agreement compare_consensus(const Tracks& t) {
 
 class F0AgainstSptk : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    for (const char* tool : {"sptk", "espeak-ng", "sox"}) {
-      if (std::system(("command -v " + std::string(tool) + " >/dev/null").c_str()) != 0) {
-        missing_ += std::string(" ") + tool;
-      }
-    }
-    dir_ = fs::temp_directory_path() / ("lasyn_f0_sptk_" + std::to_string(getpid()));
-    fs::create_directories(dir_);
-  }
-  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static void SetUpTestSuite() { scratch_ = std::make_unique<ScratchDir>("f0_sptk"); }
+  static void TearDownTestSuite() { scratch_.reset(); }
 
   void SetUp() override {
-    ASSERT_TRUE(missing_.empty()) << "reference tools missing:" << missing_
-                                  << " (ci/install-deps installs them)";
+    if (oracle_missing(missing_programs({"sptk", "espeak-ng", "sox"}))) return;
   }
 
   static Tracks analyse(const Utterance& u) {
-    const std::string base = (dir_ / u.name).string();
+    const std::string base = (scratch_->path() / u.name).string();
     run_checked("espeak-ng " + u.voice + " -w '" + base + "_22k.wav' '" + u.text + "'");
     // -D: no dither, so the file and every figure below are reproducible.
     run_checked("sox -D '" + base + "_22k.wav' -r 16000 -b 16 -e signed-integer -c 1 '" + base +
@@ -165,8 +133,8 @@ class F0AgainstSptk : public ::testing::Test {
                 " -o 1 > '" + base + ".rapt'");
     run_checked("sptk x2x +sf '" + base + ".raw' | sptk pitch -a 1 -t 0.2 -s 16 -p 80 " +
                 u.sptk_range + " -o 1 > '" + base + ".swipe'");
-    t.rapt = read_floats(base + ".rapt");
-    t.swipe = read_floats(base + ".swipe");
+    t.rapt = read_float32_as_double(base + ".rapt");
+    t.swipe = read_float32_as_double(base + ".swipe");
     const Audio audio = read_audio(base + ".wav", 16000.0);
     const F0Estimator estimator(16000, {});
     const auto start = std::chrono::steady_clock::now();
@@ -177,44 +145,43 @@ class F0AgainstSptk : public ::testing::Test {
     return t;
   }
 
-  static std::string missing_;
-  static fs::path dir_;
+  static inline std::unique_ptr<ScratchDir> scratch_;
 };
 
-std::string F0AgainstSptk::missing_;
-fs::path F0AgainstSptk::dir_;
-
-void report(const std::string& what, const Agreement& a) {
-  std::cout << what << ": voicing agreement " << 100 * a.voicing() << " %, GPE " << 100 * a.gpe()
-            << " % of " << a.both_voiced << " frames voiced in both (" << a.frames << " frames)\n";
+void report(const std::string& what, const PitchScore& a) {
+  std::cout << what << ": voicing agreement " << 100 * a.voicing_agreement() << " %, GPE "
+            << 100 * a.gross_error_rate() << " % of " << a.both_voiced
+            << " frames voiced in both (" << a.frames << " frames); fine error "
+            << a.rms_cents() << " cents RMS, " << a.mean_absolute_cents() << " mean absolute, "
+            << a.mean_cents() << " bias\n";
 }
 
 // At least 90 %, or no more than 2 points below how well the references agree with each
 // other.
-double voicing_bar(const Agreement& yardstick) { return std::min(0.9, yardstick.voicing() - 0.02); }
+double voicing_bar(const PitchScore& yardstick) { return std::min(0.9, yardstick.voicing_agreement() - 0.02); }
 
 TEST_F(F0AgainstSptk, AgreesWithRaptAndSwipe) {
-  Agreement rapt_total, swipe_total, yardstick_total, consensus_total;
+  PitchScore rapt_total, swipe_total, yardstick_total, consensus_total;
   double seconds = 0, analysis = 0;
   for (const Utterance& u : kUtterances) {
     const Tracks t = analyse(u);
     // Same frame count as SPTK: ceil(samples / 80).
     EXPECT_EQ(t.ours.size(), t.rapt.size()) << u.name;
     EXPECT_EQ(t.ours.size(), t.swipe.size()) << u.name;
-    const Agreement rapt = compare(t.ours, t.rapt, kRaptOffset);
-    const Agreement swipe = compare(t.ours, t.swipe, kSwipeOffset);
-    const Agreement yardstick = compare(t.swipe, t.rapt, kRaptOffset - kSwipeOffset);
-    const Agreement consensus = compare_consensus(t);
+    const PitchScore rapt = compare(t.ours, t.rapt, kRaptOffset);
+    const PitchScore swipe = compare(t.ours, t.swipe, kSwipeOffset);
+    const PitchScore yardstick = compare(t.swipe, t.rapt, kRaptOffset - kSwipeOffset);
+    const PitchScore consensus = compare_consensus(t);
     report(u.name + " vs RAPT", rapt);
     report(u.name + " vs SWIPE'", swipe);
     report(u.name + " RAPT vs SWIPE' (yardstick)", yardstick);
     report(u.name + " vs consensus", consensus);
-    EXPECT_LT(rapt.gpe(), 0.05) << u.name;
-    EXPECT_LT(swipe.gpe(), 0.05) << u.name;
-    EXPECT_GT(rapt.voicing(), voicing_bar(yardstick)) << u.name;
-    EXPECT_GT(swipe.voicing(), voicing_bar(yardstick)) << u.name;
-    EXPECT_GT(consensus.voicing(), 0.95) << u.name;
-    EXPECT_LT(consensus.gpe(), 0.02) << u.name;
+    EXPECT_LT(rapt.gross_error_rate(), 0.05) << u.name;
+    EXPECT_LT(swipe.gross_error_rate(), 0.05) << u.name;
+    EXPECT_GT(rapt.voicing_agreement(), voicing_bar(yardstick)) << u.name;
+    EXPECT_GT(swipe.voicing_agreement(), voicing_bar(yardstick)) << u.name;
+    EXPECT_GT(consensus.voicing_agreement(), 0.95) << u.name;
+    EXPECT_LT(consensus.gross_error_rate(), 0.02) << u.name;
     EXPECT_GT(consensus.both_voiced, consensus.frames / 3) << u.name;
     rapt_total.add(rapt);
     swipe_total.add(swipe);
@@ -236,10 +203,10 @@ TEST_F(F0AgainstSptk, FrameAlignmentFitsBest) {
   const Tracks t = analyse(kUtterances.back());
   for (const auto& [name, theirs, offset] :
        {std::tuple{"RAPT", &t.rapt, kRaptOffset}, std::tuple{"SWIPE'", &t.swipe, kSwipeOffset}}) {
-    const double aligned = compare(t.ours, *theirs, offset).mean_log_error();
+    const double aligned = compare(t.ours, *theirs, offset).mean_absolute_cents();
     for (int other : {offset - 1, offset + 1}) {
-      const double shifted = compare(t.ours, *theirs, other).mean_log_error();
-      std::cout << name << " mean |ln F0 ratio| at offset " << offset << ": " << aligned << ", at "
+      const double shifted = compare(t.ours, *theirs, other).mean_absolute_cents();
+      std::cout << name << " mean absolute fine error (cents) at offset " << offset << ": " << aligned << ", at "
                 << other << ": " << shifted << "\n";
       EXPECT_LT(aligned, shifted) << name << " offset " << other;
     }

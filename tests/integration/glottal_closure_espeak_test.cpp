@@ -22,15 +22,21 @@
 #include "synth/glottal_closure.hpp"
 #include "synth/mel_cepstrum.hpp"
 #include "synth/mlsa_filter.hpp"
-#include "test_support.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/float32_file.hpp"
+#include "tests/support/oracles.hpp"
 
 namespace lasyn {
 namespace {
+using testing_support::oracle_missing;
+using testing_support::missing_python_modules;
+using testing_support::missing_programs;
 
 namespace fs = std::filesystem;
-using testing_support::read_floats;
+using testing_support::read_float32_as_double;
 using testing_support::run_checked;
-using testing_support::TempDir;
+using testing_support::ScratchDir;
 
 constexpr double kRate = 16000;
 constexpr int kFramePeriod = 80;
@@ -72,7 +78,7 @@ struct Analysed {
   std::vector<std::size_t> gcis;
 };
 
-Analysed analyse(const Voice& voice, const TempDir& dir) {
+Analysed analyse(const Voice& voice, const ScratchDir& dir) {
   const std::string base = (dir / voice.name).string();
   run_checked("espeak-ng " + voice.options + " -w '" + base + "_22k.wav' '" + kText + "'");
   run_checked("sox -D '" + base + "_22k.wav' -r 16000 -b 16 -e signed-integer -c 1 '" + base +
@@ -101,7 +107,7 @@ Analysed analyse(const Voice& voice, const TempDir& dir) {
   std::fputs(kLpcResidual, file);
   std::fclose(file);
   run_checked("/usr/bin/python3 '" + script + "' '" + base + ".f32' '" + base + ".lpc'");
-  a.lpc_residual = read_floats(base + ".lpc");
+  a.lpc_residual = read_float32_as_double(base + ".lpc");
   return a;
 }
 
@@ -111,11 +117,9 @@ double period_at(const Analysed& a, std::size_t n) {
 }
 
 TEST(GlottalClosureEspeak, GcisSitOnLpcResidualPeaks) {
-  for (const char* tool : {"espeak-ng", "sox"}) {
-    ASSERT_EQ(std::system(("command -v " + std::string(tool) + " >/dev/null").c_str()), 0)
-        << tool << " missing (ci/install-deps installs it)";
-  }
-  const TempDir dir("glottal_closure_espeak");
+  if (oracle_missing(missing_programs({"espeak-ng", "sox"}))) return;
+  if (oracle_missing(missing_python_modules({"numpy", "scipy"}))) return;
+  const ScratchDir dir("glottal_closure_espeak");
   std::vector<Analysed> analysed;
   for (const Voice& voice : kVoices) {
     const Analysed a = analyse(voice, dir);

@@ -15,12 +15,17 @@
 #include "core/files.hpp"
 #include "core/rng.hpp"
 #include "synth/gmm.hpp"
-#include "test_support.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/oracles.hpp"
 
 namespace lasyn {
 namespace {
+using testing_support::run_command;
+using testing_support::oracle_missing;
+using testing_support::missing_python_modules;
 
-using testing_support::TempDir;
+using testing_support::ScratchDir;
 
 // Reads the data and our parameters, fits scikit-learn's mixtures (its two initialisations,
 // several seeds each), and prints: the best scikit-learn score, every score, scikit-learn's
@@ -107,7 +112,8 @@ Eigen::MatrixXd parameter_rows(const GaussianMixture& model) {
 }
 
 TEST(GmmSklearn, ReachesScikitLearnsBestAndScoresLikeIt) {
-  const TempDir dir("gmm_sklearn");
+  if (oracle_missing(missing_python_modules({"numpy", "scipy", "sklearn"}))) return;
+  const ScratchDir dir("gmm_sklearn");
   Rng rng(12);
   const Eigen::MatrixXd data = hard_data(3000, rng);
   GmmOptions options;
@@ -121,8 +127,8 @@ TEST(GmmSklearn, ReachesScikitLearnsBestAndScoresLikeIt) {
   write_file(dir / "data.txt", rows_text(data));
   write_file(dir / "model.txt", rows_text(parameter_rows(fit.model)));
   write_file(dir / "check.py", kScript);
-  const testing_support::RunResult r =
-      testing_support::run("/usr/bin/python3 " + (dir / "check.py").string() + " " +
+  const testing_support::CommandResult r =
+      run_command("/usr/bin/python3 " + (dir / "check.py").string() + " " +
                            (dir / "data.txt").string() + " " + (dir / "model.txt").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::istringstream out(r.out);

@@ -13,10 +13,16 @@
 #include <string>
 #include <vector>
 
+#include "core/files.hpp"
 #include "render/film/png_file.hpp"
 #include "formats/audio_file.hpp"
-#include "test_support.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/lasyn_program.hpp"
+#include "tests/support/ffmpeg_reader.hpp"
+#include "tests/support/ffprobe.hpp"
 #include "render/video/video_writer.hpp"
+#include "tests/support/oracles.hpp"
 
 namespace lasyn {
 namespace {
@@ -69,10 +75,7 @@ void write_stimuli(const fs::path& stimuli) {
 
 // FFmpeg's decode of every frame, RGB24.
 std::vector<Image8> ffmpeg_frames(const fs::path& file, int width, int height) {
-  const fs::path raw = file.string() + ".rgb";
-  run_checked("ffmpeg -v error -y -i " + file.string() +
-              " -fps_mode passthrough -f rawvideo -pix_fmt rgb24 " + raw.string());
-  const std::string bytes = read_file(raw);
+  const std::string bytes = ffmpeg_pictures(file, "rgb24");
   std::vector<Image8> frames;
   const std::size_t size = 3u * width * height;
   for (std::size_t at = 0; at + size <= bytes.size(); at += size)
@@ -125,15 +128,16 @@ void expect_quadrants_in_step(const std::vector<Image8>& frames) {
 }
 
 TEST(GridCli, QuadrantsHoldTheirConditionsAndTheChosenSound) {
-  TempDir dir("grid");
+  if (oracle_missing(missing_programs({"ffmpeg", "ffprobe"}))) return;
+  ScratchDir dir("grid");
   write_stimuli(dir / "stim");
   const fs::path out = dir / "out" / "grid.mp4";
-  const RunResult r = run(lasyn_command("grid --stimuli " + (dir / "stim").string() +
+  const CommandResult r = run_command(lasyn_command("grid --stimuli " + (dir / "stim").string() +
                                         " --utterance laugh --audio C3 --out " + out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, ::testing::HasSubstr("192x128, 12 frames"));
 
-  const Probe p = probe(out);
+  const MediaProbe p = probe_media(out);
   EXPECT_EQ(p.video["width"], 2 * kWidth);
   EXPECT_EQ(p.video["height"], 2 * kHeight);
   EXPECT_EQ(p.video["nb_frames"], std::to_string(kFrames));
@@ -171,14 +175,15 @@ TEST(GridCli, QuadrantsHoldTheirConditionsAndTheChosenSound) {
 }
 
 TEST(GridCli, TurnsPlayEachConditionsSoundWithItsQuadrantHighlighted) {
-  TempDir dir("grid_turns");
+  if (oracle_missing(missing_programs({"ffmpeg", "ffprobe"}))) return;
+  ScratchDir dir("grid_turns");
   write_stimuli(dir / "stim");
   const fs::path out = dir / "turns.mp4";
-  const RunResult r = run(lasyn_command(
+  const CommandResult r = run_command(lasyn_command(
       "grid --stimuli " + (dir / "stim").string() + " --utterance laugh" + " --audio turns --out " +
       out.string() + " --sheet " + (dir / "sheet.png").string() + " --sheet-frames 3"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const Probe p = probe(out);
+  const MediaProbe p = probe_media(out);
   EXPECT_EQ(p.video["nb_frames"], std::to_string(4 * kFrames));
   EXPECT_EQ(p.audio_streams, 1);
   EXPECT_NEAR(std::stod(p.audio["duration"].get<std::string>()), 4 * 0.48, 1e-3);
@@ -208,26 +213,26 @@ TEST(GridCli, TurnsPlayEachConditionsSoundWithItsQuadrantHighlighted) {
 }
 
 TEST(GridCli, MissingOrMismatchedStimuliAreNamed) {
-  TempDir dir("grid_bad");
+  ScratchDir dir("grid_bad");
   write_stimuli(dir / "stim");
   const std::string base = lasyn_command("grid --stimuli " + (dir / "stim").string() +
                                          " --utterance laugh --out " + (dir / "g.mp4").string());
   const fs::path c3 = dir / "stim" / "C3" / "laugh.mp4";
   fs::rename(c3, dir / "aside.mp4");
-  expect_one_line_error(run(base), c3.string() + ": no such file");
+  expect_one_line_error(run_command(base), c3.string() + ": no such file");
   fs::rename(dir / "aside.mp4", c3);
 
   const fs::path c4 = dir / "stim" / "C4" / "laugh.mp4";
   write_stimulus(c4, 3, kFrames, 2 * kWidth);
-  expect_one_line_error(run(base), c4.string() + ": picture is 192x64");
+  expect_one_line_error(run_command(base), c4.string() + ": picture is 192x64");
   write_stimulus(c4, 3, kFrames + 3);
-  expect_one_line_error(run(base), c4.string() + ": has 15 frames");
+  expect_one_line_error(run_command(base), c4.string() + ": has 15 frames");
   write_file(c4, "not a video");
-  expect_one_line_error(run(base), c4.string());
+  expect_one_line_error(run_command(base), c4.string());
   EXPECT_FALSE(fs::exists(dir / "g.mp4"));
   EXPECT_FALSE(fs::exists(dir / "g.png"));
 
-  EXPECT_EQ(run(base + " --audio C5").exit_code, 2);  // a usage error
+  EXPECT_EQ(run_command(base + " --audio C5").exit_code, 2);  // a usage error
 }
 
 }  // namespace

@@ -11,17 +11,22 @@
 
 #include "core/files.hpp"
 #include "formats/htsvoice.hpp"
-#include "tests/integration/hts_engine_oracle.hpp"
-#include "tests/integration/test_support.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/float32_file.hpp"
+#include "tests/support/hts_engine_oracle.hpp"
+#include "tests/support/oracles.hpp"
 
 namespace lasyn {
 namespace {
+using testing_support::oracle_missing;
+using testing_support::missing_programs;
+using testing_support::missing_files;
 
 using testing_support::kHtsEngine;
 using testing_support::kSlt;
 using testing_support::read_float32;
 using testing_support::run_hts_engine_into;
-using testing_support::TempDir;
+using testing_support::ScratchDir;
 
 HtsPdf constant_pdf(const std::vector<float>& statics, std::size_t windows, float weight) {
   HtsPdf p;
@@ -84,7 +89,7 @@ long expected_frames(const HtsVoice& v, const std::string& label) {
   return frames;
 }
 
-std::string write_labels(const TempDir& dir, const std::vector<std::string>& labels) {
+std::string write_labels(const ScratchDir& dir, const std::vector<std::string>& labels) {
   std::string text;
   for (std::size_t i = 0; i < labels.size(); ++i)
     text += std::to_string(i * 1000000) + " " + std::to_string((i + 1) * 1000000) + " " +
@@ -94,13 +99,13 @@ std::string write_labels(const TempDir& dir, const std::vector<std::string>& lab
 }
 
 TEST(HtsVoiceHtsEngine, SynthesisesFromAVoiceLasynWrote) {
-  if (!std::filesystem::exists(kHtsEngine)) GTEST_SKIP() << "no " << kHtsEngine;
-  TempDir dir("htsvoice_oracle");
+  if (oracle_missing(missing_programs({kHtsEngine}))) return;
+  ScratchDir dir("htsvoice_oracle");
   const HtsVoice v = oracle_voice(false);
   write_htsvoice(dir / "v.htsvoice", v);
   const std::vector<std::string> labels = {"x^x-a+b", "a^b-c+d", "b^c-a+x"};
   const auto out =
-      run_hts_engine_into(dir, (dir / "v.htsvoice").string(), write_labels(dir, labels));
+      run_hts_engine_into(dir.path(), (dir / "v.htsvoice").string(), write_labels(dir, labels));
   ASSERT_EQ(out.run.exit_code, 0) << out.run.err;
   const double frame_100ns = 80 * 1e7 / 16000;
   const std::vector<long> frames = label_frames(out.phones, frame_100ns);
@@ -124,11 +129,11 @@ TEST(HtsVoiceHtsEngine, SynthesisesFromAVoiceLasynWrote) {
 }
 
 TEST(HtsVoiceHtsEngine, LoadsAVoiceWithGlobalVariance) {
-  if (!std::filesystem::exists(kHtsEngine)) GTEST_SKIP() << "no " << kHtsEngine;
-  TempDir dir("htsvoice_oracle_gv");
+  if (oracle_missing(missing_programs({kHtsEngine}))) return;
+  ScratchDir dir("htsvoice_oracle_gv");
   const HtsVoice v = oracle_voice(true);
   write_htsvoice(dir / "v.htsvoice", v);
-  const auto out = run_hts_engine_into(dir, (dir / "v.htsvoice").string(),
+  const auto out = run_hts_engine_into(dir.path(), (dir / "v.htsvoice").string(),
                                        write_labels(dir, {"x^x-a+b", "a^b-c+d"}));
   ASSERT_EQ(out.run.exit_code, 0) << out.run.err;
   EXPECT_EQ(label_frames(out.phones, 50000), (std::vector<long>{17, 19}));
@@ -148,12 +153,12 @@ std::vector<std::string> slt_labels() {
 }
 
 TEST(HtsVoiceHtsEngine, WalksTheSltDurationTreeLikeHtsEngine) {
-  if (!std::filesystem::exists(kHtsEngine) || !std::filesystem::exists(kSlt))
-    GTEST_SKIP() << "no hts_engine or slt voice";
-  TempDir dir("htsvoice_slt");
+  if (oracle_missing(missing_programs({kHtsEngine}))) return;
+  if (oracle_missing(missing_files({kSlt}))) return;
+  ScratchDir dir("htsvoice_slt");
   const HtsVoice v = read_htsvoice(kSlt);
   const std::vector<std::string> labels = slt_labels();
-  const auto out = run_hts_engine_into(dir, kSlt, write_labels(dir, labels));
+  const auto out = run_hts_engine_into(dir.path(), kSlt, write_labels(dir, labels));
   ASSERT_EQ(out.run.exit_code, 0) << out.run.err;
   const std::vector<long> frames = label_frames(out.phones, 160 * 1e7 / 32000);
   ASSERT_EQ(frames.size(), labels.size()) << read_file(out.phones);

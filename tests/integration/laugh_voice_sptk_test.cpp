@@ -9,19 +9,23 @@
 #include <string>
 #include <vector>
 
-#include "../unit/laugh_voice_plans.hpp"
+#include "tests/unit/corpus/demo/laugh_voice_plans.hpp"
 #include "core/rng.hpp"
 #include "corpus/demo/laugh_voice.hpp"
-#include "sptk_pitch.hpp"
-#include "test_support.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/pitch_score.hpp"
+#include "tests/support/sptk_pitch.hpp"
+#include "tests/support/oracles.hpp"
 
 namespace lasyn {
 namespace {
+using testing_support::oracle_missing;
+using testing_support::missing_programs;
 
 using testing_support::PitchScore;
 using testing_support::sptk_pitch;
 using testing_support::SptkPitch;
-using testing_support::TempDir;
+using testing_support::ScratchDir;
 
 constexpr double kRate = 16000;
 constexpr int kShift = 80;  // samples: 5 ms, the corpus's F0 frame shift
@@ -59,7 +63,8 @@ double best_alignment(const std::vector<double>& f0) {
 // sptk_pitch aligns both trackers' frames with lasyn's (frame i centred on sample i * shift):
 // the best fit to the known glide must need no further shift.
 TEST(LaughVoiceSptk, PitchFramesLieWhereTheComparisonAssumes) {
-  TempDir dir("voice_sptk_glide");
+  if (oracle_missing(missing_programs({"sptk"}))) return;
+  ScratchDir dir("voice_sptk_glide");
   const std::vector<float> x = gliding_sawtooth();
   for (SptkPitch algorithm : {SptkPitch::Rapt, SptkPitch::Swipe}) {
     const std::vector<double> f0 = sptk_pitch(x, kRate, algorithm, dir.path());
@@ -81,7 +86,8 @@ std::vector<LaughPlan> laughs() {
 }
 
 TEST(LaughVoiceSptk, RaptAndSwipeHearThePlannedPitch) {
-  TempDir dir("voice_sptk_laughs");
+  if (oracle_missing(missing_programs({"sptk"}))) return;
+  ScratchDir dir("voice_sptk_laughs");
   Rng rng(2024);
   for (const LaughPlan& plan : laughs()) {
     const std::vector<float> audio = synthesize_laugh_voice(plan, kRate, rng);

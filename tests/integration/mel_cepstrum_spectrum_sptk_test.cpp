@@ -24,14 +24,19 @@
 #include "synth/f0_estimator.hpp"
 #include "synth/mel_cepstrum.hpp"
 #include "synth/spectral_envelope.hpp"
-#include "test_support.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/float32_file.hpp"
+#include "tests/support/oracles.hpp"
 
 namespace lasyn {
 namespace {
+using testing_support::oracle_missing;
+using testing_support::missing_programs;
 
-using testing_support::read_floats;
+using testing_support::read_float32_as_double;
 using testing_support::run_checked;
-using testing_support::TempDir;
+using testing_support::ScratchDir;
 
 namespace fs = std::filesystem;
 
@@ -68,9 +73,7 @@ const std::vector<Recipe> kRecipes = {
 class MelCepstrumSpectrumAgainstSptk : public ::testing::Test {
  protected:
   void SetUp() override {
-    for (const char* tool : {"sptk", "espeak-ng", "sox"})
-      if (std::system(("command -v " + std::string(tool) + " >/dev/null").c_str()) != 0)
-        GTEST_SKIP() << "reference tool missing: " << tool;
+    if (oracle_missing(missing_programs({"sptk", "espeak-ng", "sox"}))) return;
   }
 };
 
@@ -108,7 +111,7 @@ double seconds_since(std::clock_t start) {
   return static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
 }
 
-Comparison compare(const Recipe& recipe, const Utterance& u, const TempDir& dir) {
+Comparison compare(const Recipe& recipe, const Utterance& u, const ScratchDir& dir) {
   const std::string base = (dir / (u.name + "_" + std::to_string(recipe.rate))).string();
   if (!fs::exists(base + ".raw")) {
     run_checked("espeak-ng " + u.voice + " -w '" + base + ".wav' '" + u.text + "'");
@@ -139,8 +142,8 @@ Comparison compare(const Recipe& recipe, const Utterance& u, const TempDir& dir)
   write_file(base + ".env", bytes);
   run_checked("sptk mcep -q 4 -l " + std::to_string(n) + " " + recipe.mcep_flags() + " '" + base +
               ".env' > '" + base + ".mcep'");
-  const std::vector<double> read_back = read_floats(base + ".env");
-  const std::vector<double> theirs = read_floats(base + ".mcep");
+  const std::vector<double> read_back = read_float32_as_double(base + ".env");
+  const std::vector<double> theirs = read_float32_as_double(base + ".mcep");
   EXPECT_EQ(theirs.size(), c.frames * 35);
   if (theirs.size() != c.frames * 35) return c;
 
@@ -180,7 +183,7 @@ Comparison compare(const Recipe& recipe, const Utterance& u, const TempDir& dir)
 }
 
 TEST_F(MelCepstrumSpectrumAgainstSptk, EqualsMcepQ4OnSpeechEnvelopes) {
-  const TempDir dir("mcep_spectrum_sptk");
+  const ScratchDir dir("mcep_spectrum_sptk");
   for (const Recipe& recipe : kRecipes) {
     Comparison total;
     for (const Utterance& u : kUtterances) {

@@ -23,12 +23,18 @@
 
 #include "core/files.hpp"
 #include "synth/mel_cepstrum.hpp"
-#include "test_support.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/float32_file.hpp"
+#include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
+using testing_support::ScratchDir;
+using testing_support::oracle_missing;
+using testing_support::missing_programs;
 
-using testing_support::read_floats;
+using testing_support::read_float32_as_double;
 using testing_support::run_checked;
 
 namespace fs = std::filesystem;
@@ -66,26 +72,16 @@ std::vector<double> read_shorts(const fs::path& path) {
 
 class MelCepstrumAgainstSptk : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    for (const char* tool : {"sptk", "espeak-ng", "sox"}) {
-      if (std::system(("command -v " + std::string(tool) + " >/dev/null").c_str()) != 0)
-        missing_ += std::string(" ") + tool;
-    }
-    dir_ = fs::temp_directory_path() / ("lasyn_mcep_sptk_" + std::to_string(getpid()));
-    fs::create_directories(dir_);
-  }
-  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static void SetUpTestSuite() { scratch_ = std::make_unique<ScratchDir>("mcep_sptk"); }
+  static void TearDownTestSuite() { scratch_.reset(); }
 
   void SetUp() override {
-    if (!missing_.empty()) GTEST_SKIP() << "reference tools missing:" << missing_;
+    if (oracle_missing(missing_programs({"sptk", "espeak-ng", "sox"}))) return;
   }
 
-  static std::string missing_;
-  static fs::path dir_;
+  static const fs::path& dir() { return scratch_->path(); }
+  static inline std::unique_ptr<ScratchDir> scratch_;
 };
-
-std::string MelCepstrumAgainstSptk::missing_;
-fs::path MelCepstrumAgainstSptk::dir_;
 
 struct Comparison {
   std::size_t frames = 0;
@@ -111,8 +107,8 @@ Comparison compare(const Recipe& recipe, const Utterance& u, const fs::path& dir
   run_checked("sptk mcep -a " + std::to_string(recipe.alpha) + " -m 34 -l " + n + " -e 1.0E-08 '" +
               base + ".win' > '" + base + ".mcep'");
   const std::vector<double> samples = read_shorts(base + ".raw");
-  const std::vector<double> windowed = read_floats(base + ".win");
-  const std::vector<double> theirs = read_floats(base + ".mcep");
+  const std::vector<double> windowed = read_float32_as_double(base + ".win");
+  const std::vector<double> theirs = read_float32_as_double(base + ".mcep");
   const auto fft = static_cast<std::size_t>(recipe.fft_length);
 
   Comparison c;
@@ -165,7 +161,7 @@ TEST_F(MelCepstrumAgainstSptk, EqualsMcepOnEveryFrame) {
   for (const Recipe& recipe : kRecipes) {
     Comparison total;
     for (const Utterance& u : kUtterances) {
-      const Comparison c = compare(recipe, u, dir_);
+      const Comparison c = compare(recipe, u, dir());
       ASSERT_GT(c.frames, 200u) << recipe.name << " " << u.name;
       EXPECT_LT(c.max_window_error, 1e-6) << recipe.name << " " << u.name;
       EXPECT_LT(c.max_own_difference, 1e-3) << recipe.name << " " << u.name;

@@ -21,12 +21,19 @@
 #include "core/files.hpp"
 #include "core/rng.hpp"
 #include "synth/mlsa_filter.hpp"
-#include "test_support.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/float32_file.hpp"
+#include "tests/support/relative_rms.hpp"
+#include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
+using testing_support::ScratchDir;
+using testing_support::oracle_missing;
+using testing_support::missing_programs;
 
-using testing_support::read_floats;
+using testing_support::read_float32_as_double;
 using testing_support::relative_rms;
 using testing_support::run_checked;
 
@@ -76,10 +83,8 @@ std::vector<std::vector<double>> smooth_mel_cepstra(int order, std::uint64_t see
 class MlsaAgainstSptk : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    available_ = std::system("command -v sptk >/dev/null") == 0;
-    dir_ = fs::temp_directory_path() / ("lasyn_mlsa_sptk_" + std::to_string(getpid()));
-    fs::create_directories(dir_);
-    if (!available_) return;
+    scratch_ = std::make_unique<ScratchDir>("mlsa_sptk");
+    if (!missing_programs({"sptk"}).empty()) return;  // SetUp says so, test by test
     // A pitch period gliding 90 -> 180 samples (178 -> 89 Hz at 16 kHz), unvoiced (0) for
     // frames 60-89 and 150-169.
     std::vector<double> pitch(kFrames);
@@ -87,26 +92,26 @@ class MlsaAgainstSptk : public ::testing::Test {
       const bool unvoiced = (t >= 60 && t < 90) || (t >= 150 && t < 170);
       pitch[t] = unvoiced ? 0.0 : 90.0 + 90.0 * t / kFrames;
     }
-    write_floats(dir_ / "pitch.f", pitch);
+    write_floats(dir() / "pitch.f", pitch);
     run_checked("sptk excite -p " + std::to_string(kFramePeriod) + " '" +
-                (dir_ / "pitch.f").string() + "' > '" + (dir_ / "pulse.f").string() + "'");
+                (dir() / "pitch.f").string() + "' > '" + (dir() / "pulse.f").string() + "'");
     run_checked("sptk nrand -s 7 -l " + std::to_string(kFrames * kFramePeriod) + " > '" +
-                (dir_ / "noise.f").string() + "'");
+                (dir() / "noise.f").string() + "'");
   }
-  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static void TearDownTestSuite() { scratch_.reset(); }
 
-  void SetUp() override { ASSERT_TRUE(available_) << "SPTK missing (ci/install-deps installs it)"; }
+  void SetUp() override {
+    if (oracle_missing(missing_programs({"sptk"}))) return;
+  }
 
   static std::vector<double> excitation(const std::string& kind) {
-    return read_floats(dir_ / (kind + ".f"));
+    return read_float32_as_double(dir() / (kind + ".f"));
   }
 
-  static bool available_;
-  static fs::path dir_;
+  static const fs::path& dir() { return scratch_->path(); }
+  static inline std::unique_ptr<ScratchDir> scratch_;
 };
 
-bool MlsaAgainstSptk::available_ = false;
-fs::path MlsaAgainstSptk::dir_;
 
 struct Case {
   int order;
@@ -152,12 +157,12 @@ TEST_F(MlsaAgainstSptk, SynthesisEqualsMlsadf) {
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const Case& c = cases[i];
     auto mc = smooth_mel_cepstra(c.order, 100 + i);
-    const fs::path mc_file = dir_ / ("mc" + std::to_string(i) + ".f");
-    const fs::path out_file = dir_ / ("out" + std::to_string(i) + ".f");
+    const fs::path mc_file = dir() / ("mc" + std::to_string(i) + ".f");
+    const fs::path out_file = dir() / ("out" + std::to_string(i) + ".f");
     write_frames(mc_file, mc);
     run_checked("sptk mlsadf " + mlsadf_options(c) + " '" + mc_file.string() + "' '" +
-                (dir_ / (c.excitation + ".f")).string() + "' > '" + out_file.string() + "'");
-    const std::vector<double> theirs = read_floats(out_file);
+                (dir() / (c.excitation + ".f")).string() + "' > '" + out_file.string() + "'");
+    const std::vector<double> theirs = read_float32_as_double(out_file);
     const std::vector<double> ours =
         mlsa_synthesis(excitation(c.excitation), mc, c.alpha, our_options(c));
     ASSERT_EQ(ours.size(), theirs.size()) << describe(c);
@@ -188,14 +193,14 @@ TEST_F(MlsaAgainstSptk, InverseEqualsMlsadfV) {
   for (const Case& c : {Case{24, 0.42, 5, 1, "pulse"}, Case{34, 0.55, 5, 1, "noise"},
                         Case{34, 0.55, 4, 1, "pulse", false}}) {
     auto mc = smooth_mel_cepstra(c.order, 7);
-    const fs::path mc_file = dir_ / "inverse_mc.f";
+    const fs::path mc_file = dir() / "inverse_mc.f";
     write_frames(mc_file, mc);
     const std::vector<double> source = excitation(c.excitation);
     std::vector<double> speech = mlsa_synthesis(source, mc, c.alpha, our_options(c));
-    write_floats(dir_ / "speech.f", speech);
+    write_floats(dir() / "speech.f", speech);
     run_checked("sptk mlsadf -v " + mlsadf_options(c) + " '" + mc_file.string() + "' '" +
-                (dir_ / "speech.f").string() + "' > '" + (dir_ / "residual.f").string() + "'");
-    const std::vector<double> theirs = read_floats(dir_ / "residual.f");
+                (dir() / "speech.f").string() + "' > '" + (dir() / "residual.f").string() + "'");
+    const std::vector<double> theirs = read_float32_as_double(dir() / "residual.f");
     const std::vector<double> ours = mlsa_inverse_filtering(speech, mc, c.alpha, our_options(c));
     ASSERT_EQ(ours.size(), theirs.size()) << describe(c);
     const double error = relative_rms(ours, theirs);

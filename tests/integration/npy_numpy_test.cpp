@@ -13,16 +13,21 @@
 
 #include "core/files.hpp"
 #include "formats/npy.hpp"
-#include "tests/integration/test_support.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/oracles.hpp"
 
 namespace lasyn {
 namespace {
+using testing_support::oracle_missing;
+using testing_support::missing_python_modules;
+using testing_support::CommandResult;
 
-using testing_support::run;
-using testing_support::TempDir;
+using testing_support::run_command;
+using testing_support::ScratchDir;
 
 std::string python(const std::string& script, const std::string& arguments) {
-  const testing_support::RunResult r = run("/usr/bin/python3 -c '" + script + "' " + arguments);
+  const CommandResult r = run_command("/usr/bin/python3 -c '" + script + "' " + arguments);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return r.out;
 }
@@ -51,7 +56,8 @@ std::vector<std::string> row_major_bits(const Eigen::MatrixXd& m) {
 }
 
 TEST(NpyNumpy, NumpyLoadsWhatLasynWritesBitForBit) {
-  TempDir dir("npy_numpy_load");
+  if (oracle_missing(missing_python_modules({"numpy"}))) return;
+  ScratchDir dir("npy_numpy_load");
   Eigen::MatrixXd m(3, 5);
   m << -0.0, std::numeric_limits<double>::denorm_min(), 1e300, -1e-300, M_PI,  //
       1.0 / 3.0, std::numeric_limits<double>::max(), 2.5e-310, -7, 0.1,        //
@@ -89,7 +95,8 @@ TEST(NpyNumpy, NumpyLoadsWhatLasynWritesBitForBit) {
 }
 
 TEST(NpyNumpy, LasynReadsWhatNumpySaves) {
-  TempDir dir("npy_numpy_save");
+  if (oracle_missing(missing_python_modules({"numpy"}))) return;
+  ScratchDir dir("npy_numpy_save");
   const std::string out = python(
       "import sys, numpy\n"
       "d = sys.argv[1]\n"

@@ -6,13 +6,17 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "core/files.hpp"
 #include "face/face_bvh.hpp"
 #include "face/marker_set.hpp"
 #include "formats/audio_file.hpp"
 #include "formats/bvh.hpp"
 #include "formats/htk_label.hpp"
 #include "face/visual_segments.hpp"
-#include "test_support.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/lasyn_program.hpp"
+#include "tests/support/file_tree.hpp"
 
 namespace lasyn {
 namespace {
@@ -21,8 +25,8 @@ namespace fs = std::filesystem;
 using testing::HasSubstr;
 using testing_support::expect_one_line_error;
 using testing_support::lasyn_command;
-using testing_support::run;
-using testing_support::TempDir;
+using testing_support::run_command;
+using testing_support::ScratchDir;
 using testing_support::tree_contents;
 
 // World-space marker mocap of the same motion: a channel-free root whose children are the
@@ -59,8 +63,8 @@ std::vector<int> classes_of(const fs::path& lab, const FaceMotion& motion) {
 class PrepareCli : public testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new TempDir("prepare_cli");
-    const auto r = run(lasyn_command("corpus --out " + (dir_->path() / "corpus").string() +
+    dir_ = new ScratchDir("prepare_cli");
+    const auto r = run_command(lasyn_command("corpus --out " + (dir_->path() / "corpus").string() +
                                      " --utterances 16 --seed 5"));
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
@@ -73,16 +77,16 @@ class PrepareCli : public testing::Test {
     return target;
   }
 
-  static testing_support::RunResult prepare(const fs::path& corpus, const fs::path& work,
+  static testing_support::CommandResult prepare(const fs::path& corpus, const fs::path& work,
                                             const std::string& extra = "") {
-    return run(lasyn_command("prepare --modality visual --corpus " + corpus.string() + " --work " +
+    return run_command(lasyn_command("prepare --modality visual --corpus " + corpus.string() + " --work " +
                              work.string() + " " + extra));
   }
 
-  static TempDir* dir_;
+  static ScratchDir* dir_;
 };
 
-TempDir* PrepareCli::dir_ = nullptr;
+ScratchDir* PrepareCli::dir_ = nullptr;
 
 TEST_F(PrepareCli, SameBytesWhateverTheThreadCount) {
   const fs::path corpus = dir_->path() / "corpus";
@@ -201,10 +205,10 @@ TEST_F(PrepareCli, WorldSpaceMarkerMocapGivesTheSameTranscriptions) {
 }
 
 TEST_F(PrepareCli, UsageErrors) {
-  EXPECT_EQ(run(lasyn_command("prepare --work /tmp/x")).exit_code, 2);
-  EXPECT_EQ(run(lasyn_command("prepare --corpus a --work b --components 0")).exit_code, 2);
-  EXPECT_EQ(run(lasyn_command("prepare --corpus a --work b --variance 1.5")).exit_code, 2);
-  expect_one_line_error(run(lasyn_command("prepare --corpus /nonexistent --work /tmp/x")),
+  EXPECT_EQ(run_command(lasyn_command("prepare --work /tmp/x")).exit_code, 2);
+  EXPECT_EQ(run_command(lasyn_command("prepare --corpus a --work b --components 0")).exit_code, 2);
+  EXPECT_EQ(run_command(lasyn_command("prepare --corpus a --work b --variance 1.5")).exit_code, 2);
+  expect_one_line_error(run_command(lasyn_command("prepare --corpus /nonexistent --work /tmp/x")),
                         "/nonexistent");
 }
 

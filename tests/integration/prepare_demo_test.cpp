@@ -9,32 +9,38 @@
 #include <set>
 #include <sstream>
 
+#include "core/files.hpp"
 #include "face/face_bvh.hpp"
 #include "face/head_pose_features.hpp"
 #include "formats/corpus_manifest.hpp"
 #include "formats/htk_label.hpp"
 #include "formats/htk_parameters.hpp"
 #include "formats/visual_model.hpp"
-#include "test_support.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/lasyn_program.hpp"
+#include "tests/support/oracles.hpp"
 
 namespace lasyn {
 namespace {
 
 namespace fs = std::filesystem;
 using testing_support::lasyn_command;
-using testing_support::run;
-using testing_support::TempDir;
+using testing_support::missing_python_modules;
+using testing_support::oracle_missing;
+using testing_support::run_command;
+using testing_support::ScratchDir;
 
 constexpr const char* kPython = "/usr/bin/python3";
 
 class PrepareDemo : public testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new TempDir("prepare_demo");
-    const auto corpus = run(lasyn_command("corpus --out " + corpus_dir().string()));
+    dir_ = new ScratchDir("prepare_demo");
+    const auto corpus = run_command(lasyn_command("corpus --out " + corpus_dir().string()));
     ASSERT_EQ(corpus.exit_code, 0) << corpus.err;
     const auto prepare =
-        run(lasyn_command("prepare --modality visual --corpus " + corpus_dir().string() +
+        run_command(lasyn_command("prepare --modality visual --corpus " + corpus_dir().string() +
                           " --work " + work_dir().string() + " --dump " + dump_dir().string()));
     ASSERT_EQ(prepare.exit_code, 0) << prepare.err;
     report_ = new std::string(prepare.out);
@@ -55,18 +61,18 @@ class PrepareDemo : public testing::Test {
   static nlohmann::json python(const std::string& name, const std::string& script) {
     const fs::path file = dir_->path() / (name + ".py");
     write_file(file, script);
-    const auto r = run(std::string(kPython) + " " + file.string() + " " + dump_dir().string() +
+    const auto r = run_command(std::string(kPython) + " " + file.string() + " " + dump_dir().string() +
                        " " + visual().string());
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return nlohmann::json::parse(r.out);
   }
 
-  static TempDir* dir_;
+  static ScratchDir* dir_;
   static std::string* report_;
   static nlohmann::json* summary_;
 };
 
-TempDir* PrepareDemo::dir_ = nullptr;
+ScratchDir* PrepareDemo::dir_ = nullptr;
 std::string* PrepareDemo::report_ = nullptr;
 nlohmann::json* PrepareDemo::summary_ = nullptr;
 
@@ -113,6 +119,7 @@ TEST_F(PrepareDemo, UtterancesWithFewerThanThreeClassesAreTheTrueOnes) {
 }
 
 TEST_F(PrepareDemo, PcaAgreesWithNumpy) {
+  if (oracle_missing(missing_python_modules({"numpy"}))) return;
   const nlohmann::json numpy = python("pca", R"(
 import json, sys, numpy
 x = numpy.load(sys.argv[1] + '/deformations.npy')
@@ -158,6 +165,7 @@ print(json.dumps({'eigenvalues': values.tolist(),
 }
 
 TEST_F(PrepareDemo, GmmIsAtLeastAsLikelyAsScikitLearns) {
+  if (oracle_missing(missing_python_modules({"numpy", "sklearn"}))) return;
   const nlohmann::json sklearn = python("gmm", R"(
 import json, sys, numpy
 from sklearn.mixture import GaussianMixture

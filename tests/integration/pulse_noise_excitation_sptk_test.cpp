@@ -19,26 +19,34 @@
 
 #include "core/files.hpp"
 #include "synth/pulse_noise_excitation.hpp"
-#include "test_support.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/float32_file.hpp"
+#include "tests/support/sptk_period.hpp"
+#include "tests/support/oracles.hpp"
 
 namespace lasyn {
 namespace {
+using testing_support::shell_quoted;
+using testing_support::oracle_missing;
+using testing_support::missing_programs;
 
 using testing_support::exact_period;
-using testing_support::read_floats;
+using testing_support::read_float32_as_double;
 using testing_support::run_checked;
-using testing_support::TempDir;
+using testing_support::ScratchDir;
 
 namespace fs = std::filesystem;
 
 constexpr double kRate = 16000;
 
 std::vector<double> excite(const std::vector<float>& periods, int frame_period,
-                           const TempDir& dir) {
+                           const ScratchDir& dir) {
   testing_support::write_float32(dir / "pitch.f", periods);
-  run_checked("sptk excite -p " + std::to_string(frame_period) + " '" + (dir / "pitch.f").string() +
-              "' > '" + (dir / "excite.f").string() + "'");
-  return read_floats(dir / "excite.f");
+  run_checked("sptk excite -p " + std::to_string(frame_period) + " " +
+              shell_quoted((dir / "pitch.f").string()) + " > " +
+              shell_quoted((dir / "excite.f").string()));
+  return read_float32_as_double(dir / "excite.f");
 }
 
 std::vector<double> to_f0(const std::vector<float>& periods) {
@@ -50,10 +58,9 @@ std::vector<double> to_f0(const std::vector<float>& periods) {
 class PulseNoiseAgainstExcite : public ::testing::Test {
  protected:
   void SetUp() override {
-    ASSERT_EQ(std::system("command -v sptk >/dev/null"), 0)
-        << "SPTK missing (ci/install-deps installs it)";
+    if (oracle_missing(missing_programs({"sptk"}))) return;
   }
-  TempDir dir_{"pulse_noise_excite"};
+  ScratchDir dir_{"pulse_noise_excite"};
 };
 
 // Held at 64, gliding to 100.5, jumping to 57.25, gliding to 161.3 with uneven steps, jumping

@@ -5,12 +5,18 @@
 
 #include <nlohmann/json.hpp>
 
-#include "../unit/render/ict_facekit_scene.hpp"
+#include "core/files.hpp"
+#include "tests/support/ict_facekit_scene.hpp"
 #include "face/face_bvh.hpp"
 #include "face/marker_set.hpp"
 #include "render/film/png_file.hpp"
 #include "formats/audio_file.hpp"
-#include "test_support.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/lasyn_program.hpp"
+#include "tests/support/ffmpeg_reader.hpp"
+#include "tests/support/ffprobe.hpp"
+#include "tests/support/oracles.hpp"
 
 namespace lasyn {
 namespace {
@@ -48,10 +54,7 @@ Audio click_audio() {
 
 // The decoded pictures as 8-bit grey frames.
 std::vector<std::vector<std::uint8_t>> decoded_frames(const fs::path& file, int w, int h) {
-  const fs::path raw = file.string() + ".gray";
-  run_checked("ffmpeg -v error -y -i " + file.string() + " -f rawvideo -pix_fmt gray " +
-              raw.string());
-  const std::string bytes = read_file(raw);
+  const std::string bytes = ffmpeg_pictures(file, "gray");
   std::vector<std::vector<std::uint8_t>> frames;
   const std::size_t size = static_cast<std::size_t>(w) * h;
   for (std::size_t at = 0; at + size <= bytes.size(); at += size)
@@ -68,7 +71,7 @@ double mean_difference(const std::vector<std::uint8_t>& a, const std::vector<std
 class Render : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new TempDir("render");
+    dir_ = new ScratchDir("render");
     write_face_motion(*dir_ / "jaw.bvh", jaw_drop_motion());
     write_wav16(*dir_ / "click.wav", click_audio());
     // No blinks: the only change in the picture must be the jaw's.
@@ -83,17 +86,18 @@ class Render : public ::testing::Test {
            std::to_string(kWidth) + " --height " + std::to_string(kHeight) + " --spp 16 " + extra;
   }
 
-  static TempDir* dir_;
+  static ScratchDir* dir_;
 };
-TempDir* Render::dir_ = nullptr;
+ScratchDir* Render::dir_ = nullptr;
 
 TEST_F(Render, WritesAPlayableH264AacMp4AsLongAsTheAudioInSync) {
+  if (oracle_missing(missing_programs({"ffmpeg", "ffprobe"}))) return;
   const fs::path video = *dir_ / "jaw.mp4";
-  const RunResult r = run(lasyn_command(render_args("--out " + video.string())));
+  const CommandResult r = run_command(lasyn_command(render_args("--out " + video.string())));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, ::testing::HasSubstr("rendered 50 frames"));
 
-  const Probe p = probe(video);
+  const MediaProbe p = probe_media(video);
   EXPECT_EQ(p.video["codec_name"], "h264");
   EXPECT_EQ(p.video["pix_fmt"], "yuv420p");
   EXPECT_EQ(p.video["color_space"], "bt709");
@@ -127,19 +131,18 @@ TEST_F(Render, WritesAPlayableH264AacMp4AsLongAsTheAudioInSync) {
 }
 
 TEST_F(Render, FramesAndAovsGoToPngAndExrFiles) {
+  if (oracle_missing(missing_programs({"ffmpeg", "ffprobe"}))) return;
   const fs::path png = *dir_ / "png", exr = *dir_ / "exr";
-  const RunResult r = run(lasyn_command(
+  const CommandResult r = run_command(lasyn_command(
       render_args("--frames 24:25 --png " + png.string() + " --exr " + exr.string())));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(png / "frame_00024.png"));
   EXPECT_TRUE(fs::exists(png / "frame_00025.png"));
   EXPECT_FALSE(fs::exists(png / "frame_00026.png"));
-  const RunResult channels =
-      run("ffprobe -v error -show_streams -of json " + (exr / "frame_00025.exr").string());
-  EXPECT_EQ(channels.exit_code, 0) << channels.err;
+  EXPECT_EQ(ffprobe_json(exr / "frame_00025.exr", "-show_streams")["streams"].size(), 1u);
   // The same frame rendered twice is the same picture.
   const fs::path again = *dir_ / "again";
-  ASSERT_EQ(run(lasyn_command(render_args("--frames 25 --png " + again.string()))).exit_code, 0);
+  ASSERT_EQ(run_command(lasyn_command(render_args("--frames 25 --png " + again.string()))).exit_code, 0);
   EXPECT_EQ(read_file(png / "frame_00025.png"), read_file(again / "frame_00025.png"));
 }
 
@@ -147,8 +150,8 @@ TEST_F(Render, TheNeutralFaceComesFromTheMotionOrFromAnotherFile) {
   // The motion's first frame is its rest pose, so naming the motion itself as the neutral
   // changes nothing; a rest pose 1 cm lower makes the whole face read as raised.
   const fs::path a = *dir_ / "neutral_default", b = *dir_ / "neutral_self", c = *dir_ / "low";
-  ASSERT_EQ(run(lasyn_command(render_args("--frames 10 --png " + a.string()))).exit_code, 0);
-  ASSERT_EQ(run(lasyn_command(render_args("--frames 10 --png " + b.string() + " --neutral " +
+  ASSERT_EQ(run_command(lasyn_command(render_args("--frames 10 --png " + a.string()))).exit_code, 0);
+  ASSERT_EQ(run_command(lasyn_command(render_args("--frames 10 --png " + b.string() + " --neutral " +
                                           (*dir_ / "jaw.bvh").string())))
                 .exit_code,
             0);
@@ -158,23 +161,24 @@ TEST_F(Render, TheNeutralFaceComesFromTheMotionOrFromAnotherFile) {
     if (!marker_set()[m].stable) low.markers(0, 3 * m + 1) -= 1.0;
   }
   write_face_motion(*dir_ / "low.bvh", low);
-  ASSERT_EQ(run(lasyn_command(render_args("--frames 10 --png " + c.string() + " --neutral " +
+  ASSERT_EQ(run_command(lasyn_command(render_args("--frames 10 --png " + c.string() + " --neutral " +
                                           (*dir_ / "low.bvh").string())))
                 .exit_code,
             0);
   EXPECT_NE(read_file(a / "frame_00010.png"), read_file(c / "frame_00010.png"));
   write_file(*dir_ / "model.json", "{}");
   expect_one_line_error(
-      run(lasyn_command(render_args("--frames 10 --png " + c.string() + " --neutral " +
+      run_command(lasyn_command(render_args("--frames 10 --png " + c.string() + " --neutral " +
                                     (*dir_ / "model.json").string()))),
       "model.json");
 }
 
 TEST_F(Render, TheIctFaceKitHeadPerformsThroughItsSceneFile) {
+  if (oracle_missing(missing_files({ict_facekit_assets() / "generic_neutral_mesh.obj"}))) return;
   const std::optional<fs::path> scene = write_ict_facekit_scene(dir_->path());
-  if (!scene) GTEST_SKIP() << "../shared/assets/ict-facekit is absent";
+  ASSERT_TRUE(scene);
   const fs::path png = *dir_ / "ict";
-  const RunResult r = run(lasyn_command("render --motion " + (*dir_ / "jaw.bvh").string() +
+  const CommandResult r = run_command(lasyn_command("render --motion " + (*dir_ / "jaw.bvh").string() +
                                         " --audio " + (*dir_ / "click.wav").string() + " --scene " +
                                         scene->string() + " --width 96 --height 72 " +
                                         "--spp 4 --frames 24:25 --png " + png.string()));
@@ -196,23 +200,23 @@ TEST_F(Render, TheIctFaceKitHeadPerformsThroughItsSceneFile) {
 TEST_F(Render, BadInputGivesOneLineErrorAndNoVideo) {
   const fs::path video = *dir_ / "bad.mp4";
   expect_one_line_error(
-      run(lasyn_command("render --motion /nonexistent.bvh --audio " +
+      run_command(lasyn_command("render --motion /nonexistent.bvh --audio " +
                         (*dir_ / "click.wav").string() + " --out " + video.string())),
       "/nonexistent.bvh");
   write_file(*dir_ / "odd.json", R"({"render": {"width": 95}})");
   expect_one_line_error(
-      run(lasyn_command("render --motion " + (*dir_ / "jaw.bvh").string() + " --audio " +
+      run_command(lasyn_command("render --motion " + (*dir_ / "jaw.bvh").string() + " --audio " +
                         (*dir_ / "click.wav").string() + " --scene " +
                         (*dir_ / "odd.json").string() + " --out " + video.string())),
       "odd.json: /render/width: must be even");
   expect_one_line_error(
-      run(lasyn_command("render --motion " + (*dir_ / "jaw.bvh").string() + " --audio " +
+      run_command(lasyn_command("render --motion " + (*dir_ / "jaw.bvh").string() + " --audio " +
                         (*dir_ / "click.wav").string() + " --width 95 --out " + video.string())),
       "--width and --height must be even");
   write_file(*dir_ / "broken.json", R"({"render": {"spp": "many"}})");
-  expect_one_line_error(run(lasyn_command(render_args("--out " + video.string(), "broken.json"))),
+  expect_one_line_error(run_command(lasyn_command(render_args("--out " + video.string(), "broken.json"))),
                         "broken.json: /render/spp: must be a finite number");
-  expect_one_line_error(run(lasyn_command(render_args("--frames 60:70 --out " + video.string()))),
+  expect_one_line_error(run_command(lasyn_command(render_args("--frames 60:70 --out " + video.string()))),
                         "--frames 60:70 is outside the video's frames 0:49");
   EXPECT_FALSE(fs::exists(video));
 }

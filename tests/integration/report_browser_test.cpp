@@ -17,19 +17,25 @@
 #include "core/files.hpp"
 #include "render/film/png_file.hpp"
 #include "report/run_report.hpp"
-#include "test_support.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/lasyn_program.hpp"
+#include "tests/support/shared_fixture.hpp"
+#include "tests/support/oracles.hpp"
 
 namespace lasyn {
 namespace {
+using testing_support::oracle_missing;
+using testing_support::missing_programs;
 
 namespace fs = std::filesystem;
 using testing::HasSubstr;
 using testing::Not;
 using testing_support::lasyn_command;
-using testing_support::run;
-using testing_support::RunResult;
+using testing_support::run_command;
+using testing_support::CommandResult;
 using testing_support::shared_fixture;
-using testing_support::TempDir;
+using testing_support::ScratchDir;
 
 constexpr const char* kChromium = "/usr/bin/chromium";
 constexpr int kChromiumSeconds = 180;  // a cold start in a container can take a while
@@ -85,11 +91,11 @@ class RunReport : public testing::Test {
   // `lasyn run --quick` makes the run (every stage, as the README's main job does).
   static void SetUpTestSuite() {
     shared_ = new fs::path(shared_fixture("run-quick", [](const fs::path& d) {
-      const RunResult r = run(lasyn_command("run --quick --out " + (d / "out").string()));
+      const CommandResult r = run_command(lasyn_command("run --quick --out " + (d / "out").string()));
       if (r.exit_code != 0) throw std::runtime_error("lasyn run --quick failed: " + r.err);
       write_file(d / "run.out", r.out);
     }));
-    dir_ = new TempDir("run_report");
+    dir_ = new ScratchDir("run_report");
     *synth_output_ = read_file(*shared_ / "run.out");
     const nlohmann::json manifest =
         nlohmann::json::parse(read_file(out() / "stimuli/manifest.json"));
@@ -120,7 +126,7 @@ class RunReport : public testing::Test {
   }
 
   static fs::path* shared_;
-  static TempDir* dir_;
+  static ScratchDir* dir_;
   static std::string* html_;
   static std::string* synth_output_;
   static std::string* grid_laugh_;
@@ -128,7 +134,7 @@ class RunReport : public testing::Test {
 };
 
 fs::path* RunReport::shared_ = nullptr;
-TempDir* RunReport::dir_ = nullptr;
+ScratchDir* RunReport::dir_ = nullptr;
 std::string* RunReport::html_ = new std::string;
 std::string* RunReport::synth_output_ = new std::string;
 std::string* RunReport::grid_laugh_ = new std::string;
@@ -190,7 +196,7 @@ TEST_F(RunReport, HoldsTheFiguresTablesAndScores) {
 
 TEST_F(RunReport, ARerunSkipsEveryStageAndSaysSo) {
   const fs::path copy = copy_of_run("rerun");
-  const RunResult r = run(lasyn_command("run --quick --out " + copy.string()));
+  const CommandResult r = run_command(lasyn_command("run --quick --out " + copy.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* stage : {"corpus", "prepare", "train", "synth"})
     EXPECT_THAT(r.out, HasSubstr(std::string("== ") + stage + ": up to date\n"));
@@ -250,9 +256,9 @@ std::string chromium(const fs::path& profile, const std::string& arguments) {
 }
 
 TEST_F(RunReport, LoadsInChromiumWithEveryFigureShown) {
-  if (!fs::exists(kChromium)) GTEST_SKIP() << kChromium << " is not installed";
+  if (oracle_missing(missing_programs({kChromium}))) return;
   const std::string url = "file://" + (out() / "report.html").string();
-  const auto dom = run(chromium(dir_->path() / "profile-dom", "--dump-dom " + url));
+  const auto dom = run_command(chromium(dir_->path() / "profile-dom", "--dump-dom " + url));
   ASSERT_EQ(dom.exit_code, 0) << "chromium --dump-dom failed or timed out (exit " << dom.exit_code
                               << ", 124 is the " << kChromiumSeconds
                               << " s timeout): " << tail(dom.err);
@@ -263,7 +269,7 @@ TEST_F(RunReport, LoadsInChromiumWithEveryFigureShown) {
   EXPECT_EQ(root_attribute(dom.out, "data-images-decoded"), std::to_string(4 * laughs_));
 
   const fs::path shot = dir_->path() / "report-screenshot.png";
-  const auto s = run(chromium(
+  const auto s = run_command(chromium(
       dir_->path() / "profile-shot",
       "--hide-scrollbars --window-size=1280,2000 --screenshot=" + shot.string() + " " + url));
   ASSERT_EQ(s.exit_code, 0) << "chromium --screenshot failed or timed out: " << tail(s.err);

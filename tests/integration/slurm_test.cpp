@@ -13,8 +13,11 @@
 #include <string>
 #include <vector>
 
-#include "slurm_cluster.hpp"
-#include "test_support.hpp"
+#include "tests/support/slurm_cluster.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/lasyn_program.hpp"
+#include "tests/support/oracles.hpp"
 
 namespace lasyn::testing_support {
 namespace {
@@ -25,7 +28,7 @@ using ::testing::Not;
 using ::testing::Pair;
 using ::testing::UnorderedElementsAre;
 
-const std::string kSubmit = std::string(LASYN_SOURCE_DIR) + "/ci/slurm/submit-stimuli";
+const std::string kSubmit = (lasyn_source_dir() / "ci" / "slurm" / "submit-stimuli").string();
 constexpr std::chrono::seconds kJobTimeout(120);
 
 std::vector<std::string> lines_of(const std::string& text) {
@@ -50,7 +53,7 @@ class SlurmTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     if (!SlurmCluster::unavailable_reason().empty()) return;
-    scratch_ = std::make_unique<TempDir>("slurm");
+    scratch_ = std::make_unique<ScratchDir>("slurm");
     try {
       cluster_ = std::make_unique<SlurmCluster>(scratch_->path() / "cluster");
     } catch (const std::exception& e) {
@@ -63,8 +66,7 @@ class SlurmTest : public ::testing::Test {
   }
 
   void SetUp() override {
-    const std::string reason = SlurmCluster::unavailable_reason();
-    if (!reason.empty()) GTEST_SKIP() << reason;
+    if (oracle_missing(SlurmCluster::unavailable_reason())) return;
     ASSERT_TRUE(cluster_) << "the Slurm cluster did not start: " << startup_error_;
     work_ = scratch_->path() / ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::create_directories(work_);
@@ -74,7 +76,7 @@ class SlurmTest : public ::testing::Test {
   }
 
   // ci/slurm/submit-stimuli run in the work directory, polling squeue often so the test is quick.
-  RunResult submit(const std::string& arguments) const {
+  CommandResult submit(const std::string& arguments) const {
     const std::string cpus = cluster_->cpus() < 2 ? " --sbatch=--cpus-per-task=1" : "";
     return cluster_->run("sh -c " + shell_quoted("cd " + shell_quoted(work_.string()) +
                                                  " && SUBMIT_STIMULI_POLL=0.2 " + kSubmit + cpus +
@@ -111,13 +113,13 @@ class SlurmTest : public ::testing::Test {
     return calls;
   }
 
-  static std::unique_ptr<TempDir> scratch_;
+  static std::unique_ptr<ScratchDir> scratch_;
   static std::unique_ptr<SlurmCluster> cluster_;
   static std::string startup_error_;
   fs::path work_;
 };
 
-std::unique_ptr<TempDir> SlurmTest::scratch_;
+std::unique_ptr<ScratchDir> SlurmTest::scratch_;
 std::unique_ptr<SlurmCluster> SlurmTest::cluster_;
 std::string SlurmTest::startup_error_;
 
@@ -143,11 +145,11 @@ TEST_F(SlurmTest, ArrayTasksRunOnceEachAndTheDependentJobAfterThemAll) {
                                        "echo \"$(date +%s%N)\" > \"$out/after.started\"\n"
                                        "cat \"$out\"/task.[0-9]* > \"$out/after.saw\"\n");
   const std::string logs = " --output=" + out + "/%x-%A_%a.out ";
-  const RunResult array = cluster_->run("sbatch --parsable --cpus-per-task=1 --array=1-3" + logs +
+  const CommandResult array = cluster_->run("sbatch --parsable --cpus-per-task=1 --array=1-3" + logs +
                                         shell_quoted((work_ / "task.sh").string()));
   ASSERT_EQ(array.exit_code, 0) << array.err;
   const std::string array_id = lines_of(array.out).at(0);
-  const RunResult after =
+  const CommandResult after =
       cluster_->run("sbatch --parsable --cpus-per-task=1 --dependency=afterok:" + array_id + logs +
                     shell_quoted((work_ / "after.sh").string()));
   ASSERT_EQ(after.exit_code, 0) << after.err;
@@ -170,7 +172,7 @@ TEST_F(SlurmTest, ArrayTasksRunOnceEachAndTheDependentJobAfterThemAll) {
 
 TEST_F(SlurmTest, SubmitStimuliRunsEveryShardThenTheMergeOnce) {
   const fs::path fake = fake_lasyn();
-  const RunResult r = submit("--shards 3 --lasyn " + shell_quoted(fake.string()) + " --wait -- " +
+  const CommandResult r = submit("--shards 3 --lasyn " + shell_quoted(fake.string()) + " --wait -- " +
                              kStimuliArguments);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const std::vector<std::string> ids = lines_of(r.out);
@@ -195,7 +197,7 @@ TEST_F(SlurmTest, SubmitStimuliRunsEveryShardThenTheMergeOnce) {
 
 TEST_F(SlurmTest, SubmitStimuliWaitFailsAndSkipsTheMergeWhenAShardFails) {
   const fs::path fake = fake_lasyn("2/3");
-  const RunResult r = submit("--shards 3 --lasyn " + shell_quoted(fake.string()) + " --wait -- " +
+  const CommandResult r = submit("--shards 3 --lasyn " + shell_quoted(fake.string()) + " --wait -- " +
                              kStimuliArguments);
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_THAT(r.err, HasSubstr("shard 2/3"));
@@ -213,7 +215,7 @@ TEST(SubmitStimuliUsage, RejectsBadCommandLinesWithStatusTwo) {
         "--shards 2 --", "--shards 2 --frobnicate -- --out x", "--shards 2 -- --out x --merge",
         "--shards 2 -- --shard 1/2", "--shards 2 --lasyn /nonexistent/lasyn -- --out x",
         "--shards 2 --partition= -- --out x"}) {
-    const RunResult r = run(kSubmit + " " + arguments);
+    const CommandResult r = run_command(kSubmit + " " + arguments);
     EXPECT_EQ(r.exit_code, 2) << arguments;
     EXPECT_THAT(r.err, HasSubstr("usage: ci/slurm/submit-stimuli")) << arguments;
     EXPECT_EQ(r.out, "") << arguments;

@@ -23,8 +23,14 @@
 
 #include "core/files.hpp"
 #include "formats/audio_file.hpp"
-#include "slurm_cluster.hpp"
-#include "test_support.hpp"
+#include "tests/support/slurm_cluster.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/ffmpeg_reader.hpp"
+#include "tests/support/ffprobe.hpp"
+#include "tests/support/oracles.hpp"
+#include "tests/support/lasyn_program.hpp"
+#include "tests/support/shared_fixture.hpp"
 
 namespace lasyn::testing_support {
 namespace {
@@ -52,7 +58,7 @@ class StimuliBatch : public testing::Test {
           "synth --work " + (d / "work").string() + " --all --modality audio --out " +
               (d / "work/synth/audio").string()})
       run_checked(lasyn_command(step) + " >/dev/null");
-    const RunResult full = run(lasyn_command(batch_arguments(d / "full", d)));
+    const CommandResult full = run_command(lasyn_command(batch_arguments(d / "full", d)));
     if (full.exit_code != 0) throw std::runtime_error("the full batch failed: " + full.err);
     write_file(d / "full.out", full.out);
   }
@@ -66,8 +72,8 @@ class StimuliBatch : public testing::Test {
            (shared / "work").string() + " --out " + out.string() + kTiny;
   }
   static std::string batch_arguments(const fs::path& out) { return batch_arguments(out, *shared_); }
-  static RunResult stimuli(const fs::path& out, const std::string& extra = "") {
-    return run(lasyn_command(batch_arguments(out) + extra));
+  static CommandResult stimuli(const fs::path& out, const std::string& extra = "") {
+    return run_command(lasyn_command(batch_arguments(out) + extra));
   }
   static nlohmann::json manifest(const fs::path& out) {
     return nlohmann::json::parse(read_file(out / "manifest.json"));
@@ -79,7 +85,7 @@ class StimuliBatch : public testing::Test {
     return names;
   }
 
-  TempDir scratch_{"stimuli"};
+  ScratchDir scratch_{"stimuli"};
   static fs::path* shared_;
 };
 fs::path* StimuliBatch::shared_ = nullptr;
@@ -93,22 +99,14 @@ std::vector<std::string> label_names(const fs::path& lab) {
   return names;
 }
 
-std::string packet_hashes(const fs::path& video, const char* stream) {
-  const RunResult r = run("ffmpeg -v error -i '" + video.string() + "' -map 0:" + stream +
-                          " -c copy -f framemd5 - | grep -v '^#'");
-  EXPECT_EQ(r.exit_code, 0) << r.err;
-  return r.out;
-}
-
 bool decodes_cleanly(const fs::path& video) {
-  const RunResult r = run("ffmpeg -v error -i '" + video.string() + "' -f null -");
+  const CommandResult r = run_command("ffmpeg -v error -i " + shell_quoted(video.string()) + " -f null -");
   return r.exit_code == 0 && r.err.empty();
 }
 
 double probed_duration(const fs::path& file) {
-  return std::stod(
-      run("ffprobe -v error -show_entries format=duration -of csv=p=0 '" + file.string() + "'")
-          .out);
+  return std::stod(ffprobe_json(file, "-show_entries format=duration")["format"]["duration"]
+                       .get<std::string>());
 }
 
 // Utterance -> the shard line "NAME (i/n): ..." a run printed.
@@ -151,6 +149,7 @@ TEST_F(StimuliBatch, LeavesOutSilentLaughsAndThoseWithFewerThanThreeVisualClasse
 }
 
 TEST_F(StimuliBatch, EveryVideoDecodesLastsAsLongAsItsLaughAndMatchesItsManifestRow) {
+  if (oracle_missing(missing_programs({"ffmpeg", "ffprobe", "sha256sum"}))) return;
   const nlohmann::json m = manifest(full());
   for (const auto& video : m["stimuli"]) {
     const fs::path file = full() / video["file"].get<std::string>();
@@ -160,40 +159,40 @@ TEST_F(StimuliBatch, EveryVideoDecodesLastsAsLongAsItsLaughAndMatchesItsManifest
     const double laugh = probed_duration(corpus() / "wav" / (name + ".wav"));
     const int frames = static_cast<int>(std::ceil(laugh * kFps - 1e-9));
     EXPECT_EQ(video["frames"], frames) << file;
-    EXPECT_EQ(run("ffprobe -v error -count_packets -select_streams v -show_entries "
-                  "stream=nb_read_packets -of csv=p=0 '" +
-                  file.string() + "'")
-                  .out,
-              std::to_string(frames) + "\n");
+    EXPECT_EQ(ffprobe_json(file, "-count_packets -select_streams v -show_entries "
+                                 "stream=nb_read_packets")["streams"][0]["nb_read_packets"],
+              std::to_string(frames));
     EXPECT_NEAR(probed_duration(file), frames / kFps, 0.03) << file;
     EXPECT_EQ(video["bytes"], fs::file_size(file));
-    EXPECT_EQ(run("sha256sum '" + file.string() + "' | cut -c1-64").out,
-              video["sha256"].get<std::string>() + "\n");
+    EXPECT_EQ(run_checked("sha256sum " + shell_quoted(file.string())).substr(0, 64),
+              video["sha256"].get<std::string>());
     EXPECT_EQ(video["width"], 48);
     EXPECT_EQ(video["fps"], kFps);
   }
 }
 
 TEST_F(StimuliBatch, ConditionsShareTheirStreamsPacketForPacket) {
+  if (oracle_missing(missing_programs({"ffmpeg"}))) return;
   for (const std::string& name : laughs(full())) {
     const auto video = [&](const char* c) { return full() / c / (name + ".mp4"); };
-    const std::string picture_original = packet_hashes(video("C1"), "v");
-    const std::string sound_original = packet_hashes(video("C1"), "a");
+    const std::string picture_original = ffmpeg_packet_hashes(video("C1"), "v");
+    const std::string sound_original = ffmpeg_packet_hashes(video("C1"), "a");
     EXPECT_FALSE(picture_original.empty());
-    EXPECT_EQ(packet_hashes(video("C2"), "v"), picture_original) << name;
-    EXPECT_EQ(packet_hashes(video("C3"), "a"), sound_original) << name;
-    EXPECT_EQ(packet_hashes(video("C4"), "v"), packet_hashes(video("C3"), "v")) << name;
-    EXPECT_EQ(packet_hashes(video("C4"), "a"), packet_hashes(video("C2"), "a")) << name;
-    EXPECT_NE(packet_hashes(video("C3"), "v"), picture_original) << name;
-    EXPECT_NE(packet_hashes(video("C2"), "a"), sound_original) << name;
+    EXPECT_EQ(ffmpeg_packet_hashes(video("C2"), "v"), picture_original) << name;
+    EXPECT_EQ(ffmpeg_packet_hashes(video("C3"), "a"), sound_original) << name;
+    EXPECT_EQ(ffmpeg_packet_hashes(video("C4"), "v"), ffmpeg_packet_hashes(video("C3"), "v")) << name;
+    EXPECT_EQ(ffmpeg_packet_hashes(video("C4"), "a"), ffmpeg_packet_hashes(video("C2"), "a")) << name;
+    EXPECT_NE(ffmpeg_packet_hashes(video("C3"), "v"), picture_original) << name;
+    EXPECT_NE(ffmpeg_packet_hashes(video("C2"), "a"), sound_original) << name;
   }
   // Two renders per laugh, not four.
   EXPECT_THAT(full_output(), HasSubstr(std::to_string(2 * laughs(full()).size()) + " renders"));
 }
 
 TEST_F(StimuliBatch, ManifestCsvIsOneRowPerVideoAsPythonsCsvReaderSeesIt) {
-  const RunResult r =
-      run("/usr/bin/python3 -c \"import csv,sys\n"
+  if (oracle_missing(missing_programs({"/usr/bin/python3"}))) return;
+  const CommandResult r =
+      run_command("/usr/bin/python3 -c \"import csv,sys\n"
           "rows = list(csv.DictReader(open(sys.argv[1])))\n"
           "print(len(rows), len(rows[0]), sum(float(r['seconds']) for r in rows))\n"
           "print(','.join(sorted(set(r['condition'] for r in rows))))\n"
@@ -218,13 +217,13 @@ TEST_F(StimuliBatch, ManifestCsvIsOneRowPerVideoAsPythonsCsvReaderSeesIt) {
 
 TEST_F(StimuliBatch, ShardsTogetherMakeTheUnshardedBatchByteForByte) {
   const fs::path out = scratch_.path() / "sharded";
-  const RunResult first = stimuli(out, " --shard 1/2");
+  const CommandResult first = stimuli(out, " --shard 1/2");
   ASSERT_EQ(first.exit_code, 0) << first.err;
   EXPECT_FALSE(fs::exists(out / "manifest.json"));  // a shard cannot vouch for the batch
   expect_one_line_error(stimuli(out, " --merge"), "missing or out of date");
-  const RunResult second = stimuli(out, " --shard 2/2");
+  const CommandResult second = stimuli(out, " --shard 2/2");
   ASSERT_EQ(second.exit_code, 0) << second.err;
-  const RunResult merge = stimuli(out, " --merge");
+  const CommandResult merge = stimuli(out, " --merge");
   ASSERT_EQ(merge.exit_code, 0) << merge.err;
   EXPECT_EQ(read_file(out / "manifest.json"), read_file(full() / "manifest.json"));
   EXPECT_EQ(read_file(out / "manifest.csv"), read_file(full() / "manifest.csv"));
@@ -248,6 +247,7 @@ TEST_F(StimuliBatch, ShardsTogetherMakeTheUnshardedBatchByteForByte) {
 }
 
 TEST_F(StimuliBatch, AKilledBatchResumesWithoutRedoingFinishedVideos) {
+  if (oracle_missing(missing_programs({"ffmpeg"}))) return;
   const fs::path out = scratch_.path() / "killed";
   const std::string command = "exec " + lasyn_command(batch_arguments(out)) + " >/dev/null 2>&1";
   const pid_t pid = ::fork();
@@ -273,7 +273,7 @@ TEST_F(StimuliBatch, AKilledBatchResumesWithoutRedoingFinishedVideos) {
   }
   ASSERT_LT(finished.size(), 4 * laughs(full()).size()) << "the batch ended before the kill";
 
-  const RunResult rerun = stimuli(out);
+  const CommandResult rerun = stimuli(out);
   ASSERT_EQ(rerun.exit_code, 0) << rerun.err;
   for (const auto& [file, written] : finished)
     EXPECT_EQ(fs::last_write_time(file), written) << file << " was made again";
@@ -283,6 +283,7 @@ TEST_F(StimuliBatch, AKilledBatchResumesWithoutRedoingFinishedVideos) {
 }
 
 TEST_F(StimuliBatch, AChangedSourceRedoesOnlyItsVideosAndRendersNothing) {
+  if (oracle_missing(missing_programs({"ffmpeg"}))) return;
   const fs::path out = scratch_.path() / "changed";
   fs::copy(full(), out, fs::copy_options::recursive);
   const fs::path audio = scratch_.path() / "changed-audio";
@@ -292,7 +293,7 @@ TEST_F(StimuliBatch, AChangedSourceRedoesOnlyItsVideosAndRendersNothing) {
   for (float& s : quieter.samples) s *= 0.5f;
   write_wav16(audio / (name + ".wav"), quieter);
 
-  const RunResult r = stimuli(out, " --synth-audio " + audio.string());
+  const CommandResult r = stimuli(out, " --synth-audio " + audio.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr(name + " ("));
   EXPECT_THAT(r.out, HasSubstr("2 written, 0 renders"));
@@ -301,14 +302,14 @@ TEST_F(StimuliBatch, AChangedSourceRedoesOnlyItsVideosAndRendersNothing) {
     EXPECT_EQ(read_file(out / c / (name + ".mp4")), read_file(full() / c / (name + ".mp4")));
   for (const char* c : {"C2", "C4"}) {
     EXPECT_NE(read_file(out / c / (name + ".mp4")), read_file(full() / c / (name + ".mp4")));
-    EXPECT_EQ(packet_hashes(out / c / (name + ".mp4"), "v"),
-              packet_hashes(full() / c / (name + ".mp4"), "v"));
+    EXPECT_EQ(ffmpeg_packet_hashes(out / c / (name + ".mp4"), "v"),
+              ffmpeg_packet_hashes(full() / c / (name + ".mp4"), "v"));
   }
 }
 
 TEST_F(StimuliBatch, ASubsetOfConditionsRendersOnlyWhatItNeeds) {
   const fs::path out = scratch_.path() / "subset";
-  const RunResult r = stimuli(out, " --conditions C2,C1");
+  const CommandResult r = stimuli(out, " --conditions C2,C1");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::size_t n = laughs(full()).size();
   EXPECT_THAT(r.out, HasSubstr(std::to_string(n) + " renders"));
@@ -330,15 +331,15 @@ TEST_F(StimuliBatch, BadArgumentsAndMissingTracksFailWithOneLine) {
 }
 
 TEST_F(StimuliBatch, ASlurmJobArrayMakesTheSameBatch) {
-  if (const std::string why = SlurmCluster::unavailable_reason(); !why.empty()) GTEST_SKIP() << why;
+  if (oracle_missing(SlurmCluster::unavailable_reason())) return;
   SlurmCluster cluster(scratch_.path() / "slurm");
   const fs::path out = scratch_.path() / "slurm-stimuli";
   const std::string cpus = cluster.cpus() < 2 ? " --sbatch=--cpus-per-task=1" : "";
-  const RunResult r = cluster.run(
+  const CommandResult r = cluster.run(
       "sh -c " +
       shell_quoted("cd " + shell_quoted(scratch_.path().string()) + " && SUBMIT_STIMULI_POLL=0.5 " +
-                   std::string(LASYN_SOURCE_DIR) +
-                   "/ci/slurm/submit-stimuli --shards 2 --wait --lasyn " + LASYN_BINARY + cpus +
+                   (lasyn_source_dir() / "ci" / "slurm" / "submit-stimuli").string() +
+                   " --shards 2 --wait --lasyn " + lasyn_binary().string() + cpus +
                    " -- " + batch_arguments(out).substr(std::string("stimuli ").size())));
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err << cluster.logs();
   EXPECT_EQ(read_file(out / "manifest.json"), read_file(full() / "manifest.json"));

@@ -13,7 +13,10 @@
 #include "core/files.hpp"
 #include "face/face_bvh.hpp"
 #include "formats/question_file.hpp"
-#include "test_support.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/lasyn_program.hpp"
+#include "tests/support/file_tree.hpp"
 
 namespace lasyn {
 namespace {
@@ -22,18 +25,18 @@ namespace fs = std::filesystem;
 using testing::HasSubstr;
 using testing_support::expect_one_line_error;
 using testing_support::lasyn_command;
-using testing_support::run;
-using testing_support::TempDir;
+using testing_support::run_command;
+using testing_support::ScratchDir;
 using testing_support::tree_contents;
 
 class TrainSynthCli : public testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new TempDir("train_synth_cli");
+    dir_ = new ScratchDir("train_synth_cli");
     const auto c =
-        run(lasyn_command("corpus --out " + corpus().string() + " --utterances 24 --seed 5"));
+        run_command(lasyn_command("corpus --out " + corpus().string() + " --utterances 24 --seed 5"));
     ASSERT_EQ(c.exit_code, 0) << c.err;
-    const auto p = run(lasyn_command("prepare --modality visual --corpus " + corpus().string() +
+    const auto p = run_command(lasyn_command("prepare --modality visual --corpus " + corpus().string() +
                                      " --work " + work("base").string()));
     ASSERT_EQ(p.exit_code, 0) << p.err;
     const auto t = train(work("base"), "--hold-out 0.2 --iterations 3 --threads 2");
@@ -54,14 +57,14 @@ class TrainSynthCli : public testing::Test {
     return work(name);
   }
 
-  static testing_support::RunResult train(const fs::path& work, const std::string& extra) {
-    return run(lasyn_command("train --work " + work.string() + " " + extra));
+  static testing_support::CommandResult train(const fs::path& work, const std::string& extra) {
+    return run_command(lasyn_command("train --work " + work.string() + " " + extra));
   }
 
-  static TempDir* dir_;
+  static ScratchDir* dir_;
 };
 
-TempDir* TrainSynthCli::dir_ = nullptr;
+ScratchDir* TrainSynthCli::dir_ = nullptr;
 
 TEST_F(TrainSynthCli, SameVoiceWhateverTheThreadCountAndLikelihoodNeverFalls) {
   const fs::path one = fresh_work("one");
@@ -92,7 +95,7 @@ TEST_F(TrainSynthCli, SameVoiceWhateverTheThreadCountAndLikelihoodNeverFalls) {
 
 TEST_F(TrainSynthCli, SynthesizesBvhForEveryUtteranceAndScoresIt) {
   const fs::path out = dir_->path() / "synth";
-  const auto r = run(lasyn_command("synth --work " + work("base").string() + " --out " +
+  const auto r = run_command(lasyn_command("synth --work " + work("base").string() + " --out " +
                                    out.string() + " --all --corpus " + corpus().string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("24 utterances"));
@@ -162,13 +165,13 @@ TEST_F(TrainSynthCli, BadInputNamesTheFileAndKeepsThePreviousVoice) {
   const fs::path unprepared = dir_->path() / "unprepared";
   fs::create_directories(unprepared);
   expect_one_line_error(train(unprepared, ""), (unprepared / "visual" / "model.json").string());
-  expect_one_line_error(run(lasyn_command("synth --work " + unprepared.string() + " --out " +
+  expect_one_line_error(run_command(lasyn_command("synth --work " + unprepared.string() + " --out " +
                                           (dir_->path() / "x").string() + " --all")),
                         "model.json");
-  expect_one_line_error(run(lasyn_command("synth --work " + w.string() + " --out " +
+  expect_one_line_error(run_command(lasyn_command("synth --work " + w.string() + " --out " +
                                           (dir_->path() / "x").string() + " --utterance nosuch")),
                         "nosuch");
-  const auto usage = run(lasyn_command("synth --work " + w.string() + " --out x"));
+  const auto usage = run_command(lasyn_command("synth --work " + w.string() + " --out x"));
   EXPECT_EQ(usage.exit_code, 2);
 }
 

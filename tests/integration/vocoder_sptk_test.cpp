@@ -25,16 +25,23 @@
 #include "synth/audio_features.hpp"
 #include "synth/mel_cepstrum.hpp"
 #include "synth/vocoder.hpp"
-#include "test_support.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/float32_file.hpp"
+#include "tests/support/relative_rms.hpp"
+#include "tests/support/sptk_period.hpp"
+#include "tests/support/oracles.hpp"
 
 namespace lasyn {
 namespace {
+using testing_support::oracle_missing;
+using testing_support::missing_programs;
 
 using testing_support::exact_period;
-using testing_support::read_floats;
+using testing_support::read_float32_as_double;
 using testing_support::relative_rms;
 using testing_support::run_checked;
-using testing_support::TempDir;
+using testing_support::ScratchDir;
 using testing_support::write_float32;
 
 namespace fs = std::filesystem;
@@ -45,10 +52,7 @@ constexpr int kFramePeriod = 80;
 class VocoderAgainstSptk : public ::testing::Test {
  protected:
   void SetUp() override {
-    ASSERT_EQ(std::system("command -v sptk >/dev/null && command -v espeak-ng >/dev/null && "
-                          "command -v sox >/dev/null"),
-              0)
-        << "SPTK, espeak-ng or sox missing (ci/install-deps installs them)";
+    if (oracle_missing(missing_programs({"sptk", "espeak-ng", "sox"}))) return;
   }
 
   // Mel-cepstra of espeak-ng speech at this order, float-rounded and written for mlsadf.
@@ -77,7 +81,7 @@ class VocoderAgainstSptk : public ::testing::Test {
     return mc;
   }
 
-  TempDir dir_{"vocoder_sptk"};
+  ScratchDir dir_{"vocoder_sptk"};
 };
 
 struct Case {
@@ -120,7 +124,7 @@ TEST_F(VocoderAgainstSptk, PulseVocoderEqualsExciteThroughMlsadf) {
                   "' | sptk mlsadf -P " + std::to_string(pade) + " -m " + std::to_string(c.order) +
                   " -a " + std::to_string(c.alpha) + " -p " + std::to_string(kFramePeriod) + " '" +
                   mc_file.string() + "' > '" + out_file.string() + "'");
-      return read_floats(out_file);
+      return read_float32_as_double(out_file);
     };
     const std::vector<double> theirs = sptk_pipeline(5);
 

@@ -14,19 +14,26 @@
 #include "formats/htk_label.hpp"
 #include "formats/htsvoice.hpp"
 #include "synth/voice_generation.hpp"
-#include "tests/integration/hts_engine_oracle.hpp"
-#include "tests/integration/test_support.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/float32_file.hpp"
+#include "tests/support/hts_engine_oracle.hpp"
+#include "tests/integration/hts_engine_comparison.hpp"
+#include "tests/support/oracles.hpp"
 
 namespace lasyn {
 namespace {
+using testing_support::oracle_missing;
+using testing_support::missing_programs;
+using testing_support::missing_files;
 
 using testing_support::kHtsEngine;
 using testing_support::kSlt;
 using testing_support::read_float32;
-using testing_support::TempDir;
+using testing_support::ScratchDir;
 
-bool oracle_present() {
-  return std::filesystem::exists(kHtsEngine) && std::filesystem::exists(kSlt);
+// Marks the test when hts_engine or the slt voice is absent (see oracles.hpp).
+bool oracles_missing() {
+  return oracle_missing(missing_programs({kHtsEngine})) || oracle_missing(missing_files({kSlt}));
 }
 
 const HtsVoice& slt() {
@@ -98,11 +105,11 @@ struct Oracle {
   std::vector<float> mgc, lf0;
 };
 
-Oracle run_hts_engine(const TempDir& dir, const std::string& voice,
+Oracle run_hts_engine(const ScratchDir& dir, const std::string& voice,
                       const std::vector<Label>& labels, const std::string& options) {
   write_labels(dir / "in.lab", labels);
   const auto out = testing_support::run_hts_engine_into(
-      dir, voice, dir / "in.lab", options + " -ot " + (dir / "trace.txt").string());
+      dir.path(), voice, dir / "in.lab", options + " -ot " + (dir / "trace.txt").string());
   EXPECT_EQ(out.run.exit_code, 0) << out.run.err;
   return {traced_durations(dir / "trace.txt"), read_labels(out.phones), read_float32(out.spectrum),
           read_float32(out.lf0)};
@@ -129,7 +136,7 @@ double largest_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
 void compare(const std::string& name, const std::vector<Label>& labels, const std::string& args,
              const GenerationOptions& options, const std::string& voice = kSlt) {
   SCOPED_TRACE(name);
-  TempDir dir("voice_generation_" + name);
+  ScratchDir dir("voice_generation_" + name);
   const Oracle o = run_hts_engine(dir, voice, labels, args);
   const GeneratedParameters g = generate_from_voice(slt(), labels, options);
   std::cout << name << ":\n";
@@ -139,12 +146,12 @@ void compare(const std::string& name, const std::vector<Label>& labels, const st
 }
 
 TEST(VoiceGenerationHtsEngine, AlignedWithGv) {
-  if (!oracle_present()) GTEST_SKIP() << "no hts_engine or slt voice";
+  if (oracles_missing()) return;
   compare("aligned_gv", timed(hello_world()), "-vp", {});
 }
 
 TEST(VoiceGenerationHtsEngine, AlignedWithGvWeightsAndThreshold) {
-  if (!oracle_present()) GTEST_SKIP() << "no hts_engine or slt voice";
+  if (oracles_missing()) return;
   GenerationOptions o;
   o.gv_weights = {0.6, 1.4};
   o.msd_threshold = 0.3;
@@ -160,8 +167,8 @@ TEST(VoiceGenerationHtsEngine, AlignedWithGvWeightsAndThreshold) {
 
 // hts_engine has no switch for GV: it runs on a copy of the voice with USE_GV off.
 TEST(VoiceGenerationHtsEngine, AlignedWithoutGv) {
-  if (!oracle_present()) GTEST_SKIP() << "no hts_engine or slt voice";
-  TempDir dir("voice_generation_nogv_voice");
+  if (oracles_missing()) return;
+  ScratchDir dir("voice_generation_nogv_voice");
   write_htsvoice(dir / "nogv.htsvoice", testing_support::without_gv(slt()));
   GenerationOptions o;
   o.use_gv = false;
@@ -174,7 +181,7 @@ TEST(VoiceGenerationHtsEngine, AlignedWithoutGv) {
 }
 
 TEST(VoiceGenerationHtsEngine, UnalignedDefaultDurations) {
-  if (!oracle_present()) GTEST_SKIP() << "no hts_engine or slt voice";
+  if (oracles_missing()) return;
   GenerationOptions o;
   o.use_alignment = false;
   compare("unaligned", timed(hello_world()), "", o);
@@ -185,7 +192,7 @@ TEST(VoiceGenerationHtsEngine, UnalignedDefaultDurations) {
 // The GV PDFs depend on the utterance's size (J); hts_engine takes them from the first label
 // only, so a first label claiming a longer utterance changes both streams' GV.
 TEST(VoiceGenerationHtsEngine, TheFirstLabelChoosesTheGv) {
-  if (!oracle_present()) GTEST_SKIP() << "no hts_engine or slt voice";
+  if (oracles_missing()) return;
   std::vector<std::string> names = hello_world();
   names[0] = hello_world("14+8-2")[0];
   EXPECT_NE(find_hts_pdf(slt().streams[0].gv, 2, names[0]),
@@ -198,7 +205,7 @@ TEST(VoiceGenerationHtsEngine, TheFirstLabelChoosesTheGv) {
 // A long utterance (the phrase 40 times over: 56 s, 11200 frames of 5 ms), also checked
 // against hts_engine; prints generation speed.
 TEST(VoiceGenerationHtsEngine, LongUtteranceAndSpeed) {
-  if (!oracle_present()) GTEST_SKIP() << "no hts_engine or slt voice";
+  if (oracles_missing()) return;
   std::vector<std::string> names;
   for (int i = 0; i < 40; ++i) {
     for (const std::string& n : hello_world("120+80-40")) names.push_back(n);

@@ -21,15 +21,21 @@
 #include "synth/hsmm_training.hpp"
 #include "synth/voice_export.hpp"
 #include "synth/voice_generation.hpp"
-#include "tests/integration/hts_engine_oracle.hpp"
-#include "tests/integration/test_support.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/float32_file.hpp"
+#include "tests/support/hts_engine_oracle.hpp"
+#include "tests/integration/hts_engine_comparison.hpp"
+#include "tests/support/oracles.hpp"
 
 namespace lasyn {
 namespace {
+using testing_support::oracle_missing;
+using testing_support::missing_programs;
 
 using testing_support::kHtsEngine;
 using testing_support::read_float32;
-using testing_support::TempDir;
+using testing_support::ScratchDir;
 
 // 5 ms frames at 16 kHz: label times in 100 ns units are whole frames of 50000.
 constexpr int kSamplingFrequency = 16000;
@@ -225,11 +231,11 @@ struct Oracle {
   std::size_t wav_bytes = 0;
 };
 
-Oracle run_hts_engine(const TempDir& dir, const std::filesystem::path& voice,
+Oracle run_hts_engine(const ScratchDir& dir, const std::filesystem::path& voice,
                       const std::vector<Label>& labels) {
   write_labels(dir / "in.lab", labels);
   // No -s or -p: hts_engine must take 16 kHz and 5 ms frames from the voice's [GLOBAL].
-  const auto out = testing_support::run_hts_engine_into(dir, voice.string(), dir / "in.lab",
+  const auto out = testing_support::run_hts_engine_into(dir.path(), voice.string(), dir / "in.lab",
                                                         "-vp -ow " + (dir / "out.wav").string());
   EXPECT_EQ(out.run.exit_code, 0) << out.run.err;
   if (out.run.exit_code != 0) return {};
@@ -267,7 +273,7 @@ void compare_all(const std::filesystem::path& voice_file, const HtsVoice& voice,
       {"unseen", unseen_sequence()}};
   for (const auto& [case_name, transcription] : cases) {
     SCOPED_TRACE(name + "/" + case_name);
-    TempDir dir("voice_training_hts_" + name + "_" + case_name);
+    ScratchDir dir("voice_training_hts_" + name + "_" + case_name);
     const std::vector<Label> labels = test_labels(transcription, case_name);
     const Oracle o = run_hts_engine(dir, voice_file, labels);
     const GeneratedParameters g = generate_from_voice(voice, labels, options);
@@ -279,12 +285,10 @@ void compare_all(const std::filesystem::path& voice_file, const HtsVoice& voice,
   }
 }
 
-bool oracle_present() { return std::filesystem::exists(kHtsEngine); }
-
 TEST(VoiceTrainingHtsEngine, TrainedVoiceIsNotTrivialAndRoundTrips) {
   const HtsVoice& voice = trained().voice;
   EXPECT_TRUE(trained().trained.failed.empty());
-  TempDir dir("voice_training_roundtrip");
+  ScratchDir dir("voice_training_roundtrip");
   write_htsvoice(dir / "laugh.htsvoice", voice);
   EXPECT_EQ(read_htsvoice(dir / "laugh.htsvoice"), voice);
 
@@ -324,16 +328,16 @@ TEST(VoiceTrainingHtsEngine, TrainedVoiceIsNotTrivialAndRoundTrips) {
 }
 
 TEST(VoiceTrainingHtsEngine, HtsEngineMatchesWithGv) {
-  if (!oracle_present()) GTEST_SKIP() << "no " << kHtsEngine;
-  TempDir dir("voice_training_gv_voice");
+  if (oracle_missing(missing_programs({kHtsEngine}))) return;
+  ScratchDir dir("voice_training_gv_voice");
   write_htsvoice(dir / "laugh.htsvoice", trained().voice);
   compare_all(dir / "laugh.htsvoice", trained().voice, {}, "gv");
 }
 
 // hts_engine has no switch for GV: it runs on a copy of the voice with USE_GV off.
 TEST(VoiceTrainingHtsEngine, HtsEngineMatchesWithoutGv) {
-  if (!oracle_present()) GTEST_SKIP() << "no " << kHtsEngine;
-  TempDir dir("voice_training_nogv_voice");
+  if (oracle_missing(missing_programs({kHtsEngine}))) return;
+  ScratchDir dir("voice_training_nogv_voice");
   const HtsVoice copy = testing_support::without_gv(trained().voice);
   write_htsvoice(dir / "nogv.htsvoice", copy);
   GenerationOptions options;

@@ -1,0 +1,80 @@
+#include "render/raytracer/integrator.hpp"
+
+#include <gtest/gtest.h>
+
+#include "render/raytracer/renderer.hpp"
+#include "tests/unit/render/raytracer/raytracer_test_scenes.hpp"
+
+namespace lasyn {
+namespace {
+
+double mean_red(const FrameBuffers& image) {
+  double sum = 0.0;
+  for (const Eigen::Vector3f& p : image.beauty) sum += p.x();
+  return sum / static_cast<double>(image.pixels());
+}
+
+std::vector<std::int8_t> no_regions(const AvatarMesh& mesh) {
+  return std::vector<std::int8_t>(mesh.vertex_count(), -1);
+}
+
+TEST(Integrator, LambertianPlaneUnderARectangleLightMatchesTheFormFactor) {
+  // L_o = rho L F for a Lambertian point below a parallel rectangle of radiance L. The camera
+  // sees only ~1 cm of the plane around the point under the light's centre.
+  const double a = 15.0, b = 10.0, h = 12.0, rho = 0.8, radiance = 3.0;
+  SceneDescription scene = test::empty_scene(16, 16, 60.0, 1.0);
+  SceneLight light;
+  light.name = "overhead";
+  light.position = {0.0, 0.0, h};
+  light.look_at = {0.0, 0.0, 0.0};
+  light.width = 2 * a;
+  light.height = 2 * b;
+  light.intensity = radiance;
+  scene.lights = {light};
+  const AvatarMesh plane =
+      test::plane_mesh(50.0f, 0.0f, 4, Material::Cloth, Eigen::Vector3f::Constant(rho));
+  const Renderer renderer(scene, plane, no_regions(plane));
+  const double expected = rho * radiance * test::parallel_rectangle_form_factor(a, b, h);
+  EXPECT_NEAR(mean_red(renderer.render(16, 0)), expected, 0.01 * expected);
+}
+
+TEST(Integrator, AmbientOcclusionOfAnOpenPlaneIsOne) {
+  SceneDescription scene = test::empty_scene(24, 16, 30.0, 40.0);
+  scene.environment = {1.0, 1.0, 1.0};
+  const AvatarMesh plane =
+      test::plane_mesh(100.0f, 0.0f, 2, Material::Cloth, Eigen::Vector3f::Constant(0.5f));
+  const FrameBuffers image = Renderer(scene, plane, no_regions(plane)).render(4, 0);
+  for (const Eigen::Vector3f& p : image.beauty) ASSERT_NEAR(p.x(), 0.5f, 1e-5f);
+}
+
+TEST(Integrator, AmbientOcclusionInsideAnOpenBoxIsTheFormFactorOfTheOpening) {
+  // From the centre of the floor, the sky is seen through the square opening only: the AO is
+  // the form factor to it (the rays are long enough to reach the walls' far corners).
+  const float half = 2.0f, depth = 4.0f;
+  ASSERT_GT(kAmbientDistance, std::sqrt(2 * half * half + depth * depth));
+  SceneDescription scene = test::empty_scene(16, 16, 40.0, 1.0);
+  scene.environment = {1.0, 1.0, 1.0};
+  const AvatarMesh box = test::open_box_mesh(half, depth, Material::Cloth, Eigen::Vector3f::Ones());
+  const double expected = test::parallel_rectangle_form_factor(half, half, depth);
+  ASSERT_LT(expected, 0.5);
+  EXPECT_NEAR(mean_red(Renderer(scene, box, no_regions(box)).render(16, 0)), expected,
+              0.02 * expected);
+}
+
+TEST(Integrator, BackgroundShowsWhereRaysMiss) {
+  SceneDescription scene = test::empty_scene(8, 8, 30.0, 10.0);
+  scene.background = {0.2, 0.3, 0.4};
+  // A plane behind the camera: nothing is hit.
+  const AvatarMesh plane =
+      test::plane_mesh(10.0f, 50.0f, 1, Material::Cloth, Eigen::Vector3f::Ones());
+  const FrameBuffers image = Renderer(scene, plane, no_regions(plane)).render(2, 0);
+  for (std::size_t i = 0; i < image.pixels(); ++i) {
+    ASSERT_TRUE(image.beauty[i].isApprox(Eigen::Vector3f(0.2f, 0.3f, 0.4f)));
+    ASSERT_TRUE(std::isinf(image.depth[i]));
+    ASSERT_EQ(image.region[i], -1);
+    ASSERT_EQ(image.albedo[i], Eigen::Vector3f::Zero());
+  }
+}
+
+}  // namespace
+}  // namespace lasyn

@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
@@ -99,6 +101,26 @@ int ref_of(const TrainedVoice& v, std::size_t stream, int state, const std::stri
   return static_cast<int>(std::find(leaves.begin(), leaves.end(), leaf) - leaves.begin());
 }
 
+// The global variance's mean by its definition (HTS's training step 6): per utterance, the
+// variance of one static value over the frames where its stream is present (two at least);
+// then the mean over the utterances.
+double mean_utterance_variance(const TrainingData& data, Eigen::Index column) {
+  double sum = 0;
+  int utterances = 0;
+  for (const TrainingUtterance& u : data.utterances) {
+    std::vector<double> values;
+    for (Eigen::Index t = 0; t < u.frames.rows(); ++t)
+      if (u.frames(t, column) != kUnvoicedValue) values.push_back(u.frames(t, column));
+    if (values.size() < 2) continue;
+    double mean = 0, variance = 0;
+    for (double v : values) mean += v / static_cast<double>(values.size());
+    for (double v : values) variance += (v - mean) * (v - mean) / static_cast<double>(values.size());
+    sum += variance;
+    ++utterances;
+  }
+  return sum / utterances;
+}
+
 TEST(HsmmTraining, EmStagesNeverLowerTheLikelihood) {
   ASSERT_EQ(voice().stages.size(), 2u);
   for (const StageLog& stage : voice().stages) {
@@ -142,9 +164,13 @@ TEST(HsmmTraining, MsdWeightsAndDurations) {
   }
   for (const DurationPdf& d : voice().models.durations)
     for (int k = 0; k < kStates; ++k) EXPECT_NEAR(d.mean(k), 6, 0.8) << k;
-  // Global variance: the spectrum's first value varies over ~[0, 8] within an utterance.
-  EXPECT_GT(voice().gv[0].mean(0), 20);
-  EXPECT_NEAR(voice().gv[1].mean(0), 0.02 + 0.0025, 0.02);
+  // Global variance against its definition, computed here from the training data themselves.
+  const TrainingData data = make_data(40, 7);
+  for (const auto& [stream, column] : {std::pair{0, 0}, std::pair{0, 1}, std::pair{1, 2}}) {
+    const Eigen::Index d = column == 2 ? 0 : column;
+    const double expected = mean_utterance_variance(data, column);
+    EXPECT_NEAR(voice().gv[stream].mean(d), expected, 1e-9 * expected) << "column " << column;
+  }
 }
 
 TEST(HsmmTraining, SameVoiceOnOneThread) {

@@ -13,7 +13,10 @@
 //    with each other less than that, within 2 points of their mutual agreement (ours may not
 //    agree with RAPT worse than SWIPE' does);
 //  - on the frames where RAPT and SWIPE' agree (both unvoiced, or both voiced within 20 %),
-//    voicing agreement over 95 % and gross errors under 2 %.
+//    voicing agreement over 95 % and gross errors under 2 %;
+//  - on the other frames voiced in both, the fine error against each reference and their
+//    consensus: RMS under 50 cents and a mean signed error within 9 cents, the limits of
+//    pitch_score.hpp, taken from what a listener hears (a steady 15 % bias, 242 cents, fails).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -183,6 +186,12 @@ TEST_F(F0AgainstSptk, AgreesWithRaptAndSwipe) {
     EXPECT_GT(consensus.voicing_agreement(), 0.95) << u.name;
     EXPECT_LT(consensus.gross_error_rate(), 0.02) << u.name;
     EXPECT_GT(consensus.both_voiced, consensus.frames / 3) << u.name;
+    for (const auto& [reference, score] :
+         {std::pair{"RAPT", &rapt}, {"SWIPE'", &swipe}, {"consensus", &consensus}}) {
+      EXPECT_LT(score->rms_cents(), testing_support::kFineRmsLimitCents) << u.name << " " << reference;
+      EXPECT_LT(std::abs(score->mean_cents()), testing_support::kBiasLimitCents)
+          << u.name << " " << reference;
+    }
     rapt_total.add(rapt);
     swipe_total.add(swipe);
     yardstick_total.add(yardstick);

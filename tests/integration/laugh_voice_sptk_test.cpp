@@ -102,12 +102,17 @@ TEST(LaughVoiceSptk, RaptAndSwipeHearThePlannedPitch) {
       score.add(f0, truth);
       std::printf(
           "%s %-7s: gross pitch errors %.2f%% of %zu frames voiced in both, voicing "
-          "agreement %.1f%% of %zu frames\n",
+          "agreement %.1f%% of %zu frames; fine error %.1f cents RMS, %.1f mean absolute, "
+          "%+.1f bias\n",
           plan.name.c_str(), name, 100 * score.gross_error_rate(), score.both_voiced,
-          100 * score.voicing_agreement(), score.frames);
+          100 * score.voicing_agreement(), score.frames, score.rms_cents(),
+          score.mean_absolute_cents(), score.mean_cents());
       EXPECT_GT(score.both_voiced, 100u) << plan.name << " " << name;
       EXPECT_LT(score.gross_error_rate(), 0.05) << plan.name << " " << name;
       EXPECT_GT(score.voicing_agreement(), 0.90) << plan.name << " " << name;
+      EXPECT_LT(score.rms_cents(), testing_support::kFineRmsLimitCents) << plan.name << " " << name;
+      EXPECT_LT(std::abs(score.mean_cents()), testing_support::kBiasLimitCents)
+          << plan.name << " " << name;
     }
   }
 }

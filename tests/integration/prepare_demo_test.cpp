@@ -4,12 +4,16 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <numeric>
+
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
 #include "core/files.hpp"
+#include "corpus/demo/laugh_face.hpp"
 #include "face/face_bvh.hpp"
 #include "face/head_pose_features.hpp"
 #include "formats/corpus_manifest.hpp"
@@ -159,9 +163,19 @@ print(json.dumps({'eigenvalues': values.tolist(),
       EXPECT_LT(ours[k], ours[k - 1]) << k + 1;
     }
   }
-  // The paper keeps 4 components, which there explain more than 97% of the variance.
+  // The paper keeps 4 components, which there explain more than 97% of the variance of the
+  // real corpus. The demo's markers also carry white noise that no component explains (each
+  // coordinate sigma = LaughFaceOptions::marker_noise_cm), so the bound is the paper's figure
+  // for the rest of the variance: 0.97 (1 - N / T), N = 99 sigma^2 the noise's share of the
+  // total variance T (the sum of numpy's eigenvalues). Measured: 96.6 % kept, bound 94.6 %.
   EXPECT_EQ(model.components(), 4);
-  EXPECT_GT(summary_->at("pca").at("variance_kept").get<double>(), 0.95);
+  const double sigma = LaughFaceOptions{}.marker_noise_cm;
+  const double total = std::accumulate(eigenvalues.begin(), eigenvalues.end(), 0.0);
+  const double bound = 0.97 * (1 - 99 * sigma * sigma / total);
+  const double kept = summary_->at("pca").at("variance_kept").get<double>();
+  std::printf("PCA: 4 components keep %.2f%% of the variance; the paper's 97%% less the noise: "
+              "%.2f%%\n", 100 * kept, 100 * bound);
+  EXPECT_GT(kept, bound);
 }
 
 TEST_F(PrepareDemo, GmmIsAtLeastAsLikelyAsScikitLearns) {

@@ -12,6 +12,15 @@
 
 namespace lasyn::testing_support {
 
+// The fine error's limits, set by what a listener would hear, not by what a tracker reaches:
+//  - RMS under 50 cents, a quarter tone (3 %): frame-to-frame errors that leave the melody of a
+//    laugh as it is, well inside the 20 % that makes an error gross;
+//  - the mean signed error, a steady shift of the whole track, within 9 cents (0.5 %), the
+//    difference limen of F0 for steady synthetic vowels (Flanagan and Saslow 1958: 0.3-0.5 %).
+// A steady 15 % error (242 cents) fails both many times over.
+inline constexpr double kFineRmsLimitCents = 50;
+inline constexpr double kBiasLimitCents = 9;
+
 struct PitchScore {
   std::size_t frames = 0, both_voiced = 0, gross_errors = 0, voicing_agree = 0;
   double cents = 0, absolute_cents = 0, squared_cents = 0;  // sums over the fine frames

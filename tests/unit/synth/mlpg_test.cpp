@@ -223,7 +223,17 @@ Eigen::VectorXd dense_gv(const Dense& d, Eigen::VectorXd c, double target, doubl
   return c;
 }
 
-TEST(Mlpg, GlobalVarianceMatchesDenseUpdateAndRaisesVariance) {
+// The variance of x over the frames where `enabled` holds, as GV measures a trajectory.
+double gv_frames_variance(const Eigen::VectorXd& x, const std::vector<bool>& enabled) {
+  double sum = 0, squares = 0, n = 0;
+  for (Eigen::Index t = 0; t < x.size(); ++t) {
+    if (!enabled[static_cast<std::size_t>(t)]) continue;
+    sum += x[t], squares += x[t] * x[t], n += 1;
+  }
+  return squares / n - (sum / n) * (sum / n);
+}
+
+TEST(Mlpg, GlobalVarianceMatchesDenseUpdateAndBringsTheVarianceToItsTarget) {
   const int frames = 120, dims = 2;
   const Stream s = random_stream(frames, dims, 17);
   GlobalVariance gv{Eigen::Vector2d(3.0, 0.8), Eigen::Vector2d(2.0, 5.0), 1.5, {}};
@@ -239,10 +249,15 @@ TEST(Mlpg, GlobalVarianceMatchesDenseUpdateAndRaisesVariance) {
     EXPECT_LT((with_gv.col(m) - expected).cwiseAbs().maxCoeff(), 1e-9) << m;
     for (int t = 50; t < 70; ++t) EXPECT_EQ(with_gv(t, m), plain(t, m));
   }
-  const auto variance = [](const Eigen::VectorXd& x) {
-    return (x.array() - x.mean()).square().mean();
-  };
-  EXPECT_GT(variance(with_gv.col(0)), 1.5 * variance(plain.col(0)));
+  // What GV is for: over the frames it governs, each dimension's variance comes closer to its
+  // target (mean x weight) than MLPG alone leaves it, whichever side it starts from. Measured
+  // (plain -> GV, target): 2.11 -> 4.82, 4.5; 1.30 -> 1.186, 1.2.
+  for (int m = 0; m < dims; ++m) {
+    const double target = gv.mean[m] * gv.weight;
+    EXPECT_LT(std::abs(gv_frames_variance(with_gv.col(m), gv.enabled) - target),
+              std::abs(gv_frames_variance(plain.col(m), gv.enabled) - target))
+        << m;
+  }
   // All frames switched off: GV leaves MLPG alone.
   gv.enabled.assign(frames, false);
   EXPECT_EQ(generate_parameters(s.means, s.variances, hts_windows(), gv), plain);

@@ -115,42 +115,38 @@ TEST(SpectralEnvelope, ChoosesTheFftLengthForThreePeriodsOfMinF0) {
   EXPECT_EQ(SpectralEnvelopeAnalyzer({}).analyse(std::vector<double>(10, 1.0), 5, 0).size(), 513u);
 }
 
-// Bounds a little above the measured figures (in the comments). Between the harmonics the
-// envelope is unknown, and a formant peak falling there is flattened, so the mel-cepstrum,
-// which describes the whole spectrum, drifts from the truth as F0 rises while the envelope at
-// the harmonics stays within a dB.
-struct VowelCase {
-  double f0;
-  double harmonic_rms_db;  // worst over five frame positions
-  double distortion_db;    // mel-cepstrum of the envelope vs that of the exact |H|^2
-  double c0_error;         // the same for c~(0), nepers of amplitude
-};
-const std::vector<VowelCase> kVowelCases = {
-    {120, 0.3, 0.5, 0.03},  // 0.19 dB, 0.24 dB, -0.010
-    {250, 0.6, 2.2, 0.09},  // 0.37 dB, 1.68 dB, +0.056
-    {400, 1.0, 5.0, 0.22},  // 0.68 dB, 4.14 dB, +0.162
-};
+// Between the harmonics the envelope is unknown, and a formant peak falling there is flattened,
+// so the mel-cepstrum, which describes the whole spectrum, drifts from the truth as F0 rises
+// while the envelope at the harmonics stays within a dB. The limits say so: at the harmonics,
+// where the truth is known, the goal, 1 dB RMS at every F0; for the mel-cepstrum and its c~(0),
+// the analysis the envelope replaces as the baseline it must beat, mcep of a 25 ms Blackman frame
+// of the same signal. Measured, envelope (Blackman): at 120 Hz 0.19 dB at the harmonics, 0.24 dB
+// distortion (2.58), c0 off by 0.010 (0.090); at 250 Hz 0.37 dB, 1.68 dB (13.5), 0.056 (0.58);
+// at 400 Hz 0.68 dB, 4.14 dB (24.1), 0.162 (1.90).
+constexpr double kHarmonicRmsLimitDb = 1.0;
 
 TEST(SpectralEnvelope, FollowsTheVocalTractAtTheHarmonicsWhateverTheF0) {
   SpectralEnvelopeAnalyzer analyzer({});
   MelCepstrumAnalyzer mcep(mcep_options(1024));
   const std::vector<double> truth = true_mcep(1024);
-  for (const VowelCase& v : kVowelCases) {
-    const std::vector<double> x = voiced_vowel(v.f0, 2400);
+  for (const double f0 : {120.0, 250.0, 400.0}) {
+    const std::vector<double> x = voiced_vowel(f0, 2400);
     double worst = 0;
     // Frames at several phases of the period.
     for (std::size_t centre : {1000u, 1013u, 1029u, 1100u, 1177u}) {
-      const std::vector<double> envelope = analyzer.analyse(x, centre, v.f0);
-      worst = std::max(worst, harmonic_rms_error_db(envelope, v.f0));
+      const std::vector<double> envelope = analyzer.analyse(x, centre, f0);
+      worst = std::max(worst, harmonic_rms_error_db(envelope, f0));
     }
     const std::vector<double> c =
-        mcep.analyse_power_spectrum(analyzer.analyse(x, 1000, v.f0)).coefficients;
-    std::cout << "F0 " << v.f0 << " Hz: worst RMS error at the harmonics " << worst
+        mcep.analyse_power_spectrum(analyzer.analyse(x, 1000, f0)).coefficients;
+    const std::vector<double> baseline = blackman_mcep(x, 1000);
+    std::cout << "F0 " << f0 << " Hz: worst RMS error at the harmonics " << worst
               << " dB; mel-cepstral distortion from the true envelope's " << distortion_db(c, truth)
-              << " dB, c0 " << c[0] << " vs " << truth[0] << "\n";
-    EXPECT_LT(worst, v.harmonic_rms_db) << v.f0;
-    EXPECT_LT(distortion_db(c, truth), v.distortion_db) << v.f0;
-    EXPECT_NEAR(c[0], truth[0], v.c0_error) << v.f0;
+              << " dB (Blackman " << distortion_db(baseline, truth) << "), c0 " << c[0]
+              << " (Blackman " << baseline[0] << ") vs " << truth[0] << "\n";
+    EXPECT_LT(worst, kHarmonicRmsLimitDb) << f0;
+    EXPECT_LT(distortion_db(c, truth), distortion_db(baseline, truth)) << f0;
+    EXPECT_LT(std::abs(c[0] - truth[0]), std::abs(baseline[0] - truth[0])) << f0;
   }
 }
 
@@ -168,8 +164,9 @@ TEST(SpectralEnvelope, ItsMelCepstrumVariesFarLessWithF0ThanBlackmanFrames) {
             << " dB, 25 ms Blackman frames " << blackman_distance
             << " dB; Blackman at 400 Hz from the truth "
             << distortion_db(blackman_mcep(high, 1000), truth) << " dB\n";
-  EXPECT_LT(envelope_distance, 5.0);   // 4.03 dB
-  EXPECT_GT(blackman_distance, 15.0);  // 23.5 dB
+  // "Far less": under a quarter of the Blackman frames' variation, the baseline measured here
+  // (4.03 against 23.5 dB).
+  EXPECT_LT(envelope_distance, 0.25 * blackman_distance);
 }
 
 // The envelope's log sits below the variance (a log taken after little averaging), but its

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "render/avatar/mesh_import.hpp"
 #include "core/error.hpp"
 #include "face/marker_set.hpp"
+#include "render/avatar/mesh_import.hpp"
 #include "render/rig/face_rig.hpp"
 
 namespace {

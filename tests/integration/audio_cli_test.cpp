@@ -15,18 +15,18 @@
 #include "formats/htk_label.hpp"
 #include "formats/htk_parameters.hpp"
 #include "formats/htsvoice.hpp"
-#include "tests/support/scratch_dir.hpp"
 #include "tests/support/command.hpp"
-#include "tests/support/lasyn_program.hpp"
-#include "tests/support/float32_file.hpp"
 #include "tests/support/file_tree.hpp"
+#include "tests/support/float32_file.hpp"
 #include "tests/support/hts_engine_oracle.hpp"
+#include "tests/support/lasyn_program.hpp"
 #include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
-using testing_support::oracle_missing;
 using testing_support::missing_programs;
+using testing_support::oracle_missing;
 
 namespace fs = std::filesystem;
 using testing::HasSubstr;
@@ -41,8 +41,8 @@ class AudioCli : public testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new ScratchDir("audio_cli");
-    const auto c =
-        run_command(lasyn_command("corpus --out " + corpus().string() + " --utterances 16 --seed 5"));
+    const auto c = run_command(
+        lasyn_command("corpus --out " + corpus().string() + " --utterances 16 --seed 5"));
     ASSERT_EQ(c.exit_code, 0) << c.err;
     const auto p = prepare(work(), "--threads 2");
     ASSERT_EQ(p.exit_code, 0) << p.err;
@@ -66,15 +66,16 @@ class AudioCli : public testing::Test {
   }
 
   static testing_support::CommandResult prepare(const fs::path& work, const std::string& extra) {
-    return run_command(lasyn_command("prepare --modality audio --corpus " + corpus().string() + " --work " +
-                             work.string() + " " + extra));
+    return run_command(lasyn_command("prepare --modality audio --corpus " + corpus().string() +
+                                     " --work " + work.string() + " " + extra));
   }
   static testing_support::CommandResult train(const fs::path& work, const std::string& extra) {
-    return run_command(lasyn_command("train --modality audio --work " + work.string() + " " + extra));
+    return run_command(
+        lasyn_command("train --modality audio --work " + work.string() + " " + extra));
   }
   static testing_support::CommandResult synth(const fs::path& out, const std::string& extra) {
-    return run_command(lasyn_command("synth --modality audio --work " + work().string() + " --out " +
-                             out.string() + " " + extra));
+    return run_command(lasyn_command("synth --modality audio --work " + work().string() +
+                                     " --out " + out.string() + " " + extra));
   }
 
   static std::vector<std::string> held_out() {
@@ -229,9 +230,10 @@ TEST_F(AudioCli, BadInputNamesTheFileAndKeepsEarlierResults) {
   fs::create_directories(bad_work);
   fs::copy(work() / "audio", bad_work / "audio", fs::copy_options::recursive);
   const auto before = tree_contents(bad_work / "audio");
-  expect_one_line_error(run_command(lasyn_command("prepare --modality audio --corpus " +
-                                          bad_corpus.string() + " --work " + bad_work.string())),
-                        lab.string() + ":2: label starts at");
+  expect_one_line_error(
+      run_command(lasyn_command("prepare --modality audio --corpus " + bad_corpus.string() +
+                                " --work " + bad_work.string())),
+      lab.string() + ":2: label starts at");
   EXPECT_TRUE(tree_contents(bad_work / "audio") == before);
 
   // A voice without its eigenresidual cannot vocode with DSM, but can with pulses.
@@ -241,15 +243,17 @@ TEST_F(AudioCli, BadInputNamesTheFileAndKeepsEarlierResults) {
   const std::string name = held_out().front();
   expect_one_line_error(
       run_command(lasyn_command("synth --modality audio --work " + w.string() + " --out " +
-                        (dir_->path() / "x").string() + " --utterance " + name)),
+                                (dir_->path() / "x").string() + " --utterance " + name)),
       (w / "audio" / "voice" / "eigenresidual.txt").string());
-  EXPECT_EQ(run_command(lasyn_command("synth --modality audio --vocoder pulse --work " + w.string() +
-                              " --out " + (dir_->path() / "x").string() + " --utterance " + name))
-                .exit_code,
-            0);
-  EXPECT_EQ(run_command(lasyn_command("prepare --modality audio --corpus a --work b --spectrum straight"))
-                .exit_code,
-            2);
+  EXPECT_EQ(
+      run_command(lasyn_command("synth --modality audio --vocoder pulse --work " + w.string() +
+                                " --out " + (dir_->path() / "x").string() + " --utterance " + name))
+          .exit_code,
+      0);
+  EXPECT_EQ(
+      run_command(lasyn_command("prepare --modality audio --corpus a --work b --spectrum straight"))
+          .exit_code,
+      2);
 }
 
 }  // namespace

@@ -26,8 +26,8 @@
 
 namespace lasyn {
 namespace {
-using testing_support::oracle_missing;
 using testing_support::missing_files;
+using testing_support::oracle_missing;
 
 namespace fs = std::filesystem;
 

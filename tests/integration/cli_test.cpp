@@ -7,10 +7,10 @@
 
 #include "core/files.hpp"
 #include "formats/audio_file.hpp"
-#include "tests/support/scratch_dir.hpp"
 #include "tests/support/command.hpp"
 #include "tests/support/lasyn_program.hpp"
 #include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
@@ -21,9 +21,9 @@ using testing_support::lasyn_command;
 using testing_support::missing_programs;
 using testing_support::oracle_missing;
 using testing_support::run_checked;
-using testing_support::shell_quoted;
 using testing_support::run_command;
 using testing_support::ScratchDir;
+using testing_support::shell_quoted;
 
 // A corpus generated once for all the tests in this file.
 class CliTest : public testing::Test {
@@ -31,7 +31,7 @@ class CliTest : public testing::Test {
   static void SetUpTestSuite() {
     dir_ = new ScratchDir("cli");
     const auto r = run_command(lasyn_command("corpus --out " + (dir_->path() / "corpus").string() +
-                                     " --utterances 4 --seed 9"));
+                                             " --utterances 4 --seed 9"));
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   static void TearDownTestSuite() { delete dir_; }
@@ -63,7 +63,7 @@ TEST_F(CliTest, VersionAndHelp) {
 TEST_F(CliTest, StatsPrintsAndWritesJson) {
   const auto json_path = dir_->path() / "stats.json";
   const auto r = run_command(lasyn_command("corpus stats " + (dir_->path() / "corpus").string() +
-                                   " --json " + json_path.string()));
+                                           " --json " + json_path.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("utterances  4"));
   EXPECT_THAT(r.out, HasSubstr("visual classes    from"));
@@ -86,7 +86,8 @@ TEST_F(CliTest, TruncatedBvhIsReportedWithFileAndLine) {
   std::string text = read_file(bvh);
   text.resize(text.size() * 2 / 3);
   write_file(bvh, text);
-  expect_one_line_error(run_command(lasyn_command("corpus stats " + corpus.string())), bvh.string() + ":");
+  expect_one_line_error(run_command(lasyn_command("corpus stats " + corpus.string())),
+                        bvh.string() + ":");
 }
 
 TEST_F(CliTest, OverlappingLabelsAreReportedWithFileAndLine) {
@@ -124,11 +125,13 @@ TEST_F(CliTest, StereoAudioIsMixedDownAndSaidSo) {
 }
 
 TEST_F(CliTest, MissingOrBrokenManifest) {
-  expect_one_line_error(run_command(lasyn_command("corpus stats " + (dir_->path() / "nothing").string())),
-                        "corpus.json: cannot open");
+  expect_one_line_error(
+      run_command(lasyn_command("corpus stats " + (dir_->path() / "nothing").string())),
+      "corpus.json: cannot open");
   const auto corpus = copy("manifest");
   write_file(corpus / "corpus.json", "{\"utterances\": [{\"name\": \"laugh_001\"},]}");
-  expect_one_line_error(run_command(lasyn_command("corpus stats " + corpus.string())), "corpus.json: byte");
+  expect_one_line_error(run_command(lasyn_command("corpus stats " + corpus.string())),
+                        "corpus.json: byte");
 }
 
 }  // namespace

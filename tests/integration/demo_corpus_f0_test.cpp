@@ -11,10 +11,10 @@
 #include "corpus/demo/demo_corpus.hpp"
 #include "formats/audio_file.hpp"
 #include "synth/f0_estimator.hpp"
-#include "tests/support/scratch_dir.hpp"
-#include "tests/support/pitch_score.hpp"
-#include "tests/support/sptk_pitch.hpp"
 #include "tests/support/oracles.hpp"
+#include "tests/support/pitch_score.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/sptk_pitch.hpp"
 
 namespace lasyn {
 namespace {

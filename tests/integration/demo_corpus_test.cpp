@@ -1,6 +1,5 @@
 // The demo corpus generator end to end: bytes, layout, consistency between audio, motion and
 // transcriptions, and the published statistics of AV-LASYN at full size.
-#include "core/files.hpp"
 #include "corpus/demo/demo_corpus.hpp"
 
 #include <gtest/gtest.h>
@@ -9,12 +8,13 @@
 #include <set>
 
 #include "core/error.hpp"
+#include "core/files.hpp"
+#include "corpus/stats/corpus_stats.hpp"
 #include "face/face_bvh.hpp"
 #include "formats/audio_file.hpp"
 #include "formats/htk_label.hpp"
-#include "corpus/stats/corpus_stats.hpp"
-#include "tests/support/scratch_dir.hpp"
 #include "tests/support/file_tree.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {

@@ -11,16 +11,16 @@
 #include "core/files.hpp"
 #include "core/rng.hpp"
 #include "synth/dynamic_features.hpp"
-#include "tests/support/scratch_dir.hpp"
 #include "tests/support/command.hpp"
 #include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
-using testing_support::run_command;
-using testing_support::oracle_missing;
-using testing_support::missing_programs;
 using testing_support::CommandResult;
+using testing_support::missing_programs;
+using testing_support::oracle_missing;
+using testing_support::run_command;
 
 using testing_support::ScratchDir;
 

@@ -25,8 +25,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <memory>
 #include <iostream>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -153,15 +153,16 @@ class F0AgainstSptk : public ::testing::Test {
 
 void report(const std::string& what, const PitchScore& a) {
   std::cout << what << ": voicing agreement " << 100 * a.voicing_agreement() << " %, GPE "
-            << 100 * a.gross_error_rate() << " % of " << a.both_voiced
-            << " frames voiced in both (" << a.frames << " frames); fine error "
-            << a.rms_cents() << " cents RMS, " << a.mean_absolute_cents() << " mean absolute, "
-            << a.mean_cents() << " bias\n";
+            << 100 * a.gross_error_rate() << " % of " << a.both_voiced << " frames voiced in both ("
+            << a.frames << " frames); fine error " << a.rms_cents() << " cents RMS, "
+            << a.mean_absolute_cents() << " mean absolute, " << a.mean_cents() << " bias\n";
 }
 
 // At least 90 %, or no more than 2 points below how well the references agree with each
 // other.
-double voicing_bar(const PitchScore& yardstick) { return std::min(0.9, yardstick.voicing_agreement() - 0.02); }
+double voicing_bar(const PitchScore& yardstick) {
+  return std::min(0.9, yardstick.voicing_agreement() - 0.02);
+}
 
 TEST_F(F0AgainstSptk, AgreesWithRaptAndSwipe) {
   PitchScore rapt_total, swipe_total, yardstick_total, consensus_total;
@@ -188,7 +189,8 @@ TEST_F(F0AgainstSptk, AgreesWithRaptAndSwipe) {
     EXPECT_GT(consensus.both_voiced, consensus.frames / 3) << u.name;
     for (const auto& [reference, score] :
          {std::pair{"RAPT", &rapt}, {"SWIPE'", &swipe}, {"consensus", &consensus}}) {
-      EXPECT_LT(score->rms_cents(), testing_support::kFineRmsLimitCents) << u.name << " " << reference;
+      EXPECT_LT(score->rms_cents(), testing_support::kFineRmsLimitCents)
+          << u.name << " " << reference;
       EXPECT_LT(std::abs(score->mean_cents()), testing_support::kBiasLimitCents)
           << u.name << " " << reference;
     }
@@ -215,8 +217,8 @@ TEST_F(F0AgainstSptk, FrameAlignmentFitsBest) {
     const double aligned = compare(t.ours, *theirs, offset).mean_absolute_cents();
     for (int other : {offset - 1, offset + 1}) {
       const double shifted = compare(t.ours, *theirs, other).mean_absolute_cents();
-      std::cout << name << " mean absolute fine error (cents) at offset " << offset << ": " << aligned << ", at "
-                << other << ": " << shifted << "\n";
+      std::cout << name << " mean absolute fine error (cents) at offset " << offset << ": "
+                << aligned << ", at " << other << ": " << shifted << "\n";
       EXPECT_LT(aligned, shifted) << name << " offset " << other;
     }
   }

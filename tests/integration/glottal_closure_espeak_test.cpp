@@ -22,16 +22,16 @@
 #include "synth/glottal_closure.hpp"
 #include "synth/mel_cepstrum.hpp"
 #include "synth/mlsa_filter.hpp"
-#include "tests/support/scratch_dir.hpp"
 #include "tests/support/command.hpp"
 #include "tests/support/float32_file.hpp"
 #include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
-using testing_support::oracle_missing;
-using testing_support::missing_python_modules;
 using testing_support::missing_programs;
+using testing_support::missing_python_modules;
+using testing_support::oracle_missing;
 
 namespace fs = std::filesystem;
 using testing_support::read_float32_as_double;

@@ -15,15 +15,15 @@
 #include "core/files.hpp"
 #include "core/rng.hpp"
 #include "synth/gmm.hpp"
-#include "tests/support/scratch_dir.hpp"
 #include "tests/support/command.hpp"
 #include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
-using testing_support::run_command;
-using testing_support::oracle_missing;
 using testing_support::missing_python_modules;
+using testing_support::oracle_missing;
+using testing_support::run_command;
 
 using testing_support::ScratchDir;
 
@@ -129,7 +129,7 @@ TEST(GmmSklearn, ReachesScikitLearnsBestAndScoresLikeIt) {
   write_file(dir / "check.py", kScript);
   const testing_support::CommandResult r =
       run_command("/usr/bin/python3 " + (dir / "check.py").string() + " " +
-                           (dir / "data.txt").string() + " " + (dir / "model.txt").string());
+                  (dir / "data.txt").string() + " " + (dir / "model.txt").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::istringstream out(r.out);
   double best = 0, sklearn_of_ours = 0, scipy_of_ours = 0;

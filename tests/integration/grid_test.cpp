@@ -14,15 +14,15 @@
 #include <vector>
 
 #include "core/files.hpp"
-#include "render/film/png_file.hpp"
 #include "formats/audio_file.hpp"
-#include "tests/support/scratch_dir.hpp"
+#include "render/film/png_file.hpp"
+#include "render/video/video_writer.hpp"
 #include "tests/support/command.hpp"
-#include "tests/support/lasyn_program.hpp"
 #include "tests/support/ffmpeg_reader.hpp"
 #include "tests/support/ffprobe.hpp"
-#include "render/video/video_writer.hpp"
+#include "tests/support/lasyn_program.hpp"
 #include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
@@ -132,8 +132,9 @@ TEST(GridCli, QuadrantsHoldTheirConditionsAndTheChosenSound) {
   ScratchDir dir("grid");
   write_stimuli(dir / "stim");
   const fs::path out = dir / "out" / "grid.mp4";
-  const CommandResult r = run_command(lasyn_command("grid --stimuli " + (dir / "stim").string() +
-                                        " --utterance laugh --audio C3 --out " + out.string()));
+  const CommandResult r =
+      run_command(lasyn_command("grid --stimuli " + (dir / "stim").string() +
+                                " --utterance laugh --audio C3 --out " + out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, ::testing::HasSubstr("192x128, 12 frames"));
 

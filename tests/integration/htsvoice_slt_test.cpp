@@ -11,16 +11,16 @@
 
 #include "core/files.hpp"
 #include "formats/htsvoice.hpp"
-#include "tests/support/scratch_dir.hpp"
 #include "tests/support/float32_file.hpp"
 #include "tests/support/hts_engine_oracle.hpp"
 #include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
-using testing_support::oracle_missing;
-using testing_support::missing_programs;
 using testing_support::missing_files;
+using testing_support::missing_programs;
+using testing_support::oracle_missing;
 
 using testing_support::kHtsEngine;
 using testing_support::kSlt;

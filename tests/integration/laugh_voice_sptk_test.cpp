@@ -9,23 +9,23 @@
 #include <string>
 #include <vector>
 
-#include "tests/unit/corpus/demo/laugh_voice_plans.hpp"
 #include "core/rng.hpp"
 #include "corpus/demo/laugh_voice.hpp"
-#include "tests/support/scratch_dir.hpp"
-#include "tests/support/pitch_score.hpp"
-#include "tests/support/sptk_pitch.hpp"
 #include "tests/support/oracles.hpp"
+#include "tests/support/pitch_score.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/sptk_pitch.hpp"
+#include "tests/unit/corpus/demo/laugh_voice_plans.hpp"
 
 namespace lasyn {
 namespace {
-using testing_support::oracle_missing;
 using testing_support::missing_programs;
+using testing_support::oracle_missing;
 
 using testing_support::PitchScore;
+using testing_support::ScratchDir;
 using testing_support::sptk_pitch;
 using testing_support::SptkPitch;
-using testing_support::ScratchDir;
 
 constexpr double kRate = 16000;
 constexpr int kShift = 80;  // samples: 5 ms, the corpus's F0 frame shift

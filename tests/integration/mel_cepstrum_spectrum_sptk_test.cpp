@@ -24,15 +24,15 @@
 #include "synth/f0_estimator.hpp"
 #include "synth/mel_cepstrum.hpp"
 #include "synth/spectral_envelope.hpp"
-#include "tests/support/scratch_dir.hpp"
 #include "tests/support/command.hpp"
 #include "tests/support/float32_file.hpp"
 #include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
-using testing_support::oracle_missing;
 using testing_support::missing_programs;
+using testing_support::oracle_missing;
 
 using testing_support::read_float32_as_double;
 using testing_support::run_checked;

@@ -30,9 +30,9 @@
 
 namespace lasyn {
 namespace {
-using testing_support::ScratchDir;
-using testing_support::oracle_missing;
 using testing_support::missing_programs;
+using testing_support::oracle_missing;
+using testing_support::ScratchDir;
 
 using testing_support::read_float32_as_double;
 using testing_support::run_checked;

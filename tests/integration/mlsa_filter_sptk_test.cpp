@@ -23,15 +23,15 @@
 #include "synth/mlsa_filter.hpp"
 #include "tests/support/command.hpp"
 #include "tests/support/float32_file.hpp"
-#include "tests/support/relative_rms.hpp"
 #include "tests/support/oracles.hpp"
+#include "tests/support/relative_rms.hpp"
 #include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
-using testing_support::ScratchDir;
-using testing_support::oracle_missing;
 using testing_support::missing_programs;
+using testing_support::oracle_missing;
+using testing_support::ScratchDir;
 
 using testing_support::read_float32_as_double;
 using testing_support::relative_rms;
@@ -111,7 +111,6 @@ class MlsaAgainstSptk : public ::testing::Test {
   static const fs::path& dir() { return scratch_->path(); }
   static inline std::unique_ptr<ScratchDir> scratch_;
 };
-
 
 struct Case {
   int order;

@@ -13,15 +13,15 @@
 
 #include "core/files.hpp"
 #include "formats/npy.hpp"
-#include "tests/support/scratch_dir.hpp"
 #include "tests/support/command.hpp"
 #include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
-using testing_support::oracle_missing;
-using testing_support::missing_python_modules;
 using testing_support::CommandResult;
+using testing_support::missing_python_modules;
+using testing_support::oracle_missing;
 
 using testing_support::run_command;
 using testing_support::ScratchDir;

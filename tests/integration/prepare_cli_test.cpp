@@ -9,14 +9,14 @@
 #include "core/files.hpp"
 #include "face/face_bvh.hpp"
 #include "face/marker_set.hpp"
+#include "face/visual_segments.hpp"
 #include "formats/audio_file.hpp"
 #include "formats/bvh.hpp"
 #include "formats/htk_label.hpp"
-#include "face/visual_segments.hpp"
-#include "tests/support/scratch_dir.hpp"
 #include "tests/support/command.hpp"
-#include "tests/support/lasyn_program.hpp"
 #include "tests/support/file_tree.hpp"
+#include "tests/support/lasyn_program.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
@@ -65,7 +65,7 @@ class PrepareCli : public testing::Test {
   static void SetUpTestSuite() {
     dir_ = new ScratchDir("prepare_cli");
     const auto r = run_command(lasyn_command("corpus --out " + (dir_->path() / "corpus").string() +
-                                     " --utterances 16 --seed 5"));
+                                             " --utterances 16 --seed 5"));
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   static void TearDownTestSuite() { delete dir_; }
@@ -78,9 +78,9 @@ class PrepareCli : public testing::Test {
   }
 
   static testing_support::CommandResult prepare(const fs::path& corpus, const fs::path& work,
-                                            const std::string& extra = "") {
-    return run_command(lasyn_command("prepare --modality visual --corpus " + corpus.string() + " --work " +
-                             work.string() + " " + extra));
+                                                const std::string& extra = "") {
+    return run_command(lasyn_command("prepare --modality visual --corpus " + corpus.string() +
+                                     " --work " + work.string() + " " + extra));
   }
 
   static ScratchDir* dir_;

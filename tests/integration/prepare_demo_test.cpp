@@ -4,11 +4,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <cstdio>
-#include <numeric>
-
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <set>
 #include <sstream>
 
@@ -20,10 +19,10 @@
 #include "formats/htk_label.hpp"
 #include "formats/htk_parameters.hpp"
 #include "formats/visual_model.hpp"
-#include "tests/support/scratch_dir.hpp"
 #include "tests/support/command.hpp"
 #include "tests/support/lasyn_program.hpp"
 #include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
@@ -43,9 +42,9 @@ class PrepareDemo : public testing::Test {
     dir_ = new ScratchDir("prepare_demo");
     const auto corpus = run_command(lasyn_command("corpus --out " + corpus_dir().string()));
     ASSERT_EQ(corpus.exit_code, 0) << corpus.err;
-    const auto prepare =
-        run_command(lasyn_command("prepare --modality visual --corpus " + corpus_dir().string() +
-                          " --work " + work_dir().string() + " --dump " + dump_dir().string()));
+    const auto prepare = run_command(
+        lasyn_command("prepare --modality visual --corpus " + corpus_dir().string() + " --work " +
+                      work_dir().string() + " --dump " + dump_dir().string()));
     ASSERT_EQ(prepare.exit_code, 0) << prepare.err;
     report_ = new std::string(prepare.out);
     summary_ = new nlohmann::json(nlohmann::json::parse(read_file(visual() / "summary.json")));
@@ -65,8 +64,8 @@ class PrepareDemo : public testing::Test {
   static nlohmann::json python(const std::string& name, const std::string& script) {
     const fs::path file = dir_->path() / (name + ".py");
     write_file(file, script);
-    const auto r = run_command(std::string(kPython) + " " + file.string() + " " + dump_dir().string() +
-                       " " + visual().string());
+    const auto r = run_command(std::string(kPython) + " " + file.string() + " " +
+                               dump_dir().string() + " " + visual().string());
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return nlohmann::json::parse(r.out);
   }
@@ -173,8 +172,10 @@ print(json.dumps({'eigenvalues': values.tolist(),
   const double total = std::accumulate(eigenvalues.begin(), eigenvalues.end(), 0.0);
   const double bound = 0.97 * (1 - 99 * sigma * sigma / total);
   const double kept = summary_->at("pca").at("variance_kept").get<double>();
-  std::printf("PCA: 4 components keep %.2f%% of the variance; the paper's 97%% less the noise: "
-              "%.2f%%\n", 100 * kept, 100 * bound);
+  std::printf(
+      "PCA: 4 components keep %.2f%% of the variance; the paper's 97%% less the noise: "
+      "%.2f%%\n",
+      100 * kept, 100 * bound);
   EXPECT_GT(kept, bound);
 }
 

@@ -19,17 +19,17 @@
 
 #include "core/files.hpp"
 #include "synth/pulse_noise_excitation.hpp"
-#include "tests/support/scratch_dir.hpp"
 #include "tests/support/command.hpp"
 #include "tests/support/float32_file.hpp"
-#include "tests/support/sptk_period.hpp"
 #include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/sptk_period.hpp"
 
 namespace lasyn {
 namespace {
-using testing_support::shell_quoted;
-using testing_support::oracle_missing;
 using testing_support::missing_programs;
+using testing_support::oracle_missing;
+using testing_support::shell_quoted;
 
 using testing_support::exact_period;
 using testing_support::read_float32_as_double;

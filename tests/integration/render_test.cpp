@@ -6,17 +6,17 @@
 #include <nlohmann/json.hpp>
 
 #include "core/files.hpp"
-#include "tests/support/ict_facekit_scene.hpp"
 #include "face/face_bvh.hpp"
 #include "face/marker_set.hpp"
-#include "render/film/png_file.hpp"
 #include "formats/audio_file.hpp"
-#include "tests/support/scratch_dir.hpp"
+#include "render/film/png_file.hpp"
 #include "tests/support/command.hpp"
-#include "tests/support/lasyn_program.hpp"
 #include "tests/support/ffmpeg_reader.hpp"
 #include "tests/support/ffprobe.hpp"
+#include "tests/support/ict_facekit_scene.hpp"
+#include "tests/support/lasyn_program.hpp"
 #include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
@@ -142,7 +142,8 @@ TEST_F(Render, FramesAndAovsGoToPngAndExrFiles) {
   EXPECT_EQ(ffprobe_json(exr / "frame_00025.exr", "-show_streams")["streams"].size(), 1u);
   // The same frame rendered twice is the same picture.
   const fs::path again = *dir_ / "again";
-  ASSERT_EQ(run_command(lasyn_command(render_args("--frames 25 --png " + again.string()))).exit_code, 0);
+  ASSERT_EQ(
+      run_command(lasyn_command(render_args("--frames 25 --png " + again.string()))).exit_code, 0);
   EXPECT_EQ(read_file(png / "frame_00025.png"), read_file(again / "frame_00025.png"));
 }
 
@@ -150,9 +151,10 @@ TEST_F(Render, TheNeutralFaceComesFromTheMotionOrFromAnotherFile) {
   // The motion's first frame is its rest pose, so naming the motion itself as the neutral
   // changes nothing; a rest pose 1 cm lower makes the whole face read as raised.
   const fs::path a = *dir_ / "neutral_default", b = *dir_ / "neutral_self", c = *dir_ / "low";
-  ASSERT_EQ(run_command(lasyn_command(render_args("--frames 10 --png " + a.string()))).exit_code, 0);
-  ASSERT_EQ(run_command(lasyn_command(render_args("--frames 10 --png " + b.string() + " --neutral " +
-                                          (*dir_ / "jaw.bvh").string())))
+  ASSERT_EQ(run_command(lasyn_command(render_args("--frames 10 --png " + a.string()))).exit_code,
+            0);
+  ASSERT_EQ(run_command(lasyn_command(render_args("--frames 10 --png " + b.string() +
+                                                  " --neutral " + (*dir_ / "jaw.bvh").string())))
                 .exit_code,
             0);
   EXPECT_EQ(read_file(a / "frame_00010.png"), read_file(b / "frame_00010.png"));
@@ -161,15 +163,15 @@ TEST_F(Render, TheNeutralFaceComesFromTheMotionOrFromAnotherFile) {
     if (!marker_set()[m].stable) low.markers(0, 3 * m + 1) -= 1.0;
   }
   write_face_motion(*dir_ / "low.bvh", low);
-  ASSERT_EQ(run_command(lasyn_command(render_args("--frames 10 --png " + c.string() + " --neutral " +
-                                          (*dir_ / "low.bvh").string())))
+  ASSERT_EQ(run_command(lasyn_command(render_args("--frames 10 --png " + c.string() +
+                                                  " --neutral " + (*dir_ / "low.bvh").string())))
                 .exit_code,
             0);
   EXPECT_NE(read_file(a / "frame_00010.png"), read_file(c / "frame_00010.png"));
   write_file(*dir_ / "model.json", "{}");
   expect_one_line_error(
       run_command(lasyn_command(render_args("--frames 10 --png " + c.string() + " --neutral " +
-                                    (*dir_ / "model.json").string()))),
+                                            (*dir_ / "model.json").string()))),
       "model.json");
 }
 
@@ -178,10 +180,10 @@ TEST_F(Render, TheIctFaceKitHeadPerformsThroughItsSceneFile) {
   const std::optional<fs::path> scene = write_ict_facekit_scene(dir_->path());
   ASSERT_TRUE(scene);
   const fs::path png = *dir_ / "ict";
-  const CommandResult r = run_command(lasyn_command("render --motion " + (*dir_ / "jaw.bvh").string() +
-                                        " --audio " + (*dir_ / "click.wav").string() + " --scene " +
-                                        scene->string() + " --width 96 --height 72 " +
-                                        "--spp 4 --frames 24:25 --png " + png.string()));
+  const CommandResult r = run_command(
+      lasyn_command("render --motion " + (*dir_ / "jaw.bvh").string() + " --audio " +
+                    (*dir_ / "click.wav").string() + " --scene " + scene->string() +
+                    " --width 96 --height 72 " + "--spp 4 --frames 24:25 --png " + png.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Image8 before = read_png(png / "frame_00024.png"),
                after = read_png(png / "frame_00025.png");
@@ -201,23 +203,26 @@ TEST_F(Render, BadInputGivesOneLineErrorAndNoVideo) {
   const fs::path video = *dir_ / "bad.mp4";
   expect_one_line_error(
       run_command(lasyn_command("render --motion /nonexistent.bvh --audio " +
-                        (*dir_ / "click.wav").string() + " --out " + video.string())),
+                                (*dir_ / "click.wav").string() + " --out " + video.string())),
       "/nonexistent.bvh");
   write_file(*dir_ / "odd.json", R"({"render": {"width": 95}})");
   expect_one_line_error(
       run_command(lasyn_command("render --motion " + (*dir_ / "jaw.bvh").string() + " --audio " +
-                        (*dir_ / "click.wav").string() + " --scene " +
-                        (*dir_ / "odd.json").string() + " --out " + video.string())),
+                                (*dir_ / "click.wav").string() + " --scene " +
+                                (*dir_ / "odd.json").string() + " --out " + video.string())),
       "odd.json: /render/width: must be even");
   expect_one_line_error(
       run_command(lasyn_command("render --motion " + (*dir_ / "jaw.bvh").string() + " --audio " +
-                        (*dir_ / "click.wav").string() + " --width 95 --out " + video.string())),
+                                (*dir_ / "click.wav").string() + " --width 95 --out " +
+                                video.string())),
       "--width and --height must be even");
   write_file(*dir_ / "broken.json", R"({"render": {"spp": "many"}})");
-  expect_one_line_error(run_command(lasyn_command(render_args("--out " + video.string(), "broken.json"))),
-                        "broken.json: /render/spp: must be a finite number");
-  expect_one_line_error(run_command(lasyn_command(render_args("--frames 60:70 --out " + video.string()))),
-                        "--frames 60:70 is outside the video's frames 0:49");
+  expect_one_line_error(
+      run_command(lasyn_command(render_args("--out " + video.string(), "broken.json"))),
+      "broken.json: /render/spp: must be a finite number");
+  expect_one_line_error(
+      run_command(lasyn_command(render_args("--frames 60:70 --out " + video.string()))),
+      "--frames 60:70 is outside the video's frames 0:49");
   EXPECT_FALSE(fs::exists(video));
 }
 

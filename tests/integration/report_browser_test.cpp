@@ -17,25 +17,25 @@
 #include "core/files.hpp"
 #include "render/film/png_file.hpp"
 #include "report/run_report.hpp"
-#include "tests/support/scratch_dir.hpp"
 #include "tests/support/command.hpp"
 #include "tests/support/lasyn_program.hpp"
-#include "tests/support/shared_fixture.hpp"
 #include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/shared_fixture.hpp"
 
 namespace lasyn {
 namespace {
-using testing_support::oracle_missing;
 using testing_support::missing_programs;
+using testing_support::oracle_missing;
 
 namespace fs = std::filesystem;
 using testing::HasSubstr;
 using testing::Not;
+using testing_support::CommandResult;
 using testing_support::lasyn_command;
 using testing_support::run_command;
-using testing_support::CommandResult;
-using testing_support::shared_fixture;
 using testing_support::ScratchDir;
+using testing_support::shared_fixture;
 
 constexpr const char* kChromium = "/usr/bin/chromium";
 constexpr int kChromiumSeconds = 180;  // a cold start in a container can take a while
@@ -91,7 +91,8 @@ class RunReport : public testing::Test {
   // `lasyn run --quick` makes the run (every stage, as the README's main job does).
   static void SetUpTestSuite() {
     shared_ = new fs::path(shared_fixture("run-quick", [](const fs::path& d) {
-      const CommandResult r = run_command(lasyn_command("run --quick --out " + (d / "out").string()));
+      const CommandResult r =
+          run_command(lasyn_command("run --quick --out " + (d / "out").string()));
       if (r.exit_code != 0) throw std::runtime_error("lasyn run --quick failed: " + r.err);
       write_file(d / "run.out", r.out);
     }));

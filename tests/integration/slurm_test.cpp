@@ -13,11 +13,11 @@
 #include <string>
 #include <vector>
 
-#include "tests/support/slurm_cluster.hpp"
-#include "tests/support/scratch_dir.hpp"
 #include "tests/support/command.hpp"
 #include "tests/support/lasyn_program.hpp"
 #include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/slurm_cluster.hpp"
 
 namespace lasyn::testing_support {
 namespace {
@@ -145,8 +145,8 @@ TEST_F(SlurmTest, ArrayTasksRunOnceEachAndTheDependentJobAfterThemAll) {
                                        "echo \"$(date +%s%N)\" > \"$out/after.started\"\n"
                                        "cat \"$out\"/task.[0-9]* > \"$out/after.saw\"\n");
   const std::string logs = " --output=" + out + "/%x-%A_%a.out ";
-  const CommandResult array = cluster_->run("sbatch --parsable --cpus-per-task=1 --array=1-3" + logs +
-                                        shell_quoted((work_ / "task.sh").string()));
+  const CommandResult array = cluster_->run("sbatch --parsable --cpus-per-task=1 --array=1-3" +
+                                            logs + shell_quoted((work_ / "task.sh").string()));
   ASSERT_EQ(array.exit_code, 0) << array.err;
   const std::string array_id = lines_of(array.out).at(0);
   const CommandResult after =
@@ -172,8 +172,8 @@ TEST_F(SlurmTest, ArrayTasksRunOnceEachAndTheDependentJobAfterThemAll) {
 
 TEST_F(SlurmTest, SubmitStimuliRunsEveryShardThenTheMergeOnce) {
   const fs::path fake = fake_lasyn();
-  const CommandResult r = submit("--shards 3 --lasyn " + shell_quoted(fake.string()) + " --wait -- " +
-                             kStimuliArguments);
+  const CommandResult r = submit("--shards 3 --lasyn " + shell_quoted(fake.string()) +
+                                 " --wait -- " + kStimuliArguments);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const std::vector<std::string> ids = lines_of(r.out);
   ASSERT_EQ(ids.size(), 1u) << r.out;  // "ARRAY MERGE"
@@ -197,8 +197,8 @@ TEST_F(SlurmTest, SubmitStimuliRunsEveryShardThenTheMergeOnce) {
 
 TEST_F(SlurmTest, SubmitStimuliWaitFailsAndSkipsTheMergeWhenAShardFails) {
   const fs::path fake = fake_lasyn("2/3");
-  const CommandResult r = submit("--shards 3 --lasyn " + shell_quoted(fake.string()) + " --wait -- " +
-                             kStimuliArguments);
+  const CommandResult r = submit("--shards 3 --lasyn " + shell_quoted(fake.string()) +
+                                 " --wait -- " + kStimuliArguments);
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_THAT(r.err, HasSubstr("shard 2/3"));
   EXPECT_THAT(r.err, HasSubstr("FAILED"));

@@ -23,14 +23,14 @@
 
 #include "core/files.hpp"
 #include "formats/audio_file.hpp"
-#include "tests/support/slurm_cluster.hpp"
-#include "tests/support/scratch_dir.hpp"
 #include "tests/support/command.hpp"
 #include "tests/support/ffmpeg_reader.hpp"
 #include "tests/support/ffprobe.hpp"
-#include "tests/support/oracles.hpp"
 #include "tests/support/lasyn_program.hpp"
+#include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
 #include "tests/support/shared_fixture.hpp"
+#include "tests/support/slurm_cluster.hpp"
 
 namespace lasyn::testing_support {
 namespace {
@@ -100,13 +100,14 @@ std::vector<std::string> label_names(const fs::path& lab) {
 }
 
 bool decodes_cleanly(const fs::path& video) {
-  const CommandResult r = run_command("ffmpeg -v error -i " + shell_quoted(video.string()) + " -f null -");
+  const CommandResult r =
+      run_command("ffmpeg -v error -i " + shell_quoted(video.string()) + " -f null -");
   return r.exit_code == 0 && r.err.empty();
 }
 
 double probed_duration(const fs::path& file) {
-  return std::stod(ffprobe_json(file, "-show_entries format=duration")["format"]["duration"]
-                       .get<std::string>());
+  return std::stod(
+      ffprobe_json(file, "-show_entries format=duration")["format"]["duration"].get<std::string>());
 }
 
 // Utterance -> the shard line "NAME (i/n): ..." a run printed.
@@ -159,8 +160,9 @@ TEST_F(StimuliBatch, EveryVideoDecodesLastsAsLongAsItsLaughAndMatchesItsManifest
     const double laugh = probed_duration(corpus() / "wav" / (name + ".wav"));
     const int frames = static_cast<int>(std::ceil(laugh * kFps - 1e-9));
     EXPECT_EQ(video["frames"], frames) << file;
-    EXPECT_EQ(ffprobe_json(file, "-count_packets -select_streams v -show_entries "
-                                 "stream=nb_read_packets")["streams"][0]["nb_read_packets"],
+    EXPECT_EQ(ffprobe_json(file,
+                           "-count_packets -select_streams v -show_entries "
+                           "stream=nb_read_packets")["streams"][0]["nb_read_packets"],
               std::to_string(frames));
     EXPECT_NEAR(probed_duration(file), frames / kFps, 0.03) << file;
     EXPECT_EQ(video["bytes"], fs::file_size(file));
@@ -180,8 +182,10 @@ TEST_F(StimuliBatch, ConditionsShareTheirStreamsPacketForPacket) {
     EXPECT_FALSE(picture_original.empty());
     EXPECT_EQ(ffmpeg_packet_hashes(video("C2"), "v"), picture_original) << name;
     EXPECT_EQ(ffmpeg_packet_hashes(video("C3"), "a"), sound_original) << name;
-    EXPECT_EQ(ffmpeg_packet_hashes(video("C4"), "v"), ffmpeg_packet_hashes(video("C3"), "v")) << name;
-    EXPECT_EQ(ffmpeg_packet_hashes(video("C4"), "a"), ffmpeg_packet_hashes(video("C2"), "a")) << name;
+    EXPECT_EQ(ffmpeg_packet_hashes(video("C4"), "v"), ffmpeg_packet_hashes(video("C3"), "v"))
+        << name;
+    EXPECT_EQ(ffmpeg_packet_hashes(video("C4"), "a"), ffmpeg_packet_hashes(video("C2"), "a"))
+        << name;
     EXPECT_NE(ffmpeg_packet_hashes(video("C3"), "v"), picture_original) << name;
     EXPECT_NE(ffmpeg_packet_hashes(video("C2"), "a"), sound_original) << name;
   }
@@ -191,13 +195,13 @@ TEST_F(StimuliBatch, ConditionsShareTheirStreamsPacketForPacket) {
 
 TEST_F(StimuliBatch, ManifestCsvIsOneRowPerVideoAsPythonsCsvReaderSeesIt) {
   if (oracle_missing(missing_programs({"/usr/bin/python3"}))) return;
-  const CommandResult r =
-      run_command("/usr/bin/python3 -c \"import csv,sys\n"
-          "rows = list(csv.DictReader(open(sys.argv[1])))\n"
-          "print(len(rows), len(rows[0]), sum(float(r['seconds']) for r in rows))\n"
-          "print(','.join(sorted(set(r['condition'] for r in rows))))\n"
-          "print(sum(1 for r in rows if r['motion'] == 'synthesized' and r['visual_voice']))\" " +
-          (full() / "manifest.csv").string());
+  const CommandResult r = run_command(
+      "/usr/bin/python3 -c \"import csv,sys\n"
+      "rows = list(csv.DictReader(open(sys.argv[1])))\n"
+      "print(len(rows), len(rows[0]), sum(float(r['seconds']) for r in rows))\n"
+      "print(','.join(sorted(set(r['condition'] for r in rows))))\n"
+      "print(sum(1 for r in rows if r['motion'] == 'synthesized' and r['visual_voice']))\" " +
+      (full() / "manifest.csv").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json m = manifest(full());
   double seconds = 0;
@@ -339,8 +343,8 @@ TEST_F(StimuliBatch, ASlurmJobArrayMakesTheSameBatch) {
       "sh -c " +
       shell_quoted("cd " + shell_quoted(scratch_.path().string()) + " && SUBMIT_STIMULI_POLL=0.5 " +
                    (lasyn_source_dir() / "ci" / "slurm" / "submit-stimuli").string() +
-                   " --shards 2 --wait --lasyn " + lasyn_binary().string() + cpus +
-                   " -- " + batch_arguments(out).substr(std::string("stimuli ").size())));
+                   " --shards 2 --wait --lasyn " + lasyn_binary().string() + cpus + " -- " +
+                   batch_arguments(out).substr(std::string("stimuli ").size())));
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err << cluster.logs();
   EXPECT_EQ(read_file(out / "manifest.json"), read_file(full() / "manifest.json"));
 }

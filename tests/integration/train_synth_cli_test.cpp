@@ -13,10 +13,10 @@
 #include "core/files.hpp"
 #include "face/face_bvh.hpp"
 #include "formats/question_file.hpp"
-#include "tests/support/scratch_dir.hpp"
 #include "tests/support/command.hpp"
-#include "tests/support/lasyn_program.hpp"
 #include "tests/support/file_tree.hpp"
+#include "tests/support/lasyn_program.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
@@ -33,11 +33,12 @@ class TrainSynthCli : public testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new ScratchDir("train_synth_cli");
-    const auto c =
-        run_command(lasyn_command("corpus --out " + corpus().string() + " --utterances 24 --seed 5"));
+    const auto c = run_command(
+        lasyn_command("corpus --out " + corpus().string() + " --utterances 24 --seed 5"));
     ASSERT_EQ(c.exit_code, 0) << c.err;
-    const auto p = run_command(lasyn_command("prepare --modality visual --corpus " + corpus().string() +
-                                     " --work " + work("base").string()));
+    const auto p =
+        run_command(lasyn_command("prepare --modality visual --corpus " + corpus().string() +
+                                  " --work " + work("base").string()));
     ASSERT_EQ(p.exit_code, 0) << p.err;
     const auto t = train(work("base"), "--hold-out 0.2 --iterations 3 --threads 2");
     ASSERT_EQ(t.exit_code, 0) << t.err;
@@ -96,7 +97,7 @@ TEST_F(TrainSynthCli, SameVoiceWhateverTheThreadCountAndLikelihoodNeverFalls) {
 TEST_F(TrainSynthCli, SynthesizesBvhForEveryUtteranceAndScoresIt) {
   const fs::path out = dir_->path() / "synth";
   const auto r = run_command(lasyn_command("synth --work " + work("base").string() + " --out " +
-                                   out.string() + " --all --corpus " + corpus().string()));
+                                           out.string() + " --all --corpus " + corpus().string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("24 utterances"));
   EXPECT_THAT(r.out, HasSubstr("held-out"));
@@ -165,12 +166,14 @@ TEST_F(TrainSynthCli, BadInputNamesTheFileAndKeepsThePreviousVoice) {
   const fs::path unprepared = dir_->path() / "unprepared";
   fs::create_directories(unprepared);
   expect_one_line_error(train(unprepared, ""), (unprepared / "visual" / "model.json").string());
-  expect_one_line_error(run_command(lasyn_command("synth --work " + unprepared.string() + " --out " +
-                                          (dir_->path() / "x").string() + " --all")),
-                        "model.json");
-  expect_one_line_error(run_command(lasyn_command("synth --work " + w.string() + " --out " +
-                                          (dir_->path() / "x").string() + " --utterance nosuch")),
-                        "nosuch");
+  expect_one_line_error(
+      run_command(lasyn_command("synth --work " + unprepared.string() + " --out " +
+                                (dir_->path() / "x").string() + " --all")),
+      "model.json");
+  expect_one_line_error(
+      run_command(lasyn_command("synth --work " + w.string() + " --out " +
+                                (dir_->path() / "x").string() + " --utterance nosuch")),
+      "nosuch");
   const auto usage = run_command(lasyn_command("synth --work " + w.string() + " --out x"));
   EXPECT_EQ(usage.exit_code, 2);
 }

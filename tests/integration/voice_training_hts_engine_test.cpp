@@ -21,17 +21,17 @@
 #include "synth/hsmm_training.hpp"
 #include "synth/voice_export.hpp"
 #include "synth/voice_generation.hpp"
-#include "tests/support/scratch_dir.hpp"
+#include "tests/integration/hts_engine_comparison.hpp"
 #include "tests/support/command.hpp"
 #include "tests/support/float32_file.hpp"
 #include "tests/support/hts_engine_oracle.hpp"
-#include "tests/integration/hts_engine_comparison.hpp"
 #include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
-using testing_support::oracle_missing;
 using testing_support::missing_programs;
+using testing_support::oracle_missing;
 
 using testing_support::kHtsEngine;
 using testing_support::read_float32;

@@ -23,12 +23,12 @@ std::vector<float> ffmpeg_audio(const std::filesystem::path& file, std::optional
 }
 
 std::string ffmpeg_pictures(const std::filesystem::path& file, const std::string& pix_fmt) {
-  return run_checked(input(file) + " -fps_mode passthrough -f rawvideo -pix_fmt " + pix_fmt +
-                     " -");
+  return run_checked(input(file) + " -fps_mode passthrough -f rawvideo -pix_fmt " + pix_fmt + " -");
 }
 
 std::string ffmpeg_packet_hashes(const std::filesystem::path& file, const std::string& stream) {
-  std::istringstream lines(run_checked(input(file) + " -map 0:" + stream + " -c copy -f framemd5 -"));
+  std::istringstream lines(
+      run_checked(input(file) + " -map 0:" + stream + " -c copy -f framemd5 -"));
   std::string packets;
   for (std::string line; std::getline(lines, line);) {
     if (!line.empty() && line[0] != '#') packets += line + "\n";

@@ -10,8 +10,7 @@ namespace lasyn::testing_support {
 
 // The file's sound as ffmpeg decodes it: mono float samples, resampled to `rate` (by default
 // 48 kHz), or at the stream's own rate when `rate` is empty.
-std::vector<float> ffmpeg_audio(const std::filesystem::path& file,
-                                std::optional<int> rate = 48000);
+std::vector<float> ffmpeg_audio(const std::filesystem::path& file, std::optional<int> rate = 48000);
 
 // Every coded picture, decoded to raw `pix_fmt` bytes (rgb24, gray, gbrpf32le, ...) one after
 // the other, with no frame-rate conversion.

@@ -66,9 +66,10 @@ std::string missing_files(std::initializer_list<fs::path> files) {
 }
 
 std::string missing_python_modules(std::initializer_list<std::string> modules) {
-  return absent(modules, "a Python module: ci/install-deps installs it", [](const std::string& module) {
-    return run_command("/usr/bin/python3 -c 'import " + module + "'").exit_code == 0;
-  });
+  return absent(modules, "a Python module: ci/install-deps installs it",
+                [](const std::string& module) {
+                  return run_command("/usr/bin/python3 -c 'import " + module + "'").exit_code == 0;
+                });
 }
 
 }  // namespace lasyn::testing_support

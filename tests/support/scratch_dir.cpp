@@ -9,8 +9,8 @@ namespace lasyn::testing_support {
 
 ScratchDir::ScratchDir(const std::string& name) {
   static std::atomic<int> made{0};
-  path_ = fs::temp_directory_path() / ("lasyn_test_" + name + "_" + std::to_string(::getpid()) +
-                                       "_" + std::to_string(made++));
+  path_ = fs::temp_directory_path() /
+          ("lasyn_test_" + name + "_" + std::to_string(::getpid()) + "_" + std::to_string(made++));
   fs::remove_all(path_);
   fs::create_directories(path_);
 }

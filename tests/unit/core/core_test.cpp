@@ -11,12 +11,12 @@
 #include <thread>
 #include <vector>
 
+#include "core/distribution.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/parallel.hpp"
 #include "core/rng.hpp"
 #include "core/text_lines.hpp"
-#include "core/distribution.hpp"
 #include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {

@@ -11,10 +11,10 @@
 #include <filesystem>
 #include <limits>
 
-#include "tests/support/command.hpp"
-#include "tests/support/oracles.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/oracles.hpp"
 #include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {

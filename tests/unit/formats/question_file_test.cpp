@@ -13,8 +13,8 @@
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "formats/laughter_context.hpp"
-#include "tests/unit/formats/label_sequences.hpp"
 #include "tests/support/scratch_dir.hpp"
+#include "tests/unit/formats/label_sequences.hpp"
 
 namespace lasyn {
 namespace {

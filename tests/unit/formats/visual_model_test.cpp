@@ -20,11 +20,11 @@
 
 namespace lasyn {
 namespace {
-using testing_support::shell_quoted;
-using testing_support::ScratchDir;
-using testing_support::run_checked;
-using testing_support::oracle_missing;
 using testing_support::missing_programs;
+using testing_support::oracle_missing;
+using testing_support::run_checked;
+using testing_support::ScratchDir;
+using testing_support::shell_quoted;
 
 using nlohmann::json;
 using ::testing::HasSubstr;

@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "tests/unit/synth/residual_pulse.hpp"
 #include "synth/pulse_noise_excitation.hpp"
+#include "tests/unit/synth/residual_pulse.hpp"
 
 namespace lasyn {
 namespace {

@@ -31,9 +31,9 @@ TEST(EmbeddedReestimation, BoundaryWindows) {
   const auto w = label_boundary_windows({0, 10}, 30, 5, 2);
   ASSERT_EQ(w.size(), 11u);
   EXPECT_EQ(w[0], (std::pair<int, int>{0, 0}));
-  EXPECT_EQ(w[1], (std::pair<int, int>{0, 8}));   // 0 - 2 + 1 clamped; 10 + 2 - 4
-  EXPECT_EQ(w[4], (std::pair<int, int>{2, 11}));  // 0 - 2 + 4 .. 10 + 2 - 1
-  EXPECT_EQ(w[5], (std::pair<int, int>{8, 12}));  // the label boundary, +-2
+  EXPECT_EQ(w[1], (std::pair<int, int>{0, 8}));    // 0 - 2 + 1 clamped; 10 + 2 - 4
+  EXPECT_EQ(w[4], (std::pair<int, int>{2, 11}));   // 0 - 2 + 4 .. 10 + 2 - 1
+  EXPECT_EQ(w[5], (std::pair<int, int>{8, 12}));   // the label boundary, +-2
   EXPECT_EQ(w[9], (std::pair<int, int>{12, 30}));  // 31 clamped to the end
   EXPECT_EQ(w[10], (std::pair<int, int>{30, 30}));
 }

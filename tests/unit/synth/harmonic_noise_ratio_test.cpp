@@ -67,7 +67,7 @@ double predicted_db(double harmonic, double noise, double share) {
 }
 
 HarmonicNoiseTotals constant_track(const std::vector<float>& x, double f0,
-                                    const HarmonicNoiseOptions& options = {}) {
+                                   const HarmonicNoiseOptions& options = {}) {
   return harmonic_noise_ratio_track(x, kRate, std::vector<double>(x.size() / kHop, f0), kHop,
                                     options);
 }

@@ -114,7 +114,8 @@ double mean_utterance_variance(const TrainingData& data, Eigen::Index column) {
     if (values.size() < 2) continue;
     double mean = 0, variance = 0;
     for (double v : values) mean += v / static_cast<double>(values.size());
-    for (double v : values) variance += (v - mean) * (v - mean) / static_cast<double>(values.size());
+    for (double v : values)
+      variance += (v - mean) * (v - mean) / static_cast<double>(values.size());
     sum += variance;
     ++utterances;
   }

@@ -6,19 +6,19 @@
 #include <algorithm>
 #include <cmath>
 
-#include "tests/support/audio_probes.hpp"
 #include "core/error.hpp"
+#include "tests/support/audio_probes.hpp"
 #include "tests/unit/corpus/demo/laugh_voice_plans.hpp"
 
 namespace lasyn {
 namespace {
 
-using testing_support::band_energy;
 using testing::BoutScore;
+using testing::steady_plan;
+using testing_support::band_energy;
 using testing_support::db;
 using testing_support::rms;
 using testing_support::seconds;
-using testing::steady_plan;
 
 std::vector<float> synthesize(const LaughPlan& plan, double rate = 16000, std::uint64_t seed = 1) {
   Rng rng(seed);
@@ -103,7 +103,8 @@ TEST(LaughVoice, SteadyVowelSpectrumPeaksAtItsFormants) {
   for (const Case& c : {Case{Phone::A, 730, 1090}, Case{Phone::E, 530, 1840},
                         Case{Phone::I, 270, 2290}, Case{Phone::O, 570, 840}}) {
     const std::vector<float> x = synthesize(steady_plan(c.vowel, 100, 130, 0.6));
-    const auto a = testing_support::lpc(testing_support::pre_emphasized(seconds(x, 16000, 0.3, 0.7)), 18);
+    const auto a =
+        testing_support::lpc(testing_support::pre_emphasized(seconds(x, 16000, 0.3, 0.7)), 18);
     const std::vector<double> peaks = testing_support::envelope_peaks(a, 16000, 150, 4000);
     EXPECT_TRUE(testing_support::has_peak_near(peaks, c.f1, 0.12))
         << phone_name(c.vowel) << " F1: " << ::testing::PrintToString(peaks);

@@ -20,7 +20,9 @@ std::vector<float> room(double rate, double seconds, std::uint64_t seed = 3) {
 
 TEST(RoomNoise, IsAboutMinus65DbfsAtEveryRate) {
   for (double rate : {16000.0, 22050.0, 44100.0, 48000.0}) {
-    EXPECT_NEAR(testing_support::db(testing_support::rms(room(rate, 4))), RoomNoise::kLevelDbfs, 0.5) << rate;
+    EXPECT_NEAR(testing_support::db(testing_support::rms(room(rate, 4))), RoomNoise::kLevelDbfs,
+                0.5)
+        << rate;
   }
 }
 
@@ -30,8 +32,9 @@ TEST(RoomNoise, IsMostlyLowFrequencyWithAMainsHum) {
   const double low = testing_support::band_energy(x, 100, 500, 16000, 2) / 400;
   const double high = testing_support::band_energy(x, 3000, 7000, 16000, 2) / 4000;
   EXPECT_GT(10 * std::log10(low / high), 12);
-  EXPECT_GT(
-      testing_support::db(testing_support::dft_magnitude(x, 50, 16000) / testing_support::dft_magnitude(x, 71, 16000)), 15);
+  EXPECT_GT(testing_support::db(testing_support::dft_magnitude(x, 50, 16000) /
+                                testing_support::dft_magnitude(x, 71, 16000)),
+            15);
 }
 
 TEST(RoomNoise, IsDeterministicAndNeverSilent) {

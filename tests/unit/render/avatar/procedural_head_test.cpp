@@ -10,9 +10,9 @@
 #include <queue>
 #include <set>
 
+#include "core/error.hpp"
 #include "render/avatar/head_parameters.hpp"
 #include "render/avatar/head_shape_field.hpp"
-#include "core/error.hpp"
 
 namespace lasyn {
 namespace {

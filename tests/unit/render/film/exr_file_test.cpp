@@ -15,11 +15,11 @@
 #include <string>
 #include <vector>
 
-#include "tests/support/error_text.hpp"
 #include "core/error.hpp"
-#include "tests/support/scratch_dir.hpp"
 #include "tests/support/command.hpp"
+#include "tests/support/error_text.hpp"
 #include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
@@ -27,10 +27,10 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using testing_support::error_of;
-using testing_support::ScratchDir;
 using testing_support::missing_programs;
 using testing_support::oracle_missing;
 using testing_support::run_checked;
+using testing_support::ScratchDir;
 
 // A 7x5 frame whose every value is distinct and follows from the pixel's position; the top row
 // is background.
@@ -128,7 +128,7 @@ TEST(ExrFile, FfmpegDecodesTheBeauty) {
   write_exr(file, f);
   EXPECT_EQ(
       run_checked("ffprobe -v error -show_entries stream=codec_name,width,height -of csv=p=0 " +
-                     file.string()),
+                  file.string()),
       "exr,7,5\n");
   const std::string raw =
       run_checked("ffmpeg -v error -i " + file.string() + " -f rawvideo -pix_fmt gbrpf32le -");

@@ -10,13 +10,13 @@
 #include <string>
 #include <vector>
 
-#include "tests/support/error_text.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/rng.hpp"
-#include "tests/support/scratch_dir.hpp"
 #include "tests/support/command.hpp"
+#include "tests/support/error_text.hpp"
 #include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
@@ -24,10 +24,10 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using testing_support::error_of;
-using testing_support::ScratchDir;
 using testing_support::missing_programs;
 using testing_support::oracle_missing;
 using testing_support::run_checked;
+using testing_support::ScratchDir;
 
 Image8 noise_image(int width, int height, std::uint64_t seed) {
   Rng rng(seed);

@@ -8,8 +8,8 @@
 #include <numbers>
 #include <vector>
 
-#include "render/avatar/avatar_mesh.hpp"
 #include "formats/scene_file.hpp"
+#include "render/avatar/avatar_mesh.hpp"
 
 namespace lasyn::test {
 

@@ -15,11 +15,11 @@
 #include <filesystem>
 #include <memory>
 
-#include "render/avatar/mesh_import.hpp"
 #include "formats/scene_file.hpp"
-#include "tests/support/ict_facekit_scene.hpp"
+#include "render/avatar/mesh_import.hpp"
 #include "render/rig/face_rig.hpp"
 #include "render/rig/geodesic_distance.hpp"
+#include "tests/support/ict_facekit_scene.hpp"
 #include "tests/support/oracles.hpp"
 #include "tests/support/scratch_dir.hpp"
 
@@ -145,8 +145,8 @@ class IctFacekit : public ::testing::Test {
     const Comparison c{relative_rmse(deformed, truth),
                        relative_rmse(shepard(frame.marker_offsets), truth)};
     std::printf("%-16s relative RMSE %5.1f%% face, %5.1f%% covered (Shepard %5.1f%%, %5.1f%%)%s\n",
-                expression.c_str(), 100 * c.rig.face, 100 * c.rig.covered,
-                100 * c.baseline.face, 100 * c.baseline.covered,
+                expression.c_str(), 100 * c.rig.face, 100 * c.rig.covered, 100 * c.baseline.face,
+                100 * c.baseline.covered,
                 blink_left + blink_right > 0 ? " (with the blink channel shut)" : "");
     return c;
   }

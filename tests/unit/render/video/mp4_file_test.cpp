@@ -10,11 +10,11 @@
 
 #include "core/error.hpp"
 #include "core/files.hpp"
-#include "tests/support/scratch_dir.hpp"
-#include "tests/support/ffmpeg_reader.hpp"
-#include "tests/support/oracles.hpp"
 #include "render/video/audio_encoder.hpp"
 #include "render/video/video_encoder.hpp"
+#include "tests/support/ffmpeg_reader.hpp"
+#include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
@@ -22,10 +22,10 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
-using testing_support::ScratchDir;
 using testing_support::ffmpeg_packet_hashes;
 using testing_support::missing_programs;
 using testing_support::oracle_missing;
+using testing_support::ScratchDir;
 
 Audio tone(double hz, double seconds) {
   Audio audio;
@@ -59,7 +59,8 @@ TEST(Mp4File, OnePictureTrackMuxedWithTwoSoundsIsTheIdenticalStream) {
   const std::string video = ffmpeg_packet_hashes(dir / "low.mp4", "v");
   EXPECT_EQ(std::count(video.begin(), video.end(), '\n'), 25);
   EXPECT_EQ(video, ffmpeg_packet_hashes(dir / "high.mp4", "v"));
-  EXPECT_NE(ffmpeg_packet_hashes(dir / "low.mp4", "a"), ffmpeg_packet_hashes(dir / "high.mp4", "a"));
+  EXPECT_NE(ffmpeg_packet_hashes(dir / "low.mp4", "a"),
+            ffmpeg_packet_hashes(dir / "high.mp4", "a"));
 }
 
 TEST(Mp4File, ATrackReadBackMuxesToTheSameBytes) {
@@ -76,7 +77,8 @@ TEST(Mp4File, ATrackReadBackMuxesToTheSameBytes) {
   EXPECT_NEAR(read.video.seconds, 1.2, 1e-9);
   write_mp4(dir / "high-again.mp4", read.video, high);
   EXPECT_EQ(read_file(dir / "high-again.mp4"), read_file(dir / "high.mp4"));
-  EXPECT_EQ(ffmpeg_packet_hashes(dir / "high-again.mp4", "v"), ffmpeg_packet_hashes(dir / "low.mp4", "v"));
+  EXPECT_EQ(ffmpeg_packet_hashes(dir / "high-again.mp4", "v"),
+            ffmpeg_packet_hashes(dir / "low.mp4", "v"));
 }
 
 TEST(Mp4File, UnreadableFilesAndUnwritablePathsFailNamingTheFile) {

@@ -14,10 +14,10 @@
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "render/film/image_quality.hpp"
-#include "tests/support/scratch_dir.hpp"
+#include "render/video/video_writer.hpp"
 #include "tests/support/ffmpeg_reader.hpp"
 #include "tests/support/oracles.hpp"
-#include "render/video/video_writer.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
@@ -25,11 +25,11 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
-using testing_support::ScratchDir;
 using testing_support::ffmpeg_audio;
 using testing_support::ffmpeg_pictures;
 using testing_support::missing_programs;
 using testing_support::oracle_missing;
+using testing_support::ScratchDir;
 
 constexpr int kWidth = 96, kHeight = 64;
 

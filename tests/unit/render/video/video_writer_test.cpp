@@ -17,11 +17,11 @@
 
 #include "core/error.hpp"
 #include "core/files.hpp"
-#include "tests/support/scratch_dir.hpp"
+#include "render/video/audio_resample.hpp"
 #include "tests/support/ffmpeg_reader.hpp"
 #include "tests/support/ffprobe.hpp"
 #include "tests/support/oracles.hpp"
-#include "render/video/audio_resample.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
@@ -107,9 +107,7 @@ TEST(VideoWriter, FramesForCoversTheAudio) {
   EXPECT_EQ(frames_for(10.01, ntsc), 300);
   EXPECT_EQ(frames_for(10.0, ntsc), 300);  // 299.7 frames
   EXPECT_THROW(frames_for(-1.0, pal), Error);
-  EXPECT_THROW(
-      frames_for(1.0, VideoOptions{.width = 64, .height = 48, .fps_numerator = 0}),
-      Error);
+  EXPECT_THROW(frames_for(1.0, VideoOptions{.width = 64, .height = 48, .fps_numerator = 0}), Error);
 }
 
 TEST(VideoWriter, ResamplingKeepsTimingAndLevel) {
@@ -279,9 +277,7 @@ TEST(VideoWriter, BadSettingsFailAndLeaveNothingBehind) {
   EXPECT_THAT([&] { VideoWriter(out, VideoOptions{.width = 63, .height = 48}, audio); },
               ThrowsMessage<Error>(HasSubstr("must be even")));
   EXPECT_THAT(
-      [&] {
-        VideoWriter(out, VideoOptions{.width = 64, .height = 48, .fps_numerator = 0}, audio);
-      },
+      [&] { VideoWriter(out, VideoOptions{.width = 64, .height = 48, .fps_numerator = 0}, audio); },
       ThrowsMessage<Error>(HasSubstr("frame rate 0/1")));
   EXPECT_THAT(
       [&] {

@@ -9,10 +9,10 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 
-# LASYN_FUZZ builds only the core, formats and face libraries, the avatar and rig libraries (for
-# the mesh importer) and the libFuzzer targets, instrumented with sanitizers; it needs clang. The ordinary build
-# makes everything else.
-option(LASYN_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+# LASYN_FUZZ builds the whole tree under AddressSanitizer and UndefinedBehaviorSanitizer, with
+# libFuzzer's coverage instrumentation, and adds the libFuzzer targets; it needs clang. ci/test
+# runs the unit tests and the fuzz targets in that build.
+option(LASYN_FUZZ "Build everything sanitized, and the libFuzzer targets (clang only)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # CI turns warnings into errors; off by default so that a user's newer compiler, with warnings
@@ -32,7 +32,9 @@ pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 
 if(LASYN_FUZZ)
   set(LASYN_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=undefined)
-  add_compile_options(${LASYN_SANITIZE} -fsanitize=fuzzer-no-link)
+  # Line tables are all a sanitizer report needs, and they build the whole tree much faster
+  # than full debug information.
+  add_compile_options(${LASYN_SANITIZE} -fsanitize=fuzzer-no-link -gline-tables-only)
   add_link_options(${LASYN_SANITIZE})
 endif()
 
@@ -58,7 +60,5 @@ endfunction()
 enable_testing()
 add_subdirectory(src)
 add_subdirectory(render)
-if(NOT LASYN_FUZZ)
-  add_subdirectory(synth)
-endif()
+add_subdirectory(synth)
 add_subdirectory(tests)

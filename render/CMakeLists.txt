@@ -9,10 +9,6 @@ find_package(assimp REQUIRED)
 
 lasyn_library(avatar avatar PUBLIC lasyn_face PRIVATE assimp::assimp)
 lasyn_library(rig rig PUBLIC lasyn_avatar)
-if(LASYN_FUZZ)
-  return()  # the fuzz build needs the mesh importer and the rig alone
-endif()
-
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 # Debian's OpenImageIO and Imath CMake packages name programs and Python modules that their -dev

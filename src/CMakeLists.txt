@@ -6,9 +6,6 @@ lasyn_library(core core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
 lasyn_library(formats formats PUBLIC lasyn_core PRIVATE PkgConfig::SNDFILE)
 lasyn_library(face face PUBLIC lasyn_formats)
-if(LASYN_FUZZ)
-  return()  # the fuzz build needs the parsers, the mesh importer and the rig alone
-endif()
 lasyn_library(demo_corpus corpus/demo PUBLIC lasyn_face)
 lasyn_library(corpus_stats corpus/stats PUBLIC lasyn_face PRIVATE lasyn_synth)
 lasyn_library(prepare prepare PUBLIC lasyn_face lasyn_synth)

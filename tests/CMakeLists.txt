@@ -3,6 +3,7 @@
 # tests and the fuzz targets (ci/test).
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(embree 3 REQUIRED)  # the render benchmark's raw Embree reference
 find_package(assimp REQUIRED)
 include(GoogleTest)
 
@@ -43,7 +44,7 @@ foreach(source ${BENCH_SOURCES})
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE lasyn_run lasyn_demo_corpus lasyn_corpus_stats
     lasyn_prepare lasyn_train lasyn_synthesis lasyn_stimuli lasyn_report lasyn_raytracer
-    assimp::assimp benchmark::benchmark)
+    assimp::assimp benchmark::benchmark embree)
 endforeach()
 
 # One libFuzzer binary per parser, each run by ctest for a bounded time from its seed files.

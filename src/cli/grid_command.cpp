@@ -4,6 +4,8 @@
 #include <memory>
 #include <string>
 
+#include "cli/threads_flag.hpp"
+#include "core/parallel.hpp"
 #include "stimuli/comparison_grid.hpp"
 
 namespace lasyn {
@@ -11,12 +13,16 @@ namespace {
 
 struct GridArguments {
   GridOptions options;
-  std::string audio = "C1";
+  std::string stimuli, audio = "C1";
+  unsigned threads = 0;
 };
 
 void run(GridArguments& a) {
   a.options.audio = parse_grid_audio(a.audio);
-  const GridResult result = make_comparison_grid(a.options);
+  WorkLayout layout;
+  layout.stimuli = a.stimuli;
+  const ThreadLimit limit(a.threads);
+  const GridResult result = make_comparison_grid(layout, a.options);
   std::fputs(format_grid_summary(result).c_str(), stdout);
 }
 
@@ -29,7 +35,7 @@ void add_grid_command(CLI::App& app) {
       "grid",
       "Show one laugh's four stimuli (C1..C4) as a labelled 2x2 grid video and a "
       "contact sheet");
-  grid->add_option("--stimuli", options.stimuli, "Stimuli directory holding C1/ .. C4/")->required();
+  grid->add_option("--stimuli", args->stimuli, "Stimuli directory holding C1/ .. C4/")->required();
   grid->add_option("--utterance", options.utterance, "The laugh: STIM/Cn/NAME.mp4")->required();
   grid->add_option("--out", options.out, "Grid video to write (MP4)")->required();
   grid->add_option("--audio", args->audio,
@@ -37,10 +43,12 @@ void add_grid_command(CLI::App& app) {
                    "with C1's to C4's sound in turn)")
       ->check(CLI::IsMember({"C1", "C2", "C3", "C4", "turns"}))
       ->capture_default_str();
-  grid->add_option("--sheet", options.sheet, "Contact sheet to write (PNG; default: OUT with .png)");
+  grid->add_option("--sheet", options.sheet,
+                   "Contact sheet to write (PNG; default: OUT with .png)");
   grid->add_option("--sheet-frames", options.sheet_frames, "Frames per condition on the sheet")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
+  add_threads_option(*grid, args->threads);
   grid->callback([args] { run(*args); });
 }
 

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "cli/threads_flag.hpp"
 #include "prepare/audio_prepare.hpp"
 #include "prepare/visual_prepare.hpp"
 
@@ -22,7 +23,7 @@ void run_visual(const PrepareArguments& a) {
   options.threads = a.threads;
   if (a.variance_target > 0) options.variance_target = a.variance_target;
   if (!a.dump.empty()) options.dump_dir = a.dump;
-  const VisualPrepareResult result = prepare_visual(a.corpus, a.work, options);
+  const VisualPrepareResult result = prepare_visual(WorkLayout::of_work(a.corpus, a.work), options);
   for (const std::string& warning : result.warnings) {
     std::fprintf(stderr, "lasyn: warning: %s\n", warning.c_str());
   }
@@ -33,7 +34,8 @@ void run_audio(const PrepareArguments& a) {
   AudioPrepareOptions options = a.audio;
   options.threads = a.threads;
   options.features.spectrum = spectrum_method_from_name(a.spectrum);
-  std::fputs(format_audio_prepare_summary(prepare_audio(a.corpus, a.work, options)).c_str(), stdout);
+  const AudioPrepareResult result = prepare_audio(WorkLayout::of_work(a.corpus, a.work), options);
+  std::fputs(format_audio_prepare_summary(result).c_str(), stdout);
 }
 
 void add_visual_options(CLI::App& prepare, PrepareArguments& a) {
@@ -102,8 +104,7 @@ void add_prepare_command(CLI::App& app) {
   prepare->add_option("--modality", args->modality, "What to prepare: visual, audio or both")
       ->capture_default_str()
       ->check(CLI::IsMember({"visual", "audio", "both"}));
-  prepare->add_option("--threads", args->threads, "Worker threads (0: one per core)")
-      ->capture_default_str();
+  add_threads_option(*prepare, args->threads);
   add_visual_options(*prepare, *args);
   add_audio_options(*prepare, *args);
   prepare->callback([args] {

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "cli/threads_flag.hpp"
 #include "train/voice_training.hpp"
 
 namespace lasyn {
@@ -21,7 +22,9 @@ void run_train(const TrainArguments& a) {
   options.training.progress = [](const std::string& line) {
     std::fprintf(stderr, "%s\n", line.c_str());
   };
-  std::fputs(format_voice_training_summary(train_modality(a.work, options)).c_str(), stdout);
+  std::fputs(format_voice_training_summary(train_modality(WorkLayout::of_work({}, a.work), options))
+                 .c_str(),
+             stdout);
 }
 
 }  // namespace
@@ -60,8 +63,7 @@ void add_train_command(CLI::App& app) {
                    "Frames a label boundary may move in embedded training")
       ->capture_default_str()
       ->check(CLI::Range(0, 1000));
-  train->add_option("--threads", t.estep.threads, "Worker threads (0: one per core)")
-      ->capture_default_str();
+  add_threads_option(*train, t.estep.threads);
   train->callback([args] { run_train(*args); });
 }
 

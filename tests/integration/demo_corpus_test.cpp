@@ -94,7 +94,8 @@ TEST(DemoCorpus, OtherSampleRates) {
 TEST(DemoCorpus, FullSizeMatchesThePublishedStatistics) {
   ScratchDir dir("corpus_full");
   write_demo_corpus(dir.path(), {});
-  const nlohmann::json s = corpus_stats_json(compute_corpus_stats(dir.path(), {}));
+  const nlohmann::json s = corpus_stats_json(
+      summarize_corpus_stats(compute_corpus_stats(WorkLayout::of_work(dir.path(), {}), {})));
   EXPECT_EQ(s["utterances"], 251);
   EXPECT_EQ(s["silent_utterances"], 46);
   EXPECT_EQ(s["visual_classes"]["fewer_than_three_classes"], 61);

@@ -147,6 +147,19 @@ TEST_F(Render, FramesAndAovsGoToPngAndExrFiles) {
   EXPECT_EQ(read_file(png / "frame_00025.png"), read_file(again / "frame_00025.png"));
 }
 
+TEST_F(Render, TheSameBytesOnOneThreadAsOnTwo) {
+  std::string videos[2];
+  for (const unsigned threads : {1u, 2u}) {
+    const fs::path video = *dir_ / ("threads" + std::to_string(threads) + ".mp4");
+    const CommandResult r = run_command(lasyn_command(render_args(
+        "--frames 20:30 --threads " + std::to_string(threads) + " --out " + video.string())));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    videos[threads - 1] = read_file(video);
+  }
+  EXPECT_FALSE(videos[0].empty());
+  EXPECT_TRUE(videos[0] == videos[1]);
+}
+
 TEST_F(Render, TheNeutralFaceComesFromTheMotionOrFromAnotherFile) {
   // The motion's first frame is its rest pose, so naming the motion itself as the neutral
   // changes nothing; a rest pose 1 cm lower makes the whole face read as raised.

@@ -24,15 +24,12 @@ endforeach()
 # library, a library its library keeps private, or another library's output as a test signal.
 pkg_check_modules(TEST_OPENIMAGEIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(assimp REQUIRED)
-find_package(TBB REQUIRED)
 # libsndfile writes the files that audio_file reads, independently of write_wav16.
 target_link_libraries(unit_formats_audio_file_test PRIVATE PkgConfig::SNDFILE)
 # OpenImageIO reads the EXR channels back.
 target_link_libraries(unit_render_film_exr_file_test PRIVATE PkgConfig::TEST_OPENIMAGEIO)
 # assimp's own exporters write the glTF, GLB and FBX files the importer is checked against.
 target_link_libraries(unit_render_avatar_mesh_import_test PRIVATE assimp::assimp)
-# The renderer's output must not depend on TBB's thread count.
-target_link_libraries(unit_render_raytracer_renderer_test PRIVATE TBB::tbb)
 # The demo corpus's glottal source and resonators make the voice the features are measured on.
 target_link_libraries(unit_synth_audio_features_test PRIVATE lasyn_demo_corpus)
 # The demo corpus's laughing face is the motion the world markers are fitted to.

@@ -5,37 +5,46 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <set>
 #include <sstream>
 
+#include "core/files.hpp"
+#include "corpus/demo/laugh_face.hpp"
 #include "face/face_bvh.hpp"
 #include "face/head_pose_features.hpp"
 #include "formats/corpus_manifest.hpp"
 #include "formats/htk_label.hpp"
 #include "formats/htk_parameters.hpp"
 #include "formats/visual_model.hpp"
-#include "test_support.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/lasyn_program.hpp"
+#include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
 
 namespace lasyn {
 namespace {
 
 namespace fs = std::filesystem;
 using testing_support::lasyn_command;
-using testing_support::run;
-using testing_support::TempDir;
+using testing_support::missing_python_modules;
+using testing_support::oracle_missing;
+using testing_support::run_command;
+using testing_support::ScratchDir;
 
 constexpr const char* kPython = "/usr/bin/python3";
 
 class PrepareDemo : public testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new TempDir("prepare_demo");
-    const auto corpus = run(lasyn_command("corpus --out " + corpus_dir().string()));
+    dir_ = new ScratchDir("prepare_demo");
+    const auto corpus = run_command(lasyn_command("corpus --out " + corpus_dir().string()));
     ASSERT_EQ(corpus.exit_code, 0) << corpus.err;
-    const auto prepare =
-        run(lasyn_command("prepare --modality visual --corpus " + corpus_dir().string() +
-                          " --work " + work_dir().string() + " --dump " + dump_dir().string()));
+    const auto prepare = run_command(
+        lasyn_command("prepare --modality visual --corpus " + corpus_dir().string() + " --work " +
+                      work_dir().string() + " --dump " + dump_dir().string()));
     ASSERT_EQ(prepare.exit_code, 0) << prepare.err;
     report_ = new std::string(prepare.out);
     summary_ = new nlohmann::json(nlohmann::json::parse(read_file(visual() / "summary.json")));
@@ -55,18 +64,18 @@ class PrepareDemo : public testing::Test {
   static nlohmann::json python(const std::string& name, const std::string& script) {
     const fs::path file = dir_->path() / (name + ".py");
     write_file(file, script);
-    const auto r = run(std::string(kPython) + " " + file.string() + " " + dump_dir().string() +
-                       " " + visual().string());
+    const auto r = run_command(std::string(kPython) + " " + file.string() + " " +
+                               dump_dir().string() + " " + visual().string());
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return nlohmann::json::parse(r.out);
   }
 
-  static TempDir* dir_;
+  static ScratchDir* dir_;
   static std::string* report_;
   static nlohmann::json* summary_;
 };
 
-TempDir* PrepareDemo::dir_ = nullptr;
+ScratchDir* PrepareDemo::dir_ = nullptr;
 std::string* PrepareDemo::report_ = nullptr;
 nlohmann::json* PrepareDemo::summary_ = nullptr;
 
@@ -113,6 +122,7 @@ TEST_F(PrepareDemo, UtterancesWithFewerThanThreeClassesAreTheTrueOnes) {
 }
 
 TEST_F(PrepareDemo, PcaAgreesWithNumpy) {
+  if (oracle_missing(missing_python_modules({"numpy"}))) return;
   const nlohmann::json numpy = python("pca", R"(
 import json, sys, numpy
 x = numpy.load(sys.argv[1] + '/deformations.npy')
@@ -152,12 +162,25 @@ print(json.dumps({'eigenvalues': values.tolist(),
       EXPECT_LT(ours[k], ours[k - 1]) << k + 1;
     }
   }
-  // The paper keeps 4 components, which there explain more than 97% of the variance.
+  // The paper keeps 4 components, which there explain more than 97% of the variance of the
+  // real corpus. The demo's markers also carry white noise that no component explains (each
+  // coordinate sigma = LaughFaceOptions::marker_noise_cm), so the bound is the paper's figure
+  // for the rest of the variance: 0.97 (1 - N / T), N = 99 sigma^2 the noise's share of the
+  // total variance T (the sum of numpy's eigenvalues). Measured: 96.6 % kept, bound 94.6 %.
   EXPECT_EQ(model.components(), 4);
-  EXPECT_GT(summary_->at("pca").at("variance_kept").get<double>(), 0.95);
+  const double sigma = LaughFaceOptions{}.marker_noise_cm;
+  const double total = std::accumulate(eigenvalues.begin(), eigenvalues.end(), 0.0);
+  const double bound = 0.97 * (1 - 99 * sigma * sigma / total);
+  const double kept = summary_->at("pca").at("variance_kept").get<double>();
+  std::printf(
+      "PCA: 4 components keep %.2f%% of the variance; the paper's 97%% less the noise: "
+      "%.2f%%\n",
+      100 * kept, 100 * bound);
+  EXPECT_GT(kept, bound);
 }
 
 TEST_F(PrepareDemo, GmmIsAtLeastAsLikelyAsScikitLearns) {
+  if (oracle_missing(missing_python_modules({"numpy", "sklearn"}))) return;
   const nlohmann::json sklearn = python("gmm", R"(
 import json, sys, numpy
 from sklearn.mixture import GaussianMixture

@@ -17,20 +17,26 @@
 #include "core/files.hpp"
 #include "render/film/png_file.hpp"
 #include "report/run_report.hpp"
-#include "test_support.hpp"
+#include "tests/support/command.hpp"
+#include "tests/support/lasyn_program.hpp"
+#include "tests/support/oracles.hpp"
+#include "tests/support/scratch_dir.hpp"
+#include "tests/support/shared_fixture.hpp"
 
 namespace lasyn {
 namespace {
+using testing_support::missing_programs;
+using testing_support::oracle_missing;
 
 namespace fs = std::filesystem;
 using testing::HasSubstr;
 using testing::Not;
+using testing_support::CommandResult;
 using testing_support::lasyn_command;
-using testing_support::run;
 using testing_support::run_checked;
-using testing_support::RunResult;
+using testing_support::run_command;
+using testing_support::ScratchDir;
 using testing_support::shared_fixture;
-using testing_support::TempDir;
 
 constexpr const char* kChromium = "/usr/bin/chromium";
 constexpr int kChromiumSeconds = 180;  // a cold start in a container can take a while
@@ -86,11 +92,12 @@ class RunReport : public testing::Test {
   // `lasyn run --quick` makes the run (every stage, as the README's main job does).
   static void SetUpTestSuite() {
     shared_ = new fs::path(shared_fixture("run-quick", [](const fs::path& d) {
-      const RunResult r = run(lasyn_command("run --quick --out " + (d / "out").string()));
+      const CommandResult r =
+          run_command(lasyn_command("run --quick --out " + (d / "out").string()));
       if (r.exit_code != 0) throw std::runtime_error("lasyn run --quick failed: " + r.err);
       write_file(d / "run.out", r.out);
     }));
-    dir_ = new TempDir("run_report");
+    dir_ = new ScratchDir("run_report");
     *synth_output_ = read_file(*shared_ / "run.out");
     const nlohmann::json manifest =
         nlohmann::json::parse(read_file(out() / "stimuli/manifest.json"));
@@ -121,7 +128,7 @@ class RunReport : public testing::Test {
   }
 
   static fs::path* shared_;
-  static TempDir* dir_;
+  static ScratchDir* dir_;
   static std::string* html_;
   static std::string* synth_output_;
   static std::string* grid_laugh_;
@@ -129,7 +136,7 @@ class RunReport : public testing::Test {
 };
 
 fs::path* RunReport::shared_ = nullptr;
-TempDir* RunReport::dir_ = nullptr;
+ScratchDir* RunReport::dir_ = nullptr;
 std::string* RunReport::html_ = new std::string;
 std::string* RunReport::synth_output_ = new std::string;
 std::string* RunReport::grid_laugh_ = new std::string;
@@ -191,7 +198,7 @@ TEST_F(RunReport, HoldsTheFiguresTablesAndScores) {
 
 TEST_F(RunReport, ARerunSkipsEveryStageAndSaysSo) {
   const fs::path copy = copy_of_run("rerun");
-  const RunResult r = run(lasyn_command("run --quick --out " + copy.string()));
+  const CommandResult r = run_command(lasyn_command("run --quick --out " + copy.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* stage : {"corpus", "prepare", "train", "synth"})
     EXPECT_THAT(r.out, HasSubstr(std::string("== ") + stage + ": up to date\n"));
@@ -253,12 +260,12 @@ std::string chromium(const fs::path& profile, const std::string& arguments) {
 // A user's corpus lives where they keep it: `lasyn run --corpus DIR` reads it there, writes
 // nothing into it and nothing of it into OUT, and the report draws its trajectories from it.
 TEST(RunOnAGivenCorpus, ReadsTheCorpusWhereItIs) {
-  TempDir dir("run_given_corpus");
+  ScratchDir dir("run_given_corpus");
   const fs::path corpus = dir / "elsewhere" / "laughs", out = dir / "run";
   run_checked(lasyn_command("corpus --out " + corpus.string() + " --utterances 5"));
   const std::string before = read_file(corpus / "corpus.json");
-  const RunResult r =
-      run(lasyn_command("run --quick --corpus " + corpus.string() + " --out " + out.string()));
+  const CommandResult r =
+      run_command(lasyn_command("run --quick --corpus " + corpus.string() + " --out " + out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_FALSE(fs::exists(out / "corpus"));
   EXPECT_EQ(read_file(corpus / "corpus.json"), before);
@@ -267,14 +274,17 @@ TEST(RunOnAGivenCorpus, ReadsTheCorpusWhereItIs) {
   EXPECT_THAT(html, HasSubstr("<h1>lasyn run: " + corpus.string() + "</h1>"));
   EXPECT_THAT(html, HasSubstr("Trajectories: original against synthesized"));
   EXPECT_GE(count(html, "id=\"trajectory-"), 2u);
-  for (const std::string& href : attribute_values(html, "href"))
-    if (!href.starts_with("#")) EXPECT_TRUE(fs::is_regular_file(out / href)) << href;
+  for (const std::string& href : attribute_values(html, "href")) {
+    if (!href.starts_with("#")) {
+      EXPECT_TRUE(fs::is_regular_file(out / href)) << href;
+    }
+  }
 }
 
 TEST_F(RunReport, LoadsInChromiumWithEveryFigureShown) {
-  if (!fs::exists(kChromium)) GTEST_SKIP() << kChromium << " is not installed";
+  if (oracle_missing(missing_programs({kChromium}))) return;
   const std::string url = "file://" + (out() / "report.html").string();
-  const auto dom = run(chromium(dir_->path() / "profile-dom", "--dump-dom " + url));
+  const auto dom = run_command(chromium(dir_->path() / "profile-dom", "--dump-dom " + url));
   ASSERT_EQ(dom.exit_code, 0) << "chromium --dump-dom failed or timed out (exit " << dom.exit_code
                               << ", 124 is the " << kChromiumSeconds
                               << " s timeout): " << tail(dom.err);
@@ -285,7 +295,7 @@ TEST_F(RunReport, LoadsInChromiumWithEveryFigureShown) {
   EXPECT_EQ(root_attribute(dom.out, "data-images-decoded"), std::to_string(4 * laughs_));
 
   const fs::path shot = dir_->path() / "report-screenshot.png";
-  const auto s = run(chromium(
+  const auto s = run_command(chromium(
       dir_->path() / "profile-shot",
       "--hide-scrollbars --window-size=1280,2000 --screenshot=" + shot.string() + " " + url));
   ASSERT_EQ(s.exit_code, 0) << "chromium --screenshot failed or timed out: " << tail(s.err);

@@ -23,10 +23,12 @@
 // Setup, once into /tmp/lasyn_audio_bench: a 40-utterance demo corpus (or LASYN_BENCH_CORPUS),
 // prepare_audio and the audio voice trained on all of it (train_modality, hold_out 0). A later
 // run on the same corpus reuses them. At the end it prints the table of RTFs and the ratio
-// hts_engine / lasyn synthesis at equal parallelism (above 1: lasyn is faster).
+// hts_engine / lasyn synthesis at equal parallelism (above 1: lasyn is faster), and writes them
+// for tests/bench/RESULTS.md (bench_markdown.hpp).
 
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sched.h>
 #include <spawn.h>
 #include <sys/resource.h>
@@ -45,6 +47,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_markdown.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/parallel.hpp"
@@ -606,6 +609,63 @@ void print_summary() {
   }
 }
 
+std::string markdown_cell(const std::string& stage, int threads) {
+  const std::optional<Timing> rtf = rtf_of(stage, threads);
+  return rtf ? fmt::format("{:.4f} ({:.4f})", rtf->real, rtf->cpu) : "-";
+}
+
+void write_results() {
+  lasyn::bench::MarkdownTable table({"stage", "1 thread", "2 threads"});
+  const std::vector<std::pair<std::string, std::string>> stages = {
+      {"analysis cheaptrick", "analysis, CheapTrick envelope (F0, envelope, mel-cepstrum)"},
+      {"analysis mcep", "analysis, `mcep` on the windowed frame"},
+      {"generation", "generation (forced durations, MLPG, GV)"},
+      {"vocoding pulse", "vocoding, pulse excitation"},
+      {"vocoding dsm", "vocoding, DSM excitation"},
+      {kLasynSynthesis, "generation + pulse vocoding in one pass"},
+      {kHtsEngineStage, "`hts_engine -vp -ow` on the same labels and voice (processes)"}};
+  for (const auto& [stage, title] : stages)
+    table.row({title, markdown_cell(stage, 1), markdown_cell(stage, 2)});
+  std::string text =
+      "## audio_bench: the audio chain against hts_engine\n\n" +
+      fmt::format(
+          "{} recordings ({:.1f} s of audio) of {} and the audio voice "
+          "trained on it; {} label files ({:.1f} s synthesized). Real-time factor = processing "
+          "seconds / audio seconds (lower is faster), wall-clock and, in brackets, CPU time of "
+          "all threads or processes.\n\n",
+          recordings().audio.size(), recordings().seconds,
+          std::getenv("LASYN_BENCH_CORPUS")
+              ? fmt::format("`{}`", std::getenv("LASYN_BENCH_CORPUS"))
+              : fmt::format("a {}-utterance demo corpus", kCorpusUtterances),
+          label_set().files.size(), generated().seconds) +
+      table.str();
+  std::string ratios;
+  for (int threads : {1, 2}) {
+    const std::optional<Timing> hts = rtf_of(kHtsEngineStage, threads);
+    const std::optional<Timing> lasyn_rtf = rtf_of(kLasynSynthesis, threads);
+    if (hts && lasyn_rtf)
+      ratios += fmt::format("- {} {}: hts_engine takes {:.2f} times lasyn's wall-clock time, "
+                            "{:.2f} times its CPU time\n",
+                            threads, threads == 1 ? "thread (process)" : "threads (processes)",
+                            hts->real / lasyn_rtf->real, hts->cpu / lasyn_rtf->cpu);
+  }
+  const std::optional<Timing> startup = rtf_of(kStartupStage, 1);
+  const std::optional<Timing> hts = rtf_of(kHtsEngineStage, 1);
+  if (startup && hts) {
+    const double per_process = startup->real * one_label_seconds();
+    const double share =
+        per_process * double(label_set().files.size()) / (hts->real * generated().seconds);
+    ratios += fmt::format(
+        "- an hts_engine process that loads the voice and synthesizes one label takes {:.1f} ms, "
+        "{:.0f} % of its one-process time above\n",
+        1e3 * per_process, 100 * share);
+  }
+  if (!ratios.empty())
+    text += "\nSynthesis from labels, hts_engine against lasyn (same labels, same voice):\n\n" +
+            ratios;
+  lasyn::bench::write_markdown_section(text);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -623,6 +683,7 @@ int main(int argc, char** argv) {
   register_benchmarks();
   benchmark::RunSpecifiedBenchmarks();
   print_summary();
+  write_results();
   benchmark::Shutdown();
   return 0;
 }

@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <string>
 
 #include "corpus/demo/demo_corpus.hpp"
 
@@ -15,6 +16,12 @@ inline std::filesystem::path bench_corpus(const std::filesystem::path& scratch) 
   const std::filesystem::path generated = scratch / "corpus";
   if (!std::filesystem::exists(generated / "corpus.json")) write_demo_corpus(generated, {});
   return generated;
+}
+
+// How a benchmark's figures name that corpus.
+inline std::string bench_corpus_name() {
+  if (const char* given = std::getenv("LASYN_BENCH_CORPUS")) return std::string("`") + given + "`";
+  return "the demo corpus (251 utterances, seed 1)";
 }
 
 }  // namespace lasyn

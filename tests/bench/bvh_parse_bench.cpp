@@ -1,15 +1,18 @@
 // Parsing speed of parse_bvh against assimp's BVH importer on the same CMU file, both from
-// memory. Prints MB/s for each and, at the end, how many times longer assimp takes.
+// memory. Prints MB/s for each and, at the end, how many times longer assimp takes; writes them
+// for tests/bench/RESULTS.md (bench_markdown.hpp).
 
 #include <assimp/config.h>
 #include <assimp/scene.h>
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
 
 #include <assimp/Importer.hpp>
 #include <cstdio>
 #include <map>
 #include <string>
 
+#include "bench_markdown.hpp"
 #include "core/files.hpp"
 #include "formats/bvh.hpp"
 
@@ -89,6 +92,19 @@ int main(int argc, char** argv) {
   if (lasyn != seconds.end() && assimp != seconds.end()) {
     std::printf("assimp time / parse_bvh time: %.2f (wall clock), %.2f (CPU)\n",
                 assimp->second.real / lasyn->second.real, assimp->second.cpu / lasyn->second.cpu);
+    const double megabytes = static_cast<double>(file_text().size()) / 1e6;
+    lasyn::bench::MarkdownTable table({"parser", "ms per file (CPU)", "MB/s (CPU)"});
+    table.row({"lasyn `parse_bvh`", fmt::format("{:.2f}", 1e3 * lasyn->second.cpu),
+               fmt::format("{:.0f}", megabytes / lasyn->second.cpu)});
+    table.row({"assimp's BVH importer", fmt::format("{:.2f}", 1e3 * assimp->second.cpu),
+               fmt::format("{:.0f}", megabytes / assimp->second.cpu)});
+    lasyn::bench::write_markdown_section(
+        "## bvh_parse_bench: BVH parsing against assimp\n\n" +
+        fmt::format("`{}` ({} bytes) parsed from memory, one thread; assimp takes {:.2f} times as "
+                    "long (CPU time; {:.2f} wall-clock).\n\n",
+                    kFile, file_text().size(), assimp->second.cpu / lasyn->second.cpu,
+                    assimp->second.real / lasyn->second.real) +
+        table.str());
   }
   benchmark::Shutdown();
   return 0;

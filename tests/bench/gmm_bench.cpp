@@ -2,8 +2,9 @@
 // 290,000 x 99 rows, and EM for 3 full-covariance components on 290,000 x 4 scores, each on
 // one and two threads. At the end it prints the time of one EM iteration (the difference
 // between fits of kLongFit and 0 EM iterations, which share the same initialisation) and the
-// one-thread / two-thread ratios.
+// one-thread / two-thread ratios, and writes them for tests/bench/RESULTS.md (bench_markdown.hpp).
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
 
 #include <Eigen/Cholesky>
 #include <cmath>
@@ -12,6 +13,7 @@
 #include <map>
 #include <string>
 
+#include "bench_markdown.hpp"
 #include "core/rng.hpp"
 #include "synth/gmm.hpp"
 #include "synth/pca.hpp"
@@ -146,6 +148,24 @@ int main(int argc, char** argv) {
               pca1 / pca2);
   std::printf("one EM iteration: %.2f ms on 1 thread, %.2f ms on 2 (ratio %.2f)\n",
               1e3 * em_iteration(1), 1e3 * em_iteration(2), em_iteration(1) / em_iteration(2));
+  const double rmse1 = reporter.seconds("BM_ReconstructionRmse15/threads:1");
+  const double rmse2 = reporter.seconds("BM_ReconstructionRmse15/threads:2");
+  lasyn::bench::MarkdownTable table({"step", "1 thread ms", "2 threads ms", "1 / 2 ratio"});
+  const auto add = [&](const char* step, double one, double two) {
+    table.row({step, fmt::format("{:.1f}", 1e3 * one), fmt::format("{:.1f}", 1e3 * two),
+               fmt::format("{:.2f}", one / two)});
+  };
+  add("`Pca::fit`, 290,000 x 99", pca1, pca2);
+  add("`reconstruction_rmse`, k = 1..15", rmse1, rmse2);
+  add("one EM iteration, 3 full-covariance components, 290,000 x 4", em_iteration(1),
+      em_iteration(2));
+  lasyn::bench::write_markdown_section(
+      "## gmm_bench: PCA and GMM at corpus scale\n\n" +
+      fmt::format("{} synthetic rows shaped like the visual data (99 marker coordinates from ten "
+                  "latent factors; 4-D scores from three overlapping Gaussians); one EM "
+                  "iteration is the difference between fits of {} and 0 iterations over {}.\n\n",
+                  kFrames, kLongFit, kLongFit) +
+      table.str());
   benchmark::Shutdown();
   return 0;
 }

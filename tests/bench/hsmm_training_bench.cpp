@@ -3,12 +3,14 @@
 // 25%, 50% and 100% of the trainable utterances, on one thread and on two; the whole train_voice
 // on two threads; and generate_from_voice over every utterance's labels with the trained voice.
 // Set LASYN_BENCH_CORPUS to an existing corpus to skip generating one. At the end it prints the
-// one-thread / two-thread ratio of each corpus size and how the time grows with the frames.
+// one-thread / two-thread ratio of each corpus size and how the time grows with the frames, and
+// writes the figures for tests/bench/RESULTS.md (bench_markdown.hpp).
 //
 // Every benchmark uses all the trainable utterances (no hold-out), so that "100%" is the whole
 // visual corpus the paper's criterion lets train.
 
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -23,6 +25,7 @@
 #include <vector>
 
 #include "bench_corpus.hpp"
+#include "bench_markdown.hpp"
 #include "core/files.hpp"
 #include "core/parallel.hpp"
 #include "formats/laughter_context.hpp"
@@ -247,6 +250,18 @@ double mean(const std::vector<double>& values) {
   return values.empty() ? NAN : sum / static_cast<double>(values.size());
 }
 
+// What BM_TrainVoice and BM_GenerateVisual measured, for the markdown section.
+struct WholeVoice {
+  double train_seconds = NAN, frames = 0, contexts = 0, duration_leaves = 0;
+  double generated_frames = 0, generation_seconds = NAN;
+  std::size_t generated_utterances = 0;
+};
+
+WholeVoice& whole_voice() {
+  static WholeVoice w;
+  return w;
+}
+
 void BM_TrainVoice(benchmark::State& state) {
   const lasyn::TrainingData& data = all_trainable();
   questions();
@@ -271,6 +286,11 @@ void BM_TrainVoice(benchmark::State& state) {
     for (double s : stage.seconds) other -= s;
   }
   state.counters["other_s"] = other;
+  WholeVoice& w = whole_voice();
+  w.train_seconds = seconds / static_cast<double>(state.iterations());
+  w.frames = frames_of(data);
+  w.contexts = voice.contexts;
+  w.duration_leaves = static_cast<double>(voice.models.durations.size());
 }
 
 const lasyn::TrainedVoice& trained_voice() {
@@ -301,14 +321,20 @@ void BM_GenerateVisual(benchmark::State& state) {
       static_cast<int>(std::lround(settings.sampling_frequency / voice_data().frame_rate));
   const lasyn::HtsVoice voice = lasyn::export_voice(trained_voice(), settings);
   const auto& labels = generation_labels();
-  double frames = 0;
+  double frames = 0, seconds = 0;
   for (auto _ : state) {
     frames = 0;
+    const auto start = std::chrono::steady_clock::now();
     for (const std::vector<lasyn::Label>& utterance : labels) {
       const lasyn::GeneratedParameters p = lasyn::generate_from_voice(voice, utterance);
       frames += static_cast<double>(p.streams.front().rows());
     }
+    seconds += seconds_since(start);
   }
+  WholeVoice& w = whole_voice();
+  w.generated_frames = frames;
+  w.generated_utterances = labels.size();
+  w.generation_seconds = seconds / static_cast<double>(state.iterations());
   state.counters["utterances"] = static_cast<double>(labels.size());
   state.counters["frames"] = frames;
   state.counters["frames_per_s"] =
@@ -364,6 +390,51 @@ class TimingReporter : public benchmark::ConsoleReporter {
   std::map<std::string, Seconds> seconds_;
 };
 
+void write_results(const TimingReporter& reporter) {
+  const auto em = [&](int threads, int percent) {
+    return reporter.seconds("BM_EmIteration/threads:" + std::to_string(threads) +
+                            "/utterances:" + std::to_string(subset_size(percent)) + "/iterations:" +
+                            std::to_string(kEmIterations) + "/process_time/real_time");
+  };
+  lasyn::bench::MarkdownTable table({"share of the corpus", "utterances", "frames",
+                                     "1 thread s (cores)", "2 threads s (cores)", "1 / 2 ratio",
+                                     "µs per frame, 2 threads"});
+  for (int percent : kPercents) {
+    const TimingReporter::Seconds one = em(1, percent), two = em(2, percent);
+    if (std::isnan(one.real) && std::isnan(two.real)) continue;
+    const std::size_t count = subset_size(percent);
+    const double frames = frames_of(training_subset(count));
+    table.row({fmt::format("{} %", percent), fmt::format("{}", count),
+               fmt::format("{:.0f}", frames),
+               fmt::format("{:.3f} ({:.2f})", one.real, one.cpu / one.real),
+               fmt::format("{:.3f} ({:.2f})", two.real, two.cpu / two.real),
+               fmt::format("{:.2f}", one.real / two.real),
+               fmt::format("{:.2f}", 1e6 * two.real / frames)});
+  }
+  const WholeVoice& w = whole_voice();
+  std::string text =
+      "## hsmm_training_bench: HSMM training and generation of the visual voice\n\n" +
+      fmt::format("On the visual data `lasyn prepare` makes of {}: all {} trainable utterances, "
+                  "no hold-out.\n\n",
+                  lasyn::bench_corpus_name(), trainable_count()) +
+      "One EM iteration of the monophones (E-step and M-step, from the same initial models "
+      "at every size), wall-clock seconds; cores = CPU time / wall-clock time.\n\n" +
+      table.str();
+  if (!std::isnan(w.train_seconds))
+    text += fmt::format(
+        "\nThe whole `train_voice` on two threads: {:.1f} s for {:.0f} frames ({:.0f} full "
+        "contexts, {:.0f} duration leaves).\n",
+        w.train_seconds, w.frames, w.contexts, w.duration_leaves);
+  if (!std::isnan(w.generation_seconds))
+    text += fmt::format(
+        "\nGeneration (`generate_from_voice`, utterance after utterance; its MLPG spreads the "
+        "dimensions over the cores) of all {} utterances' labels: {:.0f} frames in {:.3f} s, "
+        "{:.0f} frames per second.\n",
+        w.generated_utterances, w.generated_frames, w.generation_seconds,
+        w.generated_frames / w.generation_seconds);
+  lasyn::bench::write_markdown_section(text);
+}
+
 void print_em_summary(const TimingReporter& reporter) {
   const auto em = [&](int threads, int percent) {
     return reporter.seconds("BM_EmIteration/threads:" + std::to_string(threads) +
@@ -404,6 +475,7 @@ int main(int argc, char** argv) {
   TimingReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   print_em_summary(reporter);
+  write_results(reporter);
   benchmark::Shutdown();
   return 0;
 }

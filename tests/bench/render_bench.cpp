@@ -11,9 +11,13 @@
 //   quality          per samples-per-pixel setting, the time per frame (render + denoise + tone
 //                    map) and PSNR / SSIM against a 1024-spp reference of the same frame;
 //   a laugh          `render_video` of the first two seconds of a demo laugh (H.264 + AAC),
+//                    at the scene's size and at half of it (the preview `lasyn run` renders),
 //                    extrapolated to 10 s.
+// It prints as it goes and writes the figures for tests/bench/RESULTS.md (bench_markdown.hpp).
 // Setup, once into /tmp/lasyn_render_bench: a one-laugh demo corpus. LASYN_BENCH_REFERENCE_SPP
 // lowers the reference (e.g. 256) for a quick look.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -22,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_markdown.hpp"
 #include "core/rng.hpp"
 #include "core/stopwatch.hpp"
 #include "corpus/demo/demo_corpus.hpp"
@@ -73,10 +78,17 @@ Image8 finished(const FrameBuffers& frame, bool denoised) {
   return tone_map(denoised ? denoise(frame) : frame.beauty, frame.width, frame.height, 0.0);
 }
 
+// The markdown section, filled as the measurements go.
+std::string& results() {
+  static std::string text;
+  return text;
+}
+
 void geometry_update(const SceneDescription& scene, const AvatarAnimation& animation,
                      double seconds) {
   std::printf("\n== geometry update per frame (%zu triangles), 25 frames of the laugh\n",
               animation.avatar().triangle_count());
+  bench::MarkdownTable table({"update", "geometry update ms", "then render at 4 spp ms"});
   std::vector<Eigen::Vector3f> positions;
   for (const GeometryUpdate update : {GeometryUpdate::Refit, GeometryUpdate::Rebuild}) {
     Renderer renderer(scene, animation.avatar(), animation.rig().vertex_regions(), update);
@@ -90,10 +102,16 @@ void geometry_update(const SceneDescription& scene, const AvatarAnimation& anima
       renderer.render(4, k);
       render_seconds += clock.seconds();
     }
-    std::printf("  %-8s update %6.1f ms   then render at 4 spp %6.0f ms\n",
-                update == GeometryUpdate::Refit ? "refit" : "rebuild", update_seconds / 25 * 1e3,
-                render_seconds / 25 * 1e3);
+    const char* name = update == GeometryUpdate::Refit ? "refit" : "rebuild";
+    std::printf("  %-8s update %6.1f ms   then render at 4 spp %6.0f ms\n", name,
+                update_seconds / 25 * 1e3, render_seconds / 25 * 1e3);
+    table.row({name, fmt::format("{:.1f}", update_seconds / 25 * 1e3),
+               fmt::format("{:.0f}", render_seconds / 25 * 1e3)});
   }
+  results() += fmt::format(
+      "\n### Geometry update per frame\n\n{} triangles, 25 frames of the laugh; the mean per "
+      "frame.\n\n{}",
+      animation.avatar().triangle_count(), table.str());
 }
 
 struct Rays {
@@ -166,6 +184,20 @@ void ray_throughput(const SceneDescription& scene, const AvatarAnimation& animat
       "  those rays cost %.3f s at the raw rates: %.0f %% of the time is outside ray "
       "casting\n",
       casting, 100 * std::max(0.0, 1 - casting / seconds));
+  bench::MarkdownTable raw({"rays (Embree alone, same BVH, all cores)", "Mrays/s"});
+  raw.row({"camera rays, nearest hit", fmt::format("{:.2f}", coherent / 1e6)});
+  raw.row({"incoherent rays leaving the skin, nearest hit", fmt::format("{:.2f}", incoherent / 1e6)});
+  raw.row({"incoherent, occlusion to 100 cm (shadow)", fmt::format("{:.2f}", shadow / 1e6)});
+  raw.row({fmt::format("incoherent, occlusion to {:.0f} cm (ambient)", kAmbientDistance),
+           fmt::format("{:.2f}", ambient / 1e6)});
+  results() += fmt::format(
+      "\n### Ray throughput\n\n{}\nThe renderer at {} spp: {:.3f} s for {:.2f} Mrays (primary "
+      "{:.2f}, shadow {:.2f}, ambient {:.2f}, specular {:.2f}), {:.2f} Mrays/s effective; those "
+      "rays cost {:.3f} s at the raw rates, so {:.0f} % of its time is spent outside ray "
+      "casting.\n",
+      raw.str(), scene.render.spp, seconds, counts.total() / 1e6, counts.primary / 1e6,
+      counts.shadow / 1e6, counts.ambient / 1e6, counts.specular / 1e6,
+      counts.total() / seconds / 1e6, casting, 100 * std::max(0.0, 1 - casting / seconds));
 }
 
 void quality(const SceneDescription& scene, const AvatarAnimation& animation,
@@ -176,8 +208,10 @@ void quality(const SceneDescription& scene, const AvatarAnimation& animation,
   const int reference_spp = env ? std::atoi(env) : 1024;
   Stopwatch clock;
   const Image8 reference = finished(renderer.render(reference_spp, 0), false);
+  const double reference_seconds = clock.seconds();
   std::printf("\n== quality against %d spp (%.0f s to render) at %dx%d\n", reference_spp,
-              clock.seconds(), scene.render.width, scene.render.height);
+              reference_seconds, scene.render.width, scene.render.height);
+  bench::MarkdownTable table({"spp", "denoised", "s per frame", "PSNR dB", "SSIM"});
   std::printf("  %5s %9s %10s %8s %7s\n", "spp", "denoised", "s/frame", "PSNR dB", "SSIM");
   for (const int spp : {1, 2, 4, 8, 16, 32}) {
     for (const bool denoised : {true, false}) {
@@ -185,26 +219,59 @@ void quality(const SceneDescription& scene, const AvatarAnimation& animation,
       clock.restart();
       const Image8 image = finished(renderer.render(spp, 1), denoised);
       const double seconds = clock.seconds();
-      std::printf("  %5d %9s %10.3f %8.2f %7.4f\n", spp, denoised ? "yes" : "no", seconds,
-                  psnr(image, reference), ssim(image, reference));
+      const double p = psnr(image, reference), q = ssim(image, reference);
+      std::printf("  %5d %9s %10.3f %8.2f %7.4f\n", spp, denoised ? "yes" : "no", seconds, p, q);
+      table.row({spp == scene.render.spp ? fmt::format("**{}** (default)", spp)
+                                         : fmt::format("{}", spp),
+                 denoised ? "yes" : "no", fmt::format("{:.3f}", seconds),
+                 fmt::format("{:.2f}", p), fmt::format("{:.4f}", q)});
     }
   }
+  results() += fmt::format(
+      "\n### Quality against samples per pixel\n\nAgainst a {}-spp reference of the same frame "
+      "({:.0f} s to render) at {} x {}; the time per frame includes the denoiser and the tone "
+      "map.\n\n{}",
+      reference_spp, reference_seconds, scene.render.width, scene.render.height, table.str());
 }
 
-void laugh_video(const Laugh& laugh) {
+// The first 2 s of the laugh through render_video at `scale` of the scene's size; adds a row
+// to `table`.
+void laugh_video(const Laugh& laugh, const SceneDescription& scene, int scale,
+                 bench::MarkdownTable& table) {
   RenderOptions render;
   render.motion = laugh.bvh;
   render.audio = laugh.wav;
   render.out = kDir / "laugh.mp4";
   render.first_frame = 0;
   render.last_frame = 49;
+  render.overrides.width = scene.render.width / scale;
+  render.overrides.height = scene.render.height / scale;
   const RenderResult result = render_video(render);
-  std::printf("\n== render_video, first 2 s of %s (%.1f s long), default scene\n%s",
-              laugh.bvh.filename().c_str(), laugh.seconds, format_render_summary(result).c_str());
+  std::printf("\n== render_video, first 2 s of %s (%.1f s long), default scene at %dx%d\n%s",
+              laugh.bvh.filename().c_str(), laugh.seconds, result.width, result.height,
+              format_render_summary(result).c_str());
   const double per_frame =
       (result.seconds_render + result.seconds_film + result.seconds_encode) / result.frames;
-  std::printf("  a 10 s laugh (250 frames): %.1f min\n",
-              (result.seconds_setup + 250 * per_frame) / 60);
+  const double ten_seconds = (result.seconds_setup + 250 * per_frame) / 60;
+  std::printf("  a 10 s laugh (250 frames): %.1f min\n", ten_seconds);
+  const double frames = static_cast<double>(result.frames);
+  table.row({fmt::format("{} x {}, {} spp", result.width, result.height, result.spp),
+             fmt::format("{:.3f}", per_frame), fmt::format("{:.3f}", result.seconds_render / frames),
+             fmt::format("{:.3f}", result.seconds_film / frames),
+             fmt::format("{:.4f}", result.seconds_encode / frames),
+             fmt::format("{:.1f}", result.seconds_setup), fmt::format("{:.1f}", ten_seconds)});
+}
+
+void laugh_videos(const Laugh& laugh, const SceneDescription& scene) {
+  bench::MarkdownTable table({"size", "s per frame", "ray tracing", "denoise + tone map",
+                              "encoding", "setup s", "a 10 s laugh, min"});
+  laugh_video(laugh, scene, 1, table);
+  laugh_video(laugh, scene, 2, table);
+  results() += fmt::format(
+      "\n### A laugh through `render_video`\n\nThe first 2 s (50 frames at 25 fps) of `{}` "
+      "({:.1f} s long), default scene, H.264 + AAC; seconds per frame, and the setup (avatar, "
+      "rig weights, scene) once per render; a 10 s laugh is the setup plus 250 frames.\n\n{}",
+      laugh.bvh.filename().string(), laugh.seconds, table.str());
 }
 
 }  // namespace
@@ -219,13 +286,20 @@ int main() {
   Stopwatch setup;
   const AvatarAnimation animation(rig_scene_avatar(scene, "the built-in scene"), scene.blinks,
                                   motion, "", laugh.seconds);
+  const double setup_seconds = setup.seconds();
   std::printf("avatar and rig built in %.2f s; the frame measured is t = %.2f s (jaw lowest)\n",
-              setup.seconds(), widest);
+              setup_seconds, widest);
   std::vector<Eigen::Vector3f> positions;
   animation.positions(widest, positions);
+  results() = fmt::format(
+      "## render_bench: the renderer on the default head\n\nThe default scene ({} x {}, {} "
+      "spp, the default head), the frame of the first demo laugh where the jaw is lowest (t = "
+      "{:.2f} s); avatar and rig built in {:.2f} s.\n",
+      scene.render.width, scene.render.height, scene.render.spp, widest, setup_seconds);
   geometry_update(scene, animation, laugh.seconds);
   ray_throughput(scene, animation, positions);
   quality(scene, animation, positions);
-  laugh_video(laugh);
+  laugh_videos(laugh, scene);
+  bench::write_markdown_section(results());
   return 0;
 }

@@ -21,7 +21,7 @@ inline std::filesystem::path bench_corpus(const std::filesystem::path& scratch) 
 // How a benchmark's figures name that corpus.
 inline std::string bench_corpus_name() {
   if (const char* given = std::getenv("LASYN_BENCH_CORPUS")) return std::string("`") + given + "`";
-  return "the demo corpus (251 utterances, seed 1)";
+  return "the demo corpus of 251 utterances (seed 1)";
 }
 
 }  // namespace lasyn

@@ -71,7 +71,7 @@ void write_results() {
   if (runs.empty()) return;
   const lasyn::VisualPrepareResult& any = runs.begin()->second.result;
   lasyn::bench::MarkdownTable table({"threads", "whole stage s", "reading s", "PCA s", "GMM s",
-                                     "writing s", "frames/s"});
+                                     "writing s", "frames/s, whole stage"});
   for (const auto& [threads, m] : runs) {
     const lasyn::VisualPrepareResult& r = m.result;
     table.row({fmt::format("{}", threads), fmt::format("{:.2f}", m.seconds),
@@ -82,7 +82,7 @@ void write_results() {
   std::string text =
       "## visual_prepare_bench: the visual half of `lasyn prepare`\n\n" +
       fmt::format(
-          "`prepare_visual` on {} ({} frames in {} utterances): reading the BVH "
+          "`prepare_visual` on {}: {} frames in {} utterances. Reading the BVH "
           "files, PCA, GMM ({} restarts, {} EM iterations of the winner on all frames), "
           "writing; wall-clock seconds, the whole stage's the mean of the iterations, the phases' "
           "those of the last.\n\n",

@@ -49,7 +49,7 @@ void BM_PrepareVisual(benchmark::State& state) {
   double seconds = 0;
   for (auto _ : state) {
     const auto start = std::chrono::steady_clock::now();
-    r = lasyn::prepare_visual(corpus(), scratch() / "work", options);
+    r = lasyn::prepare_visual(lasyn::WorkLayout::of_work(corpus(), scratch() / "work"), options);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   measured()[options.threads] = {seconds / static_cast<double>(state.iterations()), r};

@@ -1,5 +1,7 @@
 #include "synth/context_clustering.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -80,8 +82,8 @@ struct Problem {
 
 void check_finite_non_negative(double v, std::size_t item, const char* what) {
   if (!std::isfinite(v) || v < 0) {
-    throw Error(kPlace, "item " + std::to_string(item) + ": " + what + " is " + std::to_string(v) +
-                            ", expected a finite value >= 0");
+    throw Error(kPlace,
+                fmt::format("item {}: {} is {:f}, expected a finite value >= 0", item, what, v));
   }
 }
 
@@ -89,14 +91,14 @@ void validate_item(const Problem& p, std::size_t i) {
   const ClusterItem& item = p.items[i];
   if (item.sum.size() != p.dims || item.sum_squares.size() != p.dims ||
       item.zero_dim_occupancy.size() != p.zero_spaces) {
-    throw Error(kPlace, "item " + std::to_string(i) + " has other sizes than item 0");
+    throw Error(kPlace, fmt::format("item {} has other sizes than item 0", i));
   }
   check_finite_non_negative(item.occupancy, i, "occupancy");
   for (double g : item.zero_dim_occupancy) check_finite_non_negative(g, i, "space occupancy");
   for (std::size_t j = 0; j < p.dims; ++j) {
     check_finite_non_negative(item.sum_squares[j], i, "sum of squares");
     if (!std::isfinite(item.sum[j])) {
-      throw Error(kPlace, "item " + std::to_string(i) + ": sum is not finite");
+      throw Error(kPlace, fmt::format("item {}: sum is not finite", i));
     }
   }
 }
@@ -105,15 +107,14 @@ void validate(const Problem& p) {
   for (std::size_t i = 0; i < p.items.size(); ++i) validate_item(p, i);
   for (std::size_t q = 0; q < p.questions.size(); ++q) {
     if (p.questions[q].size() != p.items.size()) {
-      throw Error(kPlace, "question " + std::to_string(q) + " answers for " +
-                              std::to_string(p.questions[q].size()) + " items, expected " +
-                              std::to_string(p.items.size()));
+      throw Error(kPlace, fmt::format("question {} answers for {} items, expected {}", q,
+                                      p.questions[q].size(), p.items.size()));
     }
   }
   const ClusteringOptions& o = p.options;
   if (o.variance_floor.size() != p.dims) {
-    throw Error(kPlace, "variance floor has " + std::to_string(o.variance_floor.size()) +
-                            " values, expected one per dimension (" + std::to_string(p.dims) + ")");
+    throw Error(kPlace, fmt::format("variance floor has {} values, expected one per dimension ({})",
+                                    o.variance_floor.size(), p.dims));
   }
   for (double f : o.variance_floor) {
     if (!(f > 0) || !std::isfinite(f)) throw Error(kPlace, "variance floor must be finite and > 0");
@@ -273,8 +274,8 @@ int find_leaf(const ContextTree& tree, const std::vector<bool>& answers) {
   while (tree.nodes[n].question >= 0) {
     const auto q = static_cast<std::size_t>(tree.nodes[n].question);
     if (q >= answers.size()) {
-      throw Error(kPlace, "the tree asks question " + std::to_string(q) + " but only " +
-                              std::to_string(answers.size()) + " answers were given");
+      throw Error(kPlace, fmt::format("the tree asks question {} but only {} answers were given", q,
+                                      answers.size()));
     }
     n = static_cast<std::size_t>(answers[q] ? tree.nodes[n].yes : tree.nodes[n].no);
   }

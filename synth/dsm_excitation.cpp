@@ -1,5 +1,7 @@
 #include "synth/dsm_excitation.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -19,8 +21,10 @@ constexpr std::uint64_t kHighBandNoiseStream = 1;
 void check_inputs(std::span<const double> eigenresidual, double sample_rate,
                   double max_voiced_frequency) {
   if (eigenresidual.empty() || eigenresidual.size() % 2 != 0) {
-    throw Error(kWhere, "eigenresidual must have an even, non-zero number 2N of samples, got " +
-                            std::to_string(eigenresidual.size()));
+    throw Error(
+        kWhere,
+        fmt::format("eigenresidual must have an even, non-zero number 2N of samples, got {}",
+                    eigenresidual.size()));
   }
   if (!std::all_of(eigenresidual.begin(), eigenresidual.end(),
                    [](double x) { return std::isfinite(x); })) {
@@ -31,9 +35,8 @@ void check_inputs(std::span<const double> eigenresidual, double sample_rate,
   }
   // sample_rate itself is checked by pitch_marks; a NaN here fails the comparison anyway.
   if (!(max_voiced_frequency > 0 && max_voiced_frequency < sample_rate / 2)) {
-    throw Error(kWhere, "maximum voiced frequency must lie in (0, " +
-                            std::to_string(sample_rate / 2) + ") Hz, got " +
-                            std::to_string(max_voiced_frequency));
+    throw Error(kWhere, fmt::format("maximum voiced frequency must lie in (0, {:f}) Hz, got {:f}",
+                                    sample_rate / 2, max_voiced_frequency));
   }
 }
 
@@ -130,8 +133,9 @@ std::vector<double> resampled_frame(const EigenSeries& series, double period) {
     energy += frame[d + reach] * frame[d + reach];
   }
   if (!(energy > 0)) {
-    throw Error(kWhere, "eigenresidual has no energy below Nyquist at a period of " +
-                            std::to_string(period) + " samples");
+    throw Error(kWhere,
+                fmt::format("eigenresidual has no energy below Nyquist at a period of {:f} samples",
+                            period));
   }
   const double gain = std::sqrt(period / energy);
   for (double& v : frame) v *= gain;

@@ -1,5 +1,7 @@
 #include "synth/eigenresidual.hpp"
 
+#include <fmt/format.h>
+
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -20,7 +22,7 @@ constexpr std::size_t kMinPeriod = 8, kMaxPeriod = 1024;
 constexpr std::size_t kUtterancesPerBatch = 16;
 
 std::string utterance_error(std::size_t u, const std::string& message) {
-  return "eigenresidual: utterance " + std::to_string(u) + ": " + message;
+  return fmt::format("eigenresidual: utterance {}: {}", u, message);
 }
 
 void check_utterance(const EigenresidualUtterance& utterance, std::size_t u) {
@@ -29,21 +31,20 @@ void check_utterance(const EigenresidualUtterance& utterance, std::size_t u) {
   }
   for (std::size_t n = 0; n < utterance.residual.size(); ++n) {
     if (!std::isfinite(utterance.residual[n])) {
-      throw Error(utterance_error(u, "residual sample " + std::to_string(n) + " is not finite"));
+      throw Error(utterance_error(u, fmt::format("residual sample {} is not finite", n)));
     }
   }
   for (std::size_t i = 0; i < utterance.f0.size(); ++i) {
     if (!(std::isfinite(utterance.f0[i]) && utterance.f0[i] >= 0)) {
-      throw Error(
-          utterance_error(u, "F0 of frame " + std::to_string(i) + " is negative or not finite"));
+      throw Error(utterance_error(u, fmt::format("F0 of frame {} is negative or not finite", i)));
     }
   }
   for (std::size_t k = 0; k < utterance.gcis.size(); ++k) {
     if (utterance.gcis[k] >= utterance.residual.size() ||
         (k > 0 && utterance.gcis[k] <= utterance.gcis[k - 1])) {
-      throw Error(utterance_error(u, "GCI " + std::to_string(k) + " (sample " +
-                                         std::to_string(utterance.gcis[k]) +
-                                         ") is not after the previous one inside the residual"));
+      throw Error(utterance_error(
+          u, fmt::format("GCI {} (sample {}) is not after the previous one inside the residual", k,
+                         utterance.gcis[k])));
     }
   }
 }
@@ -153,8 +154,8 @@ std::vector<double> oriented_waveform(const Eigen::VectorXd& eigenvector, std::s
 std::vector<double> normalised_residual_frame(std::span<const double> residual, std::size_t gci,
                                               double period, std::size_t n) {
   if (!(std::isfinite(period) && period >= 1) || n < 1) {
-    throw Error("eigenresidual frame: period " + std::to_string(period) + " or size " +
-                std::to_string(n) + " is out of range");
+    throw Error(
+        fmt::format("eigenresidual frame: period {:f} or size {} is out of range", period, n));
   }
   const double step = period / static_cast<double>(n);
   const double cutoff = std::min(1.0, 1 / step);
@@ -181,12 +182,13 @@ EigenresidualFit learn_eigenresidual(std::span<const EigenresidualUtterance> utt
   const double ratio = sample_rate / options.normalised_f0;
   if (!(std::isfinite(options.normalised_f0) && options.normalised_f0 > 0 &&
         std::round(ratio) >= kMinPeriod && std::round(ratio) <= kMaxPeriod)) {
-    throw Error("eigenresidual: normalised F0 " + std::to_string(options.normalised_f0) +
-                " Hz does not give a period of 8 to 1024 samples");
+    throw Error(fmt::format(
+        "eigenresidual: normalised F0 {:f} Hz does not give a period of 8 to 1024 samples",
+        options.normalised_f0));
   }
   if (!(options.period_tolerance > 0 && options.period_tolerance < 1)) {
-    throw Error("eigenresidual: period tolerance " + std::to_string(options.period_tolerance) +
-                " is outside (0, 1)");
+    throw Error(fmt::format("eigenresidual: period tolerance {:f} is outside (0, 1)",
+                            options.period_tolerance));
   }
   for (std::size_t u = 0; u < utterances.size(); ++u) check_utterance(utterances[u], u);
   const auto n = static_cast<std::size_t>(std::round(ratio));

@@ -1,5 +1,7 @@
 #include "synth/embedded_reestimation.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <limits>
 
@@ -122,8 +124,8 @@ ModelSetStatistics accumulate_statistics(const ModelSet& set,
                                          const std::vector<std::vector<ModelRef>>& models,
                                          const EStepOptions& options) {
   if (models.size() != utterances.size())
-    throw Error("accumulate_statistics: models for " + std::to_string(models.size()) + " of " +
-                std::to_string(utterances.size()) + " utterances");
+    throw Error(fmt::format("accumulate_statistics: models for {} of {} utterances", models.size(),
+                            utterances.size()));
   std::vector<ModelSetStatistics> partial(kBlocks, ModelSetStatistics::zero(set));
   parallel_for(
       kBlocks,

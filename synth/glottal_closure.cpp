@@ -1,5 +1,7 @@
 #include "synth/glottal_closure.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -18,31 +20,32 @@ void check_inputs(std::span<const double> speech, std::span<const double> residu
                   double sample_rate, std::span<const double> f0, double frame_period,
                   const GciOptions& options) {
   if (!(std::isfinite(sample_rate) && sample_rate >= 1000)) {
-    throw Error("GCI detection: sample rate " + std::to_string(sample_rate) +
-                " Hz is below 1000 Hz or not finite");
+    throw Error(fmt::format("GCI detection: sample rate {:f} Hz is below 1000 Hz or not finite",
+                            sample_rate));
   }
   if (!(std::isfinite(frame_period) && frame_period >= 1)) {
-    throw Error("GCI detection: frame period " + std::to_string(frame_period) +
-                " is below one sample or not finite");
+    throw Error(fmt::format("GCI detection: frame period {:f} is below one sample or not finite",
+                            frame_period));
   }
   if (!(options.window_periods >= 1 && options.window_periods <= 3)) {
-    throw Error("GCI detection: window_periods " + std::to_string(options.window_periods) +
-                " is outside [1, 3]");
+    throw Error(fmt::format("GCI detection: window_periods {:f} is outside [1, 3]",
+                            options.window_periods));
   }
   for (std::size_t i = 0; i < f0.size(); ++i) {
     if (f0[i] != 0 && !(f0[i] >= kMinF0 && f0[i] <= sample_rate / 4)) {
-      throw Error("GCI detection: F0 of frame " + std::to_string(i) + " (" + std::to_string(f0[i]) +
-                  " Hz) is neither 0 nor in [20 Hz, sample rate / 4]");
+      throw Error(fmt::format(
+          "GCI detection: F0 of frame {} ({:f} Hz) is neither 0 nor in [20 Hz, sample rate / 4]", i,
+          f0[i]));
     }
   }
   for (std::size_t n = 0; n < speech.size(); ++n) {
     if (!std::isfinite(speech[n])) {
-      throw Error("GCI detection: speech sample " + std::to_string(n) + " is not finite");
+      throw Error(fmt::format("GCI detection: speech sample {} is not finite", n));
     }
   }
   for (std::size_t n = 0; n < residual.size(); ++n) {
     if (!std::isfinite(residual[n])) {
-      throw Error("GCI detection: residual sample " + std::to_string(n) + " is not finite");
+      throw Error(fmt::format("GCI detection: residual sample {} is not finite", n));
     }
   }
 }

@@ -1,5 +1,7 @@
 #include "synth/hsmm_forward_backward.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -62,32 +64,33 @@ void validate(const Eigen::MatrixXd& log_output, const std::vector<DurationGauss
               const HsmmOptions& options) {
   if (durations.empty()) throw Error(kWhere + "no states");
   if (static_cast<std::size_t>(log_output.rows()) != durations.size()) {
-    throw Error(kWhere + "log output probabilities have " + std::to_string(log_output.rows()) +
-                " rows for " + std::to_string(durations.size()) + " states");
+    throw Error(fmt::format("{}log output probabilities have {} rows for {} states", kWhere,
+                            log_output.rows(), durations.size()));
   }
   if (!options.boundary_windows.empty() &&
       options.boundary_windows.size() != durations.size() + 1) {
-    throw Error(kWhere + std::to_string(options.boundary_windows.size()) +
-                " boundary windows for " + std::to_string(durations.size()) +
-                " states (need one per state and one for the end)");
+    throw Error(
+        fmt::format("{}{} boundary windows for {} states (need one per state and one for the end)",
+                    kWhere, options.boundary_windows.size(), durations.size()));
   }
   if (options.max_duration < 0) {
-    throw Error(kWhere + "negative maximum duration " + std::to_string(options.max_duration));
+    throw Error(fmt::format("{}negative maximum duration {}", kWhere, options.max_duration));
   }
   for (std::size_t s = 0; s < durations.size(); ++s) {
     const DurationGaussian& g = durations[s];
     if (!std::isfinite(g.mean) || !std::isfinite(g.variance) || g.variance <= 0) {
-      throw Error(kWhere + "state " + std::to_string(s + 1) + ": duration mean " +
-                  std::to_string(g.mean) + ", variance " + std::to_string(g.variance) +
-                  " (need finite values and a positive variance)");
+      throw Error(
+          fmt::format("{}state {}: duration mean {:f}, variance {:f} (need finite values and a "
+                      "positive variance)",
+                      kWhere, s + 1, g.mean, g.variance));
     }
   }
   for (Eigen::Index t = 0; t < log_output.cols(); ++t) {
     for (Eigen::Index s = 0; s < log_output.rows(); ++s) {
       const double x = log_output(s, t);
       if (std::isnan(x) || x == std::numeric_limits<double>::infinity()) {
-        throw Error(kWhere + "state " + std::to_string(s + 1) + ", frame " + std::to_string(t + 1) +
-                    ": log output probability is " + std::to_string(x));
+        throw Error(fmt::format("{}state {}, frame {}: log output probability is {:f}", kWhere,
+                                s + 1, t + 1, x));
       }
     }
   }
@@ -95,13 +98,14 @@ void validate(const Eigen::MatrixXd& log_output, const std::vector<DurationGauss
 
 void check_feasible(int states, int frames, int bound) {
   if (frames < states) {
-    throw Error(kWhere + std::to_string(frames) + " frames are fewer than the " +
-                std::to_string(states) + " states, each of which needs at least one frame");
+    throw Error(fmt::format(
+        "{}{} frames are fewer than the {} states, each of which needs at least one frame", kWhere,
+        frames, states));
   }
   if (static_cast<std::int64_t>(frames) > static_cast<std::int64_t>(states) * bound) {
-    throw Error(kWhere + std::to_string(frames) + " frames exceed what " + std::to_string(states) +
-                " states of at most " + std::to_string(bound) + " frames each can cover (" +
-                std::to_string(static_cast<std::int64_t>(states) * bound) + ")");
+    throw Error(
+        fmt::format("{}{} frames exceed what {} states of at most {} frames each can cover ({})",
+                    kWhere, frames, states, bound, static_cast<std::int64_t>(states) * bound));
   }
 }
 
@@ -262,8 +266,9 @@ HsmmPosteriors hsmm_forward_backward(const Eigen::MatrixXd& log_output,
   HsmmPosteriors result;
   result.log_likelihood = forward(states, frames);
   if (result.log_likelihood == kNegInf) {
-    throw Error(kWhere + "every segmentation of the " + std::to_string(frames) +
-                " frames over the " + std::to_string(states) + " states has zero probability");
+    throw Error(
+        fmt::format("{}every segmentation of the {} frames over the {} states has zero probability",
+                    kWhere, frames, states));
   }
   result.occupancy = occupancies(forward, backward, result.log_likelihood, band);
   result.duration_posterior =

@@ -1,5 +1,7 @@
 #include "synth/hsmm_training.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <map>
 #include <set>
@@ -15,12 +17,6 @@ void say(const TrainingOptions& options, const std::string& line) {
   if (options.progress) options.progress(line);
 }
 
-std::string fixed(double value, int digits = 4) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
-  return buffer;
-}
-
 void validate(const TrainingData& data, int states) {
   validate_layout(data.layout, "training data");
   if (data.utterances.empty()) throw Error("training data: no utterances");
@@ -30,17 +26,16 @@ void validate(const TrainingData& data, int states) {
     const TrainingUtterance& utt = data.utterances[u];
     const std::size_t labels = utt.label_starts.size();
     if (labels == 0 || data.units[u].size() != labels || data.contexts[u].size() != labels)
-      throw Error(utt.name + ": " + std::to_string(labels) + " labels, " +
-                  std::to_string(data.units[u].size()) + " units, " +
-                  std::to_string(data.contexts[u].size()) + " contexts");
+      throw Error(fmt::format("{}: {} labels, {} units, {} contexts", utt.name, labels,
+                              data.units[u].size(), data.contexts[u].size()));
     if (utt.frames.cols() != data.layout.width())
-      throw Error(utt.name + ": " + std::to_string(utt.frames.cols()) + " values per frame, the " +
-                  "layout has " + std::to_string(data.layout.width()));
+      throw Error(fmt::format("{}: {} values per frame, the layout has {}", utt.name,
+                              utt.frames.cols(), data.layout.width()));
     if (!utt.frames.allFinite()) throw Error(utt.name + ": observations not finite");
     int previous = 0;
     for (int start : utt.label_starts) {
       if (start < previous || start > utt.frames.rows())
-        throw Error(utt.name + ": label start frame " + std::to_string(start) + " out of order");
+        throw Error(fmt::format("{}: label start frame {} out of order", utt.name, start));
       previous = start;
     }
   }
@@ -82,10 +77,11 @@ ModelSet initialise_units(const TrainingData& data, const std::vector<std::strin
       for (int k = 0; k < options.states; ++k) set.pdfs[s][k].push_back(init[i].pdfs[s][k]);
     set.durations.push_back(init[i].duration);
     reports.push_back({units[i], init[i].segments, init[i].frames, init[i].log_likelihood});
-    say(options, "  " + units[i] + ": " + std::to_string(init[i].segments) + " segments, " +
-                     std::to_string(init[i].log_likelihood.size()) +
-                     " segmental k-means iterations, log-likelihood " +
-                     fixed(init[i].log_likelihood.back()) + " per frame");
+    say(options,
+        fmt::format(
+            "  {}: {} segments, {} segmental k-means iterations, log-likelihood {:.4f} per frame",
+            units[i], init[i].segments, init[i].log_likelihood.size(),
+            init[i].log_likelihood.back()));
   }
   return set;
 }
@@ -104,9 +100,8 @@ ModelSetStatistics run_em(ModelSet& set, const TrainingData& data,
     ModelSetStatistics stats = accumulate_statistics(set, data.utterances, refs, options.estep);
     log.seconds.push_back(clock.seconds());
     log.log_likelihood.push_back(stats.log_likelihood_per_frame());
-    say(options, "  " + log.name + " iteration " + std::to_string(i) + ": log-likelihood " +
-                     fixed(log.log_likelihood.back()) + " per frame (" +
-                     fixed(log.seconds.back(), 2) + " s)");
+    say(options, fmt::format("  {} iteration {}: log-likelihood {:.4f} per frame ({:.2f} s)",
+                             log.name, i, log.log_likelihood.back(), log.seconds.back()));
     if (i == iterations) return stats;
     reestimate(set, stats, floors);
   }
@@ -227,8 +222,8 @@ void grow_state_trees(const ModelSetStatistics& stats, const std::vector<std::ve
       ContextTree& tree = voice.trees[s][k] = grow_context_tree(items, yes, clustering);
       for (int leaf : tree.leaves())
         tied.pdfs[s][k].push_back(leaf_pdf(tree.nodes[leaf], msd, floors.space_weight));
-      say(options, "  tree " + layout.streams[s].name + " state " + std::to_string(k + 2) + ": " +
-                       std::to_string(tree.leaves().size()) + " leaves");
+      say(options, fmt::format("  tree {} state {}: {} leaves", layout.streams[s].name, k + 2,
+                               tree.leaves().size()));
     }
   }
 }
@@ -248,7 +243,7 @@ void grow_duration_tree(const ModelSetStatistics& stats, const std::vector<std::
         {Eigen::Map<const Eigen::VectorXd>(node.mean.data(), options.states),
          Eigen::Map<const Eigen::VectorXd>(node.variance.data(), options.states)});
   }
-  say(options, "  tree duration: " + std::to_string(tied.durations.size()) + " leaves");
+  say(options, fmt::format("  tree duration: {} leaves", tied.durations.size()));
 }
 
 // Each context's leaf (as a pool index) in every tree.
@@ -366,7 +361,7 @@ TrainedVoice train_voice(const TrainingData& data, const std::vector<HtsQuestion
 
   // Step 2: monophones.
   const std::vector<std::string> units = unit_names(data);
-  say(options, "monophones: " + std::to_string(units.size()) + " units");
+  say(options, fmt::format("monophones: {} units", units.size()));
   ModelSet mono = initialise_units(data, units, floors, options, voice.units);
   const std::vector<std::vector<ModelRef>> unit_refs = refs_by_label(
       data, [&](std::size_t u, std::size_t l) { return rank_of(units, data.units[u][l]); },
@@ -377,7 +372,7 @@ TrainedVoice train_voice(const TrainingData& data, const std::vector<HtsQuestion
   // Step 3: full contexts cloned from their units, one E-step for their statistics.
   const std::vector<std::string> contexts = context_names(data);
   voice.contexts = static_cast<int>(contexts.size());
-  say(options, "full contexts: " + std::to_string(contexts.size()) + " distinct");
+  say(options, fmt::format("full contexts: {} distinct", contexts.size()));
   const std::vector<std::vector<ModelRef>> context_refs = refs_by_label(
       data, [&](std::size_t u, std::size_t l) { return rank_of(contexts, data.contexts[u][l]); },
       data.layout.streams.size(), options.states);

@@ -1,5 +1,7 @@
 #include "synth/hsmm_viterbi.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <limits>
 #include <string>
@@ -14,8 +16,8 @@ HsmmAlignment hsmm_viterbi(const Eigen::MatrixXd& log_output,
   const int states = static_cast<int>(durations.size());
   const int frames = static_cast<int>(log_output.cols());
   if (states == 0 || log_output.rows() != states)
-    throw Error("hsmm_viterbi: " + std::to_string(log_output.rows()) + " rows of output for " +
-                std::to_string(states) + " states");
+    throw Error(
+        fmt::format("hsmm_viterbi: {} rows of output for {} states", log_output.rows(), states));
   const int bound = max_duration > 0 ? std::min(max_duration, frames) : frames;
   // best(b, t): frames 0..t-1 are exactly states 0..b-1; came(b, t): the duration of state
   // b - 1 on that best path.
@@ -37,8 +39,9 @@ HsmmAlignment hsmm_viterbi(const Eigen::MatrixXd& log_output,
     }
   }
   if (!(best(states, frames) > kNegInf))
-    throw Error("hsmm_viterbi: no segmentation of " + std::to_string(frames) + " frames over " +
-                std::to_string(states) + " states has a finite score");
+    throw Error(
+        fmt::format("hsmm_viterbi: no segmentation of {} frames over {} states has a finite score",
+                    frames, states));
   HsmmAlignment alignment{best(states, frames), std::vector<int>(states)};
   for (int b = states, t = frames; b > 0; --b) {
     alignment.durations[b - 1] = came(b, t);

@@ -1,5 +1,7 @@
 #include "synth/mlpg.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <string>
 
@@ -25,8 +27,8 @@ int half_width(const std::vector<DeltaWindow>& windows) {
   int widest = 0;
   for (const DeltaWindow& window : windows) {
     if (window.coefficients.size() % 2 == 0) {
-      throw Error(kWhere, "a window has an even number of coefficients (" +
-                              std::to_string(window.coefficients.size()) + ")");
+      throw Error(kWhere, fmt::format("a window has an even number of coefficients ({})",
+                                      window.coefficients.size()));
     }
     widest = std::max(widest, window.left());
   }
@@ -38,10 +40,11 @@ int static_dims(const Eigen::MatrixXd& means, const Eigen::MatrixXd& other,
                 const std::vector<DeltaWindow>& windows) {
   const Eigen::Index count = static_cast<Eigen::Index>(windows.size());
   if (means.rows() != other.rows() || means.cols() != other.cols() || means.cols() % count != 0) {
-    throw Error(kWhere, "means are " + std::to_string(means.rows()) + " x " +
-                            std::to_string(means.cols()) + " and (inverse) variances " +
-                            std::to_string(other.rows()) + " x " + std::to_string(other.cols()) +
-                            "; both must be frames x (dims * " + std::to_string(count) + ")");
+    throw Error(
+        kWhere,
+        fmt::format(
+            "means are {} x {} and (inverse) variances {} x {}; both must be frames x (dims * {})",
+            means.rows(), means.cols(), other.rows(), other.cols(), count));
   }
   return static_cast<int>(means.cols() / count);
 }
@@ -95,7 +98,7 @@ void factorize(BandSystem& s) {
       s.at(t, 0) -= s.at(t - i, i) * s.at(t - i, i) * s.at(t - i, 0);
     if (!(s.at(t, 0) > 0.0)) {
       throw Error(kWhere,
-                  "singular system at frame " + std::to_string(t) + " (no usable precision there)");
+                  fmt::format("singular system at frame {} (no usable precision there)", t));
     }
     for (int i = 1; i < s.width; ++i) {
       for (int j = 1; i + j < s.width && t >= j; ++j) {
@@ -222,9 +225,8 @@ Eigen::MatrixXd generate(const Eigen::MatrixXd& means, const Eigen::MatrixXd& pr
   Eigen::MatrixXd result(means.rows(), dims);
   if (means.rows() == 0) return result;
   if (gv && (gv->mean.size() != dims || gv->vari.size() != dims)) {
-    throw Error(kWhere, "GV has " + std::to_string(gv->mean.size()) + " means and " +
-                            std::to_string(gv->vari.size()) + " variances for " +
-                            std::to_string(dims) + " dimensions");
+    throw Error(kWhere, fmt::format("GV has {} means and {} variances for {} dimensions",
+                                    gv->mean.size(), gv->vari.size(), dims));
   }
   int gv_count = 0;
   for (bool on : gv_enabled) gv_count += on ? 1 : 0;
@@ -249,8 +251,8 @@ Eigen::MatrixXd generate(const Eigen::MatrixXd& means, const Eigen::MatrixXd& pr
 std::vector<bool> gv_flags(const std::optional<GlobalVariance>& gv, Eigen::Index frames) {
   if (!gv || gv->enabled.empty()) return std::vector<bool>(frames, true);
   if (static_cast<Eigen::Index>(gv->enabled.size()) != frames) {
-    throw Error(kWhere, "GV switch has " + std::to_string(gv->enabled.size()) + " flags for " +
-                            std::to_string(frames) + " frames");
+    throw Error(kWhere,
+                fmt::format("GV switch has {} flags for {} frames", gv->enabled.size(), frames));
   }
   return gv->enabled;
 }
@@ -276,8 +278,7 @@ Eigen::MatrixXd boundary_precisions(const Eigen::MatrixXd& variances,
   const int dims = static_dims(variances, variances, windows);
   const int frames = static_cast<int>(variances.rows());
   if (!present.empty() && static_cast<int>(present.size()) != frames) {
-    throw Error(kWhere, std::to_string(present.size()) + " frame flags for " +
-                            std::to_string(frames) + " frames");
+    throw Error(kWhere, fmt::format("{} frame flags for {} frames", present.size(), frames));
   }
   const auto usable = [&](int t) {
     return t >= 0 && t < frames && (present.empty() || present[t]);
@@ -309,8 +310,7 @@ Eigen::MatrixXd generate_msd_parameters(const Eigen::MatrixXd& means,
                                         const std::optional<GlobalVariance>& gv) {
   static_dims(means, variances, windows);
   if (static_cast<Eigen::Index>(voiced.size()) != means.rows()) {
-    throw Error(kWhere, std::to_string(voiced.size()) + " voicing flags for " +
-                            std::to_string(means.rows()) + " frames");
+    throw Error(kWhere, fmt::format("{} voicing flags for {} frames", voiced.size(), means.rows()));
   }
   const Eigen::MatrixXd precisions = boundary_precisions(variances, voiced, windows);
   const std::vector<bool> all_enabled = gv_flags(gv, means.rows());

@@ -1,5 +1,7 @@
 #include "synth/mlsa_filter.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -24,7 +26,7 @@ constexpr std::array<double, 5> kPade5 = {0.4999391, 0.1107098, 0.01369984, 0.00
 void check_alpha(double alpha, const std::string& where) {
   if (!std::isfinite(alpha) || std::abs(alpha) >= 1) {
     throw Error(where,
-                "all-pass constant alpha must satisfy |alpha| < 1, got " + std::to_string(alpha));
+                fmt::format("all-pass constant alpha must satisfy |alpha| < 1, got {:f}", alpha));
   }
 }
 
@@ -52,14 +54,12 @@ void check_finite_frames(const std::vector<std::vector<double>>& frames, const s
   if (size == 0) throw Error(where, "frame 0: empty mel-cepstrum");
   for (std::size_t t = 0; t < frames.size(); ++t) {
     if (frames[t].size() != size) {
-      throw Error(where, "frame " + std::to_string(t) + ": expected " + std::to_string(size) +
-                             " coefficients (as frame 0), found " +
-                             std::to_string(frames[t].size()));
+      throw Error(where, fmt::format("frame {}: expected {} coefficients (as frame 0), found {}", t,
+                                     size, frames[t].size()));
     }
     for (std::size_t m = 0; m < size; ++m) {
       if (!std::isfinite(frames[t][m])) {
-        throw Error(where, "frame " + std::to_string(t) + ": coefficient " + std::to_string(m) +
-                               " is not finite");
+        throw Error(where, fmt::format("frame {}: coefficient {} is not finite", t, m));
       }
     }
   }
@@ -68,19 +68,18 @@ void check_finite_frames(const std::vector<std::vector<double>>& frames, const s
 void check_options(const MlsaSynthesisOptions& options, const std::string& where) {
   if (options.frame_period < 1) {
     throw Error(where,
-                "frame period must be at least 1, got " + std::to_string(options.frame_period));
+                fmt::format("frame period must be at least 1, got {}", options.frame_period));
   }
   if (options.interpolation_period < 1 || options.interpolation_period > options.frame_period) {
-    throw Error(where, "interpolation period must be in [1, frame period " +
-                           std::to_string(options.frame_period) + "], got " +
-                           std::to_string(options.interpolation_period));
+    throw Error(where, fmt::format("interpolation period must be in [1, frame period {}], got {}",
+                                   options.frame_period, options.interpolation_period));
   }
 }
 
 void check_signal(std::span<const double> signal, const std::string& where) {
   for (std::size_t n = 0; n < signal.size(); ++n) {
     if (!std::isfinite(signal[n])) {
-      throw Error(where, "input sample " + std::to_string(n) + " is not finite");
+      throw Error(where, fmt::format("input sample {} is not finite", n));
     }
   }
 }
@@ -118,7 +117,7 @@ std::vector<double> run_frames(std::span<const double> input,
         output[n] = options.with_gain ? filter.filter(input[n], current)
                                       : filter.filter_without_gain(input[n], current);
       } catch (const Error& e) {
-        throw Error(where, "sample " + std::to_string(n) + ": " + e.what());
+        throw Error(where, fmt::format("sample {}: {}", n, e.what()));
       }
       if (--countdown == 0) {
         for (std::size_t m = 0; m < current.size(); ++m) current[m] += step[m];
@@ -138,7 +137,7 @@ std::vector<double> mel_cepstrum_to_mlsa(std::span<const double> mc, double alph
   std::vector<double> b(mc.size());
   for (std::size_t i = mc.size(); i-- > 0;) {
     if (!std::isfinite(mc[i])) {
-      throw Error(where, "coefficient " + std::to_string(i) + " is not finite");
+      throw Error(where, fmt::format("coefficient {} is not finite", i));
     }
     b[i] = mc[i] - (i + 1 < mc.size() ? alpha * b[i + 1] : 0.0);
   }
@@ -147,14 +146,14 @@ std::vector<double> mel_cepstrum_to_mlsa(std::span<const double> mc, double alph
 
 MlsaFilter::MlsaFilter(int order, double alpha, int pade_order)
     : order_(order), alpha_(alpha), pade_order_(pade_order) {
-  if (order < 0) throw Error(kWhere, "order must be at least 0, got " + std::to_string(order));
+  if (order < 0) throw Error(kWhere, fmt::format("order must be at least 0, got {}", order));
   check_alpha(alpha, kWhere);
   if (pade_order == 4) {
     pade_ = kPade4;
   } else if (pade_order == 5) {
     pade_ = kPade5;
   } else {
-    throw Error(kWhere, "Pade order must be 4 or 5, got " + std::to_string(pade_order));
+    throw Error(kWhere, fmt::format("Pade order must be 4 or 5, got {}", pade_order));
   }
   const auto terms = static_cast<std::size_t>(pade_order);
   first_.held.assign(terms, 0.0);
@@ -177,8 +176,7 @@ double MlsaFilter::filter(double x, std::span<const double> b) {
 
 double MlsaFilter::filter_without_gain(double x, std::span<const double> b) {
   if (b.size() != static_cast<std::size_t>(order_) + 1) {
-    throw Error(kWhere, "expected " + std::to_string(order_ + 1) + " coefficients, got " +
-                            std::to_string(b.size()));
+    throw Error(kWhere, fmt::format("expected {} coefficients, got {}", order_ + 1, b.size()));
   }
   double y = x;
   if (order_ >= 1) y = first_section(y, b[1]);

@@ -1,5 +1,7 @@
 #include "synth/observation_layout.hpp"
 
+#include <fmt/format.h>
+
 #include "core/error.hpp"
 
 namespace lasyn {
@@ -23,8 +25,9 @@ void validate_layout(const ObservationLayout& layout, const std::string& what) {
   for (const ObservationStream& s : layout.streams) {
     if (s.static_size < 1) throw Error(what + ": stream " + s.name + " has no values");
     if (s.msd && s.static_size != 1) {
-      throw Error(what + ": MSD stream " + s.name + " has " + std::to_string(s.static_size) +
-                  " static values (hts_engine's MSD streams have one)");
+      throw Error(
+          fmt::format("{}: MSD stream {} has {} static values (hts_engine's MSD streams have one)",
+                      what, s.name, s.static_size));
     }
   }
 }

@@ -1,5 +1,7 @@
 #include "synth/pitch_tracking_dp.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -26,17 +28,16 @@ void require_finite(double value, const char* what) {
 void PitchLattice::add_frame(std::span<const PitchCandidate> candidates, double unvoiced_cost,
                              double onset_cost, double offset_cost) {
   if (candidates.size() >= kMaxCandidates) {
-    throw Error("pitch lattice: frame " + std::to_string(frame_count()) + " has " +
-                std::to_string(candidates.size()) + " candidates, at most " +
-                std::to_string(kMaxCandidates - 1) + " allowed");
+    throw Error(fmt::format("pitch lattice: frame {} has {} candidates, at most {} allowed",
+                            frame_count(), candidates.size(), kMaxCandidates - 1));
   }
   require_finite(unvoiced_cost, "unvoiced cost");
   require_finite(onset_cost, "onset cost");
   require_finite(offset_cost, "offset cost");
   for (const PitchCandidate& candidate : candidates) {
     if (!(candidate.f0 > 0) || !std::isfinite(candidate.f0)) {
-      throw Error("pitch lattice: candidate F0 " + std::to_string(candidate.f0) +
-                  " is not a positive finite frequency");
+      throw Error(fmt::format("pitch lattice: candidate F0 {:f} is not a positive finite frequency",
+                              candidate.f0));
     }
     require_finite(candidate.local_cost, "candidate cost");
   }

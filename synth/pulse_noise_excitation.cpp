@@ -1,5 +1,7 @@
 #include "synth/pulse_noise_excitation.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <string>
 
@@ -15,17 +17,17 @@ const char* const kWhere = "excitation";
 std::vector<double> frame_periods(std::span<const double> f0, double sample_rate,
                                   int frame_period) {
   if (!std::isfinite(sample_rate) || sample_rate <= 0) {
-    throw Error(kWhere, "sample rate must be positive, got " + std::to_string(sample_rate));
+    throw Error(kWhere, fmt::format("sample rate must be positive, got {:f}", sample_rate));
   }
   if (frame_period < 1) {
-    throw Error(kWhere, "frame period must be >= 1 sample, got " + std::to_string(frame_period));
+    throw Error(kWhere, fmt::format("frame period must be >= 1 sample, got {}", frame_period));
   }
   std::vector<double> periods(f0.size(), 0.0);
   for (std::size_t t = 0; t < f0.size(); ++t) {
     if (!std::isfinite(f0[t]) || f0[t] < 0 || f0[t] > sample_rate / 2) {
-      throw Error(kWhere, "frame " + std::to_string(t) + ": F0 must be 0 (unvoiced) or in (0, " +
-                              std::to_string(sample_rate / 2) + "] Hz, got " +
-                              std::to_string(f0[t]));
+      throw Error(kWhere,
+                  fmt::format("frame {}: F0 must be 0 (unvoiced) or in (0, {:f}] Hz, got {:f}", t,
+                              sample_rate / 2, f0[t]));
     }
     if (f0[t] > 0) periods[t] = sample_rate / f0[t];
   }

@@ -1,5 +1,7 @@
 #include "synth/segmental_kmeans.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <limits>
 
@@ -75,7 +77,7 @@ UnitInitialisation initialise_unit(const ObservationLayout& layout, int states,
   for (const SegmentRef& s : segments)
     if (s.count >= states) usable.push_back(s);
   if (usable.empty())
-    throw Error("no segment has the " + std::to_string(states) + " frames a model needs");
+    throw Error(fmt::format("no segment has the {} frames a model needs", states));
   UnitInitialisation result;
   result.segments = static_cast<int>(usable.size());
   std::vector<std::vector<int>> alignments;

@@ -1,5 +1,7 @@
 #include "synth/state_durations.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <numeric>
 #include <string>
@@ -14,7 +16,7 @@ const char* const kWhere = "state durations";
 // hts_engine's (size_t)(x + 0.5) with its floor of one frame.
 int round_frames(double x) {
   if (!std::isfinite(x) || x > 1e9) {
-    throw Error(kWhere, "frame count " + std::to_string(x) + " is not a usable number");
+    throw Error(kWhere, fmt::format("frame count {:f} is not a usable number", x));
   }
   const double rounded = std::floor(x + 0.5);
   return rounded < 1.0 ? 1 : static_cast<int>(rounded);
@@ -23,14 +25,13 @@ int round_frames(double x) {
 void check_distributions(const std::vector<double>& means, const std::vector<double>& variances) {
   if (means.empty()) throw Error(kWhere, "a model has no states");
   if (means.size() != variances.size()) {
-    throw Error(kWhere, std::to_string(means.size()) + " duration means but " +
-                            std::to_string(variances.size()) + " variances");
+    throw Error(kWhere,
+                fmt::format("{} duration means but {} variances", means.size(), variances.size()));
   }
   for (std::size_t i = 0; i < means.size(); ++i) {
     if (!std::isfinite(means[i]) || !std::isfinite(variances[i]) || variances[i] < 0.0) {
-      throw Error(kWhere, "state " + std::to_string(i + 1) + " has duration mean " +
-                              std::to_string(means[i]) + " and variance " +
-                              std::to_string(variances[i]));
+      throw Error(kWhere, fmt::format("state {} has duration mean {:f} and variance {:f}", i + 1,
+                                      means[i], variances[i]));
     }
   }
 }
@@ -67,8 +68,8 @@ std::vector<int> specified_state_durations(const std::vector<double>& means,
   const int target = round_frames(frames);
   const int states = static_cast<int>(means.size());
   if (target < states) {
-    throw Error(kWhere, std::to_string(target) + " frames cannot hold " + std::to_string(states) +
-                            " states of at least one frame each");
+    throw Error(kWhere, fmt::format("{} frames cannot hold {} states of at least one frame each",
+                                    target, states));
   }
   if (target == states) return std::vector<int>(means.size(), 1);
 
@@ -94,8 +95,8 @@ std::vector<int> specified_state_durations(const std::vector<double>& means,
 
 double label_time_to_frame(double time_100ns, int sampling_rate, int frame_period_samples) {
   if (sampling_rate <= 0 || frame_period_samples <= 0) {
-    throw Error(kWhere, "sampling rate " + std::to_string(sampling_rate) + " and frame period " +
-                            std::to_string(frame_period_samples) + " must be positive");
+    throw Error(kWhere, fmt::format("sampling rate {} and frame period {} must be positive",
+                                    sampling_rate, frame_period_samples));
   }
   const double rate =
       static_cast<double>(sampling_rate) / (static_cast<double>(frame_period_samples) * 1e+7);
@@ -131,10 +132,9 @@ std::vector<int> aligned_state_durations(const std::vector<ModelDurations>& mode
     if (!models[i].end_frame) continue;
     const double frames = *models[i].end_frame - static_cast<double>(assigned);
     if (round_frames(frames) < static_cast<int>(pending_means.size())) {
-      throw Error(kWhere, "model " + std::to_string(i + 1) + " ends at frame " +
-                              std::to_string(*models[i].end_frame) + ", leaving " +
-                              std::to_string(frames) + " frames for " +
-                              std::to_string(pending_means.size()) + " states");
+      throw Error(kWhere,
+                  fmt::format("model {} ends at frame {:f}, leaving {:f} frames for {} states",
+                              i + 1, *models[i].end_frame, frames, pending_means.size()));
     }
     for (int d : specified_state_durations(pending_means, pending_variances, frames)) {
       durations.push_back(d);
@@ -150,7 +150,7 @@ std::vector<int> aligned_state_durations(const std::vector<ModelDurations>& mode
 std::vector<int> unaligned_state_durations(const std::vector<ModelDurations>& models,
                                            double speed) {
   if (!(speed > 0.0) || !std::isfinite(speed)) {
-    throw Error(kWhere, "speech speed " + std::to_string(speed) + " must be positive");
+    throw Error(kWhere, fmt::format("speech speed {:f} must be positive", speed));
   }
   std::vector<double> means, variances;
   for (const ModelDurations& model : models) {

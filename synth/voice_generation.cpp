@@ -1,5 +1,7 @@
 #include "synth/voice_generation.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <optional>
 #include <string>
@@ -18,7 +20,7 @@ const char* const kWhere = "voice generation";
 constexpr double kMaxMatrixElements = 64.0 * 1024 * 1024;
 
 std::string label_place(const std::vector<Label>& labels, std::size_t i) {
-  return "label " + std::to_string(i + 1) + " (" + labels[i].name + ")";
+  return fmt::format("label {} ({})", i + 1, labels[i].name);
 }
 
 // hts_pdf, with the label named in the error: a tree walk failing is a label the voice cannot
@@ -28,37 +30,36 @@ const HtsPdf& label_pdf(const HtsModel& model, int state, const std::vector<Labe
   try {
     return hts_pdf(model, state, labels[i].name);
   } catch (const Error& e) {
-    throw Error(kWhere, label_place(labels, i) + ": " + model_name + " state " +
-                            std::to_string(state) + ": " + e.what());
+    throw Error(kWhere, fmt::format("{}: {} state {}: {}", label_place(labels, i), model_name,
+                                    state, e.what()));
   }
 }
 
 void check_pdf_size(const HtsPdf& pdf, std::size_t size, const std::string& model_name) {
   if (pdf.mean.size() != size || pdf.variance.size() != size) {
-    throw Error(kWhere, model_name + " has a PDF of " + std::to_string(pdf.mean.size()) +
-                            " means and " + std::to_string(pdf.variance.size()) +
-                            " variances where " + std::to_string(size) + " are expected");
+    throw Error(kWhere,
+                fmt::format("{} has a PDF of {} means and {} variances where {} are expected",
+                            model_name, pdf.mean.size(), pdf.variance.size(), size));
   }
 }
 
 void check_inputs(const HtsVoice& voice, const std::vector<Label>& labels,
                   const GenerationOptions& options) {
   if (voice.num_states < 1) {
-    throw Error(kWhere, "the voice has " + std::to_string(voice.num_states) + " states per model");
+    throw Error(kWhere, fmt::format("the voice has {} states per model", voice.num_states));
   }
   if (labels.empty()) throw Error(kWhere, "no labels");
   if (!options.gv_weights.empty() && options.gv_weights.size() != voice.streams.size()) {
-    throw Error(kWhere, std::to_string(options.gv_weights.size()) + " GV weights for " +
-                            std::to_string(voice.streams.size()) + " streams");
+    throw Error(kWhere, fmt::format("{} GV weights for {} streams", options.gv_weights.size(),
+                                    voice.streams.size()));
   }
   for (double w : options.gv_weights) {
     if (!std::isfinite(w) || w < 0.0) {
-      throw Error(kWhere, "GV weight " + std::to_string(w) + " must be finite and >= 0");
+      throw Error(kWhere, fmt::format("GV weight {:f} must be finite and >= 0", w));
     }
   }
   if (!(options.msd_threshold >= 0.0 && options.msd_threshold <= 1.0)) {
-    throw Error(kWhere,
-                "MSD threshold " + std::to_string(options.msd_threshold) + " is not in [0, 1]");
+    throw Error(kWhere, fmt::format("MSD threshold {:f} is not in [0, 1]", options.msd_threshold));
   }
 }
 
@@ -71,9 +72,8 @@ void check_label_lengths(const std::vector<Label>& labels,
   for (std::size_t i = 0; i < labels.size(); ++i) {
     const double end = std::floor(*ends[i] + 0.5);
     if (!std::isfinite(end) || end - assigned < states) {
-      throw Error(kWhere, label_place(labels, i) + ": ends at frame " + std::to_string(*ends[i]) +
-                              ", leaving " + std::to_string(end - assigned) + " frames for " +
-                              std::to_string(states) + " states");
+      throw Error(kWhere, fmt::format("{}: ends at frame {:f}, leaving {:f} frames for {} states",
+                                      label_place(labels, i), *ends[i], end - assigned, states));
     }
     assigned = end;
   }
@@ -121,14 +121,13 @@ FramePdfs frame_pdfs(const HtsVoice& voice, const HtsStream& stream,
                      const std::vector<Label>& labels, const std::vector<int>& durations,
                      int frames, double msd_threshold) {
   if (stream.vector_length < 1 || stream.windows.empty()) {
-    throw Error(kWhere, "stream " + stream.name + " has vector length " +
-                            std::to_string(stream.vector_length) + " and " +
-                            std::to_string(stream.windows.size()) + " windows");
+    throw Error(kWhere, fmt::format("stream {} has vector length {} and {} windows", stream.name,
+                                    stream.vector_length, stream.windows.size()));
   }
   const auto columns = static_cast<std::size_t>(stream.vector_length) * stream.windows.size();
   if (static_cast<double>(frames) * static_cast<double>(columns) > kMaxMatrixElements) {
-    throw Error(kWhere, std::to_string(frames) + " frames of stream " + stream.name +
-                            " are more than generation supports");
+    throw Error(kWhere, fmt::format("{} frames of stream {} are more than generation supports",
+                                    frames, stream.name));
   }
   FramePdfs f{Eigen::MatrixXd(frames, columns), Eigen::MatrixXd(frames, columns),
               std::vector<bool>(frames, true)};
@@ -208,7 +207,7 @@ GeneratedParameters generate_from_voice(const HtsVoice& voice, const std::vector
   long long total = 0;
   for (int d : out.state_durations) total += d;
   if (total > kMaxMatrixElements) {
-    throw Error(kWhere, std::to_string(total) + " frames are more than generation supports");
+    throw Error(kWhere, fmt::format("{} frames are more than generation supports", total));
   }
   const int frames = static_cast<int>(total);
   std::optional<std::vector<bool>> enabled;

@@ -1,5 +1,7 @@
 #include "render/film/denoiser.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -93,15 +95,15 @@ struct PassInput {
 };
 
 std::string pixel_text(int width, std::size_t i) {
-  return "(" + std::to_string(i % width) + ", " + std::to_string(i / width) + ")";
+  return fmt::format("({}, {})", i % width, i / width);
 }
 
 void check_settings(const DenoiserOptions& s) {
   auto positive = [](float v) { return std::isfinite(v) && v > 0; };
   if (s.iterations < 0 || s.iterations > 10)
-    throw Error("denoise: iterations " + std::to_string(s.iterations) + " outside 0..10");
+    throw Error(fmt::format("denoise: iterations {} outside 0..10", s.iterations));
   if (s.variance_radius < 1 || s.variance_radius > 8)
-    throw Error("denoise: variance_radius " + std::to_string(s.variance_radius) + " outside 1..8");
+    throw Error(fmt::format("denoise: variance_radius {} outside 1..8", s.variance_radius));
   if (!positive(s.sigma_normal) || !positive(s.sigma_depth) || !positive(s.sigma_luminance) ||
       !positive(s.albedo_floor))
     throw Error("denoise: sigmas and albedo_floor must be positive and finite");
@@ -112,8 +114,8 @@ void check_frame(const FrameBuffers& f) {
   const std::size_t n = f.pixels();
   if (f.beauty.size() != n || f.albedo.size() != n || f.normal.size() != n || f.depth.size() != n ||
       f.region.size() != n) {
-    throw Error("denoise: a buffer's size differs from the frame's " + std::to_string(f.width) +
-                "x" + std::to_string(f.height) + " pixels");
+    throw Error(fmt::format("denoise: a buffer's size differs from the frame's {}x{} pixels",
+                            f.width, f.height));
   }
   for (std::size_t i = 0; i < n; ++i) {
     const float z = f.depth[i];

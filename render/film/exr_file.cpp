@@ -4,6 +4,7 @@
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfOutputFile.h>
+#include <fmt/format.h>
 #include <half.h>
 
 #include <algorithm>
@@ -27,13 +28,13 @@ namespace fs = std::filesystem;
 constexpr float kHalfMax = 65504.0f;
 
 std::string pixel_text(const FrameBuffers& frame, std::size_t i) {
-  return "(" + std::to_string(i % frame.width) + ", " + std::to_string(i / frame.width) + ")";
+  return fmt::format("({}, {})", i % frame.width, i / frame.width);
 }
 
 void check_frame(const fs::path& path, const FrameBuffers& frame) {
   if (frame.width <= 0 || frame.height <= 0) {
-    throw Error(path.string(), "cannot write an empty " + std::to_string(frame.width) + "x" +
-                                   std::to_string(frame.height) + " frame");
+    throw Error(path.string(),
+                fmt::format("cannot write an empty {}x{} frame", frame.width, frame.height));
   }
   const std::size_t n = frame.pixels();
   const std::array<std::pair<const char*, std::size_t>, 5> sizes{{{"beauty", frame.beauty.size()},
@@ -43,8 +44,8 @@ void check_frame(const fs::path& path, const FrameBuffers& frame) {
                                                                   {"region", frame.region.size()}}};
   for (const auto& [name, size] : sizes) {
     if (size != n) {
-      throw Error(path.string(), std::string(name) + " buffer holds " + std::to_string(size) +
-                                     " pixels, the frame " + std::to_string(n));
+      throw Error(path.string(),
+                  fmt::format("{} buffer holds {} pixels, the frame {}", name, size, n));
     }
   }
   for (std::size_t i = 0; i < n; ++i) {
@@ -54,8 +55,8 @@ void check_frame(const fs::path& path, const FrameBuffers& frame) {
     }
     const float z = frame.depth[i];
     if (!(z > 0)) {
-      throw Error(path.string(), "depth at pixel " + pixel_text(frame, i) + " is " +
-                                     std::to_string(z) + ", not positive");
+      throw Error(path.string(),
+                  fmt::format("depth at pixel {} is {:f}, not positive", pixel_text(frame, i), z));
     }
   }
 }

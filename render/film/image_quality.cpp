@@ -1,5 +1,7 @@
 #include "render/film/image_quality.hpp"
 
+#include <fmt/format.h>
+
 #include <array>
 #include <cmath>
 #include <limits>
@@ -15,15 +17,14 @@ constexpr int kWindow = 11;
 constexpr double kSigma = 1.5;
 
 std::string size_text(const Image8& image) {
-  return std::to_string(image.width) + "x" + std::to_string(image.height);
+  return fmt::format("{}x{}", image.width, image.height);
 }
 
 void check_pair(const char* what, const Image8& image, const Image8& reference) {
   for (const Image8* p : {&image, &reference}) {
     if (p->width < 0 || p->height < 0 ||
         p->rgb.size() != 3 * static_cast<std::size_t>(p->width) * p->height) {
-      throw Error(std::string(what) + ": a " + size_text(*p) + " image holds " +
-                  std::to_string(p->rgb.size()) + " bytes");
+      throw Error(fmt::format("{}: a {} image holds {} bytes", what, size_text(*p), p->rgb.size()));
     }
   }
   if (image.width != reference.width || image.height != reference.height) {

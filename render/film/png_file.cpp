@@ -2,6 +2,7 @@
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <string>
@@ -20,13 +21,12 @@ namespace fs = std::filesystem;
 
 void check_image(const fs::path& path, const Image8& image) {
   if (image.width <= 0 || image.height <= 0) {
-    throw Error(path.string(), "cannot write an empty " + std::to_string(image.width) + "x" +
-                                   std::to_string(image.height) + " image");
+    throw Error(path.string(),
+                fmt::format("cannot write an empty {}x{} image", image.width, image.height));
   }
   if (image.rgb.size() != 3 * static_cast<std::size_t>(image.width) * image.height) {
-    throw Error(path.string(), "a " + std::to_string(image.width) + "x" +
-                                   std::to_string(image.height) + " image holds " +
-                                   std::to_string(image.rgb.size()) + " bytes");
+    throw Error(path.string(), fmt::format("a {}x{} image holds {} bytes", image.width,
+                                           image.height, image.rgb.size()));
   }
 }
 

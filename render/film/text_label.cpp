@@ -2,6 +2,7 @@
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -21,14 +22,13 @@ namespace fs = std::filesystem;
 void check_image(const Image8& image, const std::string& where) {
   if (image.width <= 0 || image.height <= 0 ||
       image.rgb.size() != 3 * static_cast<std::size_t>(image.width) * image.height)
-    throw Error(where, "cannot draw into a " + std::to_string(image.width) + "x" +
-                           std::to_string(image.height) + " image of " +
-                           std::to_string(image.rgb.size()) + " bytes");
+    throw Error(where, fmt::format("cannot draw into a {}x{} image of {} bytes", image.width,
+                                   image.height, image.rgb.size()));
 }
 
 void check_request(std::string_view text, const TextStyle& style, const fs::path& font) {
   if (style.size < 1)
-    throw Error(font.string(), "font size " + std::to_string(style.size) + " px is below 1");
+    throw Error(font.string(), fmt::format("font size {} px is below 1", style.size));
   for (const char c : text)
     if (!(c == '\n' || (c >= ' ' && c <= '~')))
       throw Error(font.string(), "text '" + std::string(text) +

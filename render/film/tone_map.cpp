@@ -1,5 +1,7 @@
 #include "render/film/tone_map.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -26,21 +28,18 @@ double srgb_decode(double encoded) {
 Image8 tone_map(const std::vector<Eigen::Vector3f>& linear, int width, int height,
                 double exposure_stops) {
   if (width < 0 || height < 0) {
-    throw Error("tone_map: negative image size " + std::to_string(width) + "x" +
-                std::to_string(height));
+    throw Error(fmt::format("tone_map: negative image size {}x{}", width, height));
   }
   const std::size_t pixels = static_cast<std::size_t>(width) * height;
   if (linear.size() != pixels) {
-    throw Error("tone_map: " + std::to_string(linear.size()) + " pixels for a " +
-                std::to_string(width) + "x" + std::to_string(height) + " image");
+    throw Error(fmt::format("tone_map: {} pixels for a {}x{} image", linear.size(), width, height));
   }
   if (!std::isfinite(exposure_stops)) throw Error("tone_map: exposure is not finite");
   const double scale = std::exp2(exposure_stops);
   Image8 image{width, height, std::vector<std::uint8_t>(3 * pixels)};
   for (std::size_t i = 0; i < pixels; ++i) {
     if (!linear[i].allFinite()) {
-      throw Error("tone_map: pixel (" + std::to_string(i % width) + ", " +
-                  std::to_string(i / width) + ") is not finite");
+      throw Error(fmt::format("tone_map: pixel ({}, {}) is not finite", i % width, i / width));
     }
     for (int c = 0; c < 3; ++c) {
       const double encoded = srgb_encode(filmic(scale * linear[i][c]));

@@ -1,6 +1,7 @@
 #include "render/raytracer/embree_scene.hpp"
 
 #include <embree3/rtcore.h>
+#include <fmt/format.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -29,8 +30,7 @@ struct EmbreeScene::Impl {
   void check(const char* action) const {
     const RTCError error = rtcGetDeviceError(device);
     if (error != RTC_ERROR_NONE) {
-      throw Error(std::string("embree: ") + action + " failed (error " +
-                  std::to_string(static_cast<int>(error)) + ")");
+      throw Error(fmt::format("embree: {} failed (error {})", action, static_cast<int>(error)));
     }
   }
 
@@ -81,8 +81,8 @@ const std::vector<Eigen::Vector3i>& EmbreeScene::triangles() const { return impl
 
 void EmbreeScene::update(const std::vector<Eigen::Vector3f>& positions) {
   if (positions.size() != impl_->positions.size()) {
-    throw Error("embree scene: " + std::to_string(positions.size()) + " positions for " +
-                std::to_string(impl_->positions.size()) + " vertices");
+    throw Error(fmt::format("embree scene: {} positions for {} vertices", positions.size(),
+                            impl_->positions.size()));
   }
   impl_->upload(positions);
   rtcUpdateGeometryBuffer(impl_->geometry, RTC_BUFFER_TYPE_VERTEX, 0);

@@ -1,5 +1,7 @@
 #include "render/raytracer/renderer.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -24,12 +26,12 @@ Eigen::Vector3f checked_colour(const Eigen::Vector3d& colour, const char* what) 
 
 void check_positions(const std::vector<Eigen::Vector3f>& positions, std::size_t expected) {
   if (positions.size() != expected) {
-    throw Error("renderer: " + std::to_string(positions.size()) + " positions for a mesh of " +
-                std::to_string(expected) + " vertices");
+    throw Error(fmt::format("renderer: {} positions for a mesh of {} vertices", positions.size(),
+                            expected));
   }
   for (std::size_t v = 0; v < positions.size(); ++v) {
     if (!positions[v].allFinite()) {
-      throw Error("renderer: position of vertex " + std::to_string(v) + " is not finite");
+      throw Error(fmt::format("renderer: position of vertex {} is not finite", v));
     }
   }
 }
@@ -50,8 +52,8 @@ Renderer::Renderer(const RendererOptions& options, const AvatarMesh& mesh,
       camera_(std::make_unique<PinholeCamera>(options.camera, width_, height_)) {
   validate_avatar_mesh(mesh, "renderer");
   if (vertex_regions.size() != mesh.vertex_count()) {
-    throw Error("renderer: " + std::to_string(vertex_regions.size()) + " vertex regions for " +
-                std::to_string(mesh.vertex_count()) + " vertices");
+    throw Error(fmt::format("renderer: {} vertex regions for {} vertices", vertex_regions.size(),
+                            mesh.vertex_count()));
   }
   for (const AreaLightOptions& light : options.lights) lights_.emplace_back(light);
   surface_.normals = vertex_normals(mesh.positions, mesh.triangles);
@@ -105,7 +107,7 @@ void Renderer::render_tile(const Tile& tile, int spp, std::uint64_t frame, Frame
 
 RenderedFrame Renderer::render(int spp, std::uint64_t frame) const {
   if (spp < 1 || spp > kMaxSpp) {
-    throw Error("renderer: samples per pixel must be in [1, " + std::to_string(kMaxSpp) + "]");
+    throw Error(fmt::format("renderer: samples per pixel must be in [1, {}]", kMaxSpp));
   }
   if (width_ <= 0 || height_ <= 0) throw Error("renderer: the image size must be positive");
   FrameBuffers buffers(width_, height_);

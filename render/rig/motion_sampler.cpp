@@ -1,5 +1,7 @@
 #include "render/rig/motion_sampler.hpp"
 
+#include <fmt/format.h>
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <string>
@@ -14,13 +16,13 @@ namespace {
 void check_motion(const FaceMotion& motion) {
   if (motion.frames() == 0) throw Error("face motion: no frames to sample");
   if (!std::isfinite(motion.frame_rate) || motion.frame_rate <= 0)
-    throw Error("face motion: frame rate " + std::to_string(motion.frame_rate) +
-                " is not a positive number");
+    throw Error(
+        fmt::format("face motion: frame rate {:f} is not a positive number", motion.frame_rate));
   if (motion.markers.rows() != static_cast<Eigen::Index>(motion.frames()) ||
       motion.markers.cols() != 3 * kMarkerCount)
-    throw Error("face motion: marker matrix is " + std::to_string(motion.markers.rows()) + " x " +
-                std::to_string(motion.markers.cols()) + ", expected " +
-                std::to_string(motion.frames()) + " x " + std::to_string(3 * kMarkerCount));
+    throw Error(fmt::format("face motion: marker matrix is {} x {}, expected {} x {}",
+                            motion.markers.rows(), motion.markers.cols(), motion.frames(),
+                            3 * kMarkerCount));
 }
 
 FacePose frame_pose(const FaceMotion& motion, std::size_t i) {
@@ -63,9 +65,8 @@ FacePose sample_motion(const FaceMotion& motion, double t) {
 std::vector<FacePose> sample_motion_at_frames(const FaceMotion& motion, double fps, int frames) {
   check_motion(motion);
   if (!std::isfinite(fps) || fps <= 0)
-    throw Error("face motion: video frame rate " + std::to_string(fps) +
-                " is not a positive number");
-  if (frames < 0) throw Error("face motion: negative frame count " + std::to_string(frames));
+    throw Error(fmt::format("face motion: video frame rate {:f} is not a positive number", fps));
+  if (frames < 0) throw Error(fmt::format("face motion: negative frame count {}", frames));
   std::vector<FacePose> poses;
   poses.reserve(static_cast<std::size_t>(frames));
   for (int k = 0; k < frames; ++k) poses.push_back(sample_checked(motion, k / fps));

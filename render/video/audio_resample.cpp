@@ -1,5 +1,7 @@
 #include "render/video/audio_resample.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -20,8 +22,8 @@ namespace {
 void check_audio(const Audio& audio) {
   if (!(audio.sample_rate >= 1 && audio.sample_rate <= 1e6) ||
       audio.sample_rate != std::round(audio.sample_rate))
-    throw Error("audio: sample rate " + std::to_string(audio.sample_rate) +
-                " Hz is not a positive whole number up to 1 MHz");
+    throw Error(fmt::format("audio: sample rate {:f} Hz is not a positive whole number up to 1 MHz",
+                            audio.sample_rate));
   if (audio.samples.empty()) throw Error("audio: no samples");
   if (!std::all_of(audio.samples.begin(), audio.samples.end(),
                    [](float x) { return std::isfinite(x); }))
@@ -36,7 +38,7 @@ struct SwrFree {
 
 std::vector<float> resample_mono(const Audio& audio, int rate) {
   check_audio(audio);
-  if (rate <= 0) throw Error("audio: output sample rate " + std::to_string(rate) + " Hz");
+  if (rate <= 0) throw Error(fmt::format("audio: output sample rate {} Hz", rate));
   const int input_rate = static_cast<int>(audio.sample_rate);
   if (input_rate == rate) return audio.samples;
   if (audio.samples.size() > (1u << 30)) throw Error("audio: too many samples to resample");
@@ -45,7 +47,7 @@ std::vector<float> resample_mono(const Audio& audio, int rate) {
   AVChannelLayout mono;
   av_channel_layout_default(&mono, 1);
   SwrContext* raw = nullptr;
-  const std::string what = "resampling " + std::to_string(input_rate) + " Hz audio";
+  const std::string what = fmt::format("resampling {} Hz audio", input_rate);
   video_detail::av_check(swr_alloc_set_opts2(&raw, &mono, AV_SAMPLE_FMT_FLT, rate, &mono,
                                              AV_SAMPLE_FMT_FLT, input_rate, 0, nullptr),
                          "audio", what);

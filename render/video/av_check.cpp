@@ -1,5 +1,7 @@
 #include "render/video/av_check.hpp"
 
+#include <fmt/format.h>
+
 extern "C" {
 #include <libavutil/error.h>
 #include <libavutil/log.h>
@@ -13,7 +15,7 @@ namespace lasyn::video_detail {
 
 std::string av_error_text(int code) {
   char text[AV_ERROR_MAX_STRING_SIZE] = {};
-  if (av_strerror(code, text, sizeof text) < 0) return "error code " + std::to_string(code);
+  if (av_strerror(code, text, sizeof text) < 0) return fmt::format("error code {}", code);
   return text;
 }
 

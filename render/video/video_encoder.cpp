@@ -1,5 +1,7 @@
 #include "render/video/video_encoder.hpp"
 
+#include <fmt/format.h>
+
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavutil/opt.h>
@@ -122,11 +124,9 @@ void VideoEncoder::encode(const Image8& frame) {
   if (m.finished) throw Error(file, "frame encoded after finish()");
   if (frame.width != m.settings.width || frame.height != m.settings.height ||
       frame.rgb.size() != 3 * static_cast<std::size_t>(frame.width) * frame.height)
-    throw Error(file, "frame " + std::to_string(m.frames) + " is " + std::to_string(frame.width) +
-                          "x" + std::to_string(frame.height) + " with " +
-                          std::to_string(frame.rgb.size()) + " bytes, expected " +
-                          std::to_string(m.settings.width) + "x" +
-                          std::to_string(m.settings.height) + " RGB");
+    throw Error(file, fmt::format("frame {} is {}x{} with {} bytes, expected {}x{} RGB", m.frames,
+                                  frame.width, frame.height, frame.rgb.size(), m.settings.width,
+                                  m.settings.height));
   av_check(av_frame_make_writable(m.picture), m.file, "video frame");
   const std::uint8_t* source[1] = {frame.rgb.data()};
   const int stride[1] = {3 * frame.width};

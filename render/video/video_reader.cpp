@@ -1,5 +1,7 @@
 #include "render/video/video_reader.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <string>
 #include <vector>
@@ -222,13 +224,13 @@ int VideoReader::frames_read() const { return impl_->read; }
 
 std::optional<Image8> VideoReader::next_frame() {
   Impl& m = *impl_;
-  const std::string what = "frame " + std::to_string(m.read);
+  const std::string what = fmt::format("frame {}", m.read);
   if (!m.decoding.next(what)) return std::nullopt;
   const AVFrame* frame = m.decoding.frame;
   if (frame->width != m.width || frame->height != m.height)
     throw Error(m.decoding.path.string(),
-                what + " is " + std::to_string(frame->width) + "x" + std::to_string(frame->height) +
-                    ", the stream " + std::to_string(m.width) + "x" + std::to_string(m.height));
+                fmt::format("{} is {}x{}, the stream {}x{}", what, frame->width, frame->height,
+                            m.width, m.height));
   Image8 image = m.convert(frame);
   av_frame_unref(m.decoding.frame);
   ++m.read;

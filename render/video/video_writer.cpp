@@ -1,5 +1,7 @@
 #include "render/video/video_writer.hpp"
 
+#include <fmt/format.h>
+
 #include "core/error.hpp"
 #include "core/files.hpp"
 #include "render/video/audio_encoder.hpp"
@@ -35,9 +37,8 @@ void VideoWriter::write_frame(const Image8& frame) {
   Impl& m = *impl_;
   if (m.finished) throw Error(m.path.string(), "frame written after finish()");
   if (m.picture.frames() >= m.expected_frames)
-    throw Error(m.path.string(), "frame " + std::to_string(m.picture.frames()) +
-                                     " is past the audio's end (" +
-                                     std::to_string(m.expected_frames) + " frames)");
+    throw Error(m.path.string(), fmt::format("frame {} is past the audio's end ({} frames)",
+                                             m.picture.frames(), m.expected_frames));
   m.picture.encode(frame);
 }
 
@@ -45,9 +46,9 @@ void VideoWriter::finish() {
   Impl& m = *impl_;
   if (m.finished) throw Error(m.path.string(), "finish() called twice");
   if (m.picture.frames() != m.expected_frames)
-    throw Error(m.path.string(), std::to_string(m.picture.frames()) + " frames written, the " +
-                                     std::to_string(m.sound.seconds) + " s of audio need " +
-                                     std::to_string(m.expected_frames));
+    throw Error(m.path.string(),
+                fmt::format("{} frames written, the {:f} s of audio need {}", m.picture.frames(),
+                            m.sound.seconds, m.expected_frames));
   write_mp4(m.path, m.picture.finish(), m.sound);
   m.finished = true;
 }

@@ -1,5 +1,6 @@
 #include "core/files.hpp"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -30,8 +31,8 @@ std::string read_file(const fs::path& path) {
 
 fs::path temporary_sibling(const fs::path& path) {
   static std::atomic<unsigned> counter{0};
-  return path.parent_path() / (path.filename().string() + ".tmp-" + std::to_string(::getpid()) +
-                               "-" + std::to_string(counter++));
+  return path.parent_path() /
+         fmt::format("{}.tmp-{}-{}", path.filename().string(), ::getpid(), counter++);
 }
 
 void create_parent_directories(const fs::path& path) {

@@ -1,5 +1,7 @@
 #include "core/svg_plot.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -138,15 +140,14 @@ std::string plot_name(const Plot& plot) {
 }
 
 void check_series(const PlotSeries& s, std::size_t index, const std::string& plot) {
-  const std::string name = plot + ": series " + std::to_string(index) +
-                           (s.label.empty() ? "" : " (\"" + s.label + "\")");
+  const std::string name =
+      fmt::format("{}: series {}{}", plot, index, s.label.empty() ? "" : " (\"" + s.label + "\")");
   if (s.x.size() != s.y.size()) {
-    throw Error(name + ": " + std::to_string(s.x.size()) + " x values but " +
-                std::to_string(s.y.size()) + " y values");
+    throw Error(fmt::format("{}: {} x values but {} y values", name, s.x.size(), s.y.size()));
   }
   for (std::size_t i = 0; i < s.x.size(); ++i) {
     if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) {
-      throw Error(name + ": point " + std::to_string(i) + " is not finite");
+      throw Error(fmt::format("{}: point {} is not finite", name, i));
     }
   }
 }
@@ -185,8 +186,8 @@ Frame layout(const Plot& plot) {
   f.width = plot.width - f.left - kRightMargin;
   f.height = plot.height - f.top - bottom;
   if (!(f.width >= kMinPlotSize && f.height >= kMinPlotSize)) {
-    throw Error(name + ": " + std::to_string(plot.width) + " x " + std::to_string(plot.height) +
-                " pixels leave no room for the plot area");
+    throw Error(fmt::format("{}: {} x {} pixels leave no room for the plot area", name, plot.width,
+                            plot.height));
   }
   return f;
 }
@@ -321,11 +322,10 @@ std::string format_svg_plot(const Plot& plot) {
   check_limits(plot.x_min, plot.x_max, name + ": the x");
   check_limits(plot.y_min, plot.y_max, name + ": the y");
   const Frame f = layout(plot);
-  const std::string size =
-      std::to_string(plot.width) + "\" height=\"" + std::to_string(plot.height);
+  const std::string size = fmt::format("{}\" height=\"{}", plot.width, plot.height);
   std::string out = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + size + "\" viewBox=\"0 0 " +
-         std::to_string(plot.width) + " " + std::to_string(plot.height) +
+  out += fmt::format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" viewBox=\"0 0 {} {}",
+                     size, plot.width, plot.height) +
          "\" font-family=\"sans-serif\" font-size=\"" +
          number(kFontSize, std::chars_format::fixed, 0) + "\">\n";
   // Clipping hides what lies beyond forced axis limits; the margin keeps whole the markers of

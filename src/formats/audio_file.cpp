@@ -1,5 +1,6 @@
 #include "formats/audio_file.hpp"
 
+#include <fmt/format.h>
 #include <sndfile.h>
 
 #include <algorithm>
@@ -75,7 +76,7 @@ std::string libsndfile_format_name(int format) {
   SF_FORMAT_INFO info{};
   info.format = format;
   if (sf_command(nullptr, SFC_GET_FORMAT_INFO, &info, sizeof info) != 0 || !info.name) {
-    return "format " + std::to_string(format);
+    return fmt::format("format {}", format);
   }
   return info.name;
 }
@@ -109,9 +110,8 @@ void append_mono(const std::vector<float>& frames, sf_count_t count, int channel
     for (std::size_t channel = 0; channel < width; ++channel) {
       const float value = frames[frame * width + channel];
       if (!std::isfinite(value)) {
-        throw Error(file, "frame " + std::to_string(mono.size()) + ", channel " +
-                              std::to_string(channel) + " is " +
-                              (std::isnan(value) ? "NaN" : "infinite"));
+        throw Error(file, fmt::format("frame {}, channel {} is {}", mono.size(), channel,
+                                      std::isnan(value) ? "NaN" : "infinite"));
       }
       sum += value;
     }
@@ -125,11 +125,11 @@ Audio decode(SNDFILE* sndfile, const SF_INFO& info, const std::string& file,
              std::optional<double> expected_rate, AudioReadResult* result) {
   if (info.channels <= 0) throw Error(file, "no audio channels");
   if (info.samplerate <= 0) {
-    throw Error(file, "sample rate " + std::to_string(info.samplerate) + " Hz is not positive");
+    throw Error(file, fmt::format("sample rate {} Hz is not positive", info.samplerate));
   }
   if (expected_rate && static_cast<double>(info.samplerate) != *expected_rate) {
-    throw Error(file, "sample rate " + std::to_string(info.samplerate) + " Hz, expected " +
-                          format_double(*expected_rate) + " Hz");
+    throw Error(file, fmt::format("sample rate {} Hz, expected {} Hz", info.samplerate,
+                                  format_double(*expected_rate)));
   }
   Audio audio;
   audio.sample_rate = info.samplerate;
@@ -157,8 +157,7 @@ std::vector<short> to_pcm16(const std::vector<float>& samples, const std::string
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const double x = samples[i];
     if (!std::isfinite(x)) {
-      throw Error(file,
-                  "sample " + std::to_string(i) + " is " + (std::isnan(x) ? "NaN" : "infinite"));
+      throw Error(file, fmt::format("sample {} is {}", i, std::isnan(x) ? "NaN" : "infinite"));
     }
     if (x < -1 || x > 1) ++clipped;
     // +1 maps to 32768, one past the largest code; it is the only value that needs the limit.
@@ -179,7 +178,7 @@ void check_writable_rate(double rate, const std::string& file) {
 double Audio::duration() const { return static_cast<double>(samples.size()) / sample_rate; }
 
 std::string AudioReadResult::describe() const {
-  return mixed_down ? std::to_string(channels) + " channels mixed down to mono" : "mono";
+  return mixed_down ? fmt::format("{} channels mixed down to mono", channels) : "mono";
 }
 
 Audio read_audio(const std::filesystem::path& path, std::optional<double> expected_rate,
@@ -195,8 +194,7 @@ double read_audio_duration(const std::filesystem::path& path) {
   const Sndfile sndfile =
       open_or_throw(path.string(), [&] { return sf_open(path.c_str(), SFM_READ, &info); });
   if (info.samplerate <= 0) {
-    throw Error(path.string(),
-                "sample rate " + std::to_string(info.samplerate) + " Hz is not positive");
+    throw Error(path.string(), fmt::format("sample rate {} Hz is not positive", info.samplerate));
   }
   return static_cast<double>(info.frames) / info.samplerate;
 }

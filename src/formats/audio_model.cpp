@@ -1,5 +1,7 @@
 #include "formats/audio_model.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -39,7 +41,7 @@ AudioModel parse_root(const JsonNode& root) {
   if (root["format"].text() != kAudioModelFormat)
     root["format"].fail("must be \"" + std::string(kAudioModelFormat) + "\"");
   if (root["version"].integer() != kAudioModelVersion)
-    root["version"].fail("must be " + std::to_string(kAudioModelVersion));
+    root["version"].fail(fmt::format("must be {}", kAudioModelVersion));
   AudioModel m;
   m.sample_rate = root["sample_rate"].integer(1000, 384000);
   m.window_length = root["window_length"].integer(2, m.sample_rate);

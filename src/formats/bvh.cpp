@@ -1,5 +1,7 @@
 #include "formats/bvh.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -193,8 +195,7 @@ class HierarchyParser {
     } else if (token == "}") {
       close_joint();
     } else if (token.empty() || token == "MOTION") {
-      throw tokens_.error("missing '}' of " + owner() + " opened at line " +
-                          std::to_string(top.line));
+      throw tokens_.error(fmt::format("missing '}}' of {} opened at line {}", owner(), top.line));
     } else {
       throw tokens_.error("unknown keyword " + in_quotes(token) + " in " + owner());
     }
@@ -209,8 +210,8 @@ class HierarchyParser {
     if (name == "}") throw tokens_.error("unexpected '}' after " + keyword);
     const auto [first, inserted] = name_lines_.emplace(std::string(name), keyword_line);
     if (!inserted) {
-      throw tokens_.error("duplicate joint name " + in_quotes(name) + " (first at line " +
-                          std::to_string(first->second) + ")");
+      throw tokens_.error(fmt::format("duplicate joint name {} (first at line {})", in_quotes(name),
+                                      first->second));
     }
     expect_keyword(tokens_, "{", "after " + keyword + " " + in_quotes(name));
     BvhJoint joint;
@@ -236,8 +237,7 @@ class HierarchyParser {
       } else if (token == "OFFSET") {
         throw tokens_.error("second OFFSET in " + site);
       } else if (token.empty()) {
-        throw tokens_.error("missing '}' of " + site + " opened at line " +
-                            std::to_string(site_line));
+        throw tokens_.error(fmt::format("missing '}}' of {} opened at line {}", site, site_line));
       } else {
         throw tokens_.error("unknown keyword " + in_quotes(token) + " in " + site);
       }
@@ -304,8 +304,8 @@ void read_motion_header(Tokens& tokens, Bvh& bvh) {
   bvh.frame_count = read_frame_count(tokens);
   bvh.frame_time = read_frame_time(tokens);
   if (bvh.frame_count > 0 && bvh.channel_count() == 0) {
-    throw tokens.error("Frames: " + std::to_string(bvh.frame_count) +
-                       " but the hierarchy has no channels");
+    throw tokens.error(
+        fmt::format("Frames: {} but the hierarchy has no channels", bvh.frame_count));
   }
 }
 
@@ -325,8 +325,8 @@ std::size_t read_frame_line(std::string_view line, std::size_t expected,
       const std::string_view token(start, static_cast<std::size_t>(p - start));
       const std::optional<double> value = parse_finite_double(token);
       if (!value) {
-        throw lines.error("invalid channel value " + in_quotes(token) + " (column " +
-                          std::to_string(found + 1) + ")");
+        throw lines.error(
+            fmt::format("invalid channel value {} (column {})", in_quotes(token), found + 1));
       }
       motion.push_back(*value);
     }
@@ -354,23 +354,21 @@ void read_frames(TextLines& lines, std::size_t remaining_bytes, Bvh& bvh) {
     surplus.clear();
     const std::size_t found = read_frame_line(*line, width, declared ? bvh.motion : surplus, lines);
     if (found != width) {
-      throw lines.error("expected " + std::to_string(width) + " channel values, found " +
-                        std::to_string(found));
+      throw lines.error(fmt::format("expected {} channel values, found {}", width, found));
     }
     ++(declared ? frames_read : bvh.surplus_frames);
   }
   if (frames_read < bvh.frame_count) {
     throw Error(lines.file(), std::max<std::size_t>(lines.line_number(), 1),
-                "truncated: Frames: declares " + std::to_string(bvh.frame_count) +
-                    " frames but only " + std::to_string(frames_read) + " follow");
+                fmt::format("truncated: Frames: declares {} frames but only {} follow",
+                            bvh.frame_count, frames_read));
   }
 }
 
 // Where frame `index` begins in bvh.motion, checked against both the frame count and the data.
 std::size_t frame_start(const Bvh& bvh, std::size_t index, std::size_t width) {
   if (index >= bvh.frame_count || (width > 0 && bvh.motion.size() / width <= index)) {
-    throw Error("BVH frame " + std::to_string(index) + " out of range (" +
-                std::to_string(bvh.frame_count) + " frames)");
+    throw Error(fmt::format("BVH frame {} out of range ({} frames)", index, bvh.frame_count));
   }
   return index * width;
 }
@@ -400,8 +398,8 @@ void check_joint_writable(const BvhJoint& joint, std::size_t first_channel,
     }
   }
   if (joint.first_channel != first_channel) {
-    throw Error(where, owner + " has first_channel " + std::to_string(joint.first_channel) +
-                           " instead of " + std::to_string(first_channel));
+    throw Error(where, fmt::format("{} has first_channel {} instead of {}", owner,
+                                   joint.first_channel, first_channel));
   }
   if (!joint.offset.allFinite() || (joint.end_site && !joint.end_site->allFinite())) {
     throw Error(where, owner + " has a non-finite offset");
@@ -426,9 +424,8 @@ void check_writable(const Bvh& bvh, const std::string& where) {
   if (bvh.frame_count > 0 && column == 0) throw Error(where, "frames but no channels");
   if (bvh.motion.size() / std::max<std::size_t>(column, 1) != bvh.frame_count ||
       bvh.motion.size() % std::max<std::size_t>(column, 1) != 0) {
-    throw Error(where, std::to_string(bvh.motion.size()) + " motion values do not make " +
-                           std::to_string(bvh.frame_count) + " frames of " +
-                           std::to_string(column) + " channels");
+    throw Error(where, fmt::format("{} motion values do not make {} frames of {} channels",
+                                   bvh.motion.size(), bvh.frame_count, column));
   }
   if (!all_finite(bvh.motion)) throw Error(where, "non-finite motion value");
 }
@@ -459,7 +456,7 @@ void open_block(std::string& out, const Bvh& bvh, std::size_t index, std::size_t
   out += indent + (joint.parent < 0 ? "ROOT " : "JOINT ") + joint.name + '\n';
   out += indent + "{\n";
   append_offset(out, inner, joint.offset);
-  out += inner + "CHANNELS " + std::to_string(joint.channels.size());
+  out += fmt::format("{}CHANNELS {}", inner, joint.channels.size());
   for (const BvhChannel channel : joint.channels) {
     out += ' ';
     out += channel_name(channel);
@@ -499,7 +496,7 @@ void append_hierarchy(std::string& out, const Bvh& bvh, const std::string& where
 }
 
 void append_motion(std::string& out, const Bvh& bvh) {
-  out += "MOTION\nFrames: " + std::to_string(bvh.frame_count) + '\n';
+  out += fmt::format("MOTION\nFrames: {}\n", bvh.frame_count);
   out += "Frame Time: " + format_double(bvh.frame_time) + '\n';
   for (std::size_t f = 0; f < bvh.frame_count; ++f) {
     append_numbers(out, bvh.frame(f));

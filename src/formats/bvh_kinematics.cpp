@@ -1,5 +1,7 @@
 #include "formats/bvh_kinematics.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -13,8 +15,8 @@ namespace {
 std::span<const double> joint_values(const BvhJoint& joint, std::span<const double> frame) {
   if (joint.first_channel > frame.size() ||
       joint.channels.size() > frame.size() - joint.first_channel) {
-    throw Error("BVH joint '" + joint.name + "': its channels lie beyond the " +
-                std::to_string(frame.size()) + " values of the frame");
+    throw Error(fmt::format("BVH joint '{}': its channels lie beyond the {} values of the frame",
+                            joint.name, frame.size()));
   }
   return frame.subspan(joint.first_channel, joint.channels.size());
 }

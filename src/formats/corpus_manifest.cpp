@@ -1,5 +1,7 @@
 #include "formats/corpus_manifest.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -123,7 +125,7 @@ std::vector<CorpusUtterance> parse_utterances(const Fields& top, const std::stri
   std::vector<CorpusUtterance> utterances;
   std::set<std::string> seen;
   for (std::size_t i = 0; i < list->size(); ++i) {
-    const Fields f((*list)[i], "utterances[" + std::to_string(i) + "]", file);
+    const Fields f((*list)[i], fmt::format("utterances[{}]", i), file);
     CorpusUtterance u;
     u.name = f.text("name", {}, true);
     if (!valid_name(u.name)) f.fail("name", "must use only letters, digits, '_', '-' and '.'");

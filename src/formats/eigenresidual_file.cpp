@@ -33,8 +33,8 @@ std::string header_problem(double sample_rate, double normalised_f0, std::size_t
            " is not a period of 2 to 1e7 samples";
   }
   if (static_cast<double>(length) != 2 * period) {
-    return "length " + std::to_string(length) + " is not two periods of " + format_double(period) +
-           " samples (sample rate / normalised F0)";
+    return fmt::format("length {} is not two periods of {} samples (sample rate / normalised F0)",
+                       length, format_double(period));
   }
   return {};
 }
@@ -96,14 +96,13 @@ Eigenresidual parse_eigenresidual(std::string_view text, const std::string& file
   result.waveform.reserve(std::min<std::size_t>(header.length, 1 << 14));
   while (const auto line = lines.next()) {
     if (result.waveform.size() == header.length) {
-      throw lines.error("more than the " + std::to_string(header.length) +
-                        " values the header announces");
+      throw lines.error(fmt::format("more than the {} values the header announces", header.length));
     }
     result.waveform.push_back(parse_value(*line, lines));
   }
   if (result.waveform.size() < header.length) {
-    throw lines.error("file ends after " + std::to_string(result.waveform.size()) + " of " +
-                      std::to_string(header.length) + " values (truncated?)");
+    throw lines.error(fmt::format("file ends after {} of {} values (truncated?)",
+                                  result.waveform.size(), header.length));
   }
   return result;
 }
@@ -122,7 +121,7 @@ std::string format_eigenresidual(const Eigenresidual& eigenresidual) {
   for (std::size_t i = 0; i < eigenresidual.waveform.size(); ++i) {
     const double value = eigenresidual.waveform[i];
     if (!std::isfinite(value)) {
-      throw Error("eigenresidual: value " + std::to_string(i) + " is not finite");
+      throw Error(fmt::format("eigenresidual: value {} is not finite", i));
     }
     fmt::format_to(std::back_inserter(text), "{:.9g}\n", value);
   }

@@ -1,5 +1,7 @@
 #include "formats/htk_label.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -33,13 +35,13 @@ std::int64_t parse_time(std::string_view token, const char* what, const TextLine
 // start is known to be non-negative); empty when it can.
 std::string order_problem(const Label& label, std::int64_t previous_end) {
   if (label.end <= label.start) {
-    return "end time " + std::to_string(label.end) + " is not after start time " +
-           std::to_string(label.start);
+    return fmt::format("end time {} is not after start time {}", label.end, label.start);
   }
   if (label.start < previous_end) {
-    return "label starts at " + std::to_string(label.start) +
-           ", before the previous label ends at " + std::to_string(previous_end) +
-           " (labels must be sorted and must not overlap)";
+    return fmt::format(
+        "label starts at {}, before the previous label ends at {} (labels must be sorted and "
+        "must not overlap)",
+        label.start, previous_end);
   }
   return {};
 }
@@ -89,7 +91,7 @@ bool has_whitespace(std::string_view name) {
 
 // Why `label` cannot be written so that it reads back; empty when it can.
 std::string format_problem(const Label& label, std::int64_t previous_end) {
-  if (label.start < 0) return "start time " + std::to_string(label.start) + " is negative";
+  if (label.start < 0) return fmt::format("start time {} is negative", label.start);
   if (label.name.empty()) return "the name is empty";
   if (has_whitespace(label.name)) return "the name '" + label.name + "' contains whitespace";
   if (label.score && !std::isfinite(*label.score)) return "the score is not finite";
@@ -103,12 +105,9 @@ std::string format_checked(const std::vector<Label>& labels, const std::string& 
   for (std::size_t i = 0; i < labels.size(); ++i) {
     const Label& label = labels[i];
     if (const std::string problem = format_problem(label, previous_end); !problem.empty()) {
-      throw Error(where, "label " + std::to_string(i + 1) + ": " + problem);
+      throw Error(where, fmt::format("label {}: {}", i + 1, problem));
     }
-    text += std::to_string(label.start);
-    text += ' ';
-    text += std::to_string(label.end);
-    text += ' ';
+    text += fmt::format("{} {} ", label.start, label.end);
     text += label.name;
     if (label.score) {
       text += ' ';
@@ -154,19 +153,18 @@ void write_labels(const std::filesystem::path& path, const std::vector<Label>& l
 void check_labels_within(const std::vector<Label>& labels, std::int64_t duration,
                          std::int64_t tolerance, const std::string& file) {
   if (duration < 0 || tolerance < 0) {
-    throw Error(file, "negative duration " + std::to_string(duration) + " or tolerance " +
-                          std::to_string(tolerance));
+    throw Error(file, fmt::format("negative duration {} or tolerance {}", duration, tolerance));
   }
   for (std::size_t i = 0; i < labels.size(); ++i) {
     const Label& label = labels[i];
     // end >= 0 and duration >= 0, so the difference cannot overflow.
     if (label.end > duration && label.end - duration > tolerance) {
-      throw Error(file, "label " + std::to_string(i + 1) + " ('" + label.name + "') ends at " +
-                            std::to_string(label.end) + " (" +
-                            format_double(to_seconds(label.end)) + " s), beyond the duration " +
-                            std::to_string(duration) + " (" + format_double(to_seconds(duration)) +
-                            " s) by more than " + std::to_string(tolerance) + " (" +
-                            format_double(to_seconds(tolerance)) + " s)");
+      throw Error(file,
+                  fmt::format("label {} ('{}') ends at {} ({} s), beyond the duration {} "
+                              "({} s) by more than {} ({} s)",
+                              i + 1, label.name, label.end, format_double(to_seconds(label.end)),
+                              duration, format_double(to_seconds(duration)), tolerance,
+                              format_double(to_seconds(tolerance))));
     }
   }
 }

@@ -1,5 +1,7 @@
 #include "formats/htk_parameters.hpp"
 
+#include <fmt/format.h>
+
 #include <array>
 #include <bit>
 #include <cmath>
@@ -77,8 +79,7 @@ bool size_consistent(const Header& h, std::size_t byte_count) {
 }
 
 std::string describe_size(const Header& h, ByteOrder order) {
-  return std::string(order_name(order)) + ": " + std::to_string(h.samples) + " frames of " +
-         std::to_string(h.sample_size) + " bytes";
+  return fmt::format("{}: {} frames of {} bytes", order_name(order), h.samples, h.sample_size);
 }
 
 std::optional<Problem> kind_problem(std::int16_t kind) {
@@ -90,8 +91,10 @@ std::optional<Problem> kind_problem(std::int16_t kind) {
   }
   const auto base = static_cast<std::int16_t>(kind & kBaseKindMask);
   if (base == kWaveform || base == kIrefc || base == kDiscrete) {
-    return Problem{kKindOffset, "parameter kind " + std::to_string(kind) +
-                                    " holds 16-bit integers, not float vectors; not supported"};
+    return Problem{kKindOffset,
+                   fmt::format("parameter kind {} holds 16-bit integers, not float vectors; "
+                               "not supported",
+                               kind)};
   }
   return std::nullopt;
 }
@@ -99,11 +102,13 @@ std::optional<Problem> kind_problem(std::int16_t kind) {
 // Why a header cannot describe a useful file of float frames; nullopt when it can.
 std::optional<Problem> header_problem(const Header& h) {
   if (h.period <= 0) {
-    return Problem{kPeriodOffset, "sample period " + std::to_string(h.period) + " is not positive"};
+    return Problem{kPeriodOffset, fmt::format("sample period {} is not positive", h.period)};
   }
   if (h.sample_size <= 0 || h.sample_size % 4 != 0) {
-    return Problem{kSizeOffset, "sample size " + std::to_string(h.sample_size) +
-                                    " is not a positive multiple of 4 bytes (float32 values)"};
+    return Problem{
+        kSizeOffset,
+        fmt::format("sample size {} is not a positive multiple of 4 bytes (float32 values)",
+                    h.sample_size)};
   }
   if (auto problem = kind_problem(h.kind)) return problem;
   if (h.samples == 0)
@@ -124,9 +129,9 @@ ByteOrder detect_order(std::string_view bytes, const std::string& file) {
   if (big_fits) return ByteOrder::Big;
   throw Error::at_byte(
       file, 0,
-      "the header matches the file's " + std::to_string(bytes.size() - kHeaderBytes) +
-          " data bytes in neither byte order (" + describe_size(little, ByteOrder::Little) + "; " +
-          describe_size(big, ByteOrder::Big) + ")");
+      fmt::format("the header matches the file's {} data bytes in neither byte order ({}; {})",
+                  bytes.size() - kHeaderBytes, describe_size(little, ByteOrder::Little),
+                  describe_size(big, ByteOrder::Big)));
 }
 
 ByteOrder choose_order(std::string_view bytes, const std::string& file,
@@ -135,25 +140,23 @@ ByteOrder choose_order(std::string_view bytes, const std::string& file,
   const Header h = read_header(bytes, *order);
   if (!size_consistent(h, bytes.size())) {
     throw Error::at_byte(file, 0,
-                         "the header (" + describe_size(h, *order) +
-                             ") does not match the file's " +
-                             std::to_string(bytes.size() - kHeaderBytes) + " data bytes");
+                         fmt::format("the header ({}) does not match the file's {} data bytes",
+                                     describe_size(h, *order), bytes.size() - kHeaderBytes));
   }
   return *order;
 }
 
 std::string encode(const HtkParameters& p, ByteOrder order, const std::string& where) {
   if (p.dimension <= 0 || p.dimension > kMaxDimension) {
-    throw Error(where, "dimension " + std::to_string(p.dimension) + " is not in 1.." +
-                           std::to_string(kMaxDimension));
+    throw Error(where, fmt::format("dimension {} is not in 1..{}", p.dimension, kMaxDimension));
   }
   const auto dimension = static_cast<std::size_t>(p.dimension);
   if (p.data.size() % dimension != 0) {
-    throw Error(where, std::to_string(p.data.size()) + " values do not make whole frames of " +
-                           std::to_string(dimension));
+    throw Error(where,
+                fmt::format("{} values do not make whole frames of {}", p.data.size(), dimension));
   }
   if (p.frames() > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
-    throw Error(where, std::to_string(p.frames()) + " frames do not fit in the header");
+    throw Error(where, fmt::format("{} frames do not fit in the header", p.frames()));
   }
   const Header h{static_cast<std::int32_t>(p.frames()), p.sample_period,
                  static_cast<std::int16_t>(p.dimension * 4), p.parm_kind};
@@ -166,7 +169,7 @@ std::string encode(const HtkParameters& p, ByteOrder order, const std::string& w
   store<2>(out, static_cast<std::uint16_t>(h.kind), order);
   for (std::size_t i = 0; i < p.data.size(); ++i) {
     if (!std::isfinite(p.data[i])) {
-      throw Error(where, "value " + std::to_string(i) + " is not finite");
+      throw Error(where, fmt::format("value {} is not finite", i));
     }
     store<4>(out, std::bit_cast<std::uint32_t>(p.data[i]), order);
   }
@@ -184,7 +187,7 @@ HtkParameters parse_htk_parameters(std::string_view bytes, const std::string& fi
   if (bytes.size() < kHeaderBytes) {
     throw Error::at_byte(
         file, bytes.size(),
-        "file ends inside the 12-byte HTK header (" + std::to_string(bytes.size()) + " bytes)");
+        fmt::format("file ends inside the 12-byte HTK header ({} bytes)", bytes.size()));
   }
   const ByteOrder chosen = choose_order(bytes, file, order);
   const Header h = read_header(bytes, chosen);
@@ -204,9 +207,8 @@ HtkParameters parse_htk_parameters(std::string_view bytes, const std::string& fi
     if (!std::isfinite(value)) {
       const auto dimension = static_cast<std::size_t>(p.dimension);
       throw Error::at_byte(file, offset,
-                           "frame " + std::to_string(i / dimension) + ", value " +
-                               std::to_string(i % dimension) + " is " +
-                               (std::isnan(value) ? "NaN" : "infinite"));
+                           fmt::format("frame {}, value {} is {}", i / dimension, i % dimension,
+                                       std::isnan(value) ? "NaN" : "infinite"));
     }
     p.data[i] = value;
   }

@@ -1,5 +1,7 @@
 #include "formats/htsvoice.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <bit>
 #include <charconv>
@@ -88,19 +90,19 @@ void check_branch(const HtsBranch& b, std::size_t position, const HtsTree& tree,
                   std::vector<int>& references, const std::string& where) {
   if (b.leaf) {
     if (b.value < 1 || b.value > pdfs)
-      throw Error(where + ": leaf PDF " + std::to_string(b.value) + " of " + std::to_string(pdfs));
+      throw Error(fmt::format("{}: leaf PDF {} of {}", where, b.value, pdfs));
     return;
   }
   if (b.value <= position || b.value >= tree.nodes.size())
-    throw Error(where + ": node " + std::to_string(position) + " points to node " +
-                std::to_string(b.value) + " (not a later node)");
+    throw Error(
+        fmt::format("{}: node {} points to node {} (not a later node)", where, position, b.value));
   ++references[b.value];
 }
 
 void check_tree(const HtsTree& tree, std::size_t questions, std::size_t pdfs,
                 const ModelShape& shape, const std::string& where) {
   if (tree.state < 2 || tree.state > shape.num_states + 1 || (!shape.per_state && tree.state != 2))
-    throw Error(where + ": tree for state " + std::to_string(tree.state));
+    throw Error(fmt::format("{}: tree for state {}", where, tree.state));
   for (const std::string& p : tree.patterns)
     if (!plain_header_pattern(p)) throw Error(where + ": bad tree pattern \"" + p + "\"");
   std::vector<int> references(tree.nodes.size(), 0);
@@ -113,15 +115,14 @@ void check_tree(const HtsTree& tree, std::size_t questions, std::size_t pdfs,
   }
   for (std::size_t i = 1; i < references.size(); ++i)
     if (references[i] != 1)
-      throw Error(where + ": node " + std::to_string(i) + " is reached " +
-                  std::to_string(references[i]) + " times, not once");
+      throw Error(
+          fmt::format("{}: node {} is reached {} times, not once", where, i, references[i]));
 }
 
 void check_pdf(const HtsPdf& pdf, const ModelShape& shape) {
   if (pdf.mean.size() != shape.length || pdf.variance.size() != shape.length)
-    throw Error(shape.where + ": PDF with " + std::to_string(pdf.mean.size()) + "/" +
-                std::to_string(pdf.variance.size()) + " values, expected " +
-                std::to_string(shape.length));
+    throw Error(fmt::format("{}: PDF with {}/{} values, expected {}", shape.where, pdf.mean.size(),
+                            pdf.variance.size(), shape.length));
   const auto finite = [](float v) { return std::isfinite(v); };
   if (!std::all_of(pdf.mean.begin(), pdf.mean.end(), finite) ||
       !std::all_of(pdf.variance.begin(), pdf.variance.end(), finite) ||
@@ -135,8 +136,7 @@ void check_model(const HtsModel& m, const ModelShape& shape) {
   check_questions(m.questions, shape.where);
   const std::size_t groups = std::max<std::size_t>(1, m.trees.size());
   if (m.pdfs.size() != groups)
-    throw Error(shape.where + ": " + std::to_string(m.pdfs.size()) + " PDF groups for " +
-                std::to_string(groups) + " trees");
+    throw Error(fmt::format("{}: {} PDF groups for {} trees", shape.where, m.pdfs.size(), groups));
   for (const auto& group : m.pdfs) {
     if (group.empty()) throw Error(shape.where + ": a tree without PDFs");
     for (const HtsPdf& pdf : group) check_pdf(pdf, shape);
@@ -148,7 +148,7 @@ void check_model(const HtsModel& m, const ModelShape& shape) {
   for (int s = 2; s < 2 + states; ++s)
     if (std::none_of(m.trees.begin(), m.trees.end(),
                      [s](const HtsTree& t) { return t.state == s; }))
-      throw Error(shape.where + ": no tree for state " + std::to_string(s));
+      throw Error(fmt::format("{}: no tree for state {}", shape.where, s));
 }
 
 ModelShape duration_shape(const HtsVoice& v) {
@@ -203,7 +203,8 @@ void check_voice(const HtsVoice& v) {
 std::string in_quotes(std::string_view s) { return "\"" + std::string(s) + "\""; }
 
 std::string branch_text(const HtsBranch& b, const std::string& leaf_prefix) {
-  return b.leaf ? in_quotes(leaf_prefix + std::to_string(b.value)) : "-" + std::to_string(b.value);
+  return b.leaf ? in_quotes(fmt::format("{}{}", leaf_prefix, b.value))
+                : fmt::format("-{}", b.value);
 }
 
 std::string tree_text(const HtsModel& m, const std::string& prefix) {
@@ -221,8 +222,8 @@ std::string tree_text(const HtsModel& m, const std::string& prefix) {
       for (std::size_t i = 0; i < t.patterns.size(); ++i) out += (i ? "," : "") + t.patterns[i];
       out += "}";
     }
-    out += "[" + std::to_string(t.state) + "]\n";
-    const std::string leaf = prefix + "_s" + std::to_string(t.state) + "_";
+    out += fmt::format("[{}]\n", t.state);
+    const std::string leaf = fmt::format("{}_s{}_", prefix, t.state);
     if (t.nodes.empty()) {
       out += branch_text({true, t.single_leaf}, leaf) + "\n";
       continue;
@@ -230,9 +231,9 @@ std::string tree_text(const HtsModel& m, const std::string& prefix) {
     out += "{\n";
     for (std::size_t i = 0; i < t.nodes.size(); ++i) {
       const HtsNode& n = t.nodes[i];
-      out += "   " + std::string(i ? "-" : "") + std::to_string(i) + " " +
-             in_quotes(m.questions[n.question].name) + " " + branch_text(n.no, leaf) + " " +
-             branch_text(n.yes, leaf) + "\n";
+      out += fmt::format("   {}{} {} {} {}\n", i ? "-" : "", i,
+                         in_quotes(m.questions[n.question].name), branch_text(n.no, leaf),
+                         branch_text(n.yes, leaf));
     }
     out += "}\n";
   }
@@ -256,7 +257,7 @@ std::string pdf_bytes(const HtsModel& m, bool msd) {
 }
 
 std::string window_text(const std::vector<double>& w) {
-  std::string out = std::to_string(w.size());
+  std::string out = fmt::format("{}", w.size());
   for (double c : w) {
     out += ' ';
     out += number_text(c);
@@ -271,7 +272,7 @@ class BlobWriter {
   std::string add(const std::string& content) {
     const std::size_t first = blob_.size();
     blob_ += content;
-    return std::to_string(first) + "-" + std::to_string(blob_.size() - 1);
+    return fmt::format("{}-{}", first, blob_.size() - 1);
   }
   void line(const std::string& key, const std::string& content) {
     lines_ += key + ":" + add(content) + "\n";
@@ -314,13 +315,11 @@ std::string global_section(const HtsVoice& v) {
   for (const HtsStream& s : v.streams) types += (types.empty() ? "" : ",") + s.name;
   for (const std::string& p : v.gv_off_context)
     gv_off += (gv_off.empty() ? "" : ",") + in_quotes(p);
-  std::string out = "[GLOBAL]\nHTS_VOICE_VERSION:" + v.version +
-                    "\nSAMPLING_FREQUENCY:" + std::to_string(v.sampling_frequency) +
-                    "\nFRAME_PERIOD:" + std::to_string(v.frame_period) +
-                    "\nNUM_STATES:" + std::to_string(v.num_states) +
-                    "\nNUM_STREAMS:" + std::to_string(v.streams.size()) + "\nSTREAM_TYPE:" + types +
-                    "\nFULLCONTEXT_FORMAT:" + v.fullcontext_format +
-                    "\nFULLCONTEXT_VERSION:" + v.fullcontext_version + "\n";
+  std::string out = fmt::format(
+      "[GLOBAL]\nHTS_VOICE_VERSION:{}\nSAMPLING_FREQUENCY:{}\nFRAME_PERIOD:{}\nNUM_STATES:{}"
+      "\nNUM_STREAMS:{}\nSTREAM_TYPE:{}\nFULLCONTEXT_FORMAT:{}\nFULLCONTEXT_VERSION:{}\n",
+      v.version, v.sampling_frequency, v.frame_period, v.num_states, v.streams.size(), types,
+      v.fullcontext_format, v.fullcontext_version);
   if (!gv_off.empty()) out += "GV_OFF_CONTEXT:" + gv_off + "\n";
   return out + "COMMENT:" + v.comment + "\n";
 }
@@ -330,9 +329,9 @@ std::string stream_section(const HtsVoice& v) {
   const auto each = [&](const std::string& key, auto value) {
     for (const HtsStream& s : v.streams) out += key + "[" + s.name + "]:" + value(s) + "\n";
   };
-  each("VECTOR_LENGTH", [](const HtsStream& s) { return std::to_string(s.vector_length); });
+  each("VECTOR_LENGTH", [](const HtsStream& s) { return fmt::format("{}", s.vector_length); });
   each("IS_MSD", [](const HtsStream& s) { return std::string(s.is_msd ? "1" : "0"); });
-  each("NUM_WINDOWS", [](const HtsStream& s) { return std::to_string(s.windows.size()); });
+  each("NUM_WINDOWS", [](const HtsStream& s) { return fmt::format("{}", s.windows.size()); });
   each("USE_GV", [](const HtsStream& s) { return std::string(s.use_gv ? "1" : "0"); });
   each("OPTION", [](const HtsStream& s) { return s.option; });
   return out;
@@ -468,9 +467,9 @@ class HeadReader {
       start = comma + 1;
     }
     if (static_cast<long>(v.streams.size()) != streams)
-      throw Error(file_, line_of("NUM_STREAMS"),
-                  "NUM_STREAMS is " + std::to_string(streams) + " but STREAM_TYPE names " +
-                      std::to_string(v.streams.size()));
+      throw Error(
+          file_, line_of("NUM_STREAMS"),
+          fmt::format("NUM_STREAMS is {} but STREAM_TYPE names {}", streams, v.streams.size()));
   }
 
   std::vector<std::string> split_gv_off(const std::string& text) {
@@ -696,7 +695,7 @@ class TreeReader {
     }
     if (tree.nodes.empty() || !pending.empty())
       throw s_.error(tokens_.start(),
-                     "tree for state " + std::to_string(tree.state) + " has undefined nodes");
+                     fmt::format("tree for state {} has undefined nodes", tree.state));
     for (HtsNode& node : tree.nodes)
       for (HtsBranch* b : {&node.no, &node.yes})
         if (!b->leaf) b->value = position.at(static_cast<long>(b->value) - kMaxInt);
@@ -719,16 +718,16 @@ void read_pdfs(const Section& s, HtsModel& m, const ModelShape& shape) {
   const std::size_t groups = std::max<std::size_t>(1, m.trees.size());
   const std::size_t floats = 2 * shape.length + (shape.msd ? 1 : 0);
   if (s.bytes.size() < 4 * groups)
-    throw s.error(0, std::to_string(groups) + " PDF counts need " + std::to_string(4 * groups) +
-                         " bytes, the section has " + std::to_string(s.bytes.size()));
+    throw s.error(0, fmt::format("{} PDF counts need {} bytes, the section has {}", groups,
+                                 4 * groups, s.bytes.size()));
   std::size_t remaining = s.bytes.size() - 4 * groups;
   std::vector<std::size_t> counts(groups);
   for (std::size_t g = 0; g < groups; ++g) {
     counts[g] = load_u32(s.bytes, 4 * g);
-    if (counts[g] == 0) throw s.error(4 * g, "tree " + std::to_string(g + 1) + " has no PDF");
+    if (counts[g] == 0) throw s.error(4 * g, fmt::format("tree {} has no PDF", g + 1));
     if (counts[g] > remaining / (4 * floats))
-      throw s.error(4 * g, std::to_string(counts[g]) + " PDFs of " + std::to_string(4 * floats) +
-                               " bytes do not fit in the section");
+      throw s.error(4 * g, fmt::format("{} PDFs of {} bytes do not fit in the section", counts[g],
+                                       4 * floats));
     remaining -= counts[g] * 4 * floats;
   }
   if (remaining != 0) throw s.error(s.bytes.size() - remaining, "bytes after the last PDF");
@@ -811,8 +810,8 @@ class BlobReader {
     if (!first || !last || *first > *last)
       throw Error(file_, "[POSITION] " + key + ": bad range \"" + std::string(text) + "\"");
     if (static_cast<std::size_t>(*last) >= blob_.size())
-      throw Error(file_, "[POSITION] " + key + ": range " + std::string(text) + " ends past the " +
-                             std::to_string(blob_.size()) + "-byte data");
+      throw Error(file_, fmt::format("[POSITION] {}: range {} ends past the {}-byte data", key,
+                                     text, blob_.size()));
     return {static_cast<std::size_t>(*first), static_cast<std::size_t>(*last - *first + 1)};
   }
 
@@ -929,7 +928,7 @@ HtsPdfRef find_hts_pdf(const HtsModel& model, int state, std::string_view label)
       position = next.value;
     }
   }
-  throw Error("no tree for state " + std::to_string(state) + " serves label " + std::string(label));
+  throw Error(fmt::format("no tree for state {} serves label {}", state, label));
 }
 
 const HtsPdf& hts_pdf(const HtsModel& model, int state, std::string_view label) {

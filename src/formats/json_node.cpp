@@ -1,5 +1,7 @@
 #include "formats/json_node.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -44,12 +46,11 @@ void JsonNode::only(std::initializer_list<const char*> keys) const {
 std::vector<JsonNode> JsonNode::elements(std::ptrdiff_t size, const std::string& why) const {
   if (!value_.is_array()) fail("must be an array");
   if (size >= 0 && value_.size() != static_cast<std::size_t>(size)) {
-    fail("has " + std::to_string(value_.size()) + " elements, expected " + std::to_string(size) +
-         " " + why);
+    fail(fmt::format("has {} elements, expected {} {}", value_.size(), size, why));
   }
   std::vector<JsonNode> nodes;
   for (std::size_t i = 0; i < value_.size(); ++i) {
-    nodes.emplace_back(value_[i], pointer_ + "/" + std::to_string(i), file_, document_);
+    nodes.emplace_back(value_[i], fmt::format("{}/{}", pointer_, i), file_, document_);
   }
   return nodes;
 }
@@ -100,7 +101,7 @@ int JsonNode::integer() const {
 int JsonNode::integer(int low, int high) const {
   const int value = integer();
   if (value < low || value > high) {
-    fail("must be between " + std::to_string(low) + " and " + std::to_string(high));
+    fail(fmt::format("must be between {} and {}", low, high));
   }
   return value;
 }

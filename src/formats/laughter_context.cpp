@@ -1,5 +1,7 @@
 #include "formats/laughter_context.hpp"
 
+#include <fmt/format.h>
+
 #include <charconv>
 #include <climits>
 #include <cmath>
@@ -69,9 +71,10 @@ std::array<std::string_view, kFields> split_fields(std::string_view name) {
   for (std::size_t k = 0; k < kDelimiters.size(); ++k) {
     const std::size_t found = name.find(kDelimiters[k], pos);
     if (found == std::string_view::npos) {
-      throw Error("full-context name " + quoted_token(name) + ": expected '" +
-                  std::string(kDelimiters[k]) + "' after field " + std::to_string(k + 1) +
-                  " (format LL^L-C+R=RR@P1_P2/A:U1_U2/B:B1_B2&B3/C:N1_N2)");
+      throw Error(
+          fmt::format("full-context name {}: expected '{}' after field {} (format "
+                      "LL^L-C+R=RR@P1_P2/A:U1_U2/B:B1_B2&B3/C:N1_N2)",
+                      quoted_token(name), kDelimiters[k], k + 1));
     }
     fields[k] = name.substr(pos, found - pos);
     pos = found + kDelimiters[k].size();

@@ -1,5 +1,7 @@
 #include "formats/npy.hpp"
 
+#include <fmt/format.h>
+
 #include <bit>
 #include <cstdint>
 #include <limits>
@@ -225,8 +227,8 @@ std::pair<std::size_t, std::size_t> header_span(std::string_view bytes, const st
   const auto minor = static_cast<unsigned char>(bytes[kVersionOffset + 1]);
   if (minor != 0 || major < 1 || major > 3) {
     throw Error::at_byte(file, kVersionOffset,
-                         "unsupported .npy version " + std::to_string(major) + "." +
-                             std::to_string(minor) + " (expected 1.0, 2.0 or 3.0)");
+                         fmt::format("unsupported .npy version {}.{} (expected 1.0, 2.0 or 3.0)",
+                                     static_cast<int>(major), static_cast<int>(minor)));
   }
   // Version 1.0 stores the header length in 2 bytes, later versions in 4.
   const std::size_t length_bytes = major == 1 ? 2 : 4;
@@ -235,15 +237,15 @@ std::pair<std::size_t, std::size_t> header_span(std::string_view bytes, const st
   const std::uint64_t length = load_le(bytes.data() + kLengthOffset, length_bytes);
   if (length > bytes.size() - start) {
     throw Error::at_byte(file, kLengthOffset,
-                         "header length " + std::to_string(length) + " runs past the end of the " +
-                             std::to_string(bytes.size()) + "-byte file");
+                         fmt::format("header length {} runs past the end of the {}-byte file",
+                                     length, bytes.size()));
   }
   return {start, static_cast<std::size_t>(length)};
 }
 
 std::string shape_text(const std::vector<std::uint64_t>& shape) {
-  if (shape.size() == 1) return "(" + std::to_string(shape[0]) + ",)";
-  return "(" + std::to_string(shape[0]) + ", " + std::to_string(shape[1]) + ")";
+  if (shape.size() == 1) return fmt::format("({},)", shape[0]);
+  return fmt::format("({}, {})", shape[0], shape[1]);
 }
 
 void check_data_size(const Header& h, std::size_t data_start, std::size_t data_bytes,
@@ -255,18 +257,18 @@ void check_data_size(const Header& h, std::size_t data_start, std::size_t data_b
                     (cols == 0 ? values == 0 : rows <= values / cols && rows * cols == values);
   if (!fits) {
     throw Error::at_byte(file, data_start,
-                         "shape " + shape_text(h.shape) + " needs " + std::to_string(rows) + " x " +
-                             std::to_string(cols) + " float64 values, but the data holds " +
-                             std::to_string(data_bytes) + " bytes");
+                         fmt::format("shape {} needs {} x {} float64 values, but the data holds {} "
+                                     "bytes",
+                                     shape_text(h.shape), rows, cols, data_bytes));
   }
 }
 
 }  // namespace
 
 std::string format_npy(const Eigen::MatrixXd& matrix) {
-  std::string header = "{'descr': '<f8', 'fortran_order': False, 'shape': (" +
-                       std::to_string(matrix.rows()) + ", " + std::to_string(matrix.cols()) +
-                       "), }";
+  std::string header =
+      fmt::format("{{'descr': '<f8', 'fortran_order': False, 'shape': ({}, {}), }}", matrix.rows(),
+                  matrix.cols());
   // Spaces and a final newline bring the data to a 64-byte boundary, as NumPy aligns it.
   const std::size_t prelude = kLengthOffset + 2;
   const std::size_t unpadded = prelude + header.size() + 1;

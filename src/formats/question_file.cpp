@@ -1,5 +1,7 @@
 #include "formats/question_file.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <optional>
@@ -231,18 +233,17 @@ void add_count_questions(const SeenContexts& seen, std::vector<HtsQuestion>& que
   for (std::size_t k = 0; k < kCountSlots.size(); ++k) {
     const CountSlot& slot = kCountSlots[k];
     const auto pattern = [&](int value) {
-      return slot.before + std::to_string(value) + slot.after;
+      return fmt::format("{}{}{}", slot.before, value, slot.after);
     };
     const std::set<int>& values = seen.counts[k];
     for (int value : values) {
-      questions.push_back(
-          {std::string(slot.name) + "==" + std::to_string(value), {pattern(value)}});
+      questions.push_back({fmt::format("{}=={}", slot.name, value), {pattern(value)}});
     }
     if (values.empty()) continue;
     const int ceiling = std::min(*values.rbegin() - 1, kMaxCeiling);
     HtsQuestion question;
     for (int value = slot.least; value <= ceiling; ++value) {
-      question.name = std::string(slot.name) + "<=" + std::to_string(value);
+      question.name = fmt::format("{}<={}", slot.name, value);
       question.patterns.push_back(pattern(value));
       questions.push_back(question);
     }
@@ -261,8 +262,8 @@ std::vector<HtsQuestion> parse_question_file(std::string_view text, const std::s
     HtsQuestion question = QuestionLine(rest, lines).parse();
     const auto [it, inserted] = first_line.emplace(question.name, lines.line_number());
     if (!inserted) {
-      throw lines.error("question " + quoted_token(question.name) + " is already defined on line " +
-                        std::to_string(it->second));
+      throw lines.error(fmt::format("question {} is already defined on line {}",
+                                    quoted_token(question.name), it->second));
     }
     questions.push_back(std::move(question));
   }

@@ -1,5 +1,7 @@
 #include "formats/visual_model.hpp"
 
+#include <fmt/format.h>
+
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <algorithm>
@@ -96,8 +98,8 @@ void parse_pca(const Node& pca, int dims, VisualModel& m) {
   m.pca_mean = vector(pca["mean"], dims, per_dimension);
   m.pca_basis = matrix(pca["basis"], dims, per_dimension, -1, "");
   if (m.pca_basis.cols() < 1 || m.pca_basis.cols() > dims) {
-    pca["basis"].fail("must have between 1 and " + std::to_string(dims) + " columns, not " +
-                      std::to_string(m.pca_basis.cols()));
+    pca["basis"].fail(
+        fmt::format("must have between 1 and {} columns, not {}", dims, m.pca_basis.cols()));
   }
   m.pca_eigenvalues = vector(pca["eigenvalues"], dims, per_dimension);
   check_eigenvalues(pca["eigenvalues"], m.pca_eigenvalues);
@@ -125,8 +127,7 @@ void check_covariance(const Node& node, const Eigen::MatrixXd& c) {
   for (Eigen::Index i = 0; i < c.rows(); ++i) {
     for (Eigen::Index j = 0; j < i; ++j) {
       if (std::abs(c(i, j) - c(j, i)) > kSymmetryTolerance * scale) {
-        node.fail("is not symmetric (entries " + std::to_string(i) + "," + std::to_string(j) +
-                  " and " + std::to_string(j) + "," + std::to_string(i) + " differ)");
+        node.fail(fmt::format("is not symmetric (entries {},{} and {},{} differ)", i, j, j, i));
       }
     }
   }
@@ -167,7 +168,7 @@ void check_observation(const Node& observation, int k) {
     stream.only({"name", "static"});
     if (stream["name"].text() != name) stream["name"].fail(std::string("must be \"") + name + "\"");
     if (stream["static"].number() != size) {
-      stream["static"].fail("must be " + std::to_string(size));
+      stream["static"].fail(fmt::format("must be {}", size));
     }
   }
   const std::vector<Node> windows =
@@ -188,8 +189,8 @@ VisualModel parse_root(const Node& root) {
     root["format"].fail("must be \"" + std::string(kVisualModelFormat) + "\"");
   }
   if (root["version"].number() != kVisualModelVersion) {
-    root["version"].fail("unsupported version (this lasyn reads version " +
-                         std::to_string(kVisualModelVersion) + ")");
+    root["version"].fail(
+        fmt::format("unsupported version (this lasyn reads version {})", kVisualModelVersion));
   }
   VisualModel m;
   m.frame_rate = root["frame_rate"].positive();
@@ -278,7 +279,7 @@ std::string format_visual_model(const VisualModel& m) {
   const int k = m.components();
   std::string out = "{\n";
   out += "  \"format\": " + quoted(std::string(kVisualModelFormat)) + ",\n";
-  out += "  \"version\": " + std::to_string(kVisualModelVersion) + ",\n";
+  out += fmt::format("  \"version\": {},\n", kVisualModelVersion);
   out += "  \"frame_rate\": " + number_text(m.frame_rate) + ",\n";
   out += "  \"units\": " + quoted(m.units) + ",\n";
   out += "  \"min_segment_seconds\": " + number_text(m.min_segment_seconds) + ",\n";
@@ -299,8 +300,10 @@ std::string format_visual_model(const VisualModel& m) {
   out += "    \"covariances\": " + covariances(m.gmm_covariances) + "\n";
   out += "  },\n";
   out += "  \"observation\": {\n";
-  out += "    \"streams\": [{\"name\": \"face\", \"static\": " + std::to_string(k) +
-         "}, {\"name\": \"head\", \"static\": 6}],\n";
+  out += fmt::format(
+      "    \"streams\": [{{\"name\": \"face\", \"static\": {}}}, {{\"name\": \"head\", "
+      "\"static\": 6}}],\n",
+      k);
   out += "    \"windows\": " + windows_text() + "\n";
   out += "  }\n";
   return out + "}\n";

@@ -25,9 +25,9 @@ constexpr double kStillRange = 1e-6;
 void check_markers(const CorpusManifest& manifest, const fs::path& dir) {
   for (const std::string& name : manifest.markers) {
     if (!marker_index(name)) {
-      throw Error((dir / kCorpusManifestName).string(),
-                  "marker \"" + name + "\" is not one of lasyn's " + std::to_string(kMarkerCount) +
-                      " facial markers");
+      throw Error(
+          (dir / kCorpusManifestName).string(),
+          fmt::format("marker \"{}\" is not one of lasyn's {} facial markers", name, kMarkerCount));
     }
   }
 }

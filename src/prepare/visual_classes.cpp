@@ -1,5 +1,7 @@
 #include "prepare/visual_classes.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -24,7 +26,7 @@ Eigen::MatrixXd VisualClasses::class_posteriors(const Eigen::MatrixXd& component
 VisualClasses name_visual_classes(const GaussianMixture& gmm, const Eigen::MatrixXd& posteriors,
                                   const Eigen::MatrixXd& markers) {
   if (gmm.components() != 3) {
-    throw Error("visual classes need a 3-component GMM, got " + std::to_string(gmm.components()));
+    throw Error(fmt::format("visual classes need a 3-component GMM, got {}", gmm.components()));
   }
   const Eigen::VectorXd mass = posteriors.colwise().sum().transpose();
   const Eigen::MatrixXd component_faces =

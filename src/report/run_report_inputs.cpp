@@ -1,5 +1,7 @@
 #include "report/run_report_inputs.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <limits>
 
@@ -51,8 +53,8 @@ CsvTable::CsvTable(const fs::path& path) : path_(path) {
     if (line->empty()) continue;
     rows_.push_back(split_fields(*line));
     if (rows_.back().size() != header_.size()) {
-      throw lines.error(std::to_string(rows_.back().size()) + " fields where the header has " +
-                        std::to_string(header_.size()));
+      throw lines.error(
+          fmt::format("{} fields where the header has {}", rows_.back().size(), header_.size()));
     }
     row_lines_.push_back(lines.line_number());
   }

@@ -91,7 +91,8 @@ std::string visual_scores(const fs::path& file) {
                   ""};
   for (const std::string& set : sets_of(csv)) {
     const auto [utterances, frames] = set_size(csv, set);
-    table.rows.push_back({markup_escape(set), std::to_string(utterances), format_number(frames, 0),
+    table.rows.push_back({markup_escape(set), fmt::format("{}", utterances),
+                          format_number(frames, 0),
                           format_number(pooled_rmse(csv, set, "synth_marker_rmse_cm"), 4),
                           format_number(pooled_rmse(csv, set, "neutral_marker_rmse_cm"), 4),
                           format_number(pooled_rmse(csv, set, "class_mean_marker_rmse_cm"), 4),
@@ -118,7 +119,7 @@ std::string audio_scores(const fs::path& file) {
   for (const std::string& set : sets_of(csv)) {
     const auto mean = [&](const char* column) { return mean_over_utterances(csv, set, column); };
     table.rows.push_back(
-        {markup_escape(set), std::to_string(set_size(csv, set).first),
+        {markup_escape(set), fmt::format("{}", set_size(csv, set).first),
          format_number(mean("mcd_db"), 2), format_number(mean("baseline_mcd_db"), 2),
          format_number(mean("f0_rmse_cents"), 1), format_number(mean("baseline_f0_rmse_cents"), 1),
          format_percent(mean("voicing_error")), format_percent(mean("baseline_voicing_error"))});
@@ -138,7 +139,7 @@ std::string names(const std::vector<std::string>& list) {
   if (list.empty()) return "none";
   std::string out;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    if (i == 8) return out + ", &hellip; (" + std::to_string(list.size()) + ")";
+    if (i == 8) return fmt::format("{}, &hellip; ({})", out, list.size());
     out += (i ? ", " : "") + markup_escape(list[i]);
   }
   return out;
@@ -151,9 +152,8 @@ std::string voice(const WorkLayout& layout, const std::string& modality) {
   const auto add = [&](const std::string& what, const std::string& value) {
     table.rows.push_back({markup_escape(what), value});
   };
-  add("training utterances", std::to_string(s.training.size()) + " (" +
-                                 format_number(static_cast<double>(s.training_frames), 0) +
-                                 " frames)");
+  add("training utterances", fmt::format("{} ({} frames)", s.training.size(),
+                                         format_number(static_cast<double>(s.training_frames), 0)));
   add("held out", names(s.held_out));
   add("untrainable", names(s.untrainable));
   add("failed", names(s.failed));
@@ -165,8 +165,8 @@ std::string voice(const WorkLayout& layout, const std::string& modality) {
     add("log-likelihood per frame, " + stage.name,
         curve.empty()
             ? "&ndash;"
-            : format_number(curve.front(), 3) + " &rarr; " + format_number(curve.back(), 3) +
-                  " in " + std::to_string(curve.size()) + " iterations");
+            : fmt::format("{} &rarr; {} in {} iterations", format_number(curve.front(), 3),
+                          format_number(curve.back(), 3), curve.size()));
   }
   std::string html = "<h3>" + markup_escape(modality) + " voice</h3>\n<div class=\"figures\">\n" +
                      format_html_table(table);

@@ -124,8 +124,8 @@ StimuliSection stimuli_section(const WorkLayout& layout) {
     section.laughs.push_back(laugh);
     const StimulusRecord& first = *videos.begin()->second;
     std::vector<std::string> row = {
-        "<b>" + markup_escape(laugh) + "</b><br><span class=\"small\">" +
-        format_number(first.seconds, 1) + " s, " + std::to_string(first.frames) + " frames</span>"};
+        fmt::format("<b>{}</b><br><span class=\"small\">{} s, {} frames</span>",
+                    markup_escape(laugh), format_number(first.seconds, 1), first.frames)};
     for (const ManifestCondition& c : m.conditions) {
       const auto found = videos.find(c.name);
       if (found == videos.end()) {

@@ -1,5 +1,7 @@
 #include "synthesis/audio_synthesis_score.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include "core/error.hpp"
@@ -14,8 +16,8 @@ template <typename Visit>
 void for_each_segment(std::size_t frames, const std::vector<int>& starts,
                       const std::vector<Label>& labels, Visit visit) {
   if (starts.size() != labels.size())
-    throw Error("audio scores: " + std::to_string(starts.size()) + " label starts for " +
-                std::to_string(labels.size()) + " labels");
+    throw Error(
+        fmt::format("audio scores: {} label starts for {} labels", starts.size(), labels.size()));
   for (std::size_t l = 0; l < labels.size(); ++l) {
     const auto first = static_cast<std::size_t>(starts[l]);
     const std::size_t end =

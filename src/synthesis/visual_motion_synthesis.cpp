@@ -1,5 +1,7 @@
 #include "synthesis/visual_motion_synthesis.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include "core/error.hpp"
@@ -14,16 +16,16 @@ constexpr Eigen::Index kCoordinates = 3 * kMarkerCount;
 void check_model(const VisualModel& model) {
   const std::string where = "visual model";
   if (model.neutral.size() != kCoordinates) {
-    throw Error(where, "neutral has " + std::to_string(model.neutral.size()) +
-                           " values, expected " + std::to_string(kCoordinates));
+    throw Error(where, fmt::format("neutral has {} values, expected {}", model.neutral.size(),
+                                   kCoordinates));
   }
   if (model.pca_mean.size() != kCoordinates) {
-    throw Error(where, "pca mean has " + std::to_string(model.pca_mean.size()) +
-                           " values, expected " + std::to_string(kCoordinates));
+    throw Error(where, fmt::format("pca mean has {} values, expected {}", model.pca_mean.size(),
+                                   kCoordinates));
   }
   if (model.pca_basis.rows() != kCoordinates) {
-    throw Error(where, "pca basis has " + std::to_string(model.pca_basis.rows()) +
-                           " rows, expected " + std::to_string(kCoordinates));
+    throw Error(where, fmt::format("pca basis has {} rows, expected {}", model.pca_basis.rows(),
+                                   kCoordinates));
   }
   if (!std::isfinite(model.frame_rate) || model.frame_rate <= 0) {
     throw Error(where, "frame rate is not positive");
@@ -42,8 +44,7 @@ void check_finite(const Eigen::MatrixXd& m, const std::string& where) {
   for (Eigen::Index r = 0; r < m.rows(); ++r) {
     for (Eigen::Index c = 0; c < m.cols(); ++c) {
       if (!std::isfinite(m(r, c))) {
-        throw Error(where, "row " + std::to_string(r) + ", column " + std::to_string(c) +
-                               ": value is not finite");
+        throw Error(where, fmt::format("row {}, column {}: value is not finite", r, c));
       }
     }
   }
@@ -56,18 +57,18 @@ void check_face_motion(const FaceMotion& motion, const std::string& what) {
     throw Error(what, "frame rate is not positive");
   }
   if (motion.markers.cols() != kCoordinates) {
-    throw Error(what, "markers have " + std::to_string(motion.markers.cols()) +
-                          " columns, expected " + std::to_string(kCoordinates));
+    throw Error(what, fmt::format("markers have {} columns, expected {}", motion.markers.cols(),
+                                  kCoordinates));
   }
   if (static_cast<std::size_t>(motion.markers.rows()) != motion.head.size()) {
-    throw Error(what, std::to_string(motion.markers.rows()) + " marker frames but " +
-                          std::to_string(motion.head.size()) + " head poses");
+    throw Error(what, fmt::format("{} marker frames but {} head poses", motion.markers.rows(),
+                                  motion.head.size()));
   }
   check_finite(motion.markers, what + " markers");
   for (std::size_t t = 0; t < motion.head.size(); ++t) {
     const HeadPose& pose = motion.head[t];
     if (!pose.translation.allFinite() || !pose.rotation_deg.allFinite()) {
-      throw Error(what, "head pose of frame " + std::to_string(t) + " is not finite");
+      throw Error(what, fmt::format("head pose of frame {} is not finite", t));
     }
   }
 }
@@ -77,9 +78,8 @@ FaceMotion motion_from_visual_features(const VisualModel& model, const Eigen::Ma
   const std::string where = "visual features";
   const int k = model.components();
   if (statics.cols() != model.static_size()) {
-    throw Error(where, std::to_string(statics.cols()) + " columns, expected " +
-                           std::to_string(model.static_size()) + " (" + std::to_string(k) +
-                           " PCA scores and 6 head pose values)");
+    throw Error(where, fmt::format("{} columns, expected {} ({} PCA scores and 6 head pose values)",
+                                   statics.cols(), model.static_size(), k));
   }
   if (statics.rows() == 0) throw Error(where, "no frames");
   check_finite(statics, where);

@@ -1,5 +1,7 @@
 #include "synthesis/visual_synthesis_score.hpp"
 
+#include <fmt/format.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -9,8 +11,8 @@
 #include "core/error.hpp"
 #include "face/head_pose_features.hpp"
 #include "face/marker_set.hpp"
-#include "synthesis/visual_motion_synthesis.hpp"
 #include "face/visual_segments.hpp"
+#include "synthesis/visual_motion_synthesis.hpp"
 
 namespace lasyn {
 namespace {
@@ -23,8 +25,7 @@ bool same_rate(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(a
 
 void check_model_face(const VisualModel& model) {
   if (model.neutral.size() != kCoordinates || !model.neutral.allFinite()) {
-    throw Error("visual model",
-                "neutral must hold " + std::to_string(kCoordinates) + " finite values");
+    throw Error("visual model", fmt::format("neutral must hold {} finite values", kCoordinates));
   }
   if (!std::isfinite(model.frame_rate) || model.frame_rate <= 0) {
     throw Error("visual model", "frame rate is not positive");
@@ -37,12 +38,12 @@ void check_means(const ClassMeans& means) {
   if (!shaped) throw Error("class means", "expected one entry per class N, B, L");
   for (std::size_t c = 0; c < kClasses; ++c) {
     if (means.classes[c] != kVisualClassNames[c]) {
-      throw Error("class means", "class " + std::to_string(c) + " is \"" + means.classes[c] +
-                                     "\", expected " + std::string(kVisualClassNames[c]));
+      throw Error("class means", fmt::format("class {} is \"{}\", expected {}", c, means.classes[c],
+                                             kVisualClassNames[c]));
     }
     if (means.markers[c].size() != kCoordinates) {
-      throw Error("class means", "markers of class " + means.classes[c] + " have " +
-                                     std::to_string(means.markers[c].size()) + " values");
+      throw Error("class means", fmt::format("markers of class {} have {} values", means.classes[c],
+                                             means.markers[c].size()));
     }
   }
 }
@@ -51,7 +52,7 @@ void check_means(const ClassMeans& means) {
 FaceMotion still_motion(const VisualModel& model, std::size_t frames, const HeadPose& pose) {
   if (frames == 0) throw Error("baseline", "no frames");
   if (frames > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
-    throw Error("baseline", std::to_string(frames) + " frames are too many");
+    throw Error("baseline", fmt::format("{} frames are too many", frames));
   }
   FaceMotion motion;
   motion.frame_rate = model.frame_rate;
@@ -124,13 +125,13 @@ ScoreTotals motion_error_sums(const FaceMotion& synthesized, const FaceMotion& o
   check_face_motion(synthesized, "synthesized motion");
   check_face_motion(original, "original motion");
   if (synthesized.frames() != original.frames()) {
-    throw Error("motion scores", "synthesized motion has " + std::to_string(synthesized.frames()) +
-                                     " frames, the original " + std::to_string(original.frames()));
+    throw Error("motion scores", fmt::format("synthesized motion has {} frames, the original {}",
+                                             synthesized.frames(), original.frames()));
   }
   if (!same_rate(synthesized.frame_rate, original.frame_rate)) {
     throw Error("motion scores",
-                "synthesized motion is at " + std::to_string(synthesized.frame_rate) +
-                    " Hz, the original at " + std::to_string(original.frame_rate) + " Hz");
+                fmt::format("synthesized motion is at {:f} Hz, the original at {:f} Hz",
+                            synthesized.frame_rate, original.frame_rate));
   }
   ScoreTotals sums;
   sums.frames = original.frames();
@@ -161,8 +162,8 @@ ClassMeans class_means(const VisualModel& model, const std::vector<FaceMotion>& 
                        const std::vector<std::vector<Label>>& training_labels) {
   check_model_face(model);
   if (training.size() != training_labels.size()) {
-    throw Error("class means", std::to_string(training.size()) + " training motions but " +
-                                   std::to_string(training_labels.size()) + " label lists");
+    throw Error("class means", fmt::format("{} training motions but {} label lists",
+                                           training.size(), training_labels.size()));
   }
   std::vector<Eigen::VectorXd> marker_sums(kClasses, Eigen::VectorXd::Zero(kCoordinates));
   std::vector<HeadPoseVector> head_sums(kClasses, HeadPoseVector::Zero());
@@ -170,7 +171,7 @@ ClassMeans class_means(const VisualModel& model, const std::vector<FaceMotion>& 
   means.frames.assign(kClasses, 0);
   std::size_t all_frames = 0;
   for (std::size_t u = 0; u < training.size(); ++u) {
-    const std::string what = "training utterance " + std::to_string(u);
+    const std::string what = fmt::format("training utterance {}", u);
     const FaceMotion& motion = training[u];
     check_face_motion(motion, what);
     const std::vector<int> classes = frame_classes(
@@ -218,8 +219,9 @@ FaceMotion class_mean_baseline(const VisualModel& model, const ClassMeans& means
     if (classes[t] < 0) continue;
     const auto c = static_cast<std::size_t>(classes[t]);
     if (means.frames[c] == 0) {
-      throw Error("baseline labels", "frame " + std::to_string(t) + " is of class " +
-                                         means.classes[c] + ", which no training frame had");
+      throw Error(
+          "baseline labels",
+          fmt::format("frame {} is of class {}, which no training frame had", t, means.classes[c]));
     }
     motion.markers.row(static_cast<Eigen::Index>(t)) = means.markers[c].transpose();
     motion.head[t] = poses[c];

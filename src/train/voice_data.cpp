@@ -92,21 +92,22 @@ TrainingUtterance load_training_utterance(const VoiceData& data, std::size_t ind
   const fs::path file = data.files.observation(name);
   const HtkParameters p = read_htk_parameters(file);
   if (p.dimension != data.layout.width())
-    throw Error(file.string() + ": " + std::to_string(p.dimension) + " values per frame, the " +
-                data.modality + " layout has " + std::to_string(data.layout.width()));
+    throw Error(fmt::format("{}: {} values per frame, the {} layout has {}", file.string(),
+                            p.dimension, data.modality, data.layout.width()));
   if (std::abs(p.sample_period - kHtkUnitsPerSecond / data.frame_rate) > 1)
-    throw Error(file.string() + ": frame period " + std::to_string(p.sample_period) +
-                " (100 ns units) disagrees with " + data.modality + "'s " +
-                std::to_string(data.frame_rate) + " frames per second");
+    throw Error(
+        fmt::format("{}: frame period {} (100 ns units) disagrees with {}'s {:f} frames "
+                    "per second",
+                    file.string(), p.sample_period, data.modality, data.frame_rate));
   TrainingUtterance utt{name, Eigen::MatrixXd(p.frames(), p.dimension), {}};
   for (std::size_t t = 0; t < p.frames(); ++t)
     for (int i = 0; i < p.dimension; ++i) utt.frames(t, i) = p.data[t * p.dimension + i];
   for (const Label& label : data.mono[index]) {
     const int start = label_frame(label.start, data);
     if (start >= utt.frames.rows())
-      throw Error(data.files.label(name).string() + ": label '" + label.name +
-                  "' starts at frame " + std::to_string(start) + ", past the " +
-                  std::to_string(utt.frames.rows()) + " frames of " + file.string());
+      throw Error(fmt::format("{}: label '{}' starts at frame {}, past the {} frames of {}",
+                              data.files.label(name).string(), label.name, start, utt.frames.rows(),
+                              file.string()));
     utt.label_starts.push_back(start);
   }
   return utt;

@@ -1,5 +1,7 @@
 #include "train/voice_eigenresidual.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <map>
 
@@ -7,10 +9,10 @@
 #include "core/parallel.hpp"
 #include "formats/audio_file.hpp"
 #include "formats/corpus_manifest.hpp"
-#include "train/audio_track.hpp"
 #include "synth/glottal_closure.hpp"
 #include "synth/mlsa_filter.hpp"
 #include "synth/vocoder.hpp"
+#include "train/audio_track.hpp"
 
 namespace lasyn {
 
@@ -33,9 +35,9 @@ ResidualExcerpt excerpt(const VoiceData& data, const AudioModel& model, const fs
       audio_track_from_observations(load_training_utterance(data, u).frames, data.layout);
   const std::size_t expected = track.f0.size() * std::size_t(model.frame_period);
   if (audio.samples.size() > expected || audio.samples.size() + model.frame_period <= expected)
-    throw Error(wav.string() + ": " + std::to_string(audio.samples.size()) +
-                " samples do not make the " + std::to_string(track.f0.size()) +
-                " frames of its observation file (prepare again?)");
+    throw Error(fmt::format(
+        "{}: {} samples do not make the {} frames of its observation file (prepare again?)",
+        wav.string(), audio.samples.size(), track.f0.size()));
   const std::vector<double> speech(audio.samples.begin(), audio.samples.end());
   MlsaSynthesisOptions filter;
   filter.frame_period = model.frame_period;

@@ -1,5 +1,7 @@
 #include "train/voice_training.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -61,13 +63,9 @@ Plot likelihood_plot(const TrainedVoice& voice) {
 
 std::string training_csv(const TrainedVoice& voice) {
   std::string out = "stage,iteration,log_likelihood_per_frame\n";
-  char buffer[128];
   for (const StageLog& stage : voice.stages)
-    for (std::size_t i = 0; i < stage.log_likelihood.size(); ++i) {
-      std::snprintf(buffer, sizeof buffer, "%s,%zu,%.6f\n", stage.name.c_str(), i,
-                    stage.log_likelihood[i]);
-      out += buffer;
-    }
+    for (std::size_t i = 0; i < stage.log_likelihood.size(); ++i)
+      out += fmt::format("{},{},{:.6f}\n", stage.name, i, stage.log_likelihood[i]);
   return out;
 }
 

@@ -1,17 +1,11 @@
 // The summary `lasyn train` prints, and what its summary.json holds.
 
-#include <cstdio>
+#include <fmt/format.h>
 
 #include "train/voice_training.hpp"
 
 namespace lasyn {
 namespace {
-
-std::string format(const char* pattern, double a, double b = 0, double c = 0) {
-  char buffer[256];
-  std::snprintf(buffer, sizeof buffer, pattern, a, b, c);
-  return buffer;
-}
 
 double mean_seconds(const StageLog& stage) {
   double sum = 0;
@@ -29,41 +23,44 @@ std::size_t leaves(const std::vector<ContextTree>& trees) {
 
 std::string format_voice_training_summary(const VoiceTrainingResult& r) {
   const TrainedVoice& v = r.voice;
-  std::string out = "voice training -> " + r.voice_dir.string() + "\n";
-  out += "  utterances: " + std::to_string(r.training.size()) + " train (" +
-         std::to_string(r.training_frames) + " frames), " + std::to_string(r.held_out.size()) +
-         " held out, " + std::to_string(r.untrainable.size()) + " untrainable (split.csv)\n";
-  out += "  units: " + std::to_string(v.units.size()) +
-         ", full contexts: " + std::to_string(v.contexts) +
-         ", questions: " + std::to_string(r.questions) +
-         (r.default_questions ? " (default set, questions.hed)" : " (given)") + "\n";
+  std::string out = fmt::format("voice training -> {}\n", r.voice_dir.string());
+  out +=
+      fmt::format("  utterances: {} train ({} frames), {} held out, {} untrainable (split.csv)\n",
+                  r.training.size(), r.training_frames, r.held_out.size(), r.untrainable.size());
+  out +=
+      fmt::format("  units: {}, full contexts: {}, questions: {}{}\n", v.units.size(), v.contexts,
+                  r.questions, r.default_questions ? " (default set, questions.hed)" : " (given)");
   for (const UnitTrainingResult& u : v.units)
-    out += "    " + u.unit + ": " + std::to_string(u.segments) + " segments, segmental k-means " +
-           format("%.4f -> %.4f per frame in %.0f iterations\n", u.log_likelihood.front(),
-                  u.log_likelihood.back(), double(u.log_likelihood.size()));
+    out += fmt::format(
+        "    {}: {} segments, segmental k-means {:.4f} -> {:.4f} per frame in {:.0f} iterations\n",
+        u.unit, u.segments, u.log_likelihood.front(), u.log_likelihood.back(),
+        double(u.log_likelihood.size()));
   for (const StageLog& s : v.stages)
-    out += "  " + s.name + ": log-likelihood per frame " +
-           format("%.4f -> %.4f over %.0f EM iterations", s.log_likelihood.front(),
-                  s.log_likelihood.back(), double(s.log_likelihood.size() - 1)) +
-           format(" (%.2f s per iteration)\n", mean_seconds(s));
+    out += fmt::format(
+        "  {}: log-likelihood per frame {:.4f} -> {:.4f} over {:.0f} EM iterations ({:.2f} s per "
+        "iteration)\n",
+        s.name, s.log_likelihood.front(), s.log_likelihood.back(),
+        double(s.log_likelihood.size() - 1), mean_seconds(s));
   out += "  trees:";
   for (std::size_t s = 0; s < v.trees.size(); ++s)
-    out += " " + v.models.layout.streams[s].name + " " + std::to_string(leaves(v.trees[s])) +
-           " leaves over " + std::to_string(v.trees[s].size()) + " states,";
-  out += " duration " + std::to_string(v.duration_tree.leaves().size()) + " leaves\n";
+    out += fmt::format(" {} {} leaves over {} states,", v.models.layout.streams[s].name,
+                       leaves(v.trees[s]), v.trees[s].size());
+  out += fmt::format(" duration {} leaves\n", v.duration_tree.leaves().size());
   if (!v.failed.empty()) {
-    out += "  left out of embedded training: " + std::to_string(v.failed.size()) + "\n";
+    out += fmt::format("  left out of embedded training: {}\n", v.failed.size());
     for (const std::string& f : v.failed) out += "    " + f + "\n";
   }
   if (r.eigenresidual) {
     const EigenresidualFit& e = *r.eigenresidual;
-    out += format("  DSM eigenresidual: %.0f pitch-synchronous frames of %.0f glottal closures, ",
-                  double(e.frames), double(e.gcis)) +
-           format("first component %.1f%% of their energy (eigenresidual.txt)\n",
-                  100 * e.explained_variance);
+    out += fmt::format(
+        "  DSM eigenresidual: {:.0f} pitch-synchronous frames of {:.0f} glottal closures, first "
+        "component {:.1f}% of their energy (eigenresidual.txt)\n",
+        double(e.frames), double(e.gcis), 100 * e.explained_variance);
   }
-  out += format("  time: loading %.2f s, training %.2f s", r.seconds_loading, r.seconds_training);
-  out += r.eigenresidual ? format(", eigenresidual %.2f s\n", r.seconds_eigenresidual) : "\n";
+  out += fmt::format("  time: loading {:.2f} s, training {:.2f} s", r.seconds_loading,
+                     r.seconds_training);
+  out +=
+      r.eigenresidual ? fmt::format(", eigenresidual {:.2f} s\n", r.seconds_eigenresidual) : "\n";
   return out;
 }
 

@@ -1,5 +1,7 @@
 #include "corpus/demo/laugh_voice.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -61,7 +63,7 @@ std::string plan_label(const LaughPlan& plan) {
 }
 
 std::string phone_label(const LaughPlan& plan, std::size_t i) {
-  return "phone " + std::to_string(i) + " (" + std::string(phone_name(plan.phones[i].phone)) + ")";
+  return fmt::format("phone {} ({})", i, phone_name(plan.phones[i].phone));
 }
 
 // The gain that gives voiced pulses at `f0` unit RMS through `shape`: the harmonics' power.
@@ -94,11 +96,10 @@ bool finite_in(double x, double low, double high) {
 void validate(const LaughPlan& plan, double sample_rate) {
   const std::string label = plan_label(plan);
   if (!finite_in(sample_rate, kMinRate, kMaxRate)) {
-    throw Error(label,
-                "sample rate " + std::to_string(sample_rate) + " Hz is outside 16000-192000 Hz");
+    throw Error(label, fmt::format("sample rate {:f} Hz is outside 16000-192000 Hz", sample_rate));
   }
   if (!finite_in(plan.duration, 0, kMaxDuration)) {
-    throw Error(label, "duration " + std::to_string(plan.duration) + " s is outside 0-3600 s");
+    throw Error(label, fmt::format("duration {:f} s is outside 0-3600 s", plan.duration));
   }
   double previous_end = 0;
   for (std::size_t i = 0; i < plan.phones.size(); ++i) {
@@ -109,7 +110,7 @@ void validate(const LaughPlan& plan, double sample_rate) {
     if (!std::isfinite(p.start) || !std::isfinite(p.end)) fail("times are not finite");
     if (p.end < p.start) fail("ends before it starts");
     if (p.start < previous_end - 1e-9) fail("starts before the previous phone ends");
-    if (!finite_in(p.level, 0, 1)) fail("level " + std::to_string(p.level) + " is outside 0-1");
+    if (!finite_in(p.level, 0, 1)) fail(fmt::format("level {:f} is outside 0-1", p.level));
     if (is_voiced(p.phone) &&
         (!finite_in(p.f0_start, kMinF0, kMaxF0) || !finite_in(p.f0_end, kMinF0, kMaxF0))) {
       fail("F0 outside 20-2000 Hz");

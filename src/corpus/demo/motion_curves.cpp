@@ -1,5 +1,7 @@
 #include "corpus/demo/motion_curves.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -42,8 +44,8 @@ std::vector<double> ramped_levels(const FrameGrid& grid, const std::vector<Level
   std::vector<double> curve = grid.zeros();
   if (spans.empty()) return curve;
   if (ramps.size() + 1 != spans.size()) {
-    throw Error("ramped_levels: " + std::to_string(spans.size()) + " spans need " +
-                std::to_string(spans.size() - 1) + " ramps, got " + std::to_string(ramps.size()));
+    throw Error(fmt::format("ramped_levels: {} spans need {} ramps, got {}", spans.size(),
+                            spans.size() - 1, ramps.size()));
   }
   std::vector<double> half(ramps.size());
   for (std::size_t k = 0; k < ramps.size(); ++k) {

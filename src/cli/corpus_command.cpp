@@ -1,5 +1,7 @@
 #include "cli/corpus_command.hpp"
 
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <memory>
 
@@ -22,7 +24,7 @@ void run_generate(const CorpusArguments& a) {
   if (a.out.empty())
     throw Error("lasyn corpus: --out DIR is required (or use: lasyn corpus stats DIR)");
   const CorpusManifest manifest = write_demo_corpus(a.out, a.generate);
-  std::printf("wrote %zu utterances to %s\n", manifest.utterances.size(), a.out.c_str());
+  fmt::print("wrote {} utterances to {}\n", manifest.utterances.size(), a.out);
 }
 
 void run_stats(const CorpusArguments& a) {

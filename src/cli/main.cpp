@@ -1,4 +1,6 @@
 // The lasyn command line: one subcommand per pipeline stage.
+#include <fmt/format.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -34,7 +36,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   } catch (const std::exception& e) {
     // lasyn::Error already says where; other exceptions (filesystem, memory) say what.
-    std::fprintf(stderr, "lasyn: error: %s\n", e.what());
+    fmt::print(stderr, "lasyn: error: {}\n", e.what());
     return 1;
   }
   return 0;

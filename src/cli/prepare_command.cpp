@@ -1,5 +1,7 @@
 #include "cli/prepare_command.hpp"
 
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <memory>
 
@@ -25,7 +27,7 @@ void run_visual(const PrepareArguments& a) {
   if (!a.dump.empty()) options.dump_dir = a.dump;
   const VisualPrepareResult result = prepare_visual(WorkLayout::of_work(a.corpus, a.work), options);
   for (const std::string& warning : result.warnings) {
-    std::fprintf(stderr, "lasyn: warning: %s\n", warning.c_str());
+    fmt::print(stderr, "lasyn: warning: {}\n", warning);
   }
   std::fputs(format_visual_prepare_summary(result).c_str(), stdout);
 }

@@ -1,5 +1,7 @@
 #include "cli/train_command.hpp"
 
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <memory>
 
@@ -19,9 +21,7 @@ void run_train(const TrainArguments& a) {
   VoiceTrainingOptions options = a.options;
   if (!a.questions.empty()) options.questions = a.questions;
   options.training.monophone_iterations = options.training.clustered_iterations = a.iterations;
-  options.training.progress = [](const std::string& line) {
-    std::fprintf(stderr, "%s\n", line.c_str());
-  };
+  options.training.progress = [](const std::string& line) { fmt::print(stderr, "{}\n", line); };
   std::fputs(format_voice_training_summary(train_modality(WorkLayout::of_work({}, a.work), options))
                  .c_str(),
              stdout);

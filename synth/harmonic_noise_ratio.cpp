@@ -140,8 +140,8 @@ double HarmonicNoiseTotals::mean_db() const {
 }
 
 HarmonicNoiseTotals harmonic_noise_ratio_track(std::span<const float> samples, double sample_rate,
-                                                std::span<const double> f0, std::size_t hop,
-                                                const HarmonicNoiseOptions& options) {
+                                               std::span<const double> f0, std::size_t hop,
+                                               const HarmonicNoiseOptions& options) {
   check_rate_and_options(sample_rate, options);
   if (hop == 0) throw Error(kWhere, "frame hop of 0 samples");
   if (!f0.empty() && (f0.size() - 1) * hop >= samples.size()) {

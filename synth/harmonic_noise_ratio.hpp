@@ -66,7 +66,7 @@ struct HarmonicNoiseTotals {
 // or non-finite F0, a non-finite sample anywhere, or a track whose last frame lies past the
 // signal's end.
 HarmonicNoiseTotals harmonic_noise_ratio_track(std::span<const float> samples, double sample_rate,
-                                                std::span<const double> f0, std::size_t hop,
-                                                const HarmonicNoiseOptions& options = {});
+                                               std::span<const double> f0, std::size_t hop,
+                                               const HarmonicNoiseOptions& options = {});
 
 }  // namespace lasyn

@@ -1,7 +1,8 @@
 #include "render/avatar/avatar_mesh.hpp"
 
-#include <Eigen/Geometry>
 #include <fmt/format.h>
+
+#include <Eigen/Geometry>
 
 #include "core/error.hpp"
 
@@ -52,8 +53,8 @@ void validate_avatar_mesh(const AvatarMesh& mesh, const std::string& source) {
     const Eigen::Vector3i& tri = mesh.triangles[t];
     for (int k = 0; k < 3; ++k) {
       if (tri[k] < 0 || static_cast<std::size_t>(tri[k]) >= vertices) {
-        throw Error(source, fmt::format("triangle {} refers to vertex {} of {}", t, tri[k],
-                                        vertices));
+        throw Error(source,
+                    fmt::format("triangle {} refers to vertex {} of {}", t, tri[k], vertices));
       }
     }
     if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) {
@@ -63,8 +64,8 @@ void validate_avatar_mesh(const AvatarMesh& mesh, const std::string& source) {
   for (int m = 0; m < kMarkerCount; ++m) {
     const int v = mesh.marker_vertices[m];
     if (v < 0 || static_cast<std::size_t>(v) >= vertices) {
-      throw Error(source, fmt::format("marker {} is bound to vertex {} of {}",
-                                      marker_set()[m].name, v, vertices));
+      throw Error(source, fmt::format("marker {} is bound to vertex {} of {}", marker_set()[m].name,
+                                      v, vertices));
     }
   }
 }

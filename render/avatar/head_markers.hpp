@@ -11,9 +11,9 @@
 #include <array>
 #include <vector>
 
+#include "face/marker_set.hpp"
 #include "render/avatar/head_shape_field.hpp"
 #include "render/avatar/marching_cubes.hpp"
-#include "face/marker_set.hpp"
 
 namespace lasyn {
 

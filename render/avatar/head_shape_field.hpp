@@ -20,8 +20,8 @@
 #include <Eigen/Core>
 #include <array>
 
-#include "render/avatar/head_parameters.hpp"
 #include "face/marker_set.hpp"
+#include "render/avatar/head_parameters.hpp"
 
 namespace lasyn {
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <functional>
 
-#include "render/avatar/head_smoothing.hpp"
 #include "core/parallel.hpp"
+#include "render/avatar/head_smoothing.hpp"
 
 namespace lasyn {
 namespace {

@@ -4,8 +4,8 @@
 #include <array>
 #include <cmath>
 
-#include "render/avatar/smoothstep.hpp"
 #include "core/rng.hpp"
+#include "render/avatar/smoothstep.hpp"
 
 namespace lasyn {
 namespace {

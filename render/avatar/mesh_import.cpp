@@ -14,9 +14,9 @@
 #include <optional>
 #include <unordered_map>
 
-#include "render/avatar/disjoint_sets.hpp"
 #include "core/error.hpp"
 #include "face/face_motion.hpp"
+#include "render/avatar/disjoint_sets.hpp"
 
 namespace lasyn {
 namespace {

@@ -36,8 +36,8 @@
 #include <string>
 #include <vector>
 
-#include "render/avatar/avatar_mesh.hpp"
 #include "formats/scene_file.hpp"
+#include "render/avatar/avatar_mesh.hpp"
 
 namespace lasyn {
 

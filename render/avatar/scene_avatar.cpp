@@ -5,14 +5,12 @@
 
 namespace lasyn {
 
-AvatarMesh build_avatar(const SceneAvatar &avatar,
-                        const std::string &scene_file) {
-  AvatarMesh mesh =
-      avatar.kind == SceneAvatar::Kind::Procedural
-          ? build_procedural_head(avatar.parameters, avatar.seed, scene_file)
-          : import_avatar(avatar, scene_file);
+AvatarMesh build_avatar(const SceneAvatar& avatar, const std::string& scene_file) {
+  AvatarMesh mesh = avatar.kind == SceneAvatar::Kind::Procedural
+                        ? build_procedural_head(avatar.parameters, avatar.seed, scene_file)
+                        : import_avatar(avatar, scene_file);
   validate_avatar_mesh(mesh, scene_file);
   return mesh;
 }
 
-} // namespace lasyn
+}  // namespace lasyn

@@ -2,8 +2,8 @@
 
 #include <string>
 
-#include "render/avatar/avatar_mesh.hpp"
 #include "formats/scene_file.hpp"
+#include "render/avatar/avatar_mesh.hpp"
 
 namespace lasyn {
 

@@ -19,8 +19,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "render/avatar/avatar_mesh.hpp"
 #include "face/face_motion.hpp"
+#include "render/avatar/avatar_mesh.hpp"
 #include "render/rig/marker_weights.hpp"
 
 namespace lasyn {

@@ -21,8 +21,8 @@
 #include <memory>
 #include <optional>
 
-#include "render/film/frame_buffers.hpp"
 #include "formats/audio_file.hpp"
+#include "render/film/frame_buffers.hpp"
 
 namespace lasyn {
 

@@ -13,8 +13,8 @@
 #include <filesystem>
 #include <memory>
 
-#include "render/film/frame_buffers.hpp"
 #include "formats/audio_file.hpp"
+#include "render/film/frame_buffers.hpp"
 #include "render/video/video_options.hpp"
 
 namespace lasyn {

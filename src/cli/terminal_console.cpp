@@ -53,9 +53,8 @@ void TerminalConsole::progress(const ProgressCount& count) {
 }
 
 void TerminalConsole::draw(const ProgressCount& count) {
-  const double fraction = count.total == 0 ? 1.0
-                                           : static_cast<double>(count.done) /
-                                                 static_cast<double>(count.total);
+  const double fraction =
+      count.total == 0 ? 1.0 : static_cast<double>(count.done) / static_cast<double>(count.total);
   std::string timing = "elapsed " + clock_text(count.elapsed_seconds);
   if (!count.finished && count.done > 0)
     timing = "ETA " + clock_text(count.elapsed_seconds * (1.0 - fraction) / fraction);

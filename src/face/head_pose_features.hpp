@@ -21,8 +21,7 @@ inline constexpr int kHeadPoseFeatures = 6;
 using HeadPoseVector = Eigen::Matrix<double, kHeadPoseFeatures, 1>;
 
 HeadPoseVector head_pose_features(const HeadPose& pose, const Eigen::Matrix3d& reference);
-HeadPose head_pose_from_features(const HeadPoseVector& features,
-                                 const Eigen::Matrix3d& reference);
+HeadPose head_pose_from_features(const HeadPoseVector& features, const Eigen::Matrix3d& reference);
 
 // The rotation nearest (in the Frobenius norm) to `matrix_sum`, a sum of rotation matrices:
 // their chordal mean, via the SVD. Identity for a zero sum.

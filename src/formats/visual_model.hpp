@@ -16,13 +16,13 @@ namespace lasyn {
 //   face: static k, delta k, delta-delta k;  head: static 6, delta 6, delta-delta 6.
 // Markers in the head frame = neutral + pca_mean + basis * scores.
 struct VisualModel {
-  double frame_rate = 100;            // frames per second
-  std::string units = "cm";           // marker coordinates and head translation
-  std::vector<std::string> markers;   // the 99 dimensions are 3 per marker, x y z, this order
-  Eigen::VectorXd neutral;            // 99: the neutral face, head frame
-  Eigen::VectorXd pca_mean;           // 99: mean deformation (markers - neutral)
-  Eigen::MatrixXd pca_basis;          // 99 x k: the kept components
-  Eigen::VectorXd pca_eigenvalues;    // all 99, decreasing, cm^2
+  double frame_rate = 100;           // frames per second
+  std::string units = "cm";          // marker coordinates and head translation
+  std::vector<std::string> markers;  // the 99 dimensions are 3 per marker, x y z, this order
+  Eigen::VectorXd neutral;           // 99: the neutral face, head frame
+  Eigen::VectorXd pca_mean;          // 99: mean deformation (markers - neutral)
+  Eigen::MatrixXd pca_basis;         // 99 x k: the kept components
+  Eigen::VectorXd pca_eigenvalues;   // all 99, decreasing, cm^2
   Eigen::Matrix3d head_reference = Eigen::Matrix3d::Identity();  // head_pose_features.hpp
   // The GMM over the k PCA scores that segmented the frames, and the class of each component.
   Eigen::VectorXd gmm_weights;                   // components

@@ -1,10 +1,10 @@
 #include "rendering/avatar_animation.hpp"
 
-#include "render/avatar/scene_avatar.hpp"
 #include "core/error.hpp"
 #include "face/face_bvh.hpp"
 #include "face/head_pose_features.hpp"
 #include "formats/visual_model.hpp"
+#include "render/avatar/scene_avatar.hpp"
 #include "render/rig/motion_sampler.hpp"
 
 namespace lasyn {

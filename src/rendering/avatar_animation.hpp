@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "render/avatar/avatar_mesh.hpp"
 #include "face/face_motion.hpp"
 #include "formats/scene_file.hpp"
+#include "render/avatar/avatar_mesh.hpp"
 #include "render/rig/blink_model.hpp"
 #include "render/rig/face_rig.hpp"
 #include "render/rig/retargeting.hpp"

@@ -8,8 +8,8 @@
 #include <functional>
 #include <string>
 
-#include "render/film/frame_buffers.hpp"
 #include "formats/scene_file.hpp"
+#include "render/film/frame_buffers.hpp"
 #include "rendering/avatar_animation.hpp"
 
 namespace lasyn {

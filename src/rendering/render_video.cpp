@@ -8,9 +8,9 @@
 #include "core/error.hpp"
 #include "core/stopwatch.hpp"
 #include "face/face_bvh.hpp"
+#include "formats/audio_file.hpp"
 #include "render/film/exr_file.hpp"
 #include "render/film/png_file.hpp"
-#include "formats/audio_file.hpp"
 #include "render/video/video_writer.hpp"
 
 namespace lasyn {
@@ -40,7 +40,8 @@ RenderResult render_video(const RenderOptions& options) {
   const SceneDescription scene = load_scene(options.scene, options.overrides);
   const Audio audio = read_audio(options.audio);
   const AvatarAnimation animation(rig_scene_avatar(scene, scene_name(options.scene)), scene.blinks,
-                                  read_face_motion(options.motion), options.neutral, audio.duration());
+                                  read_face_motion(options.motion), options.neutral,
+                                  audio.duration());
 
   const VideoOptions video = video_options(scene.render);
   const std::size_t total = static_cast<std::size_t>(frames_for(audio.duration(), video));
@@ -62,8 +63,8 @@ RenderResult render_video(const RenderOptions& options) {
     if (!options.png_dir.empty()) write_png(frame_file(options.png_dir, k, "png"), image);
     if (!options.exr_dir.empty()) write_exr(frame_file(options.exr_dir, k, "exr"), buffers);
   };
-  render_frames(scene, animation, first, last, fps, "rendering " + options.motion.filename().string(),
-                sink, result);
+  render_frames(scene, animation, first, last, fps,
+                "rendering " + options.motion.filename().string(), sink, result);
   Stopwatch finish_clock;
   if (writer) writer->finish();
   result.seconds_encode += finish_clock.seconds();

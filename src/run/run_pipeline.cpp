@@ -40,7 +40,8 @@ void make_corpus(const RunOptions& o, const WorkLayout& p) {
     DemoCorpusOptions demo;
     demo.utterances = o.utterances.value_or(o.quick ? kQuickRunUtterances : kDefaultRunUtterances);
     const CorpusManifest manifest = write_demo_corpus(p.corpus, demo);
-    console().print(fmt::format("wrote {} utterances to {}\n", manifest.utterances.size(), p.corpus.string()));
+    console().print(
+        fmt::format("wrote {} utterances to {}\n", manifest.utterances.size(), p.corpus.string()));
   }
   const CorpusStats stats = compute_corpus_stats(p, CorpusStatsOptions{});
   console().print(format_corpus_stats_summary(stats));
@@ -49,8 +50,7 @@ void make_corpus(const RunOptions& o, const WorkLayout& p) {
 
 void prepare(const WorkLayout& p) {
   const VisualPrepareResult visual = prepare_visual(p, VisualPrepareOptions{});
-  for (const std::string& warning : visual.warnings)
-    console().note("lasyn: warning: " + warning);
+  for (const std::string& warning : visual.warnings) console().note("lasyn: warning: " + warning);
   console().print(format_visual_prepare_summary(visual));
   const AudioPrepareResult audio = prepare_audio(p, AudioPrepareOptions{});
   console().print(format_audio_prepare_summary(audio));

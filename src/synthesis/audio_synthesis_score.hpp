@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "formats/htk_label.hpp"
+#include "synth/audio_distortion.hpp"
 #include "train/audio_track.hpp"
 #include "train/voice_data.hpp"
-#include "synth/audio_distortion.hpp"
 
 namespace lasyn {
 

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "formats/audio_model.hpp"
-#include "train/voice_data.hpp"
 #include "synth/eigenresidual.hpp"
+#include "train/voice_data.hpp"
 
 namespace lasyn {
 

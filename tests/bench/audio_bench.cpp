@@ -644,10 +644,11 @@ void write_results() {
     const std::optional<Timing> hts = rtf_of(kHtsEngineStage, threads);
     const std::optional<Timing> lasyn_rtf = rtf_of(kLasynSynthesis, threads);
     if (hts && lasyn_rtf)
-      ratios += fmt::format("- {} {}: hts_engine takes {:.2f} times lasyn's wall-clock time, "
-                            "{:.2f} times its CPU time\n",
-                            threads, threads == 1 ? "thread (process)" : "threads (processes)",
-                            hts->real / lasyn_rtf->real, hts->cpu / lasyn_rtf->cpu);
+      ratios += fmt::format(
+          "- {} {}: hts_engine takes {:.2f} times lasyn's wall-clock time, "
+          "{:.2f} times its CPU time\n",
+          threads, threads == 1 ? "thread (process)" : "threads (processes)",
+          hts->real / lasyn_rtf->real, hts->cpu / lasyn_rtf->cpu);
   }
   const std::optional<Timing> startup = rtf_of(kStartupStage, 1);
   const std::optional<Timing> hts = rtf_of(kHtsEngineStage, 1);
@@ -661,8 +662,8 @@ void write_results() {
         1e3 * per_process, 100 * share);
   }
   if (!ratios.empty())
-    text += "\nSynthesis from labels, hts_engine against lasyn (same labels, same voice):\n\n" +
-            ratios;
+    text +=
+        "\nSynthesis from labels, hts_engine against lasyn (same labels, same voice):\n\n" + ratios;
   lasyn::bench::write_markdown_section(text);
 }
 

@@ -415,9 +415,10 @@ void write_results(const TimingReporter& reporter) {
   const WholeVoice& w = whole_voice();
   std::string text =
       "## hsmm_training_bench: HSMM training and generation of the visual voice\n\n" +
-      fmt::format("On the visual data `lasyn prepare` makes of {}: all {} trainable utterances, "
-                  "no hold-out.\n\n",
-                  lasyn::bench_corpus_name(), trainable_count()) +
+      fmt::format(
+          "On the visual data `lasyn prepare` makes of {}: all {} trainable utterances, "
+          "no hold-out.\n\n",
+          lasyn::bench_corpus_name(), trainable_count()) +
       "One EM iteration of the monophones (E-step and M-step, from the same initial models "
       "at every size), wall-clock seconds; cores = CPU time / wall-clock time.\n\n" +
       table.str();

@@ -191,7 +191,8 @@ void ray_throughput(const SceneDescription& scene, const AvatarAnimation& animat
       casting, 100 * std::max(0.0, 1 - casting / seconds));
   bench::MarkdownTable raw({"rays (Embree alone, same BVH, all cores)", "Mrays/s"});
   raw.row({"camera rays, nearest hit", fmt::format("{:.2f}", coherent / 1e6)});
-  raw.row({"incoherent rays leaving the skin, nearest hit", fmt::format("{:.2f}", incoherent / 1e6)});
+  raw.row(
+      {"incoherent rays leaving the skin, nearest hit", fmt::format("{:.2f}", incoherent / 1e6)});
   raw.row({"incoherent, occlusion to 100 cm (shadow)", fmt::format("{:.2f}", shadow / 1e6)});
   raw.row({fmt::format("incoherent, occlusion to {:.0f} cm (ambient)", kAmbientDistance),
            fmt::format("{:.2f}", ambient / 1e6)});
@@ -226,10 +227,10 @@ void quality(const SceneDescription& scene, const AvatarAnimation& animation,
       const double seconds = clock.seconds();
       const double p = psnr(image, reference), q = ssim(image, reference);
       std::printf("  %5d %9s %10.3f %8.2f %7.4f\n", spp, denoised ? "yes" : "no", seconds, p, q);
-      table.row({spp == scene.render.spp ? fmt::format("**{}** (default)", spp)
-                                         : fmt::format("{}", spp),
-                 denoised ? "yes" : "no", fmt::format("{:.3f}", seconds),
-                 fmt::format("{:.2f}", p), fmt::format("{:.4f}", q)});
+      table.row(
+          {spp == scene.render.spp ? fmt::format("**{}** (default)", spp) : fmt::format("{}", spp),
+           denoised ? "yes" : "no", fmt::format("{:.3f}", seconds), fmt::format("{:.2f}", p),
+           fmt::format("{:.4f}", q)});
     }
   }
   results() += fmt::format(
@@ -261,7 +262,8 @@ void laugh_video(const Laugh& laugh, const SceneDescription& scene, int scale,
   std::printf("  a 10 s laugh (250 frames): %.1f min\n", ten_seconds);
   const double frames = static_cast<double>(result.frames);
   table.row({fmt::format("{} x {}, {} spp", result.width, result.height, result.spp),
-             fmt::format("{:.3f}", per_frame), fmt::format("{:.3f}", result.seconds_render / frames),
+             fmt::format("{:.3f}", per_frame),
+             fmt::format("{:.3f}", result.seconds_render / frames),
              fmt::format("{:.3f}", result.seconds_film / frames),
              fmt::format("{:.4f}", result.seconds_encode / frames),
              fmt::format("{:.1f}", result.seconds_setup), fmt::format("{:.1f}", ten_seconds)});

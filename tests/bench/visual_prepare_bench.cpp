@@ -86,8 +86,8 @@ void write_results() {
           "files, PCA, GMM ({} restarts, {} EM iterations of the winner on all frames), "
           "writing; wall-clock seconds, the whole stage's the mean of the iterations, the phases' "
           "those of the last.\n\n",
-          lasyn::bench_corpus_name(), any.frames, any.utterances.size(), any.restart_log_likelihoods.size(),
-          any.gmm_log_likelihood.size() - 1) +
+          lasyn::bench_corpus_name(), any.frames, any.utterances.size(),
+          any.restart_log_likelihoods.size(), any.gmm_log_likelihood.size() - 1) +
       table.str();
   lasyn::bench::write_markdown_section(text);
 }

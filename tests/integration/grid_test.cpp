@@ -181,9 +181,10 @@ TEST(GridCli, TheSameBytesOnOneThreadAsOnTwo) {
   std::string grids[2], sheets[2];
   for (const unsigned threads : {1u, 2u}) {
     const fs::path out = dir / ("grid" + std::to_string(threads) + ".mp4");
-    const CommandResult r = run_command(lasyn_command("grid --stimuli " + (dir / "stim").string() +
-                                          " --utterance laugh --audio turns --threads " +
-                                          std::to_string(threads) + " --out " + out.string()));
+    const CommandResult r =
+        run_command(lasyn_command("grid --stimuli " + (dir / "stim").string() +
+                                  " --utterance laugh --audio turns --threads " +
+                                  std::to_string(threads) + " --out " + out.string()));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     grids[threads - 1] = read_file(out);
     sheets[threads - 1] = read_file(fs::path(out).replace_extension(".png"));

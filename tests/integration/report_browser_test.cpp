@@ -264,8 +264,8 @@ TEST(RunOnAGivenCorpus, ReadsTheCorpusWhereItIs) {
   const fs::path corpus = dir / "elsewhere" / "laughs", out = dir / "run";
   run_checked(lasyn_command("corpus --out " + corpus.string() + " --utterances 5"));
   const std::string before = read_file(corpus / "corpus.json");
-  const CommandResult r =
-      run_command(lasyn_command("run --quick --corpus " + corpus.string() + " --out " + out.string()));
+  const CommandResult r = run_command(
+      lasyn_command("run --quick --corpus " + corpus.string() + " --out " + out.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_FALSE(fs::exists(out / "corpus"));
   EXPECT_EQ(read_file(corpus / "corpus.json"), before);

@@ -189,7 +189,7 @@ TEST_F(Render, TheNeutralFaceComesFromTheMotionOrFromAnotherFile) {
 }
 
 TEST_F(Render, TheIctFaceKitHeadPerformsThroughItsSceneFile) {
-  if (oracle_missing(missing_files({ict_facekit_assets() / "generic_neutral_mesh.obj"}))) return;
+  if (shared_assets_missing({ict_facekit_assets() / "generic_neutral_mesh.obj"})) return;
   const std::optional<fs::path> scene = write_ict_facekit_scene(dir_->path());
   ASSERT_TRUE(scene);
   const fs::path png = *dir_ / "ict";

@@ -65,6 +65,16 @@ std::string missing_files(std::initializer_list<fs::path> files) {
                 [](const fs::path& file) { return fs::exists(file); });
 }
 
+bool shared_assets_missing(std::initializer_list<fs::path> files) {
+  const std::string why = missing_files(files);
+  if (why.empty()) return false;
+  if (!fs::is_directory(LASYN_SHARED_DIR)) {
+    [&] { GTEST_SKIP() << why << ": no " << LASYN_SHARED_DIR << " beside the clone"; }();
+    return true;
+  }
+  return oracle_missing(why);
+}
+
 std::string missing_python_modules(std::initializer_list<std::string> modules) {
   return absent(modules, "a Python module: ci/install-deps installs it",
                 [](const std::string& module) {

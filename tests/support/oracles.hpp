@@ -7,6 +7,10 @@
 // cannot turn green by quietly losing one. Every test that needs an oracle asks here:
 //
 //   if (oracle_missing(missing_programs({"sptk", "sox"}))) return;
+//
+// The ../shared assets are the one exception: they are not part of the repository, so a clone
+// with no ../shared beside it skips their tests even under LASYN_REQUIRE_ORACLES=1 (ci/test
+// says so); a ../shared that is there but lacks a file fails them.
 #include <filesystem>
 #include <initializer_list>
 #include <string>
@@ -26,5 +30,9 @@ bool oracle_missing(const std::string& why);
 std::string missing_programs(std::initializer_list<std::string> programs);
 std::string missing_files(std::initializer_list<std::filesystem::path> files);
 std::string missing_python_modules(std::initializer_list<std::string> modules);
+
+// Files under ../shared: like oracle_missing(missing_files(files)), except that the test is
+// skipped whenever ../shared itself is absent.
+bool shared_assets_missing(std::initializer_list<std::filesystem::path> files);
 
 }  // namespace lasyn::testing_support

@@ -28,9 +28,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing_support::ict_facekit_assets;
-using testing_support::missing_files;
-using testing_support::oracle_missing;
 using testing_support::ScratchDir;
+using testing_support::shared_assets_missing;
 using testing_support::write_ict_facekit_scene;
 
 constexpr double kReach = 2.0;  // cm of skin: the covered region's distance to a marker
@@ -72,7 +71,7 @@ class IctFacekit : public ::testing::Test {
   static void TearDownTestSuite() { rig_.reset(), import_.reset(); }
 
   void SetUp() override {
-    if (oracle_missing(missing_files({ict_facekit_assets() / "generic_neutral_mesh.obj"}))) return;
+    if (shared_assets_missing({ict_facekit_assets() / "generic_neutral_mesh.obj"})) return;
   }
 
   // The expression's marker offsets.

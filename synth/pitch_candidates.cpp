@@ -76,6 +76,13 @@ struct PaddedSignal {
   const float* origin() const { return samples.data() + pad; }
 };
 
+// p + index, where the index may point into the padding before p: it is computed in unsigned
+// arithmetic and wraps there, so it is read back as signed (pointer arithmetic must not
+// overflow).
+const float* offset(const float* p, std::size_t index) {
+  return p + static_cast<std::ptrdiff_t>(index);
+}
+
 // The signal through a one-pole DC blocker: an offset would correlate perfectly at every lag.
 // The corner, min_f0 / 4, leaves the lowest F0 untouched.
 PaddedSignal dc_blocked(std::span<const float> samples, std::size_t pad, double corner,
@@ -122,7 +129,7 @@ PaddedSignal decimated(const PaddedSignal& x, std::size_t length, std::size_t fa
   const std::size_t out_length = (length + factor - 1) / factor;
   PaddedSignal out{std::vector<float>(out_length + 2 * pad, 0.0f), pad};
   for (std::size_t k = 0; k < out_length; ++k) {
-    const float* in = x.origin() + k * factor - h.size() / 2;
+    const float* in = offset(x.origin(), k * factor - h.size() / 2);
     double sum = 0;
     for (std::size_t j = 0; j < h.size(); ++j) sum += h[j] * in[j];
     out.samples[pad + k] = static_cast<float>(sum);
@@ -155,7 +162,7 @@ class LocalCorrelator {
 
   void centre_on(std::size_t centre) {
     centre_ = centre;
-    const float* x = signal_ + centre - reach_;
+    const float* x = offset(signal_, centre - reach_);
     for (std::size_t j = 0; j + 1 < prefix_.size(); ++j) {
       prefix_[j + 1] = prefix_[j] + static_cast<double>(x[j]) * x[j];
     }
@@ -165,7 +172,7 @@ class LocalCorrelator {
   double nccf(std::size_t lag) const {
     const std::size_t window = window_for_lag(window_, lag);
     const std::size_t first = centre_ - (lag + window) / 2;
-    const double cross = dot(signal_ + first, signal_ + first + lag, window);
+    const double cross = dot(offset(signal_, first), offset(signal_, first + lag), window);
     const double floor = kEnergyFloor * static_cast<double>(window);
     const double e0 = energy(first, window) + floor;
     const double e1 = energy(first + lag, window) + floor;

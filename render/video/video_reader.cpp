@@ -39,9 +39,14 @@ struct Decoding {
   int check(int code, const std::string& what) const { return av_check(code, path, what); }
   // The next decoded frame into `frame`; false at the end of the stream.
   bool next(const std::string& what);
+
+ private:
+  // The opening constructor delegates to this one, so that once it has run the destructor
+  // frees whatever was opened when opening fails half-way.
+  explicit Decoding(const fs::path& file) : path(file) {}
 };
 
-Decoding::Decoding(const fs::path& file, AVMediaType type) : path(file) {
+Decoding::Decoding(const fs::path& file, AVMediaType type) : Decoding(file) {
   video_detail::quiet_libav();
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) throw Error(file.string(), "no such file");

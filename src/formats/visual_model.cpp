@@ -56,7 +56,8 @@ Eigen::MatrixXd matrix(const Node& node, std::ptrdiff_t rows, const std::string&
     const Eigen::VectorXd row =
         vector(items[r], r == 0 ? cols : m.cols(), r == 0 ? cols_why : "(as the first row)");
     if (r == 0) m.resize(static_cast<Eigen::Index>(items.size()), row.size());
-    m.row(static_cast<Eigen::Index>(r)) = row.transpose();
+    // Rows of no columns are left alone: an empty matrix has no data to take a row of.
+    if (m.cols() > 0) m.row(static_cast<Eigen::Index>(r)) = row.transpose();
   }
   return m;
 }

@@ -189,7 +189,8 @@ TEST(LaughVoice, VoicelessSyllablesAndInhalationsAreAperiodic) {
 // A hummed /m/ is a low murmur: much less of its energy above the antiformant than a vowel has.
 TEST(LaughVoice, NasalIsALowMurmur) {
   const auto tilt = [](Phone phone) {
-    const auto x = seconds(synthesize(steady_plan(phone, 200, 200, 0.5)), 16000, 0.3, 0.6);
+    const std::vector<float> voice = synthesize(steady_plan(phone, 200, 200, 0.5));
+    const auto x = seconds(voice, 16000, 0.3, 0.6);
     return db(std::sqrt(band_energy(x, 100, 500, 16000) / band_energy(x, 800, 3000, 16000)));
   };
   EXPECT_GT(tilt(Phone::M) - tilt(Phone::A), 15);

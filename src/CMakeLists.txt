@@ -15,6 +15,20 @@ lasyn_library(rendering rendering
   PUBLIC lasyn_face lasyn_avatar lasyn_rig lasyn_film lasyn_video lasyn_raytracer)
 lasyn_library(stimuli stimuli PUBLIC lasyn_rendering)
 lasyn_library(report report PUBLIC lasyn_face lasyn_film lasyn_video)
+# The perception study: its database (SQLite), its server (cpp-httplib, built by Debian with
+# TLS and compression, whose flags its header needs) and its pages, compiled in.
+pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+set(LASYN_STUDY_PAGES ${CMAKE_CURRENT_SOURCE_DIR}/study/pages)
+set(LASYN_STUDY_PAGES_CPP ${CMAKE_CURRENT_BINARY_DIR}/study_pages.cpp)
+add_custom_command(OUTPUT ${LASYN_STUDY_PAGES_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${LASYN_STUDY_PAGES_CPP} -DPAGES=${LASYN_STUDY_PAGES}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/study/embed_pages.cmake
+  DEPENDS ${LASYN_STUDY_PAGES}/index.html ${LASYN_STUDY_PAGES}/app.js ${LASYN_STUDY_PAGES}/app.css
+          ${CMAKE_CURRENT_SOURCE_DIR}/study/embed_pages.cmake
+  COMMENT "Embedding the study's pages")
+lasyn_library(study study PUBLIC lasyn_formats PRIVATE PkgConfig::SQLITE3 PkgConfig::HTTPLIB)
+target_sources(lasyn_study PRIVATE ${LASYN_STUDY_PAGES_CPP})
 lasyn_library(run run
   PUBLIC lasyn_rendering
   PRIVATE lasyn_demo_corpus lasyn_corpus_stats lasyn_prepare lasyn_train lasyn_synthesis

@@ -11,6 +11,7 @@
 #include "cli/render_command.hpp"
 #include "cli/run_command.hpp"
 #include "cli/stimuli_command.hpp"
+#include "cli/study_command.hpp"
 #include "cli/synth_command.hpp"
 #include "cli/terminal_console.hpp"
 #include "cli/train_command.hpp"
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
   lasyn::add_render_command(app);
   lasyn::add_stimuli_command(app);
   lasyn::add_grid_command(app);
+  lasyn::add_study_command(app);
   lasyn::add_run_command(app);
   try {
     app.parse(argc, argv);

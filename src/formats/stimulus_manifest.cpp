@@ -4,20 +4,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/csv_field.hpp"
 #include "core/files.hpp"
 #include "formats/json_document.hpp"
 #include "formats/json_node.hpp"
 
 namespace lasyn {
 namespace {
-
-// RFC 4180: a field with a comma, a quote or a line break is quoted, its quotes doubled.
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + "\"";
-}
 
 bool synthesized(const JsonNode& node) {
   const std::string text = node.text();

@@ -25,7 +25,7 @@ struct QuestionnaireField {
   bool required = true;
   int min = 0, max = 0;                // integer
   std::vector<std::string> options;    // choice
-  int max_length = 2000;               // text, in bytes of UTF-8
+  int max_length = 2000;               // text, in characters (code points)
 };
 
 enum class AssignmentRule {

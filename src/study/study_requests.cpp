@@ -50,6 +50,12 @@ bool hex_of_length(std::string_view text, std::size_t length) {
          });
 }
 
+// Code points of valid UTF-8 (the JSON parser has checked it), as a text field's maxlength counts.
+std::size_t characters(const std::string& text) {
+  return static_cast<std::size_t>(std::count_if(
+      text.begin(), text.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
+}
+
 void check_answer(const QuestionnaireField& field, const nlohmann::json& value) {
   const std::string what = fmt::format("the answer to \"{}\"", field.id);
   switch (field.type) {
@@ -63,8 +69,8 @@ void check_answer(const QuestionnaireField& field, const nlohmann::json& value) 
       return;
     case QuestionnaireField::Type::text:
       if (!value.is_string()) refuse(what + " must be a string");
-      if (value.get_ref<const std::string&>().size() > static_cast<std::size_t>(field.max_length))
-        throw RequestError(422, fmt::format("{} is longer than {} bytes", what, field.max_length));
+      if (characters(value.get_ref<const std::string&>()) > static_cast<std::size_t>(field.max_length))
+        throw RequestError(422, fmt::format("{} is longer than {} characters", what, field.max_length));
       return;
   }
 }

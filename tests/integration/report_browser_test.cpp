@@ -20,8 +20,8 @@
 #include "tests/support/command.hpp"
 #include "tests/support/lasyn_program.hpp"
 #include "tests/support/oracles.hpp"
+#include "tests/support/run_quick_fixture.hpp"
 #include "tests/support/scratch_dir.hpp"
-#include "tests/support/shared_fixture.hpp"
 
 namespace lasyn {
 namespace {
@@ -36,7 +36,7 @@ using testing_support::lasyn_command;
 using testing_support::run_checked;
 using testing_support::run_command;
 using testing_support::ScratchDir;
-using testing_support::shared_fixture;
+using testing_support::run_quick_fixture;
 
 constexpr const char* kChromium = "/usr/bin/chromium";
 constexpr int kChromiumSeconds = 180;  // a cold start in a container can take a while
@@ -91,12 +91,7 @@ class RunReport : public testing::Test {
  protected:
   // `lasyn run --quick` makes the run (every stage, as the README's main job does).
   static void SetUpTestSuite() {
-    shared_ = new fs::path(shared_fixture("run-quick", [](const fs::path& d) {
-      const CommandResult r =
-          run_command(lasyn_command("run --quick --out " + (d / "out").string()));
-      if (r.exit_code != 0) throw std::runtime_error("lasyn run --quick failed: " + r.err);
-      write_file(d / "run.out", r.out);
-    }));
+    shared_ = new fs::path(run_quick_fixture());
     dir_ = new ScratchDir("run_report");
     *synth_output_ = read_file(*shared_ / "run.out");
     const nlohmann::json manifest =

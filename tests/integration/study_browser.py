@@ -28,7 +28,7 @@ import sys
 import time
 
 from selenium import webdriver
-from selenium.common.exceptions import TimeoutException, WebDriverException
+from selenium.common.exceptions import StaleElementReferenceException, TimeoutException, WebDriverException
 from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.common.by import By
 from selenium.webdriver.common.keys import Keys
@@ -115,7 +115,9 @@ class Participant:
 
     def wait(self, what, condition, timeout=STEP_TIMEOUT_S, poll=0.1):
         try:
-            return WebDriverWait(self.driver, timeout, poll_frequency=poll).until(lambda d: condition())
+            # A page change replaces every element: one found a moment ago may be gone.
+            return WebDriverWait(self.driver, timeout, poll_frequency=poll,
+                                 ignored_exceptions=(StaleElementReferenceException,)).until(lambda d: condition())
         except TimeoutException:
             raise CheckFailed("timed out after %g s waiting for %s (page step %r, message %r)"
                               % (timeout, what, self.step(), self.message()))
@@ -123,8 +125,11 @@ class Participant:
     def step(self):
         return self.js("const m = document.querySelector('#app > main'); return m ? m.dataset.step : null;")
 
+    def progress(self):
+        return self.js("const p = document.getElementById('progress'); return p ? p.textContent.trim() : null;")
+
     def message(self):
-        return self.js("return document.getElementById('message').textContent;")
+        return self.js("const m = document.getElementById('message'); return m ? m.textContent : '(no #message)';")
 
     def wait_step(self, step):
         self.wait("the %s page" % step, lambda: self.step() == step)
@@ -136,6 +141,13 @@ class Participant:
 
     def find(self, css):
         return self.driver.find_element(By.CSS_SELECTOR, css)
+
+    def tap(self, element):
+        """Clicks (on a phone: taps) `element` after scrolling it to the middle of the viewport,
+        as a person does: chromedriver would scroll it only to the bottom edge, where the page's
+        sticky message area may lie over it."""
+        self.js("arguments[0].scrollIntoView({block: 'center', inline: 'nearest'});", element)
+        element.click()
 
     # ---------- pages: layout and screenshots ----------
 
@@ -184,7 +196,7 @@ class Participant:
         self.driver.get(self.args.url)
         self.wait_step("consent")
         self.page("consent", "#consent-agree")
-        self.find("#consent-agree").click()
+        self.tap(self.find("#consent-agree"))
         self.wait_step("pre_questionnaire")
         # The page keeps the session token in its URL so that a reopened tab resumes.
         match = re.search(r"[?&]t=([0-9a-f]{32})(&|$)", self.driver.current_url)
@@ -194,11 +206,11 @@ class Participant:
     def choose(self, name, value):
         """Taps the label of radio `name`=`value`, as a participant does (the label is the target)."""
         radio = self.find('input[type=radio][name="%s"][value="%s"]' % (name, value))
-        self.find('label[for="%s"]' % radio.get_attribute("id")).click()
+        self.tap(self.find('label[for="%s"]' % radio.get_attribute("id")))
         check(radio.is_selected(), "tapping the label of %s=%s did not select it" % (name, value))
 
     def submit_questionnaire(self, which, next_step):
-        self.find("#questionnaire-submit").click()
+        self.tap(self.find("#questionnaire-submit"))
         self.wait("the %s-questionnaire to be accepted" % which,
                   lambda: self.step() == next_step or self.message())
         self.wait_step(next_step)
@@ -206,14 +218,15 @@ class Participant:
     def pre_questionnaire(self):
         self.page("pre_questionnaire", "#questionnaire-submit")
         # An empty form is refused on the page, with a visible message, and stays.
-        self.find("#questionnaire-submit").click()
+        self.tap(self.find("#questionnaire-submit"))
         self.wait("the required-field message", lambda: "please answer" in self.message())
         check(self.step() == "pre_questionnaire", "an empty questionnaire was sent on")
+        self.screenshot("pre_questionnaire-refused")
 
         age = self.find('input[name="age"]')
         check(age.get_attribute("type") == "number" and age.get_attribute("min") == "15"
               and age.get_attribute("max") == "99", "the age field is not a number input from 15 to 99")
-        age.click()
+        self.tap(age)
         age.send_keys("34")
         # The keyboard alone for the gender group: Tab from the age box lands on its first radio,
         # Space checks it, an arrow key moves the choice on to the next option.
@@ -232,7 +245,7 @@ class Participant:
 
     def instructions(self):
         self.page("instructions", "#instructions-start")
-        self.find("#instructions-start").click()
+        self.tap(self.find("#instructions-start"))
         self.wait_step("video")
 
     def video_state(self):
@@ -248,14 +261,13 @@ class Participant:
         check(all(not r.is_enabled() for r in radios), "a rating radio is enabled %s" % where)
         check(not self.find("#rating-submit").is_enabled(), "#rating-submit is enabled %s" % where)
         # Tapping a scale point of the locked form must not choose it.
-        label = self.find("#rating-form label.choice")
-        label.click()
+        self.tap(self.find("#rating-form label.choice"))
         check(not self.js("return !!document.querySelector('#rating-form input:checked');"),
               "a tap chose a rating %s" % where)
 
     def play_until_running(self, label):
         """Presses Play and waits for playback to advance; returns the video's state then."""
-        self.find("#play").click()
+        self.tap(self.find("#play"))
         self.wait("%s to play (currentTime advancing)" % label,
                   lambda: (lambda s: s["error"] or (s["time"] > 0.5 and not s["paused"]))(self.video_state()),
                   timeout=VIDEO_TIMEOUT_S)
@@ -277,7 +289,7 @@ class Participant:
 
     def one_video(self, expected_label, practice, number):
         self.wait("the progress line %r" % expected_label,
-                  lambda: self.find("#progress").text.strip() == expected_label)
+                  lambda: self.progress() == expected_label)
         video = self.find("#stimulus")
         check(video.get_attribute("controls") is None, "the video shows the browser's controls")
         check(video.get_attribute("playsinline") is not None, "the video lacks playsinline")
@@ -318,10 +330,10 @@ class Participant:
             self.choose(question, str((number + i + (2 if practice else 0)) % 5))
         self.wait("#rating-submit to be enabled", lambda: self.find("#rating-submit").is_enabled())
         self.page("video", "#rating-submit", slug + "-rated")
-        self.find("#rating-submit").click()
+        self.tap(self.find("#rating-submit"))
         self.wait("the page after %s" % expected_label,
                   lambda: self.message() or self.step() != "video"
-                  or self.find("#progress").text.strip() != expected_label)
+                  or self.progress() != expected_label)
         self.check_no_error_message("video")
 
     def reload_mid_video(self, expected_label):
@@ -332,7 +344,7 @@ class Participant:
         self.driver.refresh()
         self.wait_step("video")
         self.wait("the progress line %r after the reload" % expected_label,
-                  lambda: self.find("#progress").text.strip() == expected_label)
+                  lambda: self.progress() == expected_label)
         check(("t=" + self.token) in self.driver.current_url,
               "the session token changed on reload: %s" % self.driver.current_url)
         self.result["reloaded_at_video"] = self.args.reload_at_video
@@ -342,7 +354,7 @@ class Participant:
 
     def videos(self):
         while self.step() == "video":
-            label = self.find("#progress").text.strip()
+            label = self.progress()
             match = re.fullmatch(r"(Practice video|Video) (\d+) of (\d+)", label)
             check(match, "unexpected progress line %r" % label)
             practice = match.group(1) == "Practice video"
@@ -363,7 +375,7 @@ class Participant:
                             ("synchrony", "never"), ("sound", "sometimes")):
             self.choose(name, value)
         comment = self.find('textarea[name="comment"]')
-        comment.click()
+        self.tap(comment)
         comment.send_keys(COMMENT)
         typed = self.js("return arguments[0].value;", comment)
         check(typed == COMMENT, "the comment box holds %r, not %r" % (typed, COMMENT))

@@ -17,8 +17,9 @@ lasyn_library(stimuli stimuli PUBLIC lasyn_rendering)
 lasyn_library(report report PUBLIC lasyn_face lasyn_film lasyn_video)
 # The perception study: its database (SQLite), its server (cpp-httplib, built by Debian with
 # TLS and compression, whose flags its header needs) and its pages, compiled in.
-pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET GLOBAL sqlite3)
+# GLOBAL: the integration tests and the load benchmark use its client.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 set(LASYN_STUDY_PAGES ${CMAKE_CURRENT_SOURCE_DIR}/study/pages)
 set(LASYN_STUDY_PAGES_CPP ${CMAKE_CURRENT_BINARY_DIR}/study_pages.cpp)
 add_custom_command(OUTPUT ${LASYN_STUDY_PAGES_CPP}

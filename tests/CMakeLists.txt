@@ -9,7 +9,7 @@ include(GoogleTest)
 
 # What the tests share: scratch directories, running commands, the oracles and what to do when
 # one is missing (LASYN_REQUIRE_ORACLES), readers of what the oracles write.
-lasyn_library(test_support support PUBLIC lasyn_core GTest::gtest GTest::gmock)
+lasyn_library(test_support support PUBLIC lasyn_core GTest::gtest GTest::gmock PRIVATE PkgConfig::HTTPLIB)
 target_compile_definitions(lasyn_test_support PRIVATE
   LASYN_BINARY="$<TARGET_FILE:lasyn>"
   LASYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -31,7 +31,7 @@ foreach(source ${INTEGRATION_SOURCES})
   add_executable(${target} ${source})
   target_link_libraries(${target} PRIVATE lasyn_run lasyn_demo_corpus lasyn_corpus_stats
     lasyn_prepare lasyn_train lasyn_synthesis lasyn_stimuli lasyn_report lasyn_raytracer
-    lasyn_test_support assimp::assimp GTest::gtest_main)
+    lasyn_study lasyn_test_support assimp::assimp PkgConfig::HTTPLIB GTest::gtest_main)
   add_dependencies(${target} lasyn)
   gtest_discover_tests(${target} TEST_PREFIX ${target}.
     PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)

@@ -42,6 +42,7 @@ VIDEO_TIMEOUT_S = 60   # one ~9 s stimulus, with room for a slow, loaded machine
 STEP_TIMEOUT_S = 15    # a page change after one API call
 PHONE_MAX_WIDTH = 600  # narrower sizes are emulated as a touch phone (the page's own breakpoint)
 TAP_TARGET_PX = 44     # PROTOCOL-draft.md: tap targets of at least 44 px on a phone
+MAX_MESSAGE_SHARE = 0.25  # of the viewport's height, for the sticky message area
 # The post-questionnaire's comment: markup and non-ASCII text must come back exactly as typed.
 COMMENT = "<b>bold</b> & café ☺"
 
@@ -219,8 +220,12 @@ class Participant:
         self.page("pre_questionnaire", "#questionnaire-submit")
         # An empty form is refused on the page, with a visible message, and stays.
         self.tap(self.find("#questionnaire-submit"))
-        self.wait("the required-field message", lambda: "please answer" in self.message())
+        self.wait("the required-field message", lambda: "please answer" in self.message().lower())
         check(self.step() == "pre_questionnaire", "an empty questionnaire was sent on")
+        # The message area sticks to the bottom of the viewport while the participant corrects
+        # the form: it must leave most of the screen to the form.
+        covered = self.js("return document.getElementById('message').getBoundingClientRect().height / window.innerHeight;")
+        check(covered <= MAX_MESSAGE_SHARE, "the required-field message covers %.0f%% of the viewport" % (100 * covered))
         self.screenshot("pre_questionnaire-refused")
 
         age = self.find('input[name="age"]')
@@ -386,6 +391,11 @@ class Participant:
         code = self.find("#completion-code")
         self.wait("the completion code", lambda: code.text.strip() != "")
         self.result["completion_code"] = code.text.strip()
+        # A code broken over two lines (at a hyphen, say) is easily copied wrongly.
+        lines = self.js("""const range = document.createRange();
+                           range.selectNodeContents(arguments[0]);
+                           return new Set([...range.getClientRects()].map((r) => Math.round(r.top))).size;""", code)
+        check(lines == 1, "the completion code is broken over %d lines" % lines)
         self.page("done", "#completion-code")
 
     def run(self):

@@ -276,17 +276,24 @@
       event.preventDefault();
       if (busy) return;
       const answers = {};
-      const problems = [];
+      const problems = [];   // wrong values, each named: the participant must fix them
+      const unanswered = []; // required fields left empty: marked in red, only counted below
       let firstBad = null;
       for (const c of controls) {
         const result = c.read();
-        let problem = result.error || null;
-        if (!problem && result.empty && c.field.required) problem = c.field.label + ': please answer this question.';
-        c.node.classList.toggle('invalid', Boolean(problem));
-        if (c.focusable) c.focusable.setAttribute('aria-invalid', problem ? 'true' : 'false');
-        if (problem) { problems.push(problem); firstBad = firstBad || c.focusable; }
+        const missing = !result.error && result.empty && c.field.required;
+        if (result.error) problems.push(result.error);
+        if (missing) unanswered.push(c.field);
+        const bad = Boolean(result.error) || missing;
+        c.node.classList.toggle('invalid', bad);
+        if (c.focusable) c.focusable.setAttribute('aria-invalid', bad ? 'true' : 'false');
+        if (bad) firstBad = firstBad || c.focusable;
         else if (!result.empty) answers[c.field.id] = result.value; // optional and empty: omitted
       }
+      // One short message: the message area sticks to the bottom of the screen, and a sentence per
+      // unanswered question covered half of a phone's screen, over the very questions it named.
+      if (unanswered.length === 1) problems.push(unanswered[0].label + ': please answer this question.');
+      else if (unanswered.length > 1) problems.push('Please answer the ' + unanswered.length + ' questions marked in red.');
       if (problems.length) {
         showMessage(problems.join(' '));
         if (firstBad) firstBad.focus();

@@ -38,6 +38,7 @@ using testing_support::missing_python_modules;
 using testing_support::oracle_missing;
 using testing_support::run_checked;
 using testing_support::run_command;
+using testing_support::run_quick_fixture;
 using testing_support::ScratchDir;
 using testing_support::shell_quoted;
 using testing_support::StudyServerProcess;
@@ -159,7 +160,9 @@ TEST(StudyInABrowser, TwoParticipantsFromConsentToTheCompletionCode) {
     EXPECT_EQ(r.value("videos", 0), kVideos);
     EXPECT_EQ(r.value("practice_videos", 0), kPracticeVideos);
     EXPECT_TRUE(r["console_errors"].empty()) << r["console_errors"].dump(1);
-    if (v.reload_at_video > 0) EXPECT_EQ(r.value("reloaded_at_video", 0), v.reload_at_video);
+    if (v.reload_at_video > 0) {
+      EXPECT_EQ(r.value("reloaded_at_video", 0), v.reload_at_video);
+    }
 
     // Every page was photographed.
     std::set<std::string> taken;
@@ -173,7 +176,7 @@ TEST(StudyInABrowser, TwoParticipantsFromConsentToTheCompletionCode) {
   }
   if (const char* keep = std::getenv("LASYN_KEEP_SCREENSHOTS")) {
     fs::create_directories(keep);
-    fs::copy(shots, keep, fs::copy_options::overwrite_existing);
+    fs::copy(shots, keep, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
   }
 
   // The export holds what the two participants did, no more, no less.
@@ -190,8 +193,9 @@ TEST(StudyInABrowser, TwoParticipantsFromConsentToTheCompletionCode) {
   for (const auto& row : ratings) {
     EXPECT_EQ(row["kind"], "test");
     EXPECT_EQ(row["ended"], "true");
-    videos_of[row["participant"]].insert(row["video"]);
-    plays[{row["participant"], row["video"]}] = row["plays"];
+    const std::string participant = row["participant"], video = row["video"];
+    videos_of[participant].insert(video);
+    plays[{participant, video}] = row["plays"];
   }
   EXPECT_EQ(videos_of.size(), 2u);
   for (const auto& [participant, videos] : videos_of) EXPECT_EQ(videos.size(), std::size_t(kVideos)) << participant;

@@ -115,7 +115,7 @@ nlohmann::json run_participant(StudyClient& client, const ParticipantRun& run) {
       const nlohmann::json rating = {{"video", video}, {"scores", {{"Q1", score}, {"Q2", score}, {"Q3", score}}}};
       const auto began = std::chrono::steady_clock::now();
       state = expect_state(client.post("/api/rating", rating.dump()), "rating");
-      if (run.on_rating) run.on_rating(std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count());
+      if (run.on_rating) run.on_rating(video, std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count());
     }
   }
   return state;

@@ -49,8 +49,8 @@ struct ParticipantRun {
   std::function<int(int position)> score = [](int) { return 2; };
   // Fetches each video whole, in 256 KiB Range requests, as a browser streams it.
   bool fetch_videos = true;
-  // Called with the latency of each acknowledged rating, in seconds.
-  std::function<void(double seconds)> on_rating;
+  // Called for each acknowledged rating with its video and how long the answer took.
+  std::function<void(const std::string& video, double seconds)> on_rating;
   std::string comment = "";
 };
 

@@ -14,7 +14,7 @@
 #include "study/study_status.hpp"
 #include "study/video_assignment.hpp"
 #include "tests/support/scratch_dir.hpp"
-#include "tests/unit/study/study_scratch.hpp"
+#include "tests/support/test_stimuli.hpp"
 
 namespace lasyn {
 namespace {

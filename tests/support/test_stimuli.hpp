@@ -1,7 +1,8 @@
 #pragma once
 
-// A stimuli directory for the study's tests: `laughs` laughs x C1..C4, each "video" a few
-// bytes that name it (the store never decodes them), with its manifest.json.
+// A stimuli directory for the study's tests and its load benchmark: `laughs` laughs x C1..C4,
+// each "video" bytes that name it, padded to `bytes` (the server never decodes them), with its
+// manifest.json. Header-only: its users link the formats library already.
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -12,7 +13,8 @@
 
 namespace lasyn::testing_support {
 
-inline StimulusManifest write_test_stimuli(const std::filesystem::path& dir, int laughs) {
+inline StimulusManifest write_test_stimuli(const std::filesystem::path& dir, int laughs,
+                                           std::size_t bytes_per_video = 0) {
   StimulusManifest manifest;
   manifest.corpus = "corpus";
   manifest.work = "work";
@@ -26,7 +28,11 @@ inline StimulusManifest write_test_stimuli(const std::filesystem::path& dir, int
       r.condition = c.name;
       r.utterance = fmt::format("laugh_{:03}", laugh);
       r.file = c.name + "/" + r.utterance + ".mp4";
-      const std::string bytes = fmt::format("not a video: {} {}", c.name, r.utterance);
+      std::string bytes = fmt::format("not a video: {} {}", c.name, r.utterance);
+      for (std::uint32_t x = static_cast<std::uint32_t>(laugh); bytes.size() < bytes_per_video;) {
+        x = x * 1664525u + 1013904223u;  // incompressible, unlike a run of one byte
+        bytes += static_cast<char>(x >> 24);
+      }
       write_file(dir / r.file, bytes);
       r.motion = c.synthesized_motion ? "synthesized" : "original";
       r.audio = c.synthesized_audio ? "synthesized" : "original";

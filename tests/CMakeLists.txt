@@ -44,7 +44,7 @@ foreach(source ${BENCH_SOURCES})
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE lasyn_run lasyn_demo_corpus lasyn_corpus_stats
     lasyn_prepare lasyn_train lasyn_synthesis lasyn_stimuli lasyn_report lasyn_raytracer
-    assimp::assimp benchmark::benchmark embree)
+    lasyn_study lasyn_test_support assimp::assimp benchmark::benchmark embree)
 endforeach()
 
 # One libFuzzer binary per parser, each run by ctest for a bounded time from its seed files.

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <httplib.h>
+#include <sys/socket.h>
 
 #include <algorithm>
 #include <fstream>
@@ -53,12 +54,22 @@ void require_json(const httplib::Request& req) {
     throw RequestError(415, "the request body must be application/json");
 }
 
+// Debian's cpp-httplib listens with a backlog of 5 connections: a class of participants
+// starting at once would see refused or stalled connections. Linux takes a second listen() on
+// the bound socket as a new backlog.
+class BackloggedServer : public httplib::Server {
+ public:
+  void widen_backlog() {
+    if (::listen(svr_sock_, SOMAXCONN) != 0) throw Error("cannot set the server's connection backlog");
+  }
+};
+
 }  // namespace
 
 struct StudyServer::Impl {
   StudyStore& store;
   StudyServerOptions options;
-  httplib::Server http;
+  BackloggedServer http;
 
   Impl(StudyStore& s, const StudyServerOptions& o) : store(s), options(o) {
     routes();
@@ -179,10 +190,12 @@ int StudyServer::bind() {
   if (o.port == 0) {
     const int port = impl_->http.bind_to_any_port(o.host);
     if (port < 0) throw Error(fmt::format("cannot listen on {}", o.host));
+    impl_->http.widen_backlog();
     return port;
   }
   if (!impl_->http.bind_to_port(o.host, o.port))
     throw Error(fmt::format("cannot listen on {}:{} (in use, or not an address of this machine?)", o.host, o.port));
+  impl_->http.widen_backlog();
   return o.port;
 }
 

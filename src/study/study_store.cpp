@@ -40,17 +40,35 @@ struct Sequence {
   }
 };
 
-}  // namespace
-
-struct StudyStore::Position {
+struct Position {
   bool any = false;  // false when every video is rated
   std::int64_t position = 0;
   std::string video, kind;
   bool ended = false;
 };
 
+std::string step(SqliteDatabase& db, std::int64_t participant) {
+  SqliteStatement select(db, "SELECT step FROM participants WHERE id = ?1");
+  if (!select.bind_all(participant).step()) throw RequestError(401, "unknown participant");
+  return select.text(0);
+}
+
+// The first video not yet rated.
+Position current(SqliteDatabase& db, std::int64_t participant) {
+  SqliteStatement select(db,
+                         "SELECT position, video, kind, ended FROM assignments WHERE participant = "
+                         "?1 AND rated IS NULL ORDER BY position LIMIT 1");
+  if (!select.bind_all(participant).step()) return {};
+  return {true, select.integer(0), select.text(1), select.text(2), select.integer(3) != 0};
+}
+
+}  // namespace
+
 StudyStore::StudyStore(const std::filesystem::path& study_dir, StudyClock clock)
-    : db_(open_study_database(study_dir)), design_(stored_study_design(db_)), clock_(std::move(clock)) {}
+    : db_(open_study_database(study_dir)),
+      reader_(open_study_database(study_dir)),
+      design_(stored_study_design(db_)),
+      clock_(std::move(clock)) {}
 
 void StudyStore::emit(std::int64_t participant, std::string what) {
   if (listener_) listener_({participant, std::move(what)});
@@ -58,8 +76,8 @@ void StudyStore::emit(std::int64_t participant, std::string what) {
 
 std::int64_t StudyStore::participant(std::string_view token) {
   if (!is_session_token(token)) throw RequestError(401, "no valid session: start from the study's first page");
-  std::lock_guard lock(mutex_);
-  SqliteStatement select(db_, "SELECT id FROM participants WHERE token = ?1");
+  std::lock_guard lock(reader_mutex_);
+  SqliteStatement select(reader_, "SELECT id FROM participants WHERE token = ?1");
   if (!select.bind_all(token).step()) throw RequestError(401, "unknown session: start from the study's first page");
   return select.integer(0);
 }
@@ -70,20 +88,6 @@ void StudyStore::touch(std::int64_t participant) {
                          "UPDATE participants SET last_seen = ?2, status = CASE status WHEN "
                          "'abandoned' THEN 'active' ELSE status END WHERE id = ?1");
   update.bind_all(participant, clock_()).run();
-}
-
-std::string StudyStore::step(std::int64_t participant) {
-  SqliteStatement select(db_, "SELECT step FROM participants WHERE id = ?1");
-  if (!select.bind_all(participant).step()) throw RequestError(401, "unknown participant");
-  return select.text(0);
-}
-
-StudyStore::Position StudyStore::current(std::int64_t participant) {
-  SqliteStatement select(db_,
-                         "SELECT position, video, kind, ended FROM assignments WHERE participant = "
-                         "?1 AND rated IS NULL ORDER BY position LIMIT 1");
-  if (!select.bind_all(participant).step()) return {};
-  return {true, select.integer(0), select.text(1), select.text(2), select.integer(3) != 0};
 }
 
 void StudyStore::release_abandoned() {
@@ -172,23 +176,23 @@ std::string StudyStore::start(const StartRequest& request, std::string_view toke
 }
 
 nlohmann::json StudyStore::state(std::int64_t participant) {
-  std::lock_guard lock(mutex_);
-  const std::string now = step(participant);
+  std::lock_guard lock(reader_mutex_);
+  const std::string now = step(reader_, participant);
   nlohmann::json state = {{"step", now}};
   if (now == "done") {
     state["completion"] = {{"code", design_.completion_code}, {"redirect", design_.completion_redirect}};
   } else if (now == "video") {
-    const Position p = current(participant);
+    const Position p = current(reader_, participant);
     const auto training = static_cast<std::int64_t>(design_.training.size());
     const bool practice = p.kind == "training";
-    SqliteStatement count(db_, "SELECT COUNT(*) FROM assignments WHERE participant = ?1");
+    SqliteStatement count(reader_, "SELECT COUNT(*) FROM assignments WHERE participant = ?1");
     count.bind_all(participant).step();
     state["video"] = video_json(p.video);
     state["video"]["ended"] = p.ended;
     state["practice"] = practice;
     state["position"] = practice ? p.position + 1 : p.position - training + 1;
     state["total"] = practice ? training : count.integer(0) - training;
-    SqliteStatement next(db_, "SELECT video FROM assignments WHERE participant = ?1 AND position = ?2");
+    SqliteStatement next(reader_, "SELECT video FROM assignments WHERE participant = ?1 AND position = ?2");
     state["next"] = next.bind_all(participant, p.position + 1).step() ? video_json(next.text(0)) : nlohmann::json();
   }
   return state;
@@ -210,7 +214,7 @@ void StudyStore::answer(std::int64_t participant, const QuestionnaireRequest& re
   const std::string wanted = request.post ? "post_questionnaire" : "pre_questionnaire";
   SqliteTransaction transaction(db_);
   touch(participant);
-  const std::string now = step(participant);
+  const std::string now = step(db_, participant);
   if (now != wanted) {
     // A retry of an answer already stored (its acknowledgement lost on the way) is fine.
     SqliteStatement stored(db_, fmt::format("SELECT {} FROM participants WHERE id = ?1", column));
@@ -229,7 +233,7 @@ void StudyStore::finish_instructions(std::int64_t participant) {
   std::lock_guard lock(mutex_);
   SqliteTransaction transaction(db_);
   touch(participant);
-  const std::string now = step(participant);
+  const std::string now = step(db_, participant);
   if (now == "pre_questionnaire") throw RequestError(409, "the questionnaire comes first");
   if (now == "instructions") advance_after(participant, now);
   transaction.commit();
@@ -239,8 +243,8 @@ void StudyStore::record_event(std::int64_t participant, const VideoEventRequest&
   std::lock_guard lock(mutex_);
   SqliteTransaction transaction(db_);
   touch(participant);
-  if (step(participant) != "video") throw RequestError(409, "no video is being shown now");
-  const Position p = current(participant);
+  if (step(db_, participant) != "video") throw RequestError(409, "no video is being shown now");
+  const Position p = current(db_, participant);
   if (p.video != request.video) throw RequestError(409, "this is not the video being shown now");
   const double now = clock_();
   if (request.ended) {
@@ -289,8 +293,8 @@ void StudyStore::rate(std::int64_t participant, const RatingRequest& request) {
     if (stored == request.scores) return;  // the same answer again: acknowledged, not stored twice
     throw RequestError(409, "this video is already rated, with other scores");
   }
-  if (step(participant) != "video") throw RequestError(409, "no video is being shown now");
-  const Position p = current(participant);
+  if (step(db_, participant) != "video") throw RequestError(409, "no video is being shown now");
+  const Position p = current(db_, participant);
   if (p.video != request.video) throw RequestError(409, "this is not the video being shown now");
   if (!p.ended) throw RequestError(409, "the video has not played to its end yet");
   SqliteStatement insert(db_, "INSERT INTO ratings VALUES (?1, ?2, ?3, ?4)");
@@ -298,7 +302,7 @@ void StudyStore::rate(std::int64_t participant, const RatingRequest& request) {
   SqliteStatement rated(db_, "UPDATE assignments SET rated = ?3 WHERE participant = ?1 AND video = ?2");
   rated.bind_all(participant, request.video, clock_()).run();
   check_quality(participant, request.video, kind, request);
-  if (!current(participant).any) advance_after(participant, "video");
+  if (!current(db_, participant).any) advance_after(participant, "video");
   transaction.commit();
   emit(participant, fmt::format("rated video {} ({})", p.position + 1, kind));
 }
@@ -349,8 +353,8 @@ void StudyStore::finish(std::int64_t participant) {
 }
 
 VideoFile StudyStore::video(std::int64_t participant, std::string_view id) {
-  std::lock_guard lock(mutex_);
-  SqliteStatement select(db_,
+  std::lock_guard lock(reader_mutex_);
+  SqliteStatement select(reader_,
                          "SELECT v.file, v.bytes FROM assignments a JOIN videos v ON v.id = a.video "
                          "WHERE a.participant = ?1 AND a.video = ?2");
   if (!select.bind_all(participant, id).step()) throw RequestError(404, "no such video");

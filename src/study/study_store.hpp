@@ -2,9 +2,10 @@
 
 // A running study: what `lasyn study serve` does with each participant's request, on
 // STUDY/study.sqlite. Every change is one BEGIN IMMEDIATE transaction, committed before the
-// call returns, so that whatever the server acknowledges is on the disk. One connection serves
-// all threads, behind a mutex: SQLite writes one transaction at a time anyway, and a
-// participant's requests are small.
+// call returns, so that whatever the server acknowledges is on the disk. Changes go through one
+// connection behind a mutex (SQLite writes one transaction at a time anyway); reads (whose
+// token, which page, which video file) go through a second one, which WAL mode lets see the
+// last commit without waiting for a writer's sync to the disk.
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -58,10 +59,7 @@ class StudyStore {
   void on_event(std::function<void(const ParticipantEvent&)> listener) { listener_ = std::move(listener); }
 
  private:
-  struct Position;
   void touch(std::int64_t participant);
-  std::string step(std::int64_t participant);
-  Position current(std::int64_t participant);
   void release_abandoned();
   std::int64_t insert_participant(const StartRequest& request, const std::string& token,
                                   const std::string& user_agent);
@@ -72,10 +70,10 @@ class StudyStore {
   void finish(std::int64_t participant);
   void emit(std::int64_t participant, std::string what);
 
-  SqliteDatabase db_;
+  SqliteDatabase db_, reader_;
   StudyDesign design_;
   StudyClock clock_;
-  std::mutex mutex_;
+  std::mutex mutex_, reader_mutex_;
   std::function<void(const ParticipantEvent&)> listener_;
 };
 

@@ -260,6 +260,12 @@ class Participant:
                     width: v.videoWidth, height: v.videoHeight, ready: v.readyState,
                     error: v.error ? v.error.code + ' ' + v.error.message : null};""")
 
+    def video_id(self):
+        """The stimulus's id, from its URL /video/ID?t=TOKEN."""
+        src = self.js("return document.getElementById('stimulus').getAttribute('src') || '';")
+        match = re.search(r"/video/([^/?#]+)", src)
+        return match.group(1) if match else src
+
     def check_locked(self, where):
         radios = self.driver.find_elements(By.CSS_SELECTOR, "#rating-form input[type=radio]")
         check(radios, "the rating form has no radios")
@@ -344,12 +350,18 @@ class Participant:
     def reload_mid_video(self, expected_label):
         """driver.refresh() halfway through: the participant comes back to the same video, with
         the same session, and the form locked again (the server has no 'ended' for it)."""
+        self.wait("%s to play halfway" % expected_label,
+                  lambda: (lambda s: s["ended"] or s["time"] >= s["duration"] / 2)(self.video_state()),
+                  timeout=VIDEO_TIMEOUT_S, poll=0.1)
         check(not self.video_state()["ended"], "%s had ended before the reload" % expected_label)
+        before = self.video_id()
         self.collect_console()
         self.driver.refresh()
         self.wait_step("video")
         self.wait("the progress line %r after the reload" % expected_label,
                   lambda: self.progress() == expected_label)
+        check(self.video_id() == before, "after the reload %s shows video %s, not %s"
+              % (expected_label, self.video_id(), before))
         check(("t=" + self.token) in self.driver.current_url,
               "the session token changed on reload: %s" % self.driver.current_url)
         self.result["reloaded_at_video"] = self.args.reload_at_video
@@ -443,7 +455,8 @@ def main():
         failure = "webdriver: %s" % (err.msg or err).strip().splitlines()[0]
     if failure:
         participant.result["failure"] = failure
-    print(json.dumps(participant.result, ensure_ascii=False, indent=1))
+    # ASCII with \u escapes: the caller's locale may not be UTF-8.
+    print(json.dumps(participant.result, indent=1))
     if failure:
         print("study_browser.py (%s, %s): %s" % (args.name, args.size, failure), file=sys.stderr)
         return 1

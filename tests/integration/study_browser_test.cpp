@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <thread>
+#include <tuple>
 
 #include "core/files.hpp"
 #include "formats/stimulus_manifest.hpp"
@@ -64,10 +65,11 @@ struct Visit {
 };
 
 std::string browser_command(const Visit& v, const std::string& url, const fs::path& shots) {
-  std::string command = "timeout " + std::to_string(kBrowserSeconds) + " " + kPython + " " +
-                        shell_quoted((lasyn_source_dir() / "tests/integration/study_browser.py").string()) +
-                        " --url " + shell_quoted(url + "/") + " --screenshots " + shell_quoted(shots.string()) +
-                        " --size " + std::to_string(v.width) + "x" + std::to_string(v.height) + " --name " + v.name;
+  std::string command =
+      "timeout " + std::to_string(kBrowserSeconds) + " " + kPython + " " +
+      shell_quoted((lasyn_source_dir() / "tests/integration/study_browser.py").string()) +
+      " --url " + shell_quoted(url + "/") + " --screenshots " + shell_quoted(shots.string()) +
+      " --size " + std::to_string(v.width) + "x" + std::to_string(v.height) + " --name " + v.name;
   if (v.reload_at_video > 0) command += " --reload-at-video " + std::to_string(v.reload_at_video);
   return command;
 }
@@ -77,7 +79,8 @@ std::string browser_command(const Visit& v, const std::string& url, const fs::pa
 nlohmann::json read_csv(const fs::path& file) {
   const std::string out = run_checked(std::string(kPython) +
                                       " -c 'import csv, json, sys; "
-                                      "print(json.dumps(list(csv.DictReader(open(sys.argv[1], encoding=\"utf-8\", newline=\"\")))))' " +
+                                      "print(json.dumps(list(csv.DictReader(open(sys.argv[1], "
+                                      "encoding=\"utf-8\", newline=\"\")))))' " +
                                       shell_quoted(file.string()));
   return nlohmann::json::parse(out);
 }
@@ -120,14 +123,17 @@ TEST(StudyInABrowser, TwoParticipantsFromConsentToTheCompletionCode) {
   const StimulusRecord& practice = manifest.videos.front();
 
   // Two test videos and one practice video each keep the run short (~9 s a video).
-  write_file(dir / "design.json",
-             nlohmann::json{{"videos_per_participant", kVideos},
-                            {"training", {{{"condition", practice.condition}, {"utterance", practice.utterance}}}},
-                            {"completion", {{"code", kCode}, {"redirect", ""}}}}
-                 .dump());
+  write_file(
+      dir / "design.json",
+      nlohmann::json{
+          {"videos_per_participant", kVideos},
+          {"training", {{{"condition", practice.condition}, {"utterance", practice.utterance}}}},
+          {"completion", {{"code", kCode}, {"redirect", ""}}}}
+          .dump());
   const fs::path study = dir / "study", shots = dir / "screenshots", exported = dir / "export";
   run_checked(lasyn_command("study init --stimuli " + shell_quoted(stimuli.string()) + " --out " +
-                            shell_quoted(study.string()) + " --design " + shell_quoted((dir / "design.json").string())));
+                            shell_quoted(study.string()) + " --design " +
+                            shell_quoted((dir / "design.json").string())));
 
   std::vector<Visit> visits = {{"desktop", 1280, 800, 0, {}, {}}, {"phone", 375, 667, 2, {}, {}}};
   {
@@ -135,16 +141,23 @@ TEST(StudyInABrowser, TwoParticipantsFromConsentToTheCompletionCode) {
     // The two participants at once, as on a live study (and in half the time).
     std::vector<std::thread> threads;
     for (Visit& v : visits)
-      threads.emplace_back([&v, &server, &shots] { v.result = run_command(browser_command(v, server.url(), shots)); });
+      threads.emplace_back([&v, &server, &shots] {
+        try {
+          v.result = run_command(browser_command(v, server.url(), shots));
+        } catch (const std::exception& e) {  // escaping a thread, it would end the process
+          v.result.err = e.what();
+        }
+      });
     for (std::thread& t : threads) t.join();
     for (Visit& v : visits) {
       SCOPED_TRACE(v.name);
       // The script prints its report even when a check fails, so the report comes first.
       v.report = nlohmann::json::parse(v.result.out, nullptr, false);
       ASSERT_FALSE(v.report.is_discarded())
-          << "study_browser.py printed no report (exit " << v.result.exit_code << ", 124 is the " << kBrowserSeconds
-          << " s timeout): " << tail(v.result.err) << tail(v.result.out);
-      ASSERT_EQ(v.result.exit_code, 0) << tail(v.result.err) << "\nserver log:\n" << tail(server.log());
+          << "study_browser.py printed no report (exit " << v.result.exit_code << ", 124 is the "
+          << kBrowserSeconds << " s timeout): " << tail(v.result.err) << tail(v.result.out);
+      ASSERT_EQ(v.result.exit_code, 0) << tail(v.result.err) << "\nserver log:\n"
+                                       << tail(server.log());
     }
   }
 
@@ -153,7 +166,8 @@ TEST(StudyInABrowser, TwoParticipantsFromConsentToTheCompletionCode) {
     const nlohmann::json& r = v.report;
     EXPECT_EQ(r.value("completion_code", ""), kCode);
     // Whether this Chromium plays the stimuli at all: Debian's build has the proprietary codecs.
-    EXPECT_TRUE(r.value("can_play_type", "") == "probably" || r.value("can_play_type", "") == "maybe")
+    EXPECT_TRUE(r.value("can_play_type", "") == "probably" ||
+                r.value("can_play_type", "") == "maybe")
         << "canPlayType: " << r["can_play_type"];
     EXPECT_TRUE(r.value("decoded", false)) << "the H.264/AAC stimuli were not decoded";
     EXPECT_EQ(r["video_size"], nlohmann::json::array({64, 48}));
@@ -166,12 +180,16 @@ TEST(StudyInABrowser, TwoParticipantsFromConsentToTheCompletionCode) {
 
     // Every page was photographed.
     std::set<std::string> taken;
-    for (const auto& path : r["screenshots"]) taken.insert(fs::path(path.get<std::string>()).filename().string());
-    std::vector<std::string> steps = {"consent",      "pre_questionnaire", "instructions",     "practice1-playing",
-                                      "practice1-rated", "video1-playing", "video1-rated",     "video2-playing",
-                                      "video2-rated", "post_questionnaire", "done"};
-    if (v.reload_at_video > 0) steps.push_back("video" + std::to_string(v.reload_at_video) + "-after-reload");
-    for (const std::string& step : steps) EXPECT_TRUE(taken.count(v.name + "-" + step + ".png")) << step;
+    for (const auto& path : r["screenshots"])
+      taken.insert(fs::path(path.get<std::string>()).filename().string());
+    std::vector<std::string> steps = {
+        "consent",         "pre_questionnaire",  "instructions", "practice1-playing",
+        "practice1-rated", "video1-playing",     "video1-rated", "video2-playing",
+        "video2-rated",    "post_questionnaire", "done"};
+    if (v.reload_at_video > 0)
+      steps.push_back("video" + std::to_string(v.reload_at_video) + "-after-reload");
+    for (const std::string& step : steps)
+      EXPECT_TRUE(taken.count(v.name + "-" + step + ".png")) << step;
     for (const auto& path : r["screenshots"]) expect_not_blank(path.get<std::string>(), v.width);
   }
   if (const char* keep = std::getenv("LASYN_KEEP_SCREENSHOTS")) {
@@ -188,17 +206,36 @@ TEST(StudyInABrowser, TwoParticipantsFromConsentToTheCompletionCode) {
   const nlohmann::json comments = read_csv(exported / "comments.csv");
 
   ASSERT_EQ(ratings.size(), std::size_t(2 * kVideos * kQuestions)) << ratings.dump(1);
-  std::map<std::string, std::set<std::string>> videos_of;        // participant -> test videos
-  std::map<std::pair<std::string, std::string>, std::string> plays;  // (participant, video) -> plays
+  // participant -> its test videos by position; (participant, video) -> how often it was played;
+  // (participant, position, question) -> score.
+  std::map<std::string, std::map<int, std::string>> videos_of;
+  std::map<std::pair<std::string, std::string>, std::string> plays;
+  std::map<std::tuple<std::string, int, std::string>, std::string> scores;
   for (const auto& row : ratings) {
     EXPECT_EQ(row["kind"], "test");
     EXPECT_EQ(row["ended"], "true");
     const std::string participant = row["participant"], video = row["video"];
-    videos_of[participant].insert(video);
+    const int position = std::stoi(row["position"].get<std::string>());
+    videos_of[participant][position] = video;
     plays[{participant, video}] = row["plays"];
+    scores[{participant, position, row["question"]}] = row["score"];
   }
   EXPECT_EQ(videos_of.size(), 2u);
-  for (const auto& [participant, videos] : videos_of) EXPECT_EQ(videos.size(), std::size_t(kVideos)) << participant;
+  for (const auto& [participant, videos] : videos_of) {
+    ASSERT_EQ(videos.size(), std::size_t(kVideos)) << participant;
+    // study_browser.py gives test video k the scores (k + i) % 5 for question i = 0, 1, 2:
+    // every score is stored against the video and the question it was given for.
+    int k = 1;
+    for (const auto& entry : videos) {
+      const int position = entry.first;
+      for (int i = 0; i < kQuestions; ++i) {
+        const auto key = std::make_tuple(participant, position, "Q" + std::to_string(i + 1));
+        EXPECT_EQ(scores[key], std::to_string((k + i) % 5))
+            << participant << " video " << k << " Q" << i + 1;
+      }
+      ++k;
+    }
+  }
   // The reload in the phone's video 2 restarted it: that one video was played twice; nothing
   // else was.
   std::size_t played_twice = 0;
@@ -211,6 +248,9 @@ TEST(StudyInABrowser, TwoParticipantsFromConsentToTheCompletionCode) {
   ASSERT_EQ(training.size(), std::size_t(2 * kPracticeVideos * kQuestions)) << training.dump(1);
   for (const auto& row : training) {
     EXPECT_EQ(row["kind"], "training");
+    // The practice video's scores: (1 + i + 2) % 5.
+    const int i = std::stoi(row["question"].get<std::string>().substr(1)) - 1;
+    EXPECT_EQ(row["score"], std::to_string((3 + i) % 5)) << row.dump();
     EXPECT_EQ(row["condition"], practice.condition);
     EXPECT_EQ(row["utterance"], practice.utterance);
   }

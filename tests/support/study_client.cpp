@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <stdexcept>
+#include <string_view>
+#include <thread>
 
 namespace lasyn::testing_support {
 
@@ -30,7 +32,10 @@ namespace {
 
 HttpReply reply_of(const httplib::Result& result) {
   HttpReply reply;
-  if (!result) return reply;
+  if (!result) {
+    reply.body = httplib::to_string(result.error());  // why there is no answer
+    return reply;
+  }
   reply.status = result->status;
   reply.body = result->body;
   for (const auto& [name, value] : result->headers) reply.headers.emplace(name, value);
@@ -42,12 +47,14 @@ HttpReply reply_of(const httplib::Result& result) {
 HttpReply StudyClient::get(const std::string& path, const std::multimap<std::string, std::string>& headers) {
   httplib::Headers all(headers.begin(), headers.end());
   if (!token.empty()) all.emplace("X-Lasyn-Token", token);
+  ++requests;
   return reply_of(impl_->http.Get(path, all));
 }
 
 HttpReply StudyClient::post(const std::string& path, const std::string& body, const std::string& content_type) {
   httplib::Headers headers;
   if (!token.empty()) headers.emplace("X-Lasyn-Token", token);
+  ++requests;
   return reply_of(impl_->http.Post(path, headers, body, content_type));
 }
 
@@ -108,8 +115,10 @@ nlohmann::json run_participant(StudyClient& client, const ParticipantRun& run) {
     } else {
       const std::string video = state["video"]["id"];
       if (run.fetch_videos) fetch_whole(client, state["video"]["url"]);
-      for (const char* event : {"play", "ended"})
+      for (const char* event : {"play", "ended"}) {
         expect_state(client.post("/api/event", nlohmann::json{{"video", video}, {"event", event}}.dump()), event);
+        if (event == std::string_view("play")) std::this_thread::sleep_for(std::chrono::duration<double>(run.watch_seconds));
+      }
       const int score = run.score(state["position"]);
       if (score < 0) return state;
       const nlohmann::json rating = {{"video", video}, {"scores", {{"Q1", score}, {"Q2", score}, {"Q3", score}}}};

@@ -33,6 +33,7 @@ class StudyClient {
   nlohmann::json state();  // GET /api/state's "state"
 
   std::string token;
+  std::size_t requests = 0;  // sent so far
 
  private:
   struct Impl;
@@ -49,6 +50,8 @@ struct ParticipantRun {
   std::function<int(int position)> score = [](int) { return 2; };
   // Fetches each video whole, in 256 KiB Range requests, as a browser streams it.
   bool fetch_videos = true;
+  // Seconds between a video's play and its end: the time a participant spends watching.
+  double watch_seconds = 0;
   // Called for each acknowledged rating with its video and how long the answer took.
   std::function<void(const std::string& video, double seconds)> on_rating;
   std::string comment = "";

@@ -14,7 +14,8 @@ nlohmann::json parse_object(std::string_view body, std::initializer_list<const c
   nlohmann::json json = nlohmann::json::parse(body, nullptr, false);
   if (json.is_discarded()) refuse("the request body is not JSON");
   if (!json.is_object()) refuse("the request body must be a JSON object");
-  for (const auto& [key, value] : json.items()) {
+  for (auto it = json.begin(); it != json.end(); ++it) {
+    const std::string& key = it.key();
     if (std::none_of(keys.begin(), keys.end(), [&](const char* k) { return key == k; }))
       refuse(fmt::format("unknown member \"{}\"", key.substr(0, 40)));
   }
@@ -103,7 +104,9 @@ QuestionnaireRequest parse_questionnaire_request(std::string_view body, const St
   QuestionnaireRequest request{which == "post", json.value("answers", nlohmann::json())};
   if (!request.answers.is_object()) refuse("\"answers\" must be an object");
   const auto& fields = request.post ? design.post_questionnaire : design.pre_questionnaire;
-  for (const auto& [id, value] : request.answers.items()) {
+  for (auto it = request.answers.begin(); it != request.answers.end(); ++it) {
+    const std::string& id = it.key();
+    const nlohmann::json& value = it.value();
     const auto field = std::find_if(fields.begin(), fields.end(),
                                     [&](const QuestionnaireField& f) { return f.id == id; });
     if (field == fields.end()) refuse(fmt::format("there is no question \"{}\"", id.substr(0, 40)));

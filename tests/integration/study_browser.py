@@ -159,7 +159,10 @@ class Participant:
         key = self.find(key_css)
         check(key.is_displayed(), "%s is not displayed on the %s page" % (key_css, step))
         inner_width = self.js("return window.innerWidth;")
-        check(inner_width == self.width, "the viewport is %s px wide, not %d" % (inner_width, self.width))
+        # A phone lays a page that is too wide out wider than the screen and shows it zoomed
+        # out (so it does not scroll sideways): that shows as a wider window.innerWidth.
+        check(inner_width == self.width, "the %s page is laid out %s px wide on a %d px screen: "
+              "something in it is too wide" % (step, inner_width, self.width))
         rect = key.rect
         check(rect["x"] >= 0 and rect["x"] + rect["width"] <= inner_width,
               "%s on the %s page reaches outside the %d px viewport: %s" % (key_css, step, inner_width, rect))
@@ -294,7 +297,9 @@ class Participant:
         # The page answers the 'seeking' event at once; give the seek time to settle either way.
         time.sleep(0.6)
         after = self.video_state()
-        check(not after["ended"] and after["time"] < before["time"] + 2.5,
+        # target is at least 5 s past `before`: a time 2 s short of it is one the seek did not
+        # reach, however long a loaded machine took between the two reads.
+        check(not after["ended"] and after["time"] < target - 2,
               "%s: a seek to %.1f s was not undone (at %.1f s before, %.1f s after, ended %s)"
               % (label, target, before["time"], after["time"], after["ended"]))
 

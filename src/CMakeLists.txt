@@ -16,7 +16,8 @@ lasyn_library(rendering rendering
 lasyn_library(stimuli stimuli PUBLIC lasyn_rendering)
 lasyn_library(report report PUBLIC lasyn_face lasyn_film lasyn_video)
 # The perception study: its database (SQLite), its server (cpp-httplib, built by Debian with
-# TLS and compression, whose flags its header needs) and its pages, compiled in.
+# TLS and compression, whose flags its header needs), its pages, compiled in, and its trapping
+# video's voice (libespeak-ng).
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET GLOBAL sqlite3)
 # GLOBAL: the integration tests and the load benchmark use its client.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
@@ -28,7 +29,9 @@ add_custom_command(OUTPUT ${LASYN_STUDY_PAGES_CPP}
   DEPENDS ${LASYN_STUDY_PAGES}/index.html ${LASYN_STUDY_PAGES}/app.js ${LASYN_STUDY_PAGES}/app.css
           ${CMAKE_CURRENT_SOURCE_DIR}/study/embed_pages.cmake
   COMMENT "Embedding the study's pages")
-lasyn_library(study study PUBLIC lasyn_formats PRIVATE PkgConfig::SQLITE3 PkgConfig::HTTPLIB)
+pkg_check_modules(ESPEAK_NG REQUIRED IMPORTED_TARGET espeak-ng)
+lasyn_library(study study PUBLIC lasyn_formats
+  PRIVATE lasyn_film lasyn_video PkgConfig::SQLITE3 PkgConfig::HTTPLIB PkgConfig::ESPEAK_NG)
 target_sources(lasyn_study PRIVATE ${LASYN_STUDY_PAGES_CPP})
 lasyn_library(run run
   PUBLIC lasyn_rendering

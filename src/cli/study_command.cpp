@@ -1,12 +1,12 @@
 #include "cli/study_command.hpp"
 
 #include <fmt/format.h>
+#include <pthread.h>
 
 #include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <memory>
-#include <pthread.h>
 #include <thread>
 
 #include "cli/threads_flag.hpp"
@@ -46,7 +46,8 @@ StudyServerOptions listen_address(const std::string& listen) {
     throw Error(fmt::format("--listen {}: expected HOST:PORT, e.g. 127.0.0.1:8080", listen));
   }
   options.host = listen.substr(0, colon);
-  if (options.host.size() > 2 && options.host.front() == '[') options.host = options.host.substr(1, options.host.size() - 2);
+  if (options.host.size() > 2 && options.host.front() == '[')
+    options.host = options.host.substr(1, options.host.size() - 2);
   return options;
 }
 
@@ -79,7 +80,8 @@ void serve(const StudyArguments& a) {
     sigwait(&signals, &received);
     server.stop();
   });
-  const std::string host = options.host.find(':') != std::string::npos ? "[" + options.host + "]" : options.host;
+  const std::string host =
+      options.host.find(':') != std::string::npos ? "[" + options.host + "]" : options.host;
   fmt::print("lasyn study serve: give participants http://{}:{}/ (Ctrl-C stops)\n", host, port);
   std::fflush(stdout);
   server.run();
@@ -91,27 +93,37 @@ void serve(const StudyArguments& a) {
 
 void add_study_command(CLI::App& app) {
   auto args = std::make_shared<StudyArguments>();
-  CLI::App* study = app.add_subcommand("study", "The online perception test (MOS): make, serve, export, watch a study");
+  CLI::App* study = app.add_subcommand(
+      "study", "The online perception test (MOS): make, serve, export, watch a study");
   study->require_subcommand(1);
 
   CLI::App* init_command = study->add_subcommand(
-      "init", "Make a study from lasyn stimuli's videos (checked against their manifest) and a design");
-  init_command->add_option("--stimuli", args->stimuli, "Stimuli directory (lasyn stimuli --out)")->required();
+      "init",
+      "Make a study from lasyn stimuli's videos (checked against their manifest) and a design");
+  init_command->add_option("--stimuli", args->stimuli, "Stimuli directory (lasyn stimuli --out)")
+      ->required();
   init_command->add_option("--out", args->study, "Study directory to make")->required();
-  init_command->add_option("--design", args->design, "Design file (default: the paper's; see scenes/study-design.json)");
+  init_command->add_option("--design", args->design,
+                           "Design file (default: the paper's; see scenes/study-design.json)");
   add_threads_option(*init_command, args->threads);
   init_command->callback([args] { init(*args); });
 
-  CLI::App* serve_command = study->add_subcommand("serve", "Serve the study to participants over HTTP");
-  serve_command->add_option("--study", args->study, "Study directory (lasyn study init)")->required();
-  serve_command->add_option("--listen", args->listen, "Address and port (0.0.0.0:PORT for every interface)")
+  CLI::App* serve_command =
+      study->add_subcommand("serve", "Serve the study to participants over HTTP");
+  serve_command->add_option("--study", args->study, "Study directory (lasyn study init)")
+      ->required();
+  serve_command
+      ->add_option("--listen", args->listen, "Address and port (0.0.0.0:PORT for every interface)")
       ->capture_default_str();
-  serve_command->add_option("--threads", args->threads, "Request threads (0: 8 per core)")->capture_default_str();
+  serve_command->add_option("--threads", args->threads, "Request threads (0: 8 per core)")
+      ->capture_default_str();
   serve_command->callback([args] { serve(*args); });
 
-  CLI::App* export_command = study->add_subcommand("export", "Write the study's results as CSV files");
+  CLI::App* export_command =
+      study->add_subcommand("export", "Write the study's results as CSV files");
   export_command->add_option("--study", args->study, "Study directory")->required();
-  export_command->add_option("--out", args->out, "Directory for ratings.csv, participants.csv, ...")->required();
+  export_command->add_option("--out", args->out, "Directory for ratings.csv, participants.csv, ...")
+      ->required();
   export_command->callback([args] {
     std::fputs(format_study_export_summary(export_study(args->study, args->out)).c_str(), stdout);
   });

@@ -28,8 +28,12 @@ class SqliteStatement {
   SqliteStatement& bind(int index, int value) { return bind(index, std::int64_t{value}); }
   SqliteStatement& bind(int index, double value);
   SqliteStatement& bind(int index, std::string_view value);
-  SqliteStatement& bind(int index, const char* value) { return bind(index, std::string_view(value)); }
-  SqliteStatement& bind(int index, const std::string& value) { return bind(index, std::string_view(value)); }
+  SqliteStatement& bind(int index, const char* value) {
+    return bind(index, std::string_view(value));
+  }
+  SqliteStatement& bind(int index, const std::string& value) {
+    return bind(index, std::string_view(value));
+  }
   SqliteStatement& bind_null(int index);
   // Binds `values` to ?1, ?2, ...
   template <typename... Values>

@@ -51,7 +51,8 @@ std::vector<QuestionnaireField> paper_pre_questionnaire() {
 // synthesized sound) and a free comment.
 std::vector<QuestionnaireField> paper_post_questionnaire() {
   const std::vector<std::string> often = {"never", "sometimes", "often"};
-  QuestionnaireField comment = make_field("comment", "Anything else you would like to tell us about the videos");
+  QuestionnaireField comment =
+      make_field("comment", "Anything else you would like to tell us about the videos");
   comment.required = false;
   return {choice("head_motion", "Did the head move unnaturally?", often),
           choice("eyes", "Did the eyes look lifeless (no blinking)?", often),
@@ -172,9 +173,12 @@ void read_assignment(const JsonNode& node, AssignmentDesign& a) {
   node.only({"rule", "one_condition_per_laugh", "abandon_after_minutes"});
   if (auto v = node.find("rule")) {
     const std::string rule = v->text();
-    if (rule == "balanced") a.rule = AssignmentRule::balanced;
-    else if (rule == "random") a.rule = AssignmentRule::random;
-    else v->fail("must be \"balanced\" or \"random\"");
+    if (rule == "balanced")
+      a.rule = AssignmentRule::balanced;
+    else if (rule == "random")
+      a.rule = AssignmentRule::random;
+    else
+      v->fail("must be \"balanced\" or \"random\"");
   }
   if (auto v = node.find("one_condition_per_laugh")) a.one_condition_per_laugh = v->boolean();
   if (auto v = node.find("abandon_after_minutes")) a.abandon_after_minutes = v->positive();
@@ -233,7 +237,8 @@ StudyDesign parse_study_design(std::string_view text, const std::string& file) {
   StudyDesign design = default_study_design();
   if (auto v = root.find("title")) design.title = v->text();
   if (auto v = root.find("seed")) design.seed = v->count();
-  if (auto v = root.find("videos_per_participant")) design.videos_per_participant = v->integer(1, 1000);
+  if (auto v = root.find("videos_per_participant"))
+    design.videos_per_participant = v->integer(1, 1000);
   if (auto v = root.find("assignment")) read_assignment(*v, design.assignment);
   if (auto v = root.find("questions")) read_questions(*v, design);
   if (auto v = root.find("consent")) design.consent = v->text();
@@ -279,8 +284,8 @@ const char* to_string(QuestionnaireField::Type type) {
 namespace {
 
 nlohmann::json field_json(const QuestionnaireField& f) {
-  nlohmann::json j = {{"id", f.id}, {"label", f.label}, {"type", to_string(f.type)},
-                      {"required", f.required}};
+  nlohmann::json j = {
+      {"id", f.id}, {"label", f.label}, {"type", to_string(f.type)}, {"required", f.required}};
   if (f.type == QuestionnaireField::Type::integer) {
     j["min"] = f.min;
     j["max"] = f.max;
@@ -301,7 +306,8 @@ nlohmann::json fields_json(const std::vector<QuestionnaireField>& fields) {
 nlohmann::json questions_json(const std::vector<RatingQuestion>& questions) {
   nlohmann::json j = nlohmann::json::array();
   for (const RatingQuestion& q : questions)
-    j.push_back({{"id", q.id}, {"text", q.text}, {"min", q.min}, {"max", q.max}, {"labels", q.labels}});
+    j.push_back(
+        {{"id", q.id}, {"text", q.text}, {"min", q.min}, {"max", q.max}, {"labels", q.labels}});
   return j;
 }
 
@@ -322,22 +328,23 @@ nlohmann::json study_design_json(const StudyDesign& design) {
   }
   nlohmann::json quality = {{"gold", gold}};
   if (design.trapping.enabled) quality["trapping"] = {{"score", design.trapping.score}};
-  return {{"title", design.title},
-          {"seed", design.seed},
-          {"videos_per_participant", design.videos_per_participant},
-          {"assignment",
-           {{"rule", to_string(design.assignment.rule)},
-            {"one_condition_per_laugh", design.assignment.one_condition_per_laugh},
-            {"abandon_after_minutes", design.assignment.abandon_after_minutes}}},
-          {"questions", questions_json(design.questions)},
-          {"consent", design.consent},
-          {"instructions", design.instructions},
-          {"pre_questionnaire", fields_json(design.pre_questionnaire)},
-          {"post_questionnaire", fields_json(design.post_questionnaire)},
-          {"training", training},
-          {"quality_control", quality},
-          {"completion", {{"code", design.completion_code}, {"redirect", design.completion_redirect}}},
-          {"max_request_bytes", design.max_request_bytes}};
+  return {
+      {"title", design.title},
+      {"seed", design.seed},
+      {"videos_per_participant", design.videos_per_participant},
+      {"assignment",
+       {{"rule", to_string(design.assignment.rule)},
+        {"one_condition_per_laugh", design.assignment.one_condition_per_laugh},
+        {"abandon_after_minutes", design.assignment.abandon_after_minutes}}},
+      {"questions", questions_json(design.questions)},
+      {"consent", design.consent},
+      {"instructions", design.instructions},
+      {"pre_questionnaire", fields_json(design.pre_questionnaire)},
+      {"post_questionnaire", fields_json(design.post_questionnaire)},
+      {"training", training},
+      {"quality_control", quality},
+      {"completion", {{"code", design.completion_code}, {"redirect", design.completion_redirect}}},
+      {"max_request_bytes", design.max_request_bytes}};
 }
 
 nlohmann::json public_study_design_json(const StudyDesign& design) {

@@ -13,9 +13,9 @@
 namespace lasyn {
 
 struct RatingQuestion {
-  std::string id, text;              // "Q1", "Overall quality"
-  int min = 0, max = 4;              // the scale's end points
-  std::vector<std::string> labels;   // one per scale point, min first
+  std::string id, text;             // "Q1", "Overall quality"
+  int min = 0, max = 4;             // the scale's end points
+  std::vector<std::string> labels;  // one per scale point, min first
 };
 
 struct QuestionnaireField {
@@ -23,9 +23,9 @@ struct QuestionnaireField {
   std::string id, label;
   Type type = Type::text;
   bool required = true;
-  int min = 0, max = 0;                // integer
-  std::vector<std::string> options;    // choice
-  int max_length = 2000;               // text, in characters (code points)
+  int min = 0, max = 0;              // integer
+  std::vector<std::string> options;  // choice
+  int max_length = 2000;             // text, in characters (code points)
 };
 
 enum class AssignmentRule {

@@ -10,12 +10,14 @@ namespace lasyn {
 
 struct StudyExportResult {
   std::filesystem::path dir;
-  std::size_t participants = 0, ratings = 0, training_ratings = 0, comments = 0, quality_failures = 0;
+  std::size_t participants = 0, ratings = 0, training_ratings = 0, comments = 0,
+              quality_failures = 0;
 };
 
 // Writes DIR/ratings.csv, training-ratings.csv, participants.csv, comments.csv and
 // quality.csv, each atomically. Safe beside a running server: it reads one snapshot.
-StudyExportResult export_study(const std::filesystem::path& study_dir, const std::filesystem::path& out);
+StudyExportResult export_study(const std::filesystem::path& study_dir,
+                               const std::filesystem::path& out);
 
 std::string format_study_export_summary(const StudyExportResult& result);
 

@@ -13,6 +13,7 @@
 #include "study/secure_random.hpp"
 #include "study/sqlite_database.hpp"
 #include "study/study_schema.hpp"
+#include "study/trapping_video.hpp"
 #include "study/video_assignment.hpp"
 
 namespace lasyn {
@@ -46,7 +47,8 @@ void check_videos(const fs::path& stimuli, const StimulusManifest& manifest) {
 std::size_t find_stimulus(const StimulusManifest& manifest, const StimulusReference& ref,
                           const char* what) {
   for (std::size_t i = 0; i < manifest.videos.size(); ++i) {
-    if (manifest.videos[i].condition == ref.condition && manifest.videos[i].utterance == ref.utterance)
+    if (manifest.videos[i].condition == ref.condition &&
+        manifest.videos[i].utterance == ref.utterance)
       return i;
   }
   throw Error(fmt::format("the design's {} video {} {} is not among the stimuli", what,
@@ -54,30 +56,54 @@ std::size_t find_stimulus(const StimulusManifest& manifest, const StimulusRefere
 }
 
 // The videos a participant's draw comes from: the stimuli that are neither training nor gold.
-std::vector<AssignableVideo> drawable_pool(const StimulusManifest& manifest, const StudyDesign& design) {
+std::vector<AssignableVideo> drawable_pool(const StimulusManifest& manifest,
+                                           const StudyDesign& design) {
   std::set<std::size_t> apart;
-  for (const StimulusReference& t : design.training) apart.insert(find_stimulus(manifest, t, "training"));
+  for (const StimulusReference& t : design.training)
+    apart.insert(find_stimulus(manifest, t, "training"));
   for (const GoldVideo& g : design.gold) apart.insert(find_stimulus(manifest, g.stimulus, "gold"));
   std::vector<AssignableVideo> pool;
   for (std::size_t i = 0; i < manifest.videos.size(); ++i) {
-    if (!apart.count(i)) pool.push_back({manifest.videos[i].condition, manifest.videos[i].utterance});
+    if (!apart.count(i))
+      pool.push_back({manifest.videos[i].condition, manifest.videos[i].utterance});
   }
   return pool;
 }
 
-void insert_videos(SqliteDatabase& db, const fs::path& stimuli, const StimulusManifest& manifest) {
-  SqliteStatement insert(db, "INSERT INTO videos VALUES (?1, ?2, 'stimulus', ?3, ?4, ?5, ?6, ?7, ?8)");
-  std::set<std::string> ids;
+std::string new_video_id(std::set<std::string>& ids) {
+  std::string id;
+  do id = secure_random_hex(8);
+  while (!ids.insert(id).second);
+  return id;
+}
+
+void insert_videos(SqliteDatabase& db, const fs::path& stimuli, const StimulusManifest& manifest,
+                   std::set<std::string>& ids) {
+  SqliteStatement insert(db,
+                         "INSERT INTO videos VALUES (?1, ?2, 'stimulus', ?3, ?4, ?5, ?6, ?7, ?8)");
   for (std::size_t i = 0; i < manifest.videos.size(); ++i) {
     const StimulusRecord& v = manifest.videos[i];
-    std::string id;
-    do id = secure_random_hex(8);
-    while (!ids.insert(id).second);
-    insert.bind_all(id, static_cast<std::int64_t>(i), v.condition, v.utterance,
-                    fs::absolute(stimuli / v.file).lexically_normal().string(), v.sha256,
-                    static_cast<std::int64_t>(v.bytes), v.seconds)
+    insert
+        .bind_all(new_video_id(ids), static_cast<std::int64_t>(i), v.condition, v.utterance,
+                  fs::absolute(stimuli / v.file).lexically_normal().string(), v.sha256,
+                  static_cast<std::int64_t>(v.bytes), v.seconds)
         .run();
   }
+}
+
+// STUDY/trapping.mp4, at the stimuli's size and rate, shown last in the table.
+void insert_trapping_video(SqliteDatabase& db, const StudyInitOptions& options,
+                           const StimulusManifest& manifest, const std::string& id) {
+  const StimulusRecord& like = manifest.videos.front();
+  const fs::path file = fs::absolute(options.study / "trapping.mp4").lexically_normal();
+  const double seconds =
+      write_trapping_video(file, options.design, like.width, like.height, like.fps);
+  SqliteStatement insert(db,
+                         "INSERT INTO videos VALUES (?1, ?2, 'trapping', '', '', ?3, ?4, ?5, ?6)");
+  insert
+      .bind_all(id, static_cast<std::int64_t>(manifest.videos.size()), file.string(),
+                sha256_file(file), static_cast<std::int64_t>(fs::file_size(file)), seconds)
+      .run();
 }
 
 double now_seconds() {
@@ -94,7 +120,10 @@ void write_database(const fs::path& file, const StudyInitOptions& options,
   setting.bind_all("stimuli", fs::absolute(options.stimuli).lexically_normal().string()).run();
   setting.bind_all("created", fmt::format("{:.3f}", now_seconds())).run();
   setting.bind_all("lasyn_version", LASYN_VERSION).run();
-  insert_videos(db, options.stimuli, manifest);
+  std::set<std::string> ids;
+  insert_videos(db, options.stimuli, manifest, ids);
+  if (options.design.trapping.enabled)
+    insert_trapping_video(db, options, manifest, new_video_id(ids));
   transaction.commit();
   // The server's mode; set last, so that the file is whole when it is renamed into place.
   db.execute("PRAGMA journal_mode = WAL");
@@ -105,15 +134,14 @@ void write_database(const fs::path& file, const StudyInitOptions& options,
 StudyInitResult init_study(const StudyInitOptions& options) {
   const fs::path database = study_database_path(options.study);
   if (fs::exists(database))
-    throw Error(database.string(), "already holds a study; nothing was changed (choose another --out)");
+    throw Error(database.string(),
+                "already holds a study; nothing was changed (choose another --out)");
   const StimulusManifest manifest = read_stimulus_manifest(options.stimuli / "manifest.json");
   if (manifest.videos.empty())
     throw Error((options.stimuli / "manifest.json").string(), "lists no videos");
   const std::vector<AssignableVideo> pool = drawable_pool(manifest, options.design);
   Rng trial(options.design.seed);
   draw_videos(pool, options.design.videos_per_participant, options.design.assignment, trial);
-  if (options.design.trapping.enabled)
-    throw Error("the design asks for a trapping video, which lasyn cannot render yet");
   check_videos(options.stimuli, manifest);
 
   fs::create_directories(options.study);
@@ -123,6 +151,7 @@ StudyInitResult init_study(const StudyInitOptions& options) {
     write_database(partial, options, manifest);
   } catch (...) {
     fs::remove(partial);
+    fs::remove(options.study / "trapping.mp4");
     throw;
   }
   fs::rename(partial, database);

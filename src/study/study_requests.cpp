@@ -27,7 +27,8 @@ std::string short_string(const nlohmann::json& json, const char* key, std::size_
   if (it == json.end()) return {};
   if (!it->is_string()) refuse(fmt::format("\"{}\" must be a string", key));
   const auto& text = it->get_ref<const std::string&>();
-  if (text.size() > max_bytes) refuse(fmt::format("\"{}\" is longer than {} bytes", key, max_bytes));
+  if (text.size() > max_bytes)
+    refuse(fmt::format("\"{}\" is longer than {} bytes", key, max_bytes));
   return text;
 }
 
@@ -53,8 +54,9 @@ bool hex_of_length(std::string_view text, std::size_t length) {
 
 // Code points of valid UTF-8 (the JSON parser has checked it), as a text field's maxlength counts.
 std::size_t characters(const std::string& text) {
-  return static_cast<std::size_t>(std::count_if(
-      text.begin(), text.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
+  return static_cast<std::size_t>(std::count_if(text.begin(), text.end(), [](char c) {
+    return (static_cast<unsigned char>(c) & 0xC0) != 0x80;
+  }));
 }
 
 void check_answer(const QuestionnaireField& field, const nlohmann::json& value) {
@@ -70,8 +72,10 @@ void check_answer(const QuestionnaireField& field, const nlohmann::json& value) 
       return;
     case QuestionnaireField::Type::text:
       if (!value.is_string()) refuse(what + " must be a string");
-      if (characters(value.get_ref<const std::string&>()) > static_cast<std::size_t>(field.max_length))
-        throw RequestError(422, fmt::format("{} is longer than {} characters", what, field.max_length));
+      if (characters(value.get_ref<const std::string&>()) >
+          static_cast<std::size_t>(field.max_length))
+        throw RequestError(422,
+                           fmt::format("{} is longer than {} characters", what, field.max_length));
       return;
   }
 }

@@ -60,7 +60,8 @@ void require_json(const httplib::Request& req) {
 class BackloggedServer : public httplib::Server {
  public:
   void widen_backlog() {
-    if (::listen(svr_sock_, SOMAXCONN) != 0) throw Error("cannot set the server's connection backlog");
+    if (::listen(svr_sock_, SOMAXCONN) != 0)
+      throw Error("cannot set the server's connection backlog");
   }
 };
 
@@ -74,17 +75,18 @@ struct StudyServer::Impl {
   Impl(StudyStore& s, const StudyServerOptions& o) : store(s), options(o) {
     routes();
     http.set_payload_max_length(static_cast<std::size_t>(store.design().max_request_bytes));
-    http.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr error) {
-      try {
-        std::rethrow_exception(error);
-      } catch (const RequestError& e) {
-        send_json(res, {{"error", e.what()}}, e.status());
-      } catch (const std::exception& e) {
-        // The message goes to the server's log; the participant learns only that it failed.
-        fmt::print(stderr, "lasyn study serve: error: {}\n", e.what());
-        send_json(res, {{"error", "the server failed; please try again"}}, 500);
-      }
-    });
+    http.set_exception_handler(
+        [](const httplib::Request&, httplib::Response& res, std::exception_ptr error) {
+          try {
+            std::rethrow_exception(error);
+          } catch (const RequestError& e) {
+            send_json(res, {{"error", e.what()}}, e.status());
+          } catch (const std::exception& e) {
+            // The message goes to the server's log; the participant learns only that it failed.
+            fmt::print(stderr, "lasyn study serve: error: {}\n", e.what());
+            send_json(res, {{"error", "the server failed; please try again"}}, 500);
+          }
+        });
     http.set_error_handler([](const httplib::Request&, httplib::Response& res) {
       if (!res.body.empty()) return;
       const char* what = res.status == 404   ? "not found"
@@ -93,12 +95,16 @@ struct StudyServer::Impl {
                                              : "bad request";
       send_json(res, {{"error", what}}, res.status);
     });
-    http.set_post_routing_handler([](const httplib::Request&, httplib::Response& res) { add_security_headers(res); });
-    const unsigned threads = options.threads ? options.threads : 8 * std::max(1u, std::thread::hardware_concurrency());
+    http.set_post_routing_handler(
+        [](const httplib::Request&, httplib::Response& res) { add_security_headers(res); });
+    const unsigned threads =
+        options.threads ? options.threads : 8 * std::max(1u, std::thread::hardware_concurrency());
     http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   }
 
-  nlohmann::json state_of(std::int64_t participant) { return {{"state", store.state(participant)}}; }
+  nlohmann::json state_of(std::int64_t participant) {
+    return {{"state", store.state(participant)}};
+  }
 
   template <typename Parse, typename Apply>
   void post(const char* path, Parse parse, Apply apply) {
@@ -125,26 +131,34 @@ struct StudyServer::Impl {
     http.Post("/api/start", [this](const httplib::Request& req, httplib::Response& res) {
       require_json(req);
       const StartRequest start = parse_start_request(req.body);
-      const std::string token = store.start(start, token_of(req), req.get_header_value("User-Agent"));
-      res.set_header("Set-Cookie", "lasyn_token=" + token + "; Path=/; HttpOnly; SameSite=Strict; Max-Age=2592000");
+      const std::string token =
+          store.start(start, token_of(req), req.get_header_value("User-Agent"));
+      res.set_header("Set-Cookie", "lasyn_token=" + token +
+                                       "; Path=/; HttpOnly; SameSite=Strict; Max-Age=2592000");
       send_json(res, {{"token", token}, {"state", store.state(store.participant(token))}});
     });
     const StudyDesign& design = store.design();
-    post("/api/questionnaire", [&design](const std::string& body) { return parse_questionnaire_request(body, design); },
-         [this](std::int64_t p, const QuestionnaireRequest& r) { store.answer(p, r); });
-    post("/api/instructions", [](const std::string& body) {
+    post(
+        "/api/questionnaire",
+        [&design](const std::string& body) { return parse_questionnaire_request(body, design); },
+        [this](std::int64_t p, const QuestionnaireRequest& r) { store.answer(p, r); });
+    post(
+        "/api/instructions",
+        [](const std::string& body) {
           if (nlohmann::json::parse(body, nullptr, false) != nlohmann::json::object())
             throw RequestError(400, "the request body must be {}");
           return 0;
         },
-         [this](std::int64_t p, int) { store.finish_instructions(p); });
-    post("/api/event", [](const std::string& body) { return parse_video_event_request(body); },
-         [this](std::int64_t p, const VideoEventRequest& r) { store.record_event(p, r); });
-    post("/api/rating", [&design](const std::string& body) { return parse_rating_request(body, design); },
-         [this](std::int64_t p, const RatingRequest& r) { store.rate(p, r); });
-    http.Get(R"(/video/([0-9a-f]{16}))", [this](const httplib::Request& req, httplib::Response& res) {
-      serve_video(req, res);
-    });
+        [this](std::int64_t p, int) { store.finish_instructions(p); });
+    post(
+        "/api/event", [](const std::string& body) { return parse_video_event_request(body); },
+        [this](std::int64_t p, const VideoEventRequest& r) { store.record_event(p, r); });
+    post(
+        "/api/rating",
+        [&design](const std::string& body) { return parse_rating_request(body, design); },
+        [this](std::int64_t p, const RatingRequest& r) { store.rate(p, r); });
+    http.Get(R"(/video/([0-9a-f]{16}))", [this](const httplib::Request& req,
+                                                httplib::Response& res) { serve_video(req, res); });
   }
 
   void serve_video(const httplib::Request& req, httplib::Response& res) {
@@ -167,16 +181,19 @@ struct StudyServer::Impl {
       res.status = 206;
       first = range.first;
       length = range.last - range.first + 1;
-      res.set_header("Content-Range", fmt::format("bytes {}-{}/{}", range.first, range.last, video.bytes));
+      res.set_header("Content-Range",
+                     fmt::format("bytes {}-{}/{}", range.first, range.last, video.bytes));
     }
     auto file = std::make_shared<std::ifstream>(video.path, std::ios::binary);
     if (!*file) throw Error(video.path.string(), "cannot be read");
-    res.set_content_provider(length, "video/mp4", [file, first](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
-      char buffer[64 * 1024];
-      file->seekg(static_cast<std::streamoff>(first + offset));
-      file->read(buffer, static_cast<std::streamsize>(std::min(length, sizeof buffer)));
-      return file->gcount() > 0 && sink.write(buffer, static_cast<std::size_t>(file->gcount()));
-    });
+    res.set_content_provider(
+        length, "video/mp4",
+        [file, first](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+          char buffer[64 * 1024];
+          file->seekg(static_cast<std::streamoff>(first + offset));
+          file->read(buffer, static_cast<std::streamsize>(std::min(length, sizeof buffer)));
+          return file->gcount() > 0 && sink.write(buffer, static_cast<std::size_t>(file->gcount()));
+        });
   }
 };
 
@@ -194,7 +211,8 @@ int StudyServer::bind() {
     return port;
   }
   if (!impl_->http.bind_to_port(o.host, o.port))
-    throw Error(fmt::format("cannot listen on {}:{} (in use, or not an address of this machine?)", o.host, o.port));
+    throw Error(fmt::format("cannot listen on {}:{} (in use, or not an address of this machine?)",
+                            o.host, o.port));
   impl_->http.widen_backlog();
   return o.port;
 }

@@ -12,7 +12,7 @@ namespace lasyn {
 
 struct StudyServerOptions {
   std::string host = "127.0.0.1";
-  int port = 8080;  // 0: any free port (tests)
+  int port = 8080;       // 0: any free port (tests)
   unsigned threads = 0;  // request threads; 0: 8 per core, for the videos' long transfers
 };
 

@@ -24,9 +24,7 @@ std::string first_step(const StudyDesign& design) {
   return design.pre_questionnaire.empty() ? "instructions" : "pre_questionnaire";
 }
 
-nlohmann::json video_json(const std::string& id) {
-  return {{"id", id}, {"url", "/video/" + id}};
-}
+nlohmann::json video_json(const std::string& id) { return {{"id", id}, {"url", "/video/" + id}}; }
 
 // Training videos first, in the design's order; then the drawn videos with the gold and
 // trapping videos each put at a random place after the first.
@@ -75,10 +73,12 @@ void StudyStore::emit(std::int64_t participant, std::string what) {
 }
 
 std::int64_t StudyStore::participant(std::string_view token) {
-  if (!is_session_token(token)) throw RequestError(401, "no valid session: start from the study's first page");
+  if (!is_session_token(token))
+    throw RequestError(401, "no valid session: start from the study's first page");
   std::lock_guard lock(reader_mutex_);
   SqliteStatement select(reader_, "SELECT id FROM participants WHERE token = ?1");
-  if (!select.bind_all(token).step()) throw RequestError(401, "unknown session: start from the study's first page");
+  if (!select.bind_all(token).step())
+    throw RequestError(401, "unknown session: start from the study's first page");
   return select.integer(0);
 }
 
@@ -100,13 +100,15 @@ void StudyStore::release_abandoned() {
 
 std::int64_t StudyStore::insert_participant(const StartRequest& request, const std::string& token,
                                             const std::string& user_agent) {
-  SqliteStatement insert(db_,
-                         "INSERT INTO participants (token, status, step, started, last_seen, "
-                         "prolific_pid, study_id, session_id, user_agent, screen_width, "
-                         "screen_height) VALUES (?1, 'active', ?2, ?3, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
-  insert.bind_all(token, first_step(design_), clock_(), request.prolific_pid, request.study_id,
-                  request.session_id, user_agent.substr(0, 512), request.screen_width,
-                  request.screen_height)
+  SqliteStatement insert(
+      db_,
+      "INSERT INTO participants (token, status, step, started, last_seen, "
+      "prolific_pid, study_id, session_id, user_agent, screen_width, "
+      "screen_height) VALUES (?1, 'active', ?2, ?3, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
+  insert
+      .bind_all(token, first_step(design_), clock_(), request.prolific_pid, request.study_id,
+                request.session_id, user_agent.substr(0, 512), request.screen_width,
+                request.screen_height)
       .run();
   return db_.last_insert_id();
 }
@@ -126,9 +128,12 @@ void StudyStore::assign_videos(std::int64_t participant) {
     const std::string id = pool_query.text(0);
     by_stimulus[{pool_query.text(1), pool_query.text(2)}] = id;
     ids.push_back(id);
-    pool.push_back({pool_query.text(1), pool_query.text(2), static_cast<int>(pool_query.integer(3))});
+    pool.push_back(
+        {pool_query.text(1), pool_query.text(2), static_cast<int>(pool_query.integer(3))});
   }
-  const auto id_of = [&](const StimulusReference& s) { return by_stimulus.at({s.condition, s.utterance}); };
+  const auto id_of = [&](const StimulusReference& s) {
+    return by_stimulus.at({s.condition, s.utterance});
+  };
   std::set<std::string> apart;
   Sequence sequence;
   for (const StimulusReference& t : design_.training) {
@@ -145,17 +150,24 @@ void StudyStore::assign_videos(std::int64_t participant) {
   }
   Rng rng = Rng(design_.seed).fork(static_cast<std::uint64_t>(participant));
   const std::size_t first = sequence.items.size();
-  for (const std::size_t i : draw_videos(drawable, design_.videos_per_participant, design_.assignment, rng))
+  for (const std::size_t i :
+       draw_videos(drawable, design_.videos_per_participant, design_.assignment, rng))
     sequence.items.emplace_back(drawable_ids[i], "test");
-  for (const GoldVideo& g : design_.gold) sequence.insert_later(id_of(g.stimulus), "gold", rng, first);
+  for (const GoldVideo& g : design_.gold)
+    sequence.insert_later(id_of(g.stimulus), "gold", rng, first);
   if (design_.trapping.enabled) {
     SqliteStatement trap(db_, "SELECT id FROM videos WHERE role = 'trapping'");
-    if (!trap.step()) throw Error(db_.file(), "the design has a trapping video, the study does not");
+    if (!trap.step())
+      throw Error(db_.file(), "the design has a trapping video, the study does not");
     sequence.insert_later(trap.text(0), "trapping", rng, first);
   }
-  SqliteStatement insert(db_, "INSERT INTO assignments (participant, position, video, kind) VALUES (?1, ?2, ?3, ?4)");
+  SqliteStatement insert(
+      db_, "INSERT INTO assignments (participant, position, video, kind) VALUES (?1, ?2, ?3, ?4)");
   for (std::size_t i = 0; i < sequence.items.size(); ++i)
-    insert.bind_all(participant, static_cast<std::int64_t>(i), sequence.items[i].first, sequence.items[i].second).run();
+    insert
+        .bind_all(participant, static_cast<std::int64_t>(i), sequence.items[i].first,
+                  sequence.items[i].second)
+        .run();
 }
 
 std::string StudyStore::start(const StartRequest& request, std::string_view token,
@@ -171,7 +183,9 @@ std::string StudyStore::start(const StartRequest& request, std::string_view toke
   const std::int64_t id = insert_participant(request, new_token, user_agent);
   assign_videos(id);
   transaction.commit();
-  emit(id, fmt::format("started{}", request.prolific_pid.empty() ? "" : " (Prolific " + request.prolific_pid + ")"));
+  emit(id,
+       fmt::format("started{}",
+                   request.prolific_pid.empty() ? "" : " (Prolific " + request.prolific_pid + ")"));
   return new_token;
 }
 
@@ -180,7 +194,8 @@ nlohmann::json StudyStore::state(std::int64_t participant) {
   const std::string now = step(reader_, participant);
   nlohmann::json state = {{"step", now}};
   if (now == "done") {
-    state["completion"] = {{"code", design_.completion_code}, {"redirect", design_.completion_redirect}};
+    state["completion"] = {{"code", design_.completion_code},
+                           {"redirect", design_.completion_redirect}};
   } else if (now == "video") {
     const Position p = current(reader_, participant);
     const auto training = static_cast<std::int64_t>(design_.training.size());
@@ -192,17 +207,22 @@ nlohmann::json StudyStore::state(std::int64_t participant) {
     state["practice"] = practice;
     state["position"] = practice ? p.position + 1 : p.position - training + 1;
     state["total"] = practice ? training : count.integer(0) - training;
-    SqliteStatement next(reader_, "SELECT video FROM assignments WHERE participant = ?1 AND position = ?2");
-    state["next"] = next.bind_all(participant, p.position + 1).step() ? video_json(next.text(0)) : nlohmann::json();
+    SqliteStatement next(reader_,
+                         "SELECT video FROM assignments WHERE participant = ?1 AND position = ?2");
+    state["next"] = next.bind_all(participant, p.position + 1).step() ? video_json(next.text(0))
+                                                                      : nlohmann::json();
   }
   return state;
 }
 
 void StudyStore::advance_after(std::int64_t participant, const std::string& finished_step) {
   std::string to = "done";
-  if (finished_step == "pre_questionnaire") to = "instructions";
-  else if (finished_step == "instructions") to = "video";
-  else if (finished_step == "video" && !design_.post_questionnaire.empty()) to = "post_questionnaire";
+  if (finished_step == "pre_questionnaire")
+    to = "instructions";
+  else if (finished_step == "instructions")
+    to = "video";
+  else if (finished_step == "video" && !design_.post_questionnaire.empty())
+    to = "post_questionnaire";
   SqliteStatement update(db_, "UPDATE participants SET step = ?2 WHERE id = ?1");
   update.bind_all(participant, to).run();
   if (to == "done") finish(participant);
@@ -220,7 +240,8 @@ void StudyStore::answer(std::int64_t participant, const QuestionnaireRequest& re
     SqliteStatement stored(db_, fmt::format("SELECT {} FROM participants WHERE id = ?1", column));
     stored.bind_all(participant).step();
     if (!stored.is_null(0) && nlohmann::json::parse(stored.text(0)) == request.answers) return;
-    throw RequestError(409, fmt::format("this questionnaire is not the one to answer now ({})", now));
+    throw RequestError(409,
+                       fmt::format("this questionnaire is not the one to answer now ({})", now));
   }
   SqliteStatement update(db_, fmt::format("UPDATE participants SET {} = ?2 WHERE id = ?1", column));
   update.bind_all(participant, request.answers.dump()).run();
@@ -262,12 +283,12 @@ void StudyStore::record_event(std::int64_t participant, const VideoEventRequest&
   transaction.commit();
 }
 
-
 namespace {
 
 std::map<std::string, int> stored_scores(SqliteDatabase& db, std::int64_t participant,
                                          const std::string& video) {
-  SqliteStatement select(db, "SELECT question, score FROM ratings WHERE participant = ?1 AND video = ?2");
+  SqliteStatement select(
+      db, "SELECT question, score FROM ratings WHERE participant = ?1 AND video = ?2");
   select.bind_all(participant, video);
   std::map<std::string, int> scores;
   while (select.step()) scores[select.text(0)] = static_cast<int>(select.integer(1));
@@ -298,8 +319,10 @@ void StudyStore::rate(std::int64_t participant, const RatingRequest& request) {
   if (p.video != request.video) throw RequestError(409, "this is not the video being shown now");
   if (!p.ended) throw RequestError(409, "the video has not played to its end yet");
   SqliteStatement insert(db_, "INSERT INTO ratings VALUES (?1, ?2, ?3, ?4)");
-  for (const auto& [question, score] : request.scores) insert.bind_all(participant, request.video, question, score).run();
-  SqliteStatement rated(db_, "UPDATE assignments SET rated = ?3 WHERE participant = ?1 AND video = ?2");
+  for (const auto& [question, score] : request.scores)
+    insert.bind_all(participant, request.video, question, score).run();
+  SqliteStatement rated(db_,
+                        "UPDATE assignments SET rated = ?3 WHERE participant = ?1 AND video = ?2");
   rated.bind_all(participant, request.video, clock_()).run();
   check_quality(participant, request.video, kind, request);
   if (!current(db_, participant).any) advance_after(participant, "video");
@@ -313,20 +336,24 @@ void StudyStore::check_quality(std::int64_t participant, const std::string& vide
   if (kind == "trapping") {
     for (const auto& [question, score] : request.scores) {
       if (score != design_.trapping.score)
-        failure.bind_all(participant, "trapping", video,
-                         fmt::format("{} scored {}, the video asked for {}", question, score,
-                                     design_.trapping.score))
+        failure
+            .bind_all(participant, "trapping", video,
+                      fmt::format("{} scored {}, the video asked for {}", question, score,
+                                  design_.trapping.score))
             .run();
     }
   } else if (kind == "gold") {
     SqliteStatement which(db_, "SELECT condition, utterance FROM videos WHERE id = ?1");
     which.bind_all(video).step();
     for (const GoldVideo& gold : design_.gold) {
-      if (gold.stimulus.condition != which.text(0) || gold.stimulus.utterance != which.text(1)) continue;
+      if (gold.stimulus.condition != which.text(0) || gold.stimulus.utterance != which.text(1))
+        continue;
       for (const auto& [question, score] : request.scores) {
         if (score < gold.low || score > gold.high)
-          failure.bind_all(participant, "gold", video,
-                           fmt::format("{} scored {}, expected {} to {}", question, score, gold.low, gold.high))
+          failure
+              .bind_all(participant, "gold", video,
+                        fmt::format("{} scored {}, expected {} to {}", question, score, gold.low,
+                                    gold.high))
               .run();
       }
     }
@@ -334,7 +361,8 @@ void StudyStore::check_quality(std::int64_t participant, const std::string& vide
 }
 
 void StudyStore::finish(std::int64_t participant) {
-  SqliteStatement update(db_, "UPDATE participants SET status = 'finished', finished = ?2 WHERE id = ?1");
+  SqliteStatement update(
+      db_, "UPDATE participants SET status = 'finished', finished = ?2 WHERE id = ?1");
   update.bind_all(participant, clock_()).run();
   // Straight-lining (P.808): scores of the test videos that hardly vary, per question.
   SqliteStatement spread(db_, R"sql(
@@ -342,11 +370,13 @@ void StudyStore::finish(std::int64_t participant) {
     FROM ratings r JOIN assignments a ON a.participant = r.participant AND a.video = r.video
     WHERE r.participant = ?1 AND a.kind = 'test' GROUP BY r.question ORDER BY r.question)sql");
   spread.bind_all(participant);
-  SqliteStatement failure(db_, "INSERT INTO quality_failures VALUES (?1, 'straightlining', '', ?2)");
+  SqliteStatement failure(db_,
+                          "INSERT INTO quality_failures VALUES (?1, 'straightlining', '', ?2)");
   while (spread.step()) {
     if (spread.integer(1) > 1 && spread.real(2) < 0.15)
-      failure.bind_all(participant, fmt::format("{}: variance {:.3f} over {} videos, below 0.15",
-                                                spread.text(0), spread.real(2), spread.integer(1)))
+      failure
+          .bind_all(participant, fmt::format("{}: variance {:.3f} over {} videos, below 0.15",
+                                             spread.text(0), spread.real(2), spread.integer(1)))
           .run();
   }
   emit(participant, "finished");
@@ -354,9 +384,10 @@ void StudyStore::finish(std::int64_t participant) {
 
 VideoFile StudyStore::video(std::int64_t participant, std::string_view id) {
   std::lock_guard lock(reader_mutex_);
-  SqliteStatement select(reader_,
-                         "SELECT v.file, v.bytes FROM assignments a JOIN videos v ON v.id = a.video "
-                         "WHERE a.participant = ?1 AND a.video = ?2");
+  SqliteStatement select(
+      reader_,
+      "SELECT v.file, v.bytes FROM assignments a JOIN videos v ON v.id = a.video "
+      "WHERE a.participant = ?1 AND a.video = ?2");
   if (!select.bind_all(participant, id).step()) throw RequestError(404, "no such video");
   return {select.text(0), static_cast<std::uint64_t>(select.integer(1))};
 }

@@ -37,7 +37,8 @@ struct ParticipantEvent {
 
 class StudyStore {
  public:
-  explicit StudyStore(const std::filesystem::path& study_dir, StudyClock clock = system_clock_seconds);
+  explicit StudyStore(const std::filesystem::path& study_dir,
+                      StudyClock clock = system_clock_seconds);
 
   const StudyDesign& design() const { return design_; }
 
@@ -45,7 +46,8 @@ class StudyStore {
   std::int64_t participant(std::string_view token);
   // A new participant (their videos drawn at once), or, when `token` is already a
   // participant's, that one. Returns the token.
-  std::string start(const StartRequest& request, std::string_view token, const std::string& user_agent);
+  std::string start(const StartRequest& request, std::string_view token,
+                    const std::string& user_agent);
   // The page to show: src/study/README.md describes the object.
   nlohmann::json state(std::int64_t participant);
   void answer(std::int64_t participant, const QuestionnaireRequest& request);
@@ -56,7 +58,9 @@ class StudyStore {
   VideoFile video(std::int64_t participant, std::string_view id);
 
   // Called after each committed change (the server logs them).
-  void on_event(std::function<void(const ParticipantEvent&)> listener) { listener_ = std::move(listener); }
+  void on_event(std::function<void(const ParticipantEvent&)> listener) {
+    listener_ = std::move(listener);
+  }
 
  private:
   void touch(std::int64_t participant);

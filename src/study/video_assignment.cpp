@@ -35,7 +35,8 @@ std::map<std::string, int> condition_quotas(const std::vector<AssignableVideo>& 
   }
   std::vector<std::size_t> ranks(names.size());
   std::iota(ranks.begin(), ranks.end(), 0);
-  std::sort(ranks.begin(), ranks.end(), [&](std::size_t a, std::size_t b) { return order[a] < order[b]; });
+  std::sort(ranks.begin(), ranks.end(),
+            [&](std::size_t a, std::size_t b) { return order[a] < order[b]; });
   const int conditions = static_cast<int>(names.size());
   std::map<std::string, int> quotas;
   for (int rank = 0; rank < conditions; ++rank)
@@ -100,10 +101,11 @@ std::vector<std::size_t> draw_videos(const std::vector<AssignableVideo>& pool, i
   }
   std::vector<std::size_t>& chosen = selection.chosen();
   if (static_cast<int>(chosen.size()) < count)
-    throw Error(fmt::format("the study cannot give {} videos to a participant: only {} of its {} "
-                            "videos can be drawn together{}",
-                            count, chosen.size(), pool.size(),
-                            design.one_condition_per_laugh ? " with one condition per laugh" : ""));
+    throw Error(
+        fmt::format("the study cannot give {} videos to a participant: only {} of its {} "
+                    "videos can be drawn together{}",
+                    count, chosen.size(), pool.size(),
+                    design.one_condition_per_laugh ? " with one condition per laugh" : ""));
   shuffle(chosen, rng);
   return chosen;
 }

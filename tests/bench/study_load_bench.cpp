@@ -33,7 +33,8 @@ constexpr std::size_t kVideoBytes = 450 * 1024;
 
 double percentile(std::vector<double> values, double p) {
   std::sort(values.begin(), values.end());
-  return values[std::min(values.size() - 1, static_cast<std::size_t>(p * static_cast<double>(values.size())))];
+  return values[std::min(values.size() - 1,
+                         static_cast<std::size_t>(p * static_cast<double>(values.size())))];
 }
 
 struct LoadResult {
@@ -63,7 +64,8 @@ LoadResult drive(const ScratchDir& dir, const std::string& name, double watch_se
       bool done = false;
       try {
         const HttpReply start = client.start();
-        if (start.status != 200) throw std::runtime_error(fmt::format("start: {} {}", start.status, start.body));
+        if (start.status != 200)
+          throw std::runtime_error(fmt::format("start: {} {}", start.status, start.body));
         done = run_participant(client, run)["step"] == "done";
       } catch (const std::exception& e) {
         std::fprintf(stderr, "participant failed: %s\n", e.what());
@@ -81,7 +83,8 @@ LoadResult drive(const ScratchDir& dir, const std::string& name, double watch_se
   SqliteDatabase db = open_study_database(dir / name);
   result.stored = db.single_integer("SELECT COUNT(*) FROM ratings");
   result.twice = db.single_integer(
-      "SELECT COUNT(*) FROM (SELECT 1 FROM ratings GROUP BY participant, video, question HAVING COUNT(*) > 1)");
+      "SELECT COUNT(*) FROM (SELECT 1 FROM ratings GROUP BY participant, video, question HAVING "
+      "COUNT(*) > 1)");
   return result;
 }
 
@@ -91,37 +94,48 @@ int main() {
   ScratchDir dir("study_load");
   std::printf("writing %d stand-in videos of %zu KB...\n", kLaughs * 4, kVideoBytes / 1024);
   write_test_stimuli(dir / "stimuli", kLaughs, kVideoBytes);
-  bench::MarkdownTable table({"run", "seconds", "ratings acknowledged", "score rows stored", "requests/s",
-                              "video MB/s", "rating p50 ms", "rating p99 ms", "rating max ms"});
+  bench::MarkdownTable table({"run", "seconds", "ratings acknowledged", "score rows stored",
+                              "requests/s", "video MB/s", "rating p50 ms", "rating p99 ms",
+                              "rating max ms"});
   bool exact = true;
   std::size_t per_participant = 0;
-  for (const auto& [name, watch] : {std::pair("flat out", 0.0), std::pair("paced, 0.3 s per video", 0.3)}) {
+  for (const auto& [name, watch] :
+       {std::pair("flat out", 0.0), std::pair("paced, 0.3 s per video", 0.3)}) {
     const LoadResult r = drive(dir, name == std::string("flat out") ? "flat" : "paced", watch);
     const double megabytes = static_cast<double>(kParticipants) * 27 * kVideoBytes / 1e6;
-    const double p50 = 1e3 * percentile(r.latencies, 0.5), p99 = 1e3 * percentile(r.latencies, 0.99),
+    const double p50 = 1e3 * percentile(r.latencies, 0.5),
+                 p99 = 1e3 * percentile(r.latencies, 0.99),
                  max = 1e3 * percentile(r.latencies, 1.0);
-    std::printf("%s: %d participants, %zu failed; %zu ratings acknowledged, %lld score rows stored (%lld twice)\n",
-                name, kParticipants, r.failures, r.latencies.size(), static_cast<long long>(r.stored),
-                static_cast<long long>(r.twice));
-    std::printf("%s: %zu requests in %.2f s: %.0f requests/s, %.0f MB/s of video; rating latency p50 %.1f ms, "
-                "p99 %.1f ms, max %.1f ms\n",
-                name, r.requests, r.seconds, static_cast<double>(r.requests) / r.seconds, megabytes / r.seconds, p50,
-                p99, max);
-    table.row({name, fmt::format("{:.1f}", r.seconds), std::to_string(r.latencies.size()), std::to_string(r.stored),
+    std::printf(
+        "%s: %d participants, %zu failed; %zu ratings acknowledged, %lld score rows stored (%lld "
+        "twice)\n",
+        name, kParticipants, r.failures, r.latencies.size(), static_cast<long long>(r.stored),
+        static_cast<long long>(r.twice));
+    std::printf(
+        "%s: %zu requests in %.2f s: %.0f requests/s, %.0f MB/s of video; rating latency p50 %.1f "
+        "ms, "
+        "p99 %.1f ms, max %.1f ms\n",
+        name, r.requests, r.seconds, static_cast<double>(r.requests) / r.seconds,
+        megabytes / r.seconds, p50, p99, max);
+    table.row({name, fmt::format("{:.1f}", r.seconds), std::to_string(r.latencies.size()),
+               std::to_string(r.stored),
                fmt::format("{:.0f}", static_cast<double>(r.requests) / r.seconds),
-               fmt::format("{:.0f}", megabytes / r.seconds), fmt::format("{:.1f}", p50), fmt::format("{:.1f}", p99),
-               fmt::format("{:.1f}", max)});
+               fmt::format("{:.0f}", megabytes / r.seconds), fmt::format("{:.1f}", p50),
+               fmt::format("{:.1f}", p99), fmt::format("{:.1f}", max)});
     per_participant = r.requests / kParticipants;
     exact = exact && r.failures == 0 && r.twice == 0 && r.stored == kParticipants * 27 * 3;
   }
   bench::write_markdown_section(
       "## study_load_bench: 50 participants at once\n\n" +
-      fmt::format("Each runs the default design's whole path (27 videos, {} requests) over loopback against the "
-                  "study server in the same process, fetching every {} KB video in 256 KiB Range requests; a "
-                  "rating's latency runs from sending it to its acknowledgement, after the commit (WAL, "
-                  "synchronous=FULL). Flat out, the 50 clients leave the server no idle time; paced, each "
-                  "watches every video for 0.3 s.\n\n",
-                  per_participant, kVideoBytes / 1024) +
+      fmt::format(
+          "Each runs the default design's whole path (27 videos, {} requests) over loopback "
+          "against the "
+          "study server in the same process, fetching every {} KB video in 256 KiB Range requests; "
+          "a "
+          "rating's latency runs from sending it to its acknowledgement, after the commit (WAL, "
+          "synchronous=FULL). Flat out, the 50 clients leave the server no idle time; paced, each "
+          "watches every video for 0.3 s.\n\n",
+          per_participant, kVideoBytes / 1024) +
       table.str());
   return exact ? 0 : 1;
 }

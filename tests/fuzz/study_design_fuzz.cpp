@@ -18,10 +18,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   if (design.questions.empty() || design.videos_per_participant < 1) std::abort();
   for (const lasyn::RatingQuestion& q : design.questions) {
-    if (q.max <= q.min || q.labels.size() != static_cast<std::size_t>(q.max - q.min + 1)) std::abort();
-    if (design.trapping.enabled && (design.trapping.score < q.min || design.trapping.score > q.max)) std::abort();
+    if (q.max <= q.min || q.labels.size() != static_cast<std::size_t>(q.max - q.min + 1))
+      std::abort();
+    if (design.trapping.enabled && (design.trapping.score < q.min || design.trapping.score > q.max))
+      std::abort();
   }
   const nlohmann::json written = lasyn::study_design_json(design);
-  if (lasyn::study_design_json(lasyn::parse_study_design(written.dump(), "again.json")) != written) std::abort();
+  if (lasyn::study_design_json(lasyn::parse_study_design(written.dump(), "again.json")) != written)
+    std::abort();
   return 0;
 }

@@ -12,7 +12,8 @@
 namespace {
 
 void check_rating(const lasyn::RatingRequest& rating, const lasyn::StudyDesign& design) {
-  if (!lasyn::is_video_id(rating.video) || rating.scores.size() != design.questions.size()) std::abort();
+  if (!lasyn::is_video_id(rating.video) || rating.scores.size() != design.questions.size())
+    std::abort();
   for (const lasyn::RatingQuestion& q : design.questions) {
     const auto it = rating.scores.find(q.id);
     if (it == rating.scores.end() || it->second < q.min || it->second > q.max) std::abort();
@@ -21,7 +22,8 @@ void check_rating(const lasyn::RatingRequest& rating, const lasyn::StudyDesign& 
 
 void check_range(std::string_view header, std::uint64_t size) {
   const lasyn::ByteRange range = lasyn::resolve_byte_range(header, size);
-  if (range.kind == lasyn::ByteRange::Kind::partial && (range.first > range.last || range.last >= size))
+  if (range.kind == lasyn::ByteRange::Kind::partial &&
+      (range.first > range.last || range.last >= size))
     std::abort();
 }
 

@@ -35,8 +35,8 @@ using testing_support::CommandResult;
 using testing_support::lasyn_command;
 using testing_support::run_checked;
 using testing_support::run_command;
-using testing_support::ScratchDir;
 using testing_support::run_quick_fixture;
+using testing_support::ScratchDir;
 
 constexpr const char* kChromium = "/usr/bin/chromium";
 constexpr int kChromiumSeconds = 180;  // a cold start in a container can take a while

@@ -30,7 +30,8 @@ TEST(StudyFaults, AKilledServerLosesNoAcknowledgedRating) {
   write_test_stimuli(dir / "stimuli", 20, 200 * 1024);
   write_file(dir / "design.json", nlohmann::json{{"videos_per_participant", kVideos}}.dump());
   run_checked(lasyn_command("study init --stimuli " + (dir / "stimuli").string() + " --out " +
-                            (dir / "study").string() + " --design " + (dir / "design.json").string()));
+                            (dir / "study").string() + " --design " +
+                            (dir / "design.json").string()));
   auto server = std::make_unique<StudyServerProcess>(dir / "study", dir / "serve.log");
 
   std::mutex mutex;
@@ -64,16 +65,20 @@ TEST(StudyFaults, AKilledServerLosesNoAcknowledgedRating) {
   const int status = server->kill(SIGKILL);
   EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
   for (std::thread& t : participants) t.join();
-  ASSERT_LT(acknowledged.size(), static_cast<std::size_t>(kParticipants * kVideos)) << "killed too late to test";
+  ASSERT_LT(acknowledged.size(), static_cast<std::size_t>(kParticipants * kVideos))
+      << "killed too late to test";
 
   {
     SqliteDatabase db = open_study_database(dir / "study");
     SqliteStatement check(db, "PRAGMA integrity_check");
     ASSERT_TRUE(check.step());
     EXPECT_EQ(check.text(0), "ok");
-    SqliteStatement rated(db, "SELECT COUNT(*) FROM assignments a JOIN participants p ON p.id = a.participant "
-                              "WHERE p.token = ?1 AND a.video = ?2 AND a.rated IS NOT NULL AND "
-                              "(SELECT COUNT(*) FROM ratings r WHERE r.participant = a.participant AND r.video = a.video) = 3");
+    SqliteStatement rated(
+        db,
+        "SELECT COUNT(*) FROM assignments a JOIN participants p ON p.id = a.participant "
+        "WHERE p.token = ?1 AND a.video = ?2 AND a.rated IS NOT NULL AND "
+        "(SELECT COUNT(*) FROM ratings r WHERE r.participant = a.participant AND r.video = "
+        "a.video) = 3");
     for (const auto& [token, video] : acknowledged) {
       rated.bind_all(token, video);
       ASSERT_TRUE(rated.step());
@@ -82,10 +87,12 @@ TEST(StudyFaults, AKilledServerLosesNoAcknowledgedRating) {
     }
     // Whole or absent: no scores without the rating's time, no time without its scores.
     EXPECT_EQ(db.single_integer("SELECT COUNT(*) FROM assignments a WHERE (a.rated IS NULL) != "
-                                "((SELECT COUNT(*) FROM ratings r WHERE r.participant = a.participant AND r.video = a.video) = 0)"),
+                                "((SELECT COUNT(*) FROM ratings r WHERE r.participant = "
+                                "a.participant AND r.video = a.video) = 0)"),
               0);
-    EXPECT_EQ(db.single_integer("SELECT COUNT(*) FROM ratings GROUP BY participant, video HAVING COUNT(*) != 3 "
-                                "UNION ALL SELECT 0 LIMIT 1"),
+    EXPECT_EQ(db.single_integer(
+                  "SELECT COUNT(*) FROM ratings GROUP BY participant, video HAVING COUNT(*) != 3 "
+                  "UNION ALL SELECT 0 LIMIT 1"),
               0);
   }
 
@@ -97,8 +104,10 @@ TEST(StudyFaults, AKilledServerLosesNoAcknowledgedRating) {
     EXPECT_EQ(run_participant(client, ParticipantRun{})["step"], "done");
   }
   SqliteDatabase db = open_study_database(dir / "study");
-  const auto started = static_cast<std::int64_t>(std::count_if(tokens.begin(), tokens.end(), [](const std::string& t) { return !t.empty(); }));
-  EXPECT_EQ(db.single_integer("SELECT COUNT(*) FROM participants WHERE status = 'finished'"), started);
+  const auto started = static_cast<std::int64_t>(
+      std::count_if(tokens.begin(), tokens.end(), [](const std::string& t) { return !t.empty(); }));
+  EXPECT_EQ(db.single_integer("SELECT COUNT(*) FROM participants WHERE status = 'finished'"),
+            started);
   EXPECT_EQ(db.single_integer("SELECT COUNT(*) FROM ratings"), started * kVideos * 3);
 }
 

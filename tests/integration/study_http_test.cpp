@@ -41,12 +41,16 @@ class StudyHttp : public testing::Test {
   void SetUp() override {
     stimuli_ = run_quick_fixture() / "out/stimuli";
     manifest_ = read_stimulus_manifest(stimuli_ / "manifest.json");
-    write_file(dir_ / "design.json", nlohmann::json{
-      {"videos_per_participant", 3},
-      {"training", {{{"condition", "C1"}, {"utterance", manifest_.videos.back().utterance}}}},
-      {"completion", {{"code", "LASYN-OK"}, {"redirect", "https://example.org/done?cc=LASYN-OK"}}}}.dump());
-    run_checked(lasyn_command("study init --stimuli " + stimuli_.string() + " --out " + study().string() +
-                              " --design " + (dir_ / "design.json").string()));
+    write_file(
+        dir_ / "design.json",
+        nlohmann::json{
+            {"videos_per_participant", 3},
+            {"training", {{{"condition", "C1"}, {"utterance", manifest_.videos.back().utterance}}}},
+            {"completion",
+             {{"code", "LASYN-OK"}, {"redirect", "https://example.org/done?cc=LASYN-OK"}}}}
+            .dump());
+    run_checked(lasyn_command("study init --stimuli " + stimuli_.string() + " --out " +
+                              study().string() + " --design " + (dir_ / "design.json").string()));
     server_ = std::make_unique<StudyServerProcess>(study(), dir_ / "serve.log");
   }
 
@@ -54,10 +58,12 @@ class StudyHttp : public testing::Test {
 
   // What a study's tables hold, as one line, to show that a refused request changed nothing.
   std::string stored() {
-    return run_checked("sqlite3 " + (study() / "study.sqlite").string() +
-                       " \"SELECT (SELECT COUNT(*) FROM participants), (SELECT COUNT(*) FROM ratings), "
-                       "(SELECT SUM(plays) FROM assignments), (SELECT COUNT(*) FROM assignments WHERE rated IS NOT NULL), "
-                       "(SELECT GROUP_CONCAT(step) FROM participants)\"");
+    return run_checked(
+        "sqlite3 " + (study() / "study.sqlite").string() +
+        " \"SELECT (SELECT COUNT(*) FROM participants), (SELECT COUNT(*) FROM ratings), "
+        "(SELECT SUM(plays) FROM assignments), (SELECT COUNT(*) FROM assignments WHERE rated IS "
+        "NOT NULL), "
+        "(SELECT GROUP_CONCAT(step) FROM participants)\"");
   }
 
   // The file behind a video id, from the study's own table.
@@ -69,7 +75,11 @@ class StudyHttp : public testing::Test {
   StudyClient participant_at_first_video() {
     StudyClient client(server_->port());
     EXPECT_EQ(client.start().status, 200);
-    EXPECT_EQ(client.post("/api/questionnaire", nlohmann::json{{"which", "pre"}, {"answers", default_pre_answers()}}.dump()).status, 200);
+    EXPECT_EQ(client
+                  .post("/api/questionnaire",
+                        nlohmann::json{{"which", "pre"}, {"answers", default_pre_answers()}}.dump())
+                  .status,
+              200);
     EXPECT_EQ(client.post("/api/instructions", "{}").status, 200);
     return client;
   }
@@ -92,7 +102,9 @@ TEST_F(StudyHttp, AParticipantTakesTheWholePath) {
   EXPECT_THAT(page.body, Not(HasSubstr("http")));  // nothing from outside
   EXPECT_THAT(client.get("/app.js").header("Content-Type"), HasSubstr("text/javascript"));
 
-  const HttpReply start = client.start({{"prolific_pid", "abc"}, {"study_id", "s1"}, {"session_id", "x9"},
+  const HttpReply start = client.start({{"prolific_pid", "abc"},
+                                        {"study_id", "s1"},
+                                        {"session_id", "x9"},
                                         {"screen", {{"width", 1280}, {"height", 800}}}});
   ASSERT_EQ(start.status, 200) << start.body;
   EXPECT_EQ(client.token.size(), 32u);
@@ -113,7 +125,8 @@ TEST_F(StudyHttp, AParticipantTakesTheWholePath) {
   EXPECT_EQ(done["completion"]["code"], "LASYN-OK");
   EXPECT_EQ(done["completion"]["redirect"], "https://example.org/done?cc=LASYN-OK");
 
-  run_checked(lasyn_command("study export --study " + study().string() + " --out " + (dir_ / "export").string()));
+  run_checked(lasyn_command("study export --study " + study().string() + " --out " +
+                            (dir_ / "export").string()));
   if (oracle_missing(missing_python_modules({"pandas"}))) return;
   const std::string check = run_checked(
       "/usr/bin/python3 -c \"import csv, sys, pandas\n"
@@ -121,9 +134,12 @@ TEST_F(StudyHttp, AParticipantTakesTheWholePath) {
       "t = pandas.read_csv(sys.argv[1] + '/training-ratings.csv')\n"
       "p = list(csv.DictReader(open(sys.argv[1] + '/participants.csv', encoding='utf-8')))\n"
       "c = list(csv.DictReader(open(sys.argv[1] + '/comments.csv', encoding='utf-8')))\n"
-      "print(len(r), len(t), sorted(r.score.unique()), sorted(r.position.unique()), r.ended.all(), (r.plays == 1).all())\n"
-      "print(p[0]['status'], p[0]['prolific_pid'], p[0]['study_id'], p[0]['session_id'], p[0]['screen_width'], p[0]['pre_age'], p[0]['post_sound'])\n"
-      "print(c[0]['text'])\" " + (dir_ / "export").string());
+      "print(len(r), len(t), sorted(r.score.unique()), sorted(r.position.unique()), r.ended.all(), "
+      "(r.plays == 1).all())\n"
+      "print(p[0]['status'], p[0]['prolific_pid'], p[0]['study_id'], p[0]['session_id'], "
+      "p[0]['screen_width'], p[0]['pre_age'], p[0]['post_sound'])\n"
+      "print(c[0]['text'])\" " +
+      (dir_ / "export").string());
   std::istringstream lines(check);
   std::string line;
   std::getline(lines, line);
@@ -139,8 +155,8 @@ TEST_F(StudyHttp, AParticipantTakesTheWholePath) {
 
 TEST_F(StudyHttp, NothingTheBrowserReceivesNamesAConditionOrALaugh) {
   StudyClient client = participant_at_first_video();
-  std::string received = client.get("/").body + client.get("/app.js").body + client.get("/app.css").body +
-                         client.get("/api/design").body;
+  std::string received = client.get("/").body + client.get("/app.js").body +
+                         client.get("/app.css").body + client.get("/api/design").body;
   std::set<std::string> ids;
   ParticipantRun run;
   run.fetch_videos = false;
@@ -184,23 +200,28 @@ TEST_F(StudyHttp, RangeRequestsAreAnsweredByteForByte) {
     std::string range;
     std::size_t first, last;
   };
-  for (const Case& c : std::vector<Case>{{"bytes=0-1", 0, 1},
-                                         {"bytes=100-4195", 100, 4195},
-                                         {"bytes=" + std::to_string(size - 10) + "-", size - 10, size - 1},
-                                         {"bytes=-777", size - 777, size - 1},
-                                         {"bytes=" + std::to_string(size - 5) + "-99999999", size - 5, size - 1}}) {
+  for (const Case& c :
+       std::vector<Case>{{"bytes=0-1", 0, 1},
+                         {"bytes=100-4195", 100, 4195},
+                         {"bytes=" + std::to_string(size - 10) + "-", size - 10, size - 1},
+                         {"bytes=-777", size - 777, size - 1},
+                         {"bytes=" + std::to_string(size - 5) + "-99999999", size - 5, size - 1}}) {
     const HttpReply part = client.get("/video/" + id, {{"Range", c.range}});
     EXPECT_EQ(part.status, 206) << c.range;
-    EXPECT_EQ(part.header("Content-Range"), "bytes " + std::to_string(c.first) + "-" + std::to_string(c.last) + "/" + std::to_string(size));
+    EXPECT_EQ(part.header("Content-Range"), "bytes " + std::to_string(c.first) + "-" +
+                                                std::to_string(c.last) + "/" +
+                                                std::to_string(size));
     EXPECT_EQ(part.header("Content-Length"), std::to_string(c.last - c.first + 1)) << c.range;
     EXPECT_TRUE(part.body == bytes.substr(c.first, c.last - c.first + 1)) << c.range;
   }
-  const HttpReply outside = client.get("/video/" + id, {{"Range", "bytes=" + std::to_string(size) + "-"}});
+  const HttpReply outside =
+      client.get("/video/" + id, {{"Range", "bytes=" + std::to_string(size) + "-"}});
   EXPECT_EQ(outside.status, 416);
   EXPECT_EQ(outside.header("Content-Range"), "bytes */" + std::to_string(size));
   // The cookie alone is enough, as for a <video> element.
   StudyClient by_cookie(server_->port());
-  const HttpReply cookie = by_cookie.get("/video/" + id, {{"Cookie", "other=1; lasyn_token=" + client.token}});
+  const HttpReply cookie =
+      by_cookie.get("/video/" + id, {{"Cookie", "other=1; lasyn_token=" + client.token}});
   EXPECT_EQ(cookie.status, 200);
   EXPECT_EQ(by_cookie.get("/video/" + id + "?t=" + client.token).status, 200);
 }
@@ -223,11 +244,16 @@ TEST_F(StudyHttp, ADroppedConnectionLosesNothing) {
   ASSERT_EQ(client.state()["practice"], true);
   const std::string video = client.state()["video"]["id"];
   for (const char* event : {"play", "ended"})
-    ASSERT_EQ(client.post("/api/event", nlohmann::json{{"video", video}, {"event", event}}.dump()).status, 200);
-  const std::string rating = nlohmann::json{{"video", video}, {"scores", {{"Q1", 1}, {"Q2", 2}, {"Q3", 3}}}}.dump();
-  send_and_drop(server_->port(), "POST /api/rating HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
-                                 "X-Lasyn-Token: " + client.token + "\r\nContent-Length: " + std::to_string(rating.size()) +
-                                 "\r\nConnection: close\r\n\r\n" + rating);
+    ASSERT_EQ(
+        client.post("/api/event", nlohmann::json{{"video", video}, {"event", event}}.dump()).status,
+        200);
+  const std::string rating =
+      nlohmann::json{{"video", video}, {"scores", {{"Q1", 1}, {"Q2", 2}, {"Q3", 3}}}}.dump();
+  send_and_drop(server_->port(),
+                "POST /api/rating HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+                "X-Lasyn-Token: " +
+                    client.token + "\r\nContent-Length: " + std::to_string(rating.size()) +
+                    "\r\nConnection: close\r\n\r\n" + rating);
   // The page retries after the drop: the rating is in, and the retry is acknowledged.
   for (int tries = 0; tries < 100 && client.state()["video"]["id"] == video; ++tries) usleep(20000);
   const nlohmann::json state = client.state();
@@ -237,7 +263,8 @@ TEST_F(StudyHttp, ADroppedConnectionLosesNothing) {
   // A reload: a new connection with the token from the URL, or with the cookie alone.
   StudyClient reloaded(server_->port());
   EXPECT_EQ(reloaded.get("/api/state?t=" + client.token).json()["state"], state);
-  EXPECT_EQ(reloaded.get("/api/state", {{"Cookie", "lasyn_token=" + client.token}}).json()["state"], state);
+  EXPECT_EQ(reloaded.get("/api/state", {{"Cookie", "lasyn_token=" + client.token}}).json()["state"],
+            state);
   reloaded.token = client.token;
   EXPECT_EQ(reloaded.start().json()["token"], client.token);  // starting again continues
   EXPECT_THAT(stored(), HasSubstr("1|3|"));
@@ -250,10 +277,10 @@ TEST_F(StudyHttp, BadRequestsAreRefusedWithAMessageAndLeaveNoTrace) {
   StudyClient other(server_->port());
   ASSERT_EQ(other.start().status, 200);
   // A video of the other participant's that is not this one's.
-  const std::string foreign = trimmed(run_checked(
-      "sqlite3 " + (study() / "study.sqlite").string() +
-      " \"SELECT video FROM assignments WHERE participant = 2 AND video NOT IN "
-      "(SELECT video FROM assignments WHERE participant = 1) LIMIT 1\""));
+  const std::string foreign =
+      trimmed(run_checked("sqlite3 " + (study() / "study.sqlite").string() +
+                          " \"SELECT video FROM assignments WHERE participant = 2 AND video NOT IN "
+                          "(SELECT video FROM assignments WHERE participant = 1) LIMIT 1\""));
   ASSERT_FALSE(foreign.empty());
   const std::string before = stored();
   const auto rating = [](const std::string& v, int q1) {
@@ -270,27 +297,64 @@ TEST_F(StudyHttp, BadRequestsAreRefusedWithAMessageAndLeaveNoTrace) {
   StudyClient malformed(server_->port());
   malformed.token = "<script>";
   const std::vector<Case> cases = {
-      {"malformed JSON", [&] { return client.post("/api/rating", "{\"video\": "); }, 400, "the request body is not JSON"},
-      {"not an object", [&] { return client.post("/api/event", "[1, 2]"); }, 400, "must be a JSON object"},
-      {"a form post", [&] { return client.post("/api/rating", "video=1", "application/x-www-form-urlencoded"); }, 415, "application/json"},
-      {"an oversized body", [&] { return client.post("/api/questionnaire", std::string(20000, ' ') + "{}"); }, 413, "too large"},
-      {"an unknown token", [&] { return stranger.post("/api/rating", rating(video, 1)); }, 401, "unknown session"},
+      {"malformed JSON", [&] { return client.post("/api/rating", "{\"video\": "); }, 400,
+       "the request body is not JSON"},
+      {"not an object", [&] { return client.post("/api/event", "[1, 2]"); }, 400,
+       "must be a JSON object"},
+      {"a form post",
+       [&] { return client.post("/api/rating", "video=1", "application/x-www-form-urlencoded"); },
+       415, "application/json"},
+      {"an oversized body",
+       [&] { return client.post("/api/questionnaire", std::string(20000, ' ') + "{}"); }, 413,
+       "too large"},
+      {"an unknown token", [&] { return stranger.post("/api/rating", rating(video, 1)); }, 401,
+       "unknown session"},
       {"a forged token", [&] { return malformed.get("/api/state"); }, 401, "no valid session"},
-      {"no token", [&] { return StudyClient(server_->port()).get("/api/state"); }, 401, "no valid session"},
-      {"rating another's video", [&] { return client.post("/api/rating", rating(foreign, 1)); }, 403, "not one of yours"},
-      {"rating before the end", [&] { return client.post("/api/rating", rating(video, 1)); }, 409, "not played to its end"},
-      {"rating the next video", [&] { return client.post("/api/rating", rating(next, 1)); }, 409, "not the video being shown"},
-      {"an out-of-range score", [&] { return client.post("/api/rating", rating(video, 9)); }, 422, "between 0 and 4"},
-      {"a score as text", [&] { return client.post("/api/rating", R"({"video": ")" + video + R"(", "scores": {"Q1": "4", "Q2": 2, "Q3": 3}})"); }, 400, "whole number"},
-      {"an unknown member", [&] { return client.post("/api/rating", R"({"video": ")" + video + R"(", "scores": {}, "admin": true})"); }, 400, "unknown member \"admin\""},
-      {"an event for another video", [&] { return client.post("/api/event", nlohmann::json{{"video", foreign}, {"event", "play"}}.dump()); }, 409, "not the video being shown"},
-      {"an unknown event", [&] { return client.post("/api/event", nlohmann::json{{"video", video}, {"event", "seeked"}}.dump()); }, 400, "\"event\""},
-      {"the pre-questionnaire again, changed", [&] {
+      {"no token", [&] { return StudyClient(server_->port()).get("/api/state"); }, 401,
+       "no valid session"},
+      {"rating another's video", [&] { return client.post("/api/rating", rating(foreign, 1)); },
+       403, "not one of yours"},
+      {"rating before the end", [&] { return client.post("/api/rating", rating(video, 1)); }, 409,
+       "not played to its end"},
+      {"rating the next video", [&] { return client.post("/api/rating", rating(next, 1)); }, 409,
+       "not the video being shown"},
+      {"an out-of-range score", [&] { return client.post("/api/rating", rating(video, 9)); }, 422,
+       "between 0 and 4"},
+      {"a score as text",
+       [&] {
+         return client.post("/api/rating", R"({"video": ")" + video +
+                                               R"(", "scores": {"Q1": "4", "Q2": 2, "Q3": 3}})");
+       },
+       400, "whole number"},
+      {"an unknown member",
+       [&] {
+         return client.post("/api/rating",
+                            R"({"video": ")" + video + R"(", "scores": {}, "admin": true})");
+       },
+       400, "unknown member \"admin\""},
+      {"an event for another video",
+       [&] {
+         return client.post("/api/event",
+                            nlohmann::json{{"video", foreign}, {"event", "play"}}.dump());
+       },
+       409, "not the video being shown"},
+      {"an unknown event",
+       [&] {
+         return client.post("/api/event",
+                            nlohmann::json{{"video", video}, {"event", "seeked"}}.dump());
+       },
+       400, "\"event\""},
+      {"the pre-questionnaire again, changed",
+       [&] {
          nlohmann::json answers = default_pre_answers();
          answers["age"] = 31;
-         return client.post("/api/questionnaire", nlohmann::json{{"which", "pre"}, {"answers", answers}}.dump()); }, 409, "not the one to answer now"},
+         return client.post("/api/questionnaire",
+                            nlohmann::json{{"which", "pre"}, {"answers", answers}}.dump());
+       },
+       409, "not the one to answer now"},
       {"a video by path", [&] { return client.get("/video/../../etc/passwd"); }, 404, "not found"},
-      {"a video by encoded path", [&] { return client.get("/video/%2e%2e%2fstudy.sqlite"); }, 404, "not found"},
+      {"a video by encoded path", [&] { return client.get("/video/%2e%2e%2fstudy.sqlite"); }, 404,
+       "not found"},
       {"another's video", [&] { return client.get("/video/" + foreign); }, 404, "no such video"},
       {"the database", [&] { return client.get("/study.sqlite"); }, 404, "not found"},
       {"the manifest", [&] { return client.get("/manifest.json"); }, 404, "not found"},
@@ -298,7 +362,8 @@ TEST_F(StudyHttp, BadRequestsAreRefusedWithAMessageAndLeaveNoTrace) {
   for (const Case& c : cases) {
     const HttpReply reply = c.send();
     EXPECT_EQ(reply.status, c.status) << c.what << ": " << reply.body;
-    EXPECT_THAT(reply.json().value("error", ""), HasSubstr(c.message)) << c.what << ": " << reply.body;
+    EXPECT_THAT(reply.json().value("error", ""), HasSubstr(c.message))
+        << c.what << ": " << reply.body;
     EXPECT_EQ(reply.header("X-Content-Type-Options"), "nosniff") << c.what;
   }
   EXPECT_EQ(stored(), before);

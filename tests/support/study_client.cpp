@@ -44,14 +44,16 @@ HttpReply reply_of(const httplib::Result& result) {
 
 }  // namespace
 
-HttpReply StudyClient::get(const std::string& path, const std::multimap<std::string, std::string>& headers) {
+HttpReply StudyClient::get(const std::string& path,
+                           const std::multimap<std::string, std::string>& headers) {
   httplib::Headers all(headers.begin(), headers.end());
   if (!token.empty()) all.emplace("X-Lasyn-Token", token);
   ++requests;
   return reply_of(impl_->http.Get(path, all));
 }
 
-HttpReply StudyClient::post(const std::string& path, const std::string& body, const std::string& content_type) {
+HttpReply StudyClient::post(const std::string& path, const std::string& body,
+                            const std::string& content_type) {
   httplib::Headers headers;
   if (!token.empty()) headers.emplace("X-Lasyn-Token", token);
   ++requests;
@@ -67,17 +69,23 @@ HttpReply StudyClient::start(nlohmann::json request) {
 
 nlohmann::json StudyClient::state() {
   const HttpReply reply = get("/api/state");
-  if (reply.status != 200) throw std::runtime_error("GET /api/state: " + std::to_string(reply.status) + " " + reply.body);
+  if (reply.status != 200)
+    throw std::runtime_error("GET /api/state: " + std::to_string(reply.status) + " " + reply.body);
   return reply.json()["state"];
 }
 
 nlohmann::json default_pre_answers() {
-  return {{"age", 30}, {"gender", "female"}, {"audio_expert", "no"}, {"image_expert", "no"},
-          {"laughter_research", "no"}, {"listening", "headphones"}};
+  return {{"age", 30},
+          {"gender", "female"},
+          {"audio_expert", "no"},
+          {"image_expert", "no"},
+          {"laughter_research", "no"},
+          {"listening", "headphones"}};
 }
 
 nlohmann::json default_post_answers(const std::string& comment) {
-  nlohmann::json answers = {{"head_motion", "never"}, {"eyes", "sometimes"}, {"synchrony", "never"}, {"sound", "often"}};
+  nlohmann::json answers = {
+      {"head_motion", "never"}, {"eyes", "sometimes"}, {"synchrony", "never"}, {"sound", "often"}};
   if (!comment.empty()) answers["comment"] = comment;
   return answers;
 }
@@ -85,15 +93,18 @@ nlohmann::json default_post_answers(const std::string& comment) {
 namespace {
 
 nlohmann::json expect_state(const HttpReply& reply, const std::string& what) {
-  if (reply.status != 200) throw std::runtime_error(what + ": " + std::to_string(reply.status) + " " + reply.body);
+  if (reply.status != 200)
+    throw std::runtime_error(what + ": " + std::to_string(reply.status) + " " + reply.body);
   return reply.json()["state"];
 }
 
 void fetch_whole(StudyClient& client, const std::string& url) {
   constexpr std::size_t kPiece = 256 * 1024;
   for (std::size_t first = 0;; first += kPiece) {
-    const HttpReply piece = client.get(url, {{"Range", "bytes=" + std::to_string(first) + "-" + std::to_string(first + kPiece - 1)}});
-    if (piece.status != 206) throw std::runtime_error("GET " + url + ": " + std::to_string(piece.status));
+    const HttpReply piece = client.get(url, {{"Range", "bytes=" + std::to_string(first) + "-" +
+                                                           std::to_string(first + kPiece - 1)}});
+    if (piece.status != 206)
+      throw std::runtime_error("GET " + url + ": " + std::to_string(piece.status));
     const std::string range = piece.header("Content-Range");
     const std::size_t total = std::stoul(range.substr(range.find('/') + 1));
     if (first + kPiece >= total) return;
@@ -107,8 +118,10 @@ nlohmann::json run_participant(StudyClient& client, const ParticipantRun& run) {
   while (state["step"] != "done") {
     const std::string step = state["step"];
     if (step == "pre_questionnaire" || step == "post_questionnaire") {
-      const nlohmann::json answers = step == "pre_questionnaire" ? default_pre_answers() : default_post_answers(run.comment);
-      const nlohmann::json body = {{"which", step == "pre_questionnaire" ? "pre" : "post"}, {"answers", answers}};
+      const nlohmann::json answers =
+          step == "pre_questionnaire" ? default_pre_answers() : default_post_answers(run.comment);
+      const nlohmann::json body = {{"which", step == "pre_questionnaire" ? "pre" : "post"},
+                                   {"answers", answers}};
       state = expect_state(client.post("/api/questionnaire", body.dump()), step);
     } else if (step == "instructions") {
       state = expect_state(client.post("/api/instructions", "{}"), step);
@@ -116,15 +129,21 @@ nlohmann::json run_participant(StudyClient& client, const ParticipantRun& run) {
       const std::string video = state["video"]["id"];
       if (run.fetch_videos) fetch_whole(client, state["video"]["url"]);
       for (const char* event : {"play", "ended"}) {
-        expect_state(client.post("/api/event", nlohmann::json{{"video", video}, {"event", event}}.dump()), event);
-        if (event == std::string_view("play")) std::this_thread::sleep_for(std::chrono::duration<double>(run.watch_seconds));
+        expect_state(
+            client.post("/api/event", nlohmann::json{{"video", video}, {"event", event}}.dump()),
+            event);
+        if (event == std::string_view("play"))
+          std::this_thread::sleep_for(std::chrono::duration<double>(run.watch_seconds));
       }
       const int score = run.score(state["position"]);
       if (score < 0) return state;
-      const nlohmann::json rating = {{"video", video}, {"scores", {{"Q1", score}, {"Q2", score}, {"Q3", score}}}};
+      const nlohmann::json rating = {{"video", video},
+                                     {"scores", {{"Q1", score}, {"Q2", score}, {"Q3", score}}}};
       const auto began = std::chrono::steady_clock::now();
       state = expect_state(client.post("/api/rating", rating.dump()), "rating");
-      if (run.on_rating) run.on_rating(video, std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count());
+      if (run.on_rating)
+        run.on_rating(
+            video, std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count());
     }
   }
   return state;

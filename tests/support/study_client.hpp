@@ -14,7 +14,7 @@ struct HttpReply {
   int status = 0;  // 0: no answer (connection refused or dropped)
   std::string body;
   std::multimap<std::string, std::string> headers;
-  nlohmann::json json() const;  // the body as JSON; null if it is not
+  nlohmann::json json() const;                        // the body as JSON; null if it is not
   std::string header(const std::string& name) const;  // "" when absent
 };
 
@@ -24,7 +24,8 @@ class StudyClient {
   StudyClient(StudyClient&&) noexcept;
   ~StudyClient();
 
-  HttpReply get(const std::string& path, const std::multimap<std::string, std::string>& headers = {});
+  HttpReply get(const std::string& path,
+                const std::multimap<std::string, std::string>& headers = {});
   HttpReply post(const std::string& path, const std::string& body,
                  const std::string& content_type = "application/json");
 

@@ -21,9 +21,9 @@ StudyServerProcess::StudyServerProcess(const std::filesystem::path& study,
     : log_(log) {
   const std::string binary = lasyn_binary().string(), dir = study.string(),
                     thread_count = std::to_string(threads);
-  std::vector<const char*> argv = {binary.c_str(), "study", "serve", "--study", dir.c_str(),
-                                   "--listen", "127.0.0.1:0", "--threads", thread_count.c_str(),
-                                   nullptr};
+  std::vector<const char*> argv = {binary.c_str(),       "study",    "serve",       "--study",
+                                   dir.c_str(),          "--listen", "127.0.0.1:0", "--threads",
+                                   thread_count.c_str(), nullptr};
   const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (out < 0) throw std::runtime_error("cannot write " + log.string());
   pid_ = ::fork();

@@ -7,7 +7,8 @@ namespace {
 
 using Kind = ByteRange::Kind;
 
-void expect_range(const char* header, std::uint64_t size, Kind kind, std::uint64_t first = 0, std::uint64_t last = 0) {
+void expect_range(const char* header, std::uint64_t size, Kind kind, std::uint64_t first = 0,
+                  std::uint64_t last = 0) {
   const ByteRange r = resolve_byte_range(header, size);
   EXPECT_EQ(r.kind, kind) << header;
   if (kind == Kind::partial) {
@@ -34,8 +35,8 @@ TEST(ByteRange, RefusesRangesOutsideTheFile) {
 }
 
 TEST(ByteRange, IgnoresWhatItDoesNotAnswer) {
-  for (const char* header : {"", "bytes=", "bytes=-", "items=0-1", "bytes=5-2", "bytes=0-1,5-6", "bytes=a-b",
-                             "bytes=0-1x", "bytes=99999999999999999999999-"})
+  for (const char* header : {"", "bytes=", "bytes=-", "items=0-1", "bytes=5-2", "bytes=0-1,5-6",
+                             "bytes=a-b", "bytes=0-1x", "bytes=99999999999999999999999-"})
     expect_range(header, 1000, Kind::whole);
 }
 

@@ -52,7 +52,8 @@ TEST(StudyDesign, EveryFieldReadsBackAsWritten) {
   const nlohmann::json written = study_design_json(d);
   EXPECT_EQ(study_design_json(parse_study_design(written.dump(), "design.json")), written);
   // An empty design is the default one.
-  EXPECT_EQ(study_design_json(parse_study_design("{}", "design.json")), study_design_json(default_study_design()));
+  EXPECT_EQ(study_design_json(parse_study_design("{}", "design.json")),
+            study_design_json(default_study_design()));
 }
 
 TEST(StudyDesign, ThePublicPartNamesNoStimulus) {
@@ -68,26 +69,40 @@ TEST(StudyDesign, ThePublicPartNamesNoStimulus) {
 TEST(StudyDesign, ErrorsNameTheFileAndTheField) {
   EXPECT_THAT(error_of("{\"videos_per_participant\": 0}"),
               HasSubstr("design.json: /videos_per_participant: must be between 1 and 1000"));
-  EXPECT_THAT(error_of("{\"assignment\": {\"rul\": 1}}"), HasSubstr("/assignment/rul: is not a field of a study design"));
-  EXPECT_THAT(error_of("{\"assignment\": {\"rule\": \"fair\"}}"), HasSubstr("/assignment/rule: must be \"balanced\" or \"random\""));
-  EXPECT_THAT(error_of(R"({"questions": [{"id": "Q1", "text": "Quality", "labels": ["bad", "good"]}]})"),
-              HasSubstr("/questions/0/labels: has 2 labels, expected 5 (one per scale point)"));
-  EXPECT_THAT(error_of(R"({"questions": []})"), HasSubstr("/questions: must hold at least one question"));
-  EXPECT_THAT(error_of(R"({"questions": [{"id": "Q 1", "text": "x", "min": 0, "max": 1, "labels": ["a", "b"]}]})"),
-              HasSubstr("/questions/0/id: must be at most 40 letters, digits or underscores"));
-  EXPECT_THAT(error_of(R"({"questions": [{"id": "Q", "text": "x", "min": 0, "max": 1, "labels": ["a", "b"]},
+  EXPECT_THAT(error_of("{\"assignment\": {\"rul\": 1}}"),
+              HasSubstr("/assignment/rul: is not a field of a study design"));
+  EXPECT_THAT(error_of("{\"assignment\": {\"rule\": \"fair\"}}"),
+              HasSubstr("/assignment/rule: must be \"balanced\" or \"random\""));
+  EXPECT_THAT(
+      error_of(R"({"questions": [{"id": "Q1", "text": "Quality", "labels": ["bad", "good"]}]})"),
+      HasSubstr("/questions/0/labels: has 2 labels, expected 5 (one per scale point)"));
+  EXPECT_THAT(error_of(R"({"questions": []})"),
+              HasSubstr("/questions: must hold at least one question"));
+  EXPECT_THAT(
+      error_of(
+          R"({"questions": [{"id": "Q 1", "text": "x", "min": 0, "max": 1, "labels": ["a", "b"]}]})"),
+      HasSubstr("/questions/0/id: must be at most 40 letters, digits or underscores"));
+  EXPECT_THAT(
+      error_of(R"({"questions": [{"id": "Q", "text": "x", "min": 0, "max": 1, "labels": ["a", "b"]},
                                          {"id": "Q", "text": "y", "min": 0, "max": 1, "labels": ["a", "b"]}]})"),
-              HasSubstr("/questions/1/id: repeats an earlier question's id"));
-  EXPECT_THAT(error_of(R"({"pre_questionnaire": [{"id": "age", "label": "Age", "type": "number"}]})"),
-              HasSubstr("/pre_questionnaire/0/type: must be \"integer\", \"choice\" or \"text\""));
-  EXPECT_THAT(error_of(R"({"pre_questionnaire": [{"id": "a", "label": "A", "type": "text", "options": ["x", "y"]}]})"),
-              HasSubstr("/pre_questionnaire/0/options: does not apply to a text field"));
-  EXPECT_THAT(error_of(R"({"post_questionnaire": [{"id": "a", "label": "A", "type": "choice", "options": ["x", "x"]}]})"),
-              HasSubstr("/post_questionnaire/0/options/1: repeats the option"));
+      HasSubstr("/questions/1/id: repeats an earlier question's id"));
+  EXPECT_THAT(
+      error_of(R"({"pre_questionnaire": [{"id": "age", "label": "Age", "type": "number"}]})"),
+      HasSubstr("/pre_questionnaire/0/type: must be \"integer\", \"choice\" or \"text\""));
+  EXPECT_THAT(
+      error_of(
+          R"({"pre_questionnaire": [{"id": "a", "label": "A", "type": "text", "options": ["x", "y"]}]})"),
+      HasSubstr("/pre_questionnaire/0/options: does not apply to a text field"));
+  EXPECT_THAT(
+      error_of(
+          R"({"post_questionnaire": [{"id": "a", "label": "A", "type": "choice", "options": ["x", "x"]}]})"),
+      HasSubstr("/post_questionnaire/0/options/1: repeats the option"));
   EXPECT_THAT(error_of(R"({"quality_control": {"trapping": {"score": 7}}})"),
               HasSubstr("/quality_control/trapping/score: is off the scale of question Q1"));
-  EXPECT_THAT(error_of(R"({"quality_control": {"gold": [{"condition": "C1", "utterance": "l", "low": 3, "high": 2}]}})"),
-              HasSubstr("/quality_control/gold/0/high: must be low or above"));
+  EXPECT_THAT(
+      error_of(
+          R"({"quality_control": {"gold": [{"condition": "C1", "utterance": "l", "low": 3, "high": 2}]}})"),
+      HasSubstr("/quality_control/gold/0/high: must be low or above"));
   EXPECT_THAT(error_of(R"j({"completion": {"redirect": "javascript:alert(1)"}})j"),
               HasSubstr("/completion/redirect: must be an http:// or https:// address"));
   EXPECT_THAT(error_of("{\"title\": \"x\",}"), HasSubstr("design.json"));

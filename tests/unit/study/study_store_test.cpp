@@ -22,7 +22,8 @@ namespace {
 using testing::HasSubstr;
 using testing_support::ScratchDir;
 
-const char* kPre = R"({"which": "pre", "answers": {"age": 30, "gender": "female", "audio_expert": "no",
+const char* kPre =
+    R"({"which": "pre", "answers": {"age": 30, "gender": "female", "audio_expert": "no",
   "image_expert": "yes", "laughter_research": "no", "listening": "headphones"}})";
 const char* kPost = R"({"which": "post", "answers": {"head_motion": "never", "eyes": "often",
   "synchrony": "never", "sound": "sometimes", "comment": "Trop \"bizarre\", <i>non</i>?\nOui."}})";
@@ -69,7 +70,9 @@ class StudyStoreTest : public testing::Test {
     return videos;
   }
 
-  std::int64_t count(const std::string& sql) { return open_study_database(dir_ / "study").single_integer(sql); }
+  std::int64_t count(const std::string& sql) {
+    return open_study_database(dir_ / "study").single_integer(sql);
+  }
 
   ScratchDir dir_{"study_store"};
   StudyDesign design_ = default_study_design();
@@ -111,7 +114,9 @@ TEST_F(StudyStoreTest, AParticipantGoesFromConsentToTheCompletionCode) {
   EXPECT_EQ(state["step"], "done");
   EXPECT_EQ(state["completion"]["code"], "CODE-1");
   EXPECT_EQ(count("SELECT COUNT(*) FROM ratings"), 6 * 3);
-  EXPECT_EQ(count("SELECT COUNT(*) FROM participants WHERE status = 'finished' AND finished IS NOT NULL"), 1);
+  EXPECT_EQ(
+      count("SELECT COUNT(*) FROM participants WHERE status = 'finished' AND finished IS NOT NULL"),
+      1);
   // Every score the same on every video: straight-lining, one failure per question.
   EXPECT_EQ(count("SELECT COUNT(*) FROM quality_failures WHERE check_name = 'straightlining'"), 3);
 }
@@ -150,22 +155,31 @@ TEST_F(StudyStoreTest, RatingsAreAcceptedOnlyForTheVideoShownAfterItsEndAndOnce)
   const std::string next = store_->state(p)["next"]["id"];
   EXPECT_EQ(refusal([&] { store_->rate(p, scores(video, 1, 1, 1)); }),
             std::pair(409, std::string("the video has not played to its end yet")));
-  EXPECT_EQ(refusal([&] { store_->record_event(p, {video, true}); }).second, "the video ended before it was played");
-  EXPECT_EQ(refusal([&] { store_->record_event(p, {next, false}); }).second, "this is not the video being shown now");
+  EXPECT_EQ(refusal([&] {
+              store_->record_event(p, {video, true});
+            }).second,
+            "the video ended before it was played");
+  EXPECT_EQ(refusal([&] {
+              store_->record_event(p, {next, false});
+            }).second,
+            "this is not the video being shown now");
   watch(p, video);
-  EXPECT_EQ(refusal([&] { store_->rate(p, scores(next, 1, 1, 1)); }).second, "this is not the video being shown now");
+  EXPECT_EQ(refusal([&] { store_->rate(p, scores(next, 1, 1, 1)); }).second,
+            "this is not the video being shown now");
   const std::set<std::string> theirs = videos_of(other);
   std::string unassigned;
   for (const std::string& v : theirs) {
     if (!videos_of(p).count(v)) unassigned = v;
   }
   ASSERT_FALSE(unassigned.empty());
-  EXPECT_EQ(refusal([&] { store_->rate(p, scores(unassigned, 1, 1, 1)); }), std::pair(403, std::string("this video is not one of yours")));
+  EXPECT_EQ(refusal([&] { store_->rate(p, scores(unassigned, 1, 1, 1)); }),
+            std::pair(403, std::string("this video is not one of yours")));
   EXPECT_EQ(count("SELECT COUNT(*) FROM ratings"), 0);
 
   store_->rate(p, scores(video, 1, 2, 3));
   store_->rate(p, scores(video, 1, 2, 3));  // a retry: acknowledged
-  EXPECT_EQ(refusal([&] { store_->rate(p, scores(video, 1, 2, 4)); }).second, "this video is already rated, with other scores");
+  EXPECT_EQ(refusal([&] { store_->rate(p, scores(video, 1, 2, 4)); }).second,
+            "this video is already rated, with other scores");
   EXPECT_EQ(count("SELECT COUNT(*) FROM ratings"), 3);
   EXPECT_EQ(count("SELECT SUM(score) FROM ratings"), 6);
   EXPECT_EQ(current_video(p), next);
@@ -174,14 +188,17 @@ TEST_F(StudyStoreTest, RatingsAreAcceptedOnlyForTheVideoShownAfterItsEndAndOnce)
 TEST_F(StudyStoreTest, StepsComeInOrderAndRetriesOfAnAnswerAreAcknowledged) {
   make_study();
   const std::int64_t p = start();
-  EXPECT_EQ(refusal([&] { store_->finish_instructions(p); }).second, "the questionnaire comes first");
-  EXPECT_EQ(refusal([&] { store_->answer(p, parse_questionnaire_request(kPost, design_)); }).first, 409);
+  EXPECT_EQ(refusal([&] { store_->finish_instructions(p); }).second,
+            "the questionnaire comes first");
+  EXPECT_EQ(refusal([&] { store_->answer(p, parse_questionnaire_request(kPost, design_)); }).first,
+            409);
   store_->answer(p, parse_questionnaire_request(kPre, design_));
   store_->answer(p, parse_questionnaire_request(kPre, design_));  // its acknowledgement was lost
   EXPECT_EQ(refusal([&] {
-              store_->answer(p, parse_questionnaire_request(R"({"which": "pre", "answers": {"age": 31, "gender": "female",
+              store_->answer(p, parse_questionnaire_request(
+                                    R"({"which": "pre", "answers": {"age": 31, "gender": "female",
                 "audio_expert": "no", "image_expert": "yes", "laughter_research": "no", "listening": "headphones"}})",
-                                                            design_));
+                                    design_));
             }).first,
             409);
   store_->finish_instructions(p);
@@ -220,7 +237,7 @@ TEST_F(StudyStoreTest, ParticipantsHoldTheirVideosUntilTheyAbandon) {
   const std::set<std::string> of_b = videos_of(b);
   both.insert(of_b.begin(), of_b.end());
   EXPECT_EQ(both.size(), 36u) << "b's videos are the ones a does not hold";
-  now_ += 61 * 60;  // both gone for longer than the hour of the design
+  now_ += 61 * 60;   // both gone for longer than the hour of the design
   store_->state(b);  // reading does not count as coming back
   const std::int64_t c = start();
   EXPECT_EQ(count("SELECT COUNT(*) FROM participants WHERE status = 'abandoned'"), 2);
@@ -246,11 +263,12 @@ TEST_F(StudyStoreTest, ParticipantsHoldTheirVideosUntilTheyAbandon) {
 TEST_F(StudyStoreTest, GoldAndTrappingFailuresAreRecorded) {
   design_.videos_per_participant = 2;
   design_.gold = {{{"C1", "laugh_001"}, 3, 4}};
+  design_.trapping = {true, 1};
   make_study();
   const std::int64_t p = start();
   store_->answer(p, parse_questionnaire_request(kPre, design_));
   store_->finish_instructions(p);
-  EXPECT_EQ(store_->state(p)["total"], 3);
+  EXPECT_EQ(store_->state(p)["total"], 4);
   int score = 0;
   while (store_->state(p)["step"] == "video") {
     const std::string video = current_video(p);
@@ -263,9 +281,16 @@ TEST_F(StudyStoreTest, GoldAndTrappingFailuresAreRecorded) {
   ASSERT_TRUE(gold.step());
   EXPECT_GT(gold.integer(0), 0) << "never the first video";
   const int gold_score = static_cast<int>(gold.integer(0)) + 1;
-  const std::int64_t failures = count("SELECT COUNT(*) FROM quality_failures WHERE check_name = 'gold'");
   // Q3 (1) is always outside 3..4; Q1 and Q2 are when the gold video's score was.
-  EXPECT_EQ(failures, gold_score >= 3 ? 1 : 3);
+  EXPECT_EQ(count("SELECT COUNT(*) FROM quality_failures WHERE check_name = 'gold'"),
+            gold_score >= 3 ? 1 : 3);
+  SqliteStatement trap(db, "SELECT a.position FROM assignments a WHERE a.kind = 'trapping'");
+  ASSERT_TRUE(trap.step());
+  EXPECT_GT(trap.integer(0), 0);
+  // The trapping video asked for 1: Q3 gave it, Q1 and Q2 did unless their score was 1.
+  const int trap_score = (static_cast<int>(trap.integer(0)) + 1) % 5;
+  EXPECT_EQ(count("SELECT COUNT(*) FROM quality_failures WHERE check_name = 'trapping'"),
+            trap_score == 1 ? 0 : 2);
 }
 
 TEST_F(StudyStoreTest, InitRefusesVideosThatAreNotWhatTheManifestSays) {
@@ -275,7 +300,8 @@ TEST_F(StudyStoreTest, InitRefusesVideosThatAreNotWhatTheManifestSays) {
     init_study({dir_ / "stimuli", dir_ / "study", design_});
     FAIL();
   } catch (const Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("manifest.json: C2/laugh_003.mp4 differs from the manifest (SHA-256)"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("manifest.json: C2/laugh_003.mp4 differs from the manifest (SHA-256)"));
   }
   std::filesystem::remove(dir_ / "stimuli/C2/laugh_003.mp4");
   try {
@@ -340,9 +366,12 @@ TEST_F(StudyStoreTest, ExportWritesLongRatingsAndTheAnswersAsGiven) {
   EXPECT_EQ(r.training_ratings, 3u);
   EXPECT_EQ(r.comments, 1u);
   const std::string ratings = read_file(dir_ / "export/ratings.csv");
-  EXPECT_THAT(ratings, testing::StartsWith("participant,video,condition,utterance,kind,question,score,shown,rated,"
-                                           "seconds_to_rate,plays,ended,position\n"));
-  EXPECT_THAT(ratings, HasSubstr(",test,Q1,3,2027-01-15T08:00:00.000Z,2027-01-15T08:00:00.000Z,0.000,1,true,2\n"));
+  EXPECT_THAT(ratings, testing::StartsWith(
+                           "participant,video,condition,utterance,kind,question,score,shown,rated,"
+                           "seconds_to_rate,plays,ended,position\n"));
+  EXPECT_THAT(
+      ratings,
+      HasSubstr(",test,Q1,3,2027-01-15T08:00:00.000Z,2027-01-15T08:00:00.000Z,0.000,1,true,2\n"));
   EXPECT_THAT(read_file(dir_ / "export/comments.csv"),
               HasSubstr("1,post,comment,\"Trop \"\"bizarre\"\", <i>non</i>?\nOui.\"\n"));
   const std::string participants = read_file(dir_ / "export/participants.csv");
@@ -350,7 +379,8 @@ TEST_F(StudyStoreTest, ExportWritesLongRatingsAndTheAnswersAsGiven) {
   EXPECT_THAT(participants, HasSubstr("1,finished,"));
   EXPECT_THAT(participants, HasSubstr("2,active,"));
   EXPECT_THAT(participants, HasSubstr("test agent"));
-  EXPECT_THAT(participants, HasSubstr(",30,female,no,yes,no,headphones,never,often,never,sometimes"));
+  EXPECT_THAT(participants,
+              HasSubstr(",30,female,no,yes,no,headphones,never,often,never,sometimes"));
   EXPECT_THAT(participants, testing::Not(HasSubstr("Trop")));
 }
 

@@ -16,12 +16,14 @@ namespace {
 std::vector<AssignableVideo> paper_pool(int laughs = 190) {
   std::vector<AssignableVideo> pool;
   for (int laugh = 0; laugh < laughs; ++laugh) {
-    for (const char* c : {"C1", "C2", "C3", "C4"}) pool.push_back({c, "laugh_" + std::to_string(laugh)});
+    for (const char* c : {"C1", "C2", "C3", "C4"})
+      pool.push_back({c, "laugh_" + std::to_string(laugh)});
   }
   return pool;
 }
 
-std::map<std::string, int> per_condition(const std::vector<AssignableVideo>& pool, const std::vector<std::size_t>& drawn) {
+std::map<std::string, int> per_condition(const std::vector<AssignableVideo>& pool,
+                                         const std::vector<std::size_t>& drawn) {
   std::map<std::string, int> counts;
   for (const std::size_t i : drawn) ++counts[pool[i].condition];
   return counts;
@@ -69,7 +71,8 @@ TEST(VideoAssignment, TheLeastAssignedComeFirst) {
   std::vector<AssignableVideo> pool = paper_pool(10);
   for (std::size_t i = 0; i < 20; ++i) pool[i].assignments = 3;  // half the laughs are well covered
   Rng rng(1);
-  for (const std::size_t i : draw_videos(pool, 20, AssignmentDesign{}, rng)) EXPECT_EQ(pool[i].assignments, 0);
+  for (const std::size_t i : draw_videos(pool, 20, AssignmentDesign{}, rng))
+    EXPECT_EQ(pool[i].assignments, 0);
 }
 
 TEST(VideoAssignment, TheSameSeedDrawsTheSameVideos) {
@@ -102,7 +105,8 @@ TEST(VideoAssignment, OneConditionPerLaugh) {
     design.one_condition_per_laugh = true;
     Rng rng(2);
     std::set<std::string> laughs;
-    for (const std::size_t i : draw_videos(pool, 27, design, rng)) EXPECT_TRUE(laughs.insert(pool[i].utterance).second);
+    for (const std::size_t i : draw_videos(pool, 27, design, rng))
+      EXPECT_TRUE(laughs.insert(pool[i].utterance).second);
     EXPECT_EQ(laughs.size(), 27u);
   }
 }
@@ -115,8 +119,9 @@ TEST(VideoAssignment, TooFewVideosIsAnError) {
     draw_videos(paper_pool(9), 27, design, rng);
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_THAT(e.what(), testing::HasSubstr("cannot give 27 videos to a participant: only 9 of its 36 videos "
-                                             "can be drawn together with one condition per laugh"));
+    EXPECT_THAT(e.what(), testing::HasSubstr(
+                              "cannot give 27 videos to a participant: only 9 of its 36 videos "
+                              "can be drawn together with one condition per laugh"));
   }
 }
 

@@ -36,5 +36,5 @@ target_sources(lasyn_study PRIVATE ${LASYN_STUDY_PAGES_CPP})
 lasyn_library(run run
   PUBLIC lasyn_rendering
   PRIVATE lasyn_demo_corpus lasyn_corpus_stats lasyn_prepare lasyn_train lasyn_synthesis
-          lasyn_stimuli lasyn_report)
+          lasyn_stimuli lasyn_report lasyn_study)
 add_subdirectory(cli)

@@ -13,6 +13,8 @@
 #include "prepare/audio_prepare.hpp"
 #include "prepare/visual_prepare.hpp"
 #include "report/run_report.hpp"
+#include "study/study_init.hpp"
+#include "study/study_schema.hpp"
 #include "stimuli/comparison_grid.hpp"
 #include "stimuli/stimulus_batch.hpp"
 #include "synthesis/audio_synthesis.hpp"
@@ -139,6 +141,18 @@ void write_timings(const RunOptions& o, const WorkLayout& p,
                                   render_description(o), stages});
 }
 
+// A study is made once: it may hold participants' answers by the next run.
+bool make_run_study(const RunOptions& o, const WorkLayout& p) {
+  if (std::filesystem::exists(study_database_path(p.study))) {
+    console().print(fmt::format("{} holds a study already; it is kept (remove it for a new one)\n", p.study.string()));
+    return false;
+  }
+  StudyInitOptions study{p.stimuli, p.study};
+  if (!o.study_design.empty()) study.design = parse_study_design(read_file(o.study_design), o.study_design.string());
+  console().print(format_study_init_summary(init_study(study)));
+  return true;
+}
+
 }  // namespace
 
 std::vector<StageTiming> run_pipeline(const RunOptions& o) {
@@ -171,6 +185,13 @@ std::vector<StageTiming> run_pipeline(const RunOptions& o) {
   clock.restart();
   const bool grids = make_grids(o, p);
   stages.record("grids", clock.seconds(), !grids);
+
+  if (o.study) {
+    console().print("== study\n");
+    clock.restart();
+    const bool made = make_run_study(o, p);
+    stages.record("study", clock.seconds(), !made);
+  }
 
   console().print("== report\n");
   write_timings(o, p, stages.timings());

@@ -10,6 +10,8 @@
 //            and OUT/work/synth/audio, scored against the originals (scores.csv)
 //   stimuli  C1..C4 of every eligible laugh into OUT/stimuli (lasyn stimuli)
 //   grids    a comparison grid and contact sheet per laugh into OUT/stimuli/grids (lasyn grid)
+//   study    with --study: a perception study of the stimuli in OUT/study (lasyn study
+//            init), ready for lasyn study serve; an existing study is never replaced
 //   report   OUT/report.html, and OUT/timings.json
 // Stages whose outputs are up to date are skipped (run_stages.hpp); stimuli and grids keep
 // their own books per video.
@@ -34,6 +36,8 @@ struct RunOptions {
   std::optional<std::size_t> grids;  // laughs with grids; default: all (--quick: 2)
   std::filesystem::path scene;       // empty: the built-in scene
   RenderOverrides overrides;         // over the above
+  bool study = false;                // go on to lasyn study init
+  std::filesystem::path study_design;  // empty: the paper's design
 };
 
 inline constexpr int kDefaultRunUtterances = 12;

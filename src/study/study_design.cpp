@@ -283,8 +283,8 @@ const char* to_string(QuestionnaireField::Type type) {
 
 namespace {
 
-nlohmann::json field_json(const QuestionnaireField& f) {
-  nlohmann::json j = {
+nlohmann::ordered_json field_json(const QuestionnaireField& f) {
+  nlohmann::ordered_json j = {
       {"id", f.id}, {"label", f.label}, {"type", to_string(f.type)}, {"required", f.required}};
   if (f.type == QuestionnaireField::Type::integer) {
     j["min"] = f.min;
@@ -297,36 +297,36 @@ nlohmann::json field_json(const QuestionnaireField& f) {
   return j;
 }
 
-nlohmann::json fields_json(const std::vector<QuestionnaireField>& fields) {
-  nlohmann::json j = nlohmann::json::array();
+nlohmann::ordered_json fields_json(const std::vector<QuestionnaireField>& fields) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::array();
   for (const QuestionnaireField& f : fields) j.push_back(field_json(f));
   return j;
 }
 
-nlohmann::json questions_json(const std::vector<RatingQuestion>& questions) {
-  nlohmann::json j = nlohmann::json::array();
+nlohmann::ordered_json questions_json(const std::vector<RatingQuestion>& questions) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::array();
   for (const RatingQuestion& q : questions)
     j.push_back(
         {{"id", q.id}, {"text", q.text}, {"min", q.min}, {"max", q.max}, {"labels", q.labels}});
   return j;
 }
 
-nlohmann::json stimulus_json(const StimulusReference& s) {
+nlohmann::ordered_json stimulus_json(const StimulusReference& s) {
   return {{"condition", s.condition}, {"utterance", s.utterance}};
 }
 
 }  // namespace
 
-nlohmann::json study_design_json(const StudyDesign& design) {
-  nlohmann::json training = nlohmann::json::array(), gold = nlohmann::json::array();
+nlohmann::ordered_json study_design_json(const StudyDesign& design) {
+  nlohmann::ordered_json training = nlohmann::ordered_json::array(), gold = nlohmann::ordered_json::array();
   for (const StimulusReference& s : design.training) training.push_back(stimulus_json(s));
   for (const GoldVideo& g : design.gold) {
-    nlohmann::json j = stimulus_json(g.stimulus);
+    nlohmann::ordered_json j = stimulus_json(g.stimulus);
     j["low"] = g.low;
     j["high"] = g.high;
     gold.push_back(j);
   }
-  nlohmann::json quality = {{"gold", gold}};
+  nlohmann::ordered_json quality = {{"gold", gold}};
   if (design.trapping.enabled) quality["trapping"] = {{"score", design.trapping.score}};
   return {
       {"title", design.title},
@@ -347,7 +347,7 @@ nlohmann::json study_design_json(const StudyDesign& design) {
       {"max_request_bytes", design.max_request_bytes}};
 }
 
-nlohmann::json public_study_design_json(const StudyDesign& design) {
+nlohmann::ordered_json public_study_design_json(const StudyDesign& design) {
   return {{"title", design.title},
           {"consent", design.consent},
           {"instructions", design.instructions},

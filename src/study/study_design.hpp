@@ -82,10 +82,10 @@ StudyDesign default_study_design();
 StudyDesign parse_study_design(std::string_view text, const std::string& file);
 
 // Every field, defaults included; parse_study_design reads it back to the same design.
-nlohmann::json study_design_json(const StudyDesign& design);
+nlohmann::ordered_json study_design_json(const StudyDesign& design);
 
 // What the participant's page may know: texts, questions, questionnaires; never the stimuli.
-nlohmann::json public_study_design_json(const StudyDesign& design);
+nlohmann::ordered_json public_study_design_json(const StudyDesign& design);
 
 const char* to_string(AssignmentRule rule);
 const char* to_string(QuestionnaireField::Type type);

@@ -20,7 +20,8 @@ constexpr const char* kSecurityPolicy =
     "img-src 'self' data:; connect-src 'self'; object-src 'none'; base-uri 'none'; "
     "frame-ancestors 'none'; form-action 'self'";
 
-void send_json(httplib::Response& res, const nlohmann::json& body, int status = 200) {
+template <typename Json>
+void send_json(httplib::Response& res, const Json& body, int status = 200) {
   res.status = status;
   res.set_content(body.dump(), "application/json");
 }
@@ -80,11 +81,11 @@ struct StudyServer::Impl {
           try {
             std::rethrow_exception(error);
           } catch (const RequestError& e) {
-            send_json(res, {{"error", e.what()}}, e.status());
+            send_json(res, nlohmann::json{{"error", e.what()}}, e.status());
           } catch (const std::exception& e) {
             // The message goes to the server's log; the participant learns only that it failed.
             fmt::print(stderr, "lasyn study serve: error: {}\n", e.what());
-            send_json(res, {{"error", "the server failed; please try again"}}, 500);
+            send_json(res, nlohmann::json{{"error", "the server failed; please try again"}}, 500);
           }
         });
     http.set_error_handler([](const httplib::Request&, httplib::Response& res) {
@@ -93,7 +94,7 @@ struct StudyServer::Impl {
                          : res.status == 413 ? "the request is too large"
                          : res.status == 416 ? "the range is not within the video"
                                              : "bad request";
-      send_json(res, {{"error", what}}, res.status);
+      send_json(res, nlohmann::json{{"error", what}}, res.status);
     });
     http.set_post_routing_handler(
         [](const httplib::Request&, httplib::Response& res) { add_security_headers(res); });
@@ -135,7 +136,7 @@ struct StudyServer::Impl {
           store.start(start, token_of(req), req.get_header_value("User-Agent"));
       res.set_header("Set-Cookie", "lasyn_token=" + token +
                                        "; Path=/; HttpOnly; SameSite=Strict; Max-Age=2592000");
-      send_json(res, {{"token", token}, {"state", store.state(store.participant(token))}});
+      send_json(res, nlohmann::json{{"token", token}, {"state", store.state(store.participant(token))}});
     });
     const StudyDesign& design = store.design();
     post(

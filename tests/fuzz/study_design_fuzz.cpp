@@ -23,7 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (design.trapping.enabled && (design.trapping.score < q.min || design.trapping.score > q.max))
       std::abort();
   }
-  const nlohmann::json written = lasyn::study_design_json(design);
+  const nlohmann::ordered_json written = lasyn::study_design_json(design);
   if (lasyn::study_design_json(lasyn::parse_study_design(written.dump(), "again.json")) != written)
     std::abort();
   return 0;

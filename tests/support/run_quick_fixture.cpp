@@ -13,7 +13,7 @@ const std::filesystem::path& run_quick_fixture() {
   static const std::filesystem::path dir =
       shared_fixture("run-quick", [](const std::filesystem::path& d) {
         const CommandResult r =
-            run_command(lasyn_command("run --quick --out " + (d / "out").string()));
+            run_command(lasyn_command("run --quick --study --out " + (d / "out").string()));
         if (r.exit_code != 0) throw std::runtime_error("lasyn run --quick failed: " + r.err);
         write_file(d / "run.out", r.out);
       });

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
+#include "core/files.hpp"
+#include "tests/support/lasyn_program.hpp"
 
 namespace lasyn {
 namespace {
@@ -49,10 +51,18 @@ TEST(StudyDesign, EveryFieldReadsBackAsWritten) {
   d.trapping = {true, 1};
   d.completion_code = "ABC";
   d.completion_redirect = "https://example.org/done?cc=ABC";
-  const nlohmann::json written = study_design_json(d);
+  const nlohmann::ordered_json written = study_design_json(d);
   EXPECT_EQ(study_design_json(parse_study_design(written.dump(), "design.json")), written);
   // An empty design is the default one.
   EXPECT_EQ(study_design_json(parse_study_design("{}", "design.json")),
+            study_design_json(default_study_design()));
+}
+
+TEST(StudyDesign, TheExampleFileIsTheDefaultDesign) {
+  // scenes/study-design.json spells out every default: it must not drift from them.
+  const std::filesystem::path example = testing_support::lasyn_source_dir() / "scenes/study-design.json";
+  EXPECT_EQ(read_file(example), study_design_json(default_study_design()).dump(2) + "\n");
+  EXPECT_EQ(study_design_json(parse_study_design(read_file(example), example.string())),
             study_design_json(default_study_design()));
 }
 

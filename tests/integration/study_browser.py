@@ -3,7 +3,7 @@
 
 Drives Debian's headless Chromium through Debian's chromedriver and python3-selenium, the way a
 participant would: clicks and taps on the visible controls, the keyboard for one radio group,
-every video watched to its end. On the way it checks what src/study/PROTOCOL-draft.md promises
+every video watched to its end. On the way it checks what src/study/README.md promises
 of the page (the rating form stays locked until the video has ended, seeking forward is undone,
 a reload resumes at the same video, each page lays out inside the viewport) and takes a PNG of
 every page. Any SEVERE browser console entry (script errors, failed loads, CSP violations)
@@ -41,7 +41,7 @@ MP4_TYPE = 'video/mp4; codecs="avc1.64000a, mp4a.40.2"'
 VIDEO_TIMEOUT_S = 60   # one ~9 s stimulus, with room for a slow, loaded machine
 STEP_TIMEOUT_S = 15    # a page change after one API call
 PHONE_MAX_WIDTH = 600  # narrower sizes are emulated as a touch phone (the page's own breakpoint)
-TAP_TARGET_PX = 44     # PROTOCOL-draft.md: tap targets of at least 44 px on a phone
+TAP_TARGET_PX = 44     # src/study/README.md: tap targets of at least 44 px on a phone
 MAX_MESSAGE_SHARE = 0.25  # of the viewport's height, for the sticky message area
 # The post-questionnaire's comment: markup and non-ASCII text must come back exactly as typed.
 COMMENT = "<b>bold</b> & café ☺"

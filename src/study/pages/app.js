@@ -1,5 +1,5 @@
 // lasyn study: the participant's page. Draws every step of the study from the server's STATE
-// (see src/study/PROTOCOL-draft.md). Plain DOM, no framework; all text goes in via textContent.
+// (see src/study/README.md, "The protocol between page and server"). Plain DOM, no framework; all text goes in via textContent.
 (function () {
   'use strict';
 

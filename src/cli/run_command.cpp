@@ -65,9 +65,11 @@ void add_run_command(CLI::App& app) {
       ->check(CLI::Range(0, 100000));
   run_app->add_option("--scene", o.scene,
                       "Scene file (default: the built-in scene, as scenes/default.json)");
-  run_app->add_flag("--study", o.study,
-                    "Go on to make a perception study of the stimuli in OUT/study (lasyn study init)");
-  run_app->add_option("--study-design", o.study_design, "The study's design (default: the paper's)");
+  run_app->add_flag(
+      "--study", o.study,
+      "Go on to make a perception study of the stimuli in OUT/study (lasyn study init)");
+  run_app->add_option("--study-design", o.study_design,
+                      "The study's design (default: the paper's)");
   add_render_overrides(*run_app, o.overrides);
   add_threads_option(*run_app, args->threads);
   run_app->callback([args] { run(*args); });

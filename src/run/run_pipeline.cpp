@@ -13,10 +13,10 @@
 #include "prepare/audio_prepare.hpp"
 #include "prepare/visual_prepare.hpp"
 #include "report/run_report.hpp"
-#include "study/study_init.hpp"
-#include "study/study_schema.hpp"
 #include "stimuli/comparison_grid.hpp"
 #include "stimuli/stimulus_batch.hpp"
+#include "study/study_init.hpp"
+#include "study/study_schema.hpp"
 #include "synthesis/audio_synthesis.hpp"
 #include "synthesis/visual_synthesis.hpp"
 #include "train/voice_training.hpp"
@@ -144,11 +144,13 @@ void write_timings(const RunOptions& o, const WorkLayout& p,
 // A study is made once: it may hold participants' answers by the next run.
 bool make_run_study(const RunOptions& o, const WorkLayout& p) {
   if (std::filesystem::exists(study_database_path(p.study))) {
-    console().print(fmt::format("{} holds a study already; it is kept (remove it for a new one)\n", p.study.string()));
+    console().print(fmt::format("{} holds a study already; it is kept (remove it for a new one)\n",
+                                p.study.string()));
     return false;
   }
   StudyInitOptions study{p.stimuli, p.study};
-  if (!o.study_design.empty()) study.design = parse_study_design(read_file(o.study_design), o.study_design.string());
+  if (!o.study_design.empty())
+    study.design = parse_study_design(read_file(o.study_design), o.study_design.string());
   console().print(format_study_init_summary(init_study(study)));
   return true;
 }

@@ -33,10 +33,10 @@ struct RunOptions {
   // Renders at the scene's own size; otherwise at half its width and height (a preview, four
   // times faster).
   bool full_size = false;
-  std::optional<std::size_t> grids;  // laughs with grids; default: all (--quick: 2)
-  std::filesystem::path scene;       // empty: the built-in scene
-  RenderOverrides overrides;         // over the above
-  bool study = false;                // go on to lasyn study init
+  std::optional<std::size_t> grids;    // laughs with grids; default: all (--quick: 2)
+  std::filesystem::path scene;         // empty: the built-in scene
+  RenderOverrides overrides;           // over the above
+  bool study = false;                  // go on to lasyn study init
   std::filesystem::path study_design;  // empty: the paper's design
 };
 

@@ -22,7 +22,8 @@ Audio spoken_text(const std::string& text) {
   // espeak-ng is one global synthesizer.
   static std::mutex mutex;
   std::lock_guard lock(mutex);
-  const int rate = espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr, espeakINITIALIZE_DONT_EXIT);
+  const int rate =
+      espeak_Initialize(AUDIO_OUTPUT_SYNCHRONOUS, 0, nullptr, espeakINITIALIZE_DONT_EXIT);
   if (rate <= 0) throw Error("espeak-ng cannot start (is espeak-ng-data installed?)");
   Audio audio;
   audio.sample_rate = rate;

@@ -318,7 +318,8 @@ nlohmann::ordered_json stimulus_json(const StimulusReference& s) {
 }  // namespace
 
 nlohmann::ordered_json study_design_json(const StudyDesign& design) {
-  nlohmann::ordered_json training = nlohmann::ordered_json::array(), gold = nlohmann::ordered_json::array();
+  nlohmann::ordered_json training = nlohmann::ordered_json::array(),
+                         gold = nlohmann::ordered_json::array();
   for (const StimulusReference& s : design.training) training.push_back(stimulus_json(s));
   for (const GoldVideo& g : design.gold) {
     nlohmann::ordered_json j = stimulus_json(g.stimulus);

@@ -136,7 +136,8 @@ struct StudyServer::Impl {
           store.start(start, token_of(req), req.get_header_value("User-Agent"));
       res.set_header("Set-Cookie", "lasyn_token=" + token +
                                        "; Path=/; HttpOnly; SameSite=Strict; Max-Age=2592000");
-      send_json(res, nlohmann::json{{"token", token}, {"state", store.state(store.participant(token))}});
+      send_json(res,
+                nlohmann::json{{"token", token}, {"state", store.state(store.participant(token))}});
     });
     const StudyDesign& design = store.design();
     post(

@@ -24,6 +24,13 @@ std::string first_step(const StudyDesign& design) {
   return design.pre_questionnaire.empty() ? "instructions" : "pre_questionnaire";
 }
 
+// A header's bytes are not checked UTF-8, and the exports must be: user agents are ASCII.
+std::string printable_ascii(const std::string& text, std::size_t max_bytes) {
+  std::string kept;
+  for (const char c : text.substr(0, max_bytes)) kept += c >= 32 && c < 127 ? c : '?';
+  return kept;
+}
+
 nlohmann::json video_json(const std::string& id) { return {{"id", id}, {"url", "/video/" + id}}; }
 
 // Training videos first, in the design's order; then the drawn videos with the gold and
@@ -107,7 +114,7 @@ std::int64_t StudyStore::insert_participant(const StartRequest& request, const s
       "screen_height) VALUES (?1, 'active', ?2, ?3, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
   insert
       .bind_all(token, first_step(design_), clock_(), request.prolific_pid, request.study_id,
-                request.session_id, user_agent.substr(0, 512), request.screen_width,
+                request.session_id, printable_ascii(user_agent, 512), request.screen_width,
                 request.screen_height)
       .run();
   return db_.last_insert_id();

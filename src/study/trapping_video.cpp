@@ -14,7 +14,8 @@ namespace {
 
 // The lines, each centred, on a dark picture, at the largest size at which they all fit.
 Image8 instruction_picture(const std::vector<std::string>& lines, int width, int height) {
-  Image8 image{width, height, std::vector<std::uint8_t>(static_cast<std::size_t>(3 * width * height), 24)};
+  Image8 image{width, height,
+               std::vector<std::uint8_t>(static_cast<std::size_t>(3 * width * height), 24)};
   TextStyle style{std::max(6, height / 6), true, {255, 230, 120}};
   const auto line_height = [&] { return style.size * 5 / 4; };
   const auto fits = [&] {
@@ -51,11 +52,14 @@ double write_trapping_video(const std::filesystem::path& file, const StudyDesign
   const std::string label = q.labels[static_cast<std::size_t>(score - q.min)];
   // The picture's font draws ASCII alone (text_label.hpp); a label in another script is spoken
   // but not shown.
-  const bool drawable = std::all_of(label.begin(), label.end(), [](char c) { return c >= 32 && c < 127; });
+  const bool drawable =
+      std::all_of(label.begin(), label.end(), [](char c) { return c >= 32 && c < 127; });
   const Audio speech = spoken_text(fmt::format(
-      "This is an attention check. Please give this video the score {}, {}, on every question.", score, label));
+      "This is an attention check. Please give this video the score {}, {}, on every question.",
+      score, label));
   const Image8 picture =
-      instruction_picture({"ATTENTION CHECK", "Please give this video", drawable ? fmt::format("{} - {}", score, label) : std::to_string(score),
+      instruction_picture({"ATTENTION CHECK", "Please give this video",
+                           drawable ? fmt::format("{} - {}", score, label) : std::to_string(score),
                            "on every question"},
                           width, height);
   VideoWriter writer(file, video_options(width, height, fps), speech);

@@ -2,10 +2,9 @@
 // at the stimuli's size and rate whose sound is espeak-ng's CLI reading the same instruction
 // (the envelopes of the two agree), whose picture carries the instruction's text, and which
 // the study shows every participant once, never first.
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
-#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -51,7 +50,10 @@ double voiced_frames(const std::vector<double>& rms) {
 
 double correlation(const std::vector<double>& a, const std::vector<double>& b) {
   const std::size_t n = std::min(a.size(), b.size());
-  const auto mean = [n](const std::vector<double>& v) { return std::accumulate(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n), 0.0) / static_cast<double>(n); };
+  const auto mean = [n](const std::vector<double>& v) {
+    return std::accumulate(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(n), 0.0) /
+           static_cast<double>(n);
+  };
   const double ma = mean(a), mb = mean(b);
   double ab = 0, aa = 0, bb = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -66,9 +68,11 @@ TEST(StudyTrapping, TheTrappingVideoSaysAndShowsTheScoreToGive) {
   if (oracle_missing(missing_programs({"espeak-ng", "ffmpeg", "ffprobe"}))) return;
   const ScratchDir dir("study_trapping");
   const std::filesystem::path stimuli = run_quick_fixture() / "out/stimuli";
-  write_file(dir / "design.json", R"({"videos_per_participant": 3, "quality_control": {"trapping": {"score": 3}}})");
-  run_checked(lasyn_command("study init --stimuli " + stimuli.string() + " --out " + (dir / "study").string() +
-                            " --design " + (dir / "design.json").string()));
+  write_file(dir / "design.json",
+             R"({"videos_per_participant": 3, "quality_control": {"trapping": {"score": 3}}})");
+  run_checked(lasyn_command("study init --stimuli " + stimuli.string() + " --out " +
+                            (dir / "study").string() + " --design " +
+                            (dir / "design.json").string()));
   const std::filesystem::path video = dir / "study/trapping.mp4";
   const StimulusManifest manifest = read_stimulus_manifest(stimuli / "manifest.json");
   const MediaProbe probe = probe_media(video);
@@ -81,7 +85,8 @@ TEST(StudyTrapping, TheTrappingVideoSaysAndShowsTheScoreToGive) {
   // espeak-ng's own program reads the same instruction: the two envelopes agree, the
   // video's starting after its quarter second of silence.
   run_checked("espeak-ng -v en -w " + (dir / "cli.wav").string() +
-              " 'This is an attention check. Please give this video the score 3, good, on every question.'");
+              " 'This is an attention check. Please give this video the score 3, good, on every "
+              "question.'");
   const Audio cli = read_audio(dir / "cli.wav");
   const std::vector<float> ours = ffmpeg_audio(video, static_cast<int>(cli.sample_rate));
   const std::vector<double> a = envelope(cli.samples, static_cast<int>(cli.sample_rate));
@@ -93,14 +98,18 @@ TEST(StudyTrapping, TheTrappingVideoSaysAndShowsTheScoreToGive) {
 
   // The picture: dark, with the text's light ink.
   const std::string pictures = ffmpeg_pictures(video, "rgb24");
-  const std::size_t frame_bytes = static_cast<std::size_t>(3 * manifest.videos[0].width * manifest.videos[0].height);
+  const std::size_t frame_bytes =
+      static_cast<std::size_t>(3 * manifest.videos[0].width * manifest.videos[0].height);
   std::size_t ink = 0;
-  for (std::size_t i = 0; i + 2 < frame_bytes; i += 3) ink += static_cast<unsigned char>(pictures[i]) > 128;
+  for (std::size_t i = 0; i + 2 < frame_bytes; i += 3)
+    ink += static_cast<unsigned char>(pictures[i]) > 128;
   EXPECT_GT(ink, frame_bytes / 3 / 50) << "no text drawn";
   EXPECT_LT(ink, frame_bytes / 3 / 2);
 
   SqliteDatabase db = open_study_database(dir / "study");
-  EXPECT_EQ(db.single_integer("SELECT COUNT(*) FROM videos WHERE role = 'trapping' AND condition = '' AND utterance = ''"), 1);
+  EXPECT_EQ(db.single_integer("SELECT COUNT(*) FROM videos WHERE role = 'trapping' AND condition = "
+                              "'' AND utterance = ''"),
+            1);
 }
 
 }  // namespace

@@ -60,7 +60,8 @@ TEST(StudyDesign, EveryFieldReadsBackAsWritten) {
 
 TEST(StudyDesign, TheExampleFileIsTheDefaultDesign) {
   // scenes/study-design.json spells out every default: it must not drift from them.
-  const std::filesystem::path example = testing_support::lasyn_source_dir() / "scenes/study-design.json";
+  const std::filesystem::path example =
+      testing_support::lasyn_source_dir() / "scenes/study-design.json";
   EXPECT_EQ(read_file(example), study_design_json(default_study_design()).dump(2) + "\n");
   EXPECT_EQ(study_design_json(parse_study_design(read_file(example), example.string())),
             study_design_json(default_study_design()));

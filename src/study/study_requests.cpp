@@ -101,6 +101,11 @@ StartRequest parse_start_request(std::string_view body) {
   return start;
 }
 
+EmptyRequest parse_empty_request(std::string_view body) {
+  parse_object(body, {});
+  return {};
+}
+
 QuestionnaireRequest parse_questionnaire_request(std::string_view body, const StudyDesign& design) {
   const nlohmann::json json = parse_object(body, {"which", "answers"});
   const std::string which = short_string(json, "which", 8);

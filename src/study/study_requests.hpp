@@ -45,7 +45,11 @@ struct RatingRequest {
   std::map<std::string, int> scores;  // question id -> score
 };
 
+// What marks a step done without saying more: `{}`.
+struct EmptyRequest {};
+
 StartRequest parse_start_request(std::string_view body);
+EmptyRequest parse_empty_request(std::string_view body);
 QuestionnaireRequest parse_questionnaire_request(std::string_view body, const StudyDesign& design);
 VideoEventRequest parse_video_event_request(std::string_view body);
 RatingRequest parse_rating_request(std::string_view body, const StudyDesign& design);

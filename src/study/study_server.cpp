@@ -145,13 +145,8 @@ struct StudyServer::Impl {
         [&design](const std::string& body) { return parse_questionnaire_request(body, design); },
         [this](std::int64_t p, const QuestionnaireRequest& r) { store.answer(p, r); });
     post(
-        "/api/instructions",
-        [](const std::string& body) {
-          if (nlohmann::json::parse(body, nullptr, false) != nlohmann::json::object())
-            throw RequestError(400, "the request body must be {}");
-          return 0;
-        },
-        [this](std::int64_t p, int) { store.finish_instructions(p); });
+        "/api/instructions", [](const std::string& body) { return parse_empty_request(body); },
+        [this](std::int64_t p, EmptyRequest) { store.finish_instructions(p); });
     post(
         "/api/event", [](const std::string& body) { return parse_video_event_request(body); },
         [this](std::int64_t p, const VideoEventRequest& r) { store.record_event(p, r); });

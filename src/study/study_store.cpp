@@ -120,40 +120,52 @@ std::int64_t StudyStore::insert_participant(const StartRequest& request, const s
   return db_.last_insert_id();
 }
 
-void StudyStore::assign_videos(std::int64_t participant) {
-  // How many videos each drawable stimulus has with participants who count: finished or
-  // active within the timeout.
-  SqliteStatement pool_query(db_, R"sql(
+namespace {
+
+// The stimuli with how many videos each has with participants who count (finished, or active
+// within the timeout), by manifest order.
+struct StimulusPool {
+  std::vector<std::string> ids;
+  std::vector<AssignableVideo> videos;
+  std::map<std::pair<std::string, std::string>, std::string> id_of;  // (condition, utterance)
+
+  const std::string& id(const StimulusReference& s) const {
+    return id_of.at({s.condition, s.utterance});
+  }
+};
+
+StimulusPool stimulus_pool(SqliteDatabase& db) {
+  SqliteStatement select(db, R"sql(
     SELECT v.id, v.condition, v.utterance,
       (SELECT COUNT(*) FROM assignments a JOIN participants p ON p.id = a.participant
        WHERE a.video = v.id AND a.kind = 'test' AND p.status != 'abandoned')
     FROM videos v WHERE v.role = 'stimulus' ORDER BY v.ordinal)sql");
-  std::vector<std::string> ids;
-  std::vector<AssignableVideo> pool;
-  std::map<std::pair<std::string, std::string>, std::string> by_stimulus;
-  while (pool_query.step()) {
-    const std::string id = pool_query.text(0);
-    by_stimulus[{pool_query.text(1), pool_query.text(2)}] = id;
-    ids.push_back(id);
-    pool.push_back(
-        {pool_query.text(1), pool_query.text(2), static_cast<int>(pool_query.integer(3))});
+  StimulusPool pool;
+  while (select.step()) {
+    pool.ids.push_back(select.text(0));
+    pool.videos.push_back({select.text(1), select.text(2), static_cast<int>(select.integer(3))});
+    pool.id_of[{select.text(1), select.text(2)}] = select.text(0);
   }
-  const auto id_of = [&](const StimulusReference& s) {
-    return by_stimulus.at({s.condition, s.utterance});
-  };
-  std::set<std::string> apart;
+  return pool;
+}
+
+}  // namespace
+
+void StudyStore::assign_videos(std::int64_t participant) {
+  const StimulusPool pool = stimulus_pool(db_);
   Sequence sequence;
+  std::set<std::string> apart;  // shown for another reason than the draw
   for (const StimulusReference& t : design_.training) {
-    sequence.items.emplace_back(id_of(t), "training");
-    apart.insert(id_of(t));
+    sequence.items.emplace_back(pool.id(t), "training");
+    apart.insert(pool.id(t));
   }
-  for (const GoldVideo& g : design_.gold) apart.insert(id_of(g.stimulus));
+  for (const GoldVideo& g : design_.gold) apart.insert(pool.id(g.stimulus));
   std::vector<std::string> drawable_ids;
   std::vector<AssignableVideo> drawable;
-  for (std::size_t i = 0; i < pool.size(); ++i) {
-    if (apart.count(ids[i])) continue;
-    drawable_ids.push_back(ids[i]);
-    drawable.push_back(pool[i]);
+  for (std::size_t i = 0; i < pool.ids.size(); ++i) {
+    if (apart.count(pool.ids[i])) continue;
+    drawable_ids.push_back(pool.ids[i]);
+    drawable.push_back(pool.videos[i]);
   }
   Rng rng = Rng(design_.seed).fork(static_cast<std::uint64_t>(participant));
   const std::size_t first = sequence.items.size();
@@ -161,7 +173,7 @@ void StudyStore::assign_videos(std::int64_t participant) {
        draw_videos(drawable, design_.videos_per_participant, design_.assignment, rng))
     sequence.items.emplace_back(drawable_ids[i], "test");
   for (const GoldVideo& g : design_.gold)
-    sequence.insert_later(id_of(g.stimulus), "gold", rng, first);
+    sequence.insert_later(pool.id(g.stimulus), "gold", rng, first);
   if (design_.trapping.enabled) {
     SqliteStatement trap(db_, "SELECT id FROM videos WHERE role = 'trapping'");
     if (!trap.step())
@@ -190,9 +202,9 @@ std::string StudyStore::start(const StartRequest& request, std::string_view toke
   const std::int64_t id = insert_participant(request, new_token, user_agent);
   assign_videos(id);
   transaction.commit();
-  emit(id,
-       fmt::format("started{}",
-                   request.prolific_pid.empty() ? "" : " (Prolific " + request.prolific_pid + ")"));
+  // The log is one line per event: an identifier sent by the browser cannot break it.
+  const std::string pid = printable_ascii(request.prolific_pid, 64);
+  emit(id, fmt::format("started{}", pid.empty() ? "" : " (Prolific " + pid + ")"));
   return new_token;
 }
 

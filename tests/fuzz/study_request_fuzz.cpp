@@ -1,4 +1,4 @@
-// What the study server parses from a participant's request: the four JSON bodies, checked
+// What the study server parses from a participant's request: the five JSON bodies, checked
 // against the default design, and the Range header. The first byte picks the parser. Whatever
 // is accepted must be within the design (scores on their scales, answers among the options)
 // and a partial range within the file.
@@ -34,7 +34,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const lasyn::StudyDesign design = lasyn::default_study_design();
   const std::string_view body(reinterpret_cast<const char*>(data) + 1, size - 1);
   try {
-    switch (data[0] % 5) {
+    switch (data[0] % 6) {
       case 0: lasyn::parse_start_request(body); break;
       case 1: {
         const lasyn::QuestionnaireRequest q = lasyn::parse_questionnaire_request(body, design);
@@ -43,6 +43,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       }
       case 2: lasyn::parse_video_event_request(body); break;
       case 3: check_rating(lasyn::parse_rating_request(body, design), design); break;
+      case 4: lasyn::parse_empty_request(body); break;
       default:
         for (const std::uint64_t file : {0ull, 1ull, 1000ull, 1ull << 40}) check_range(body, file);
     }

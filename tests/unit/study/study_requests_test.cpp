@@ -70,6 +70,9 @@ TEST(StudyRequests, RefusesEverythingElseWithAReason) {
   EXPECT_EQ(rating("{\"video\": \"\xff\xfe\"}").second, "the request body is not JSON");
 
   EXPECT_EQ(refusal([] { parse_start_request("{}"); }).second, "\"consent\" must be true");
+  EXPECT_NO_THROW(parse_empty_request("{}"));
+  EXPECT_EQ(refusal([] { parse_empty_request(R"({"read": true})"); }).second,
+            "unknown member \"read\"");
   EXPECT_EQ(refusal([] {
               parse_start_request(R"({"consent": true, "prolific_pid": ")" + std::string(65, 'x') +
                                   "\"}");

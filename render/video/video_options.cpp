@@ -18,6 +18,11 @@ constexpr std::array<const char*, 10> kPresets = {"ultrafast", "superfast", "ver
 
 }  // namespace
 
+void set_frame_rate(VideoOptions& settings, double fps) {
+  settings.fps_denominator = fps == std::round(fps) ? 1 : 1001;
+  settings.fps_numerator = static_cast<int>(std::lround(fps * settings.fps_denominator));
+}
+
 void check_video_options(const VideoOptions& s, const std::filesystem::path& path) {
   const std::string file = path.string();
   if (s.width <= 0 || s.height <= 0 || s.width > 16384 || s.height > 16384)

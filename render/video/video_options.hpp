@@ -14,6 +14,10 @@ struct VideoOptions {
   int audio_bitrate = 128000;     // AAC, bits per second, 8000 .. 288000 (AAC's mono maximum)
 };
 
+// Sets the rate from frames per second: whole rates over 1, others (29.97) over 1001, as
+// NTSC-style rates are written.
+void set_frame_rate(VideoOptions& settings, double fps);
+
 // Throws Error naming `file` for an odd or out-of-range size, a non-positive rate, a CRF
 // outside 0..51, an unknown preset or a bitrate outside 8000..288000.
 void check_video_options(const VideoOptions& settings, const std::filesystem::path& file);

@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <cmath>
-
 #include "core/error.hpp"
 
 namespace lasyn {
@@ -32,8 +30,7 @@ VideoOptions video_options(const SceneRender& render) {
   VideoOptions video;
   video.width = render.width;
   video.height = render.height;
-  video.fps_denominator = render.fps == std::round(render.fps) ? 1 : 1001;
-  video.fps_numerator = static_cast<int>(std::lround(render.fps * video.fps_denominator));
+  set_frame_rate(video, render.fps);
   video.crf = render.crf;
   video.preset = render.preset;
   video.audio_bitrate = render.audio_bitrate;

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
 #include <set>
 
 #include "core/error.hpp"
@@ -13,6 +12,7 @@
 #include "study/secure_random.hpp"
 #include "study/sqlite_database.hpp"
 #include "study/study_schema.hpp"
+#include "study/study_store.hpp"
 #include "study/trapping_video.hpp"
 #include "study/video_assignment.hpp"
 
@@ -106,10 +106,6 @@ void insert_trapping_video(SqliteDatabase& db, const StudyInitOptions& options,
       .run();
 }
 
-double now_seconds() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
 void write_database(const fs::path& file, const StudyInitOptions& options,
                     const StimulusManifest& manifest) {
   SqliteDatabase db(file, SqliteDatabase::Mode::create);
@@ -118,7 +114,7 @@ void write_database(const fs::path& file, const StudyInitOptions& options,
   SqliteStatement setting(db, "INSERT INTO study VALUES (?1, ?2)");
   setting.bind_all("design", study_design_json(options.design).dump(2)).run();
   setting.bind_all("stimuli", fs::absolute(options.stimuli).lexically_normal().string()).run();
-  setting.bind_all("created", fmt::format("{:.3f}", now_seconds())).run();
+  setting.bind_all("created", fmt::format("{:.3f}", system_clock_seconds())).run();
   setting.bind_all("lasyn_version", LASYN_VERSION).run();
   std::set<std::string> ids;
   insert_videos(db, options.stimuli, manifest, ids);

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cmath>
 
 #include "render/film/text_label.hpp"
 #include "render/video/video_writer.hpp"
@@ -38,8 +37,7 @@ VideoOptions video_options(int width, int height, double fps) {
   VideoOptions options;
   options.width = width;
   options.height = height;
-  options.fps_denominator = fps == std::round(fps) ? 1 : 1001;
-  options.fps_numerator = static_cast<int>(std::lround(fps * options.fps_denominator));
+  set_frame_rate(options, fps);
   return options;
 }
 

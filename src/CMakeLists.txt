@@ -2,6 +2,7 @@
 #   core ← formats ← face ← corpus/demo
 #   face, synth ← corpus/stats, prepare        formats, synth ← train ← synthesis
 #   face, render/* ← rendering ← stimuli       everything ← report ← run ← cli
+#   core ← statistics; statistics, study ← analysis
 lasyn_library(core core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads PRIVATE TBB::tbb)
 lasyn_library(formats formats PUBLIC lasyn_core PRIVATE PkgConfig::SNDFILE)
@@ -33,6 +34,12 @@ pkg_check_modules(ESPEAK_NG REQUIRED IMPORTED_TARGET espeak-ng)
 lasyn_library(study study PUBLIC lasyn_formats
   PRIVATE lasyn_film lasyn_video PkgConfig::SQLITE3 PkgConfig::HTTPLIB PkgConfig::ESPEAK_NG)
 target_sources(lasyn_study PRIVATE ${LASYN_STUDY_PAGES_CPP})
+# Statistics for the perception test's analysis: distributions from Boost.Math (headers only),
+# the studentized range and the crossed mixed model of its own.
+find_package(Boost 1.74 REQUIRED CONFIG)
+lasyn_library(statistics statistics PUBLIC lasyn_core Boost::headers)
+# The perception test's analysis, its simulated participants and its power planning.
+lasyn_library(analysis analysis PUBLIC lasyn_statistics lasyn_study)
 lasyn_library(run run
   PUBLIC lasyn_rendering
   PRIVATE lasyn_demo_corpus lasyn_corpus_stats lasyn_prepare lasyn_train lasyn_synthesis

@@ -1,6 +1,7 @@
-# Tests are grouped by ctest label: unit, integration and fuzz. Both builds make every test; the
-# ordinary build runs the unit and integration tests, the sanitizer build (LASYN_FUZZ) the unit
-# tests and the fuzz targets (ci/test).
+# Tests are grouped by ctest label: unit, integration and fuzz. The ordinary build makes and runs
+# the unit and integration tests and makes the benchmarks; the sanitizer build (LASYN_FUZZ)
+# makes and runs the unit tests and the fuzz targets only (ci/test), which saves CI the time of
+# compiling the rest a second time under the sanitizers.
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(embree 3 REQUIRED)  # the render benchmark's raw Embree reference
@@ -21,6 +22,7 @@ set(LASYN_SANITIZER_ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURC
 
 add_subdirectory(unit)
 
+if(NOT LASYN_FUZZ)
 # Integration tests run stages, the lasyn program and the reference tools (assimp, SPTK, ...);
 # they link what they use. One executable per file: integration/cli_test.cpp ->
 # integration_cli_test.
@@ -31,7 +33,8 @@ foreach(source ${INTEGRATION_SOURCES})
   add_executable(${target} ${source})
   target_link_libraries(${target} PRIVATE lasyn_run lasyn_demo_corpus lasyn_corpus_stats
     lasyn_prepare lasyn_train lasyn_synthesis lasyn_stimuli lasyn_report lasyn_raytracer
-    lasyn_study lasyn_test_support assimp::assimp PkgConfig::HTTPLIB GTest::gtest_main)
+    lasyn_study lasyn_analysis lasyn_test_support assimp::assimp PkgConfig::HTTPLIB
+    GTest::gtest_main)
   add_dependencies(${target} lasyn)
   gtest_discover_tests(${target} TEST_PREFIX ${target}.
     PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
@@ -44,17 +47,17 @@ foreach(source ${BENCH_SOURCES})
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE lasyn_run lasyn_demo_corpus lasyn_corpus_stats
     lasyn_prepare lasyn_train lasyn_synthesis lasyn_stimuli lasyn_report lasyn_raytracer
-    lasyn_study lasyn_test_support assimp::assimp benchmark::benchmark embree)
+    lasyn_study lasyn_analysis lasyn_test_support assimp::assimp benchmark::benchmark embree)
 endforeach()
 
+else()
 # One libFuzzer binary per parser, each run by ctest for a bounded time from its seed files.
-if(LASYN_FUZZ)
   set(LASYN_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz target runs under ctest")
   file(GLOB FUZZ_SOURCES CONFIGURE_DEPENDS fuzz/*_fuzz.cpp)
   foreach(source ${FUZZ_SOURCES})
     get_filename_component(name ${source} NAME_WE)
     add_executable(${name} ${source})
-    target_link_libraries(${name} PRIVATE lasyn_formats lasyn_rig lasyn_study)
+    target_link_libraries(${name} PRIVATE lasyn_formats lasyn_rig lasyn_study lasyn_analysis)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
     set(seeds ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/seeds/${name})
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/fuzz-corpus/${name})

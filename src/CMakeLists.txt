@@ -15,7 +15,7 @@ lasyn_library(synthesis synthesis PUBLIC lasyn_train lasyn_face)
 lasyn_library(rendering rendering
   PUBLIC lasyn_face lasyn_avatar lasyn_rig lasyn_film lasyn_video lasyn_raytracer)
 lasyn_library(stimuli stimuli PUBLIC lasyn_rendering)
-lasyn_library(report report PUBLIC lasyn_face lasyn_film lasyn_video)
+lasyn_library(report report PUBLIC lasyn_face lasyn_film lasyn_video lasyn_analysis)
 # The perception study: its database (SQLite), its server (cpp-httplib, built by Debian with
 # TLS and compression, whose flags its header needs), its pages, compiled in, and its trapping
 # video's voice (libespeak-ng).
@@ -39,7 +39,7 @@ target_sources(lasyn_study PRIVATE ${LASYN_STUDY_PAGES_CPP})
 find_package(Boost 1.74 REQUIRED CONFIG)
 lasyn_library(statistics statistics PUBLIC lasyn_core Boost::headers)
 # The perception test's analysis, its simulated participants and its power planning.
-lasyn_library(analysis analysis PUBLIC lasyn_statistics lasyn_study)
+lasyn_library(analysis analysis PUBLIC lasyn_statistics lasyn_study PRIVATE PkgConfig::HTTPLIB)
 lasyn_library(run run
   PUBLIC lasyn_rendering
   PRIVATE lasyn_demo_corpus lasyn_corpus_stats lasyn_prepare lasyn_train lasyn_synthesis

@@ -34,8 +34,7 @@ CrossedMixedModelData cell_means_model(const QuestionRatings& ratings) {
 // Contrasts between the condition means of the mixed model, Tukey-adjusted. Their reference
 // distribution is asymptotic (df infinite), as emmeans' default for such models would be
 // without a Kenward-Roger correction; with a thousand ratings the two hardly differ.
-std::vector<PairComparison> mixed_model_pairs(const CrossedMixedModelFit& fit,
-                                              double confidence) {
+std::vector<PairComparison> mixed_model_pairs(const CrossedMixedModelFit& fit, double confidence) {
   const auto k = int(fit.beta.size());
   std::vector<double> estimates(fit.beta.data(), fit.beta.data() + k), se;
   for (int a = 0; a < k; ++a)
@@ -43,8 +42,7 @@ std::vector<PairComparison> mixed_model_pairs(const CrossedMixedModelFit& fit,
       const Eigen::MatrixXd& v = fit.beta_covariance;
       se.push_back(std::sqrt(v(a, a) + v(b, b) - 2 * v(a, b)));
     }
-  return tukey_adjusted_pairs(estimates, se, std::numeric_limits<double>::infinity(),
-                              confidence);
+  return tukey_adjusted_pairs(estimates, se, std::numeric_limits<double>::infinity(), confidence);
 }
 
 }  // namespace

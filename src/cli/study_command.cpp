@@ -9,6 +9,7 @@
 #include <memory>
 #include <thread>
 
+#include "cli/study_analyse_command.hpp"
 #include "cli/threads_flag.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
@@ -131,6 +132,8 @@ void add_study_command(CLI::App& app) {
   CLI::App* status_command = study->add_subcommand("status", "Show how far the study has come");
   status_command->add_option("--study", args->study, "Study directory")->required();
   status_command->callback([args] { std::fputs(study_status(args->study).c_str(), stdout); });
+
+  add_study_analyse_command(*study);
 }
 
 }  // namespace lasyn

@@ -220,61 +220,6 @@ std::string trajectories_section(const WorkLayout& layout, const std::vector<std
           trajectory_figures(layout, examples, "trajectory-"));
 }
 
-std::size_t occurrences(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
-
-constexpr const char* kStyle = R"(
-body { font-family: sans-serif; margin: 1.5em auto; max-width: 1250px; color: #222; }
-h1 { font-size: 1.6em; } h2 { border-bottom: 1px solid #bbb; margin-top: 1.6em; }
-table { border-collapse: collapse; margin: 0.6em 0; }
-th, td { padding: 2px 8px; border-bottom: 1px solid #e4e4e4; text-align: right; vertical-align: top; }
-th:first-child, td:first-child { text-align: left; }
-table.facts td:last-child { text-align: left; }
-table.stimuli td { text-align: center; } table.stimuli td:first-child { text-align: left; }
-.figures { display: flex; flex-wrap: wrap; gap: 12px; align-items: flex-start; }
-figure { margin: 0.4em 0; } figcaption { font-size: 0.85em; color: #555; max-width: 560px; }
-svg.figure { display: block; max-width: 100%; height: auto; }
-img { image-rendering: pixelated; border: 1px solid #ccc; }
-.small { font-size: 0.8em; color: #555; } .missing { color: #8a4b00; font-style: italic; }
-nav a { margin-right: 1em; }
-)";
-
-constexpr const char* kLoadCheck = R"(
-var lasynErrors = [];
-window.addEventListener('error', function (e) { lasynErrors.push(String(e.message)); });
-window.addEventListener('load', function () {
-  var figures = 0, images = 0;
-  document.querySelectorAll('svg.figure').forEach(function (s) {
-    var box = s.getBoundingClientRect();
-    if (box.width > 0 && box.height > 0) figures++;
-  });
-  document.querySelectorAll('img').forEach(function (i) {
-    if (i.complete && i.naturalWidth > 0) images++;
-  });
-  var root = document.documentElement;
-  root.setAttribute('data-figures-shown', String(figures));
-  root.setAttribute('data-images-decoded', String(images));
-  root.setAttribute('data-errors', lasynErrors.join(' | '));
-  root.setAttribute('data-checked', 'yes');
-});
-)";
-
-std::string page(const std::string& corpus, const std::string& body) {
-  const std::size_t figures = occurrences(body, "<svg class=\"figure\""),
-                    images = occurrences(body, "<img ");
-  return fmt::format(
-      "<!DOCTYPE html>\n<html lang=\"en\" data-figures=\"{}\" data-images=\"{}\">\n<head>\n"
-      "<meta charset=\"utf-8\">\n<title>lasyn run: {}</title>\n<style>{}</style>\n"
-      "<script>{}</script>\n</head>\n<body>\n<h1>lasyn run: {}</h1>\n"
-      "<nav><a href=\"#run\">Run</a><a href=\"#corpus\">Corpus</a><a href=\"#visual\">Visual "
-      "analysis</a><a href=\"#trajectories\">Trajectories</a><a href=\"#scores\">Scores</a><a "
-      "href=\"#voices\">Voices</a><a href=\"#stimuli\">Stimuli</a></nav>\n{}</body>\n</html>\n",
-      figures, images, markup_escape(corpus), kStyle, kLoadCheck, markup_escape(corpus), body);
-}
-
 }  // namespace
 
 void write_run_report(const WorkLayout& layout) {
@@ -286,7 +231,15 @@ void write_run_report(const WorkLayout& layout) {
                            html_section("scores", "Objective scores", scores_html(layout)) +
                            html_section("voices", "Voice training", voices_html(layout)) +
                            html_section("stimuli", "Stimuli", stimuli.html);
-  write_file(layout.report(), page(timings.corpus, body));
+  write_file(layout.report(), html_page("lasyn run: " + timings.corpus,
+                                        {{"run", "Run"},
+                                         {"corpus", "Corpus"},
+                                         {"visual", "Visual analysis"},
+                                         {"trajectories", "Trajectories"},
+                                         {"scores", "Scores"},
+                                         {"voices", "Voices"},
+                                         {"stimuli", "Stimuli"}},
+                                        body));
 }
 
 }  // namespace lasyn

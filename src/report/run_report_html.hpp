@@ -6,6 +6,7 @@
 // outside the page except relative links to the run's own videos.
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/markup_escape.hpp"
@@ -45,5 +46,13 @@ std::string format_html_table(const HtmlTable& table);
 std::string html_section(const std::string& id, const std::string& title, const std::string& body);
 // A paragraph saying that an optional input is absent.
 std::string missing_note(const std::string& what);
+
+// The whole page: its style sheet, a load check that records in <html>'s attributes how many
+// figures were laid out (data-figures-shown of data-figures), how many images decoded
+// (data-images-decoded of data-images) and any script error (data-errors), for a headless
+// browser to read; the title as <h1>; links to the sections (id, label); then `body`.
+std::string html_page(const std::string& title,
+                      const std::vector<std::pair<std::string, std::string>>& sections,
+                      const std::string& body);
 
 }  // namespace lasyn

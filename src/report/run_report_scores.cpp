@@ -7,6 +7,7 @@
 #include <map>
 #include <vector>
 
+#include "core/csv_table.hpp"
 #include "formats/voice_summary_file.hpp"
 #include "report/run_report_html.hpp"
 #include "report/run_report_inputs.hpp"
@@ -84,7 +85,7 @@ std::string per_utterance(const CsvTable& csv, const std::vector<std::string>& c
 }
 
 std::string visual_scores(const fs::path& file) {
-  const CsvTable csv(file);
+  const CsvTable csv(read_required_text(file), file.string());
   HtmlTable table{{"Set", "Utterances", "Frames", "Markers RMSE cm: synthesized", "neutral face",
                    "class mean", "Head rotation RMSE deg: synthesized", "neutral face"},
                   {},
@@ -110,7 +111,7 @@ std::string visual_scores(const fs::path& file) {
 }
 
 std::string audio_scores(const fs::path& file) {
-  const CsvTable csv(file);
+  const CsvTable csv(read_required_text(file), file.string());
   HtmlTable table{
       {"Set", "Utterances", "MCD dB: synthesized", "baseline", "F0 RMSE cents: synthesized",
        "baseline", "Voicing error: synthesized", "baseline"},

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "analysis/rating_table.hpp"
-#include "analysis/screening_rules.hpp"
+#include "study/screening_rules.hpp"
 
 namespace lasyn {
 

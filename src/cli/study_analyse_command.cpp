@@ -2,22 +2,32 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 
-#include "analysis/screening_rules.hpp"
 #include "cli/threads_flag.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "report/perception_analysis.hpp"
+#include "study/screening_rules.hpp"
 
 namespace lasyn {
 
 namespace {
 
 struct AnalyseArguments {
-  std::string study, ratings, participants, design, out, exclude;
+  std::string study, ratings, participants, design, out;
+  std::optional<std::string> exclude;
   double confidence = 0.99;
   unsigned threads = 0;
 };
+
+ScreeningRules exclude_rules(const std::string& text) {
+  try {
+    return parse_screening_rules(text == "none" ? "" : text);
+  } catch (const Error& e) {
+    throw Error(std::string("--exclude: ") + e.what());
+  }
+}
 
 void analyse(const AnalyseArguments& a) {
   if (a.study.empty() == a.ratings.empty())
@@ -55,7 +65,8 @@ void add_study_analyse_command(CLI::App& study) {
       ->capture_default_str();
   command->add_option("--exclude", args->exclude,
                       "Screening rules, e.g. trapping,gold,not-ended,fast=1,straightlining=0.15,"
-                      "video-correlation=0.75,condition-correlation=0.75 (default: none)");
+                      "video-correlation=0.75,condition-correlation=0.75, or none (default: the "
+                      "design's, which has none unless it says so)");
   add_threads_option(*command, args->threads);
   command->callback([args] { analyse(*args); });
 }

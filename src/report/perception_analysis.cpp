@@ -26,8 +26,14 @@ bool all_simulated(const StudyAnalysis& a) {
   return a.participants.simulated > 0 && a.participants.simulated == a.participants.participants;
 }
 
-StudyAnalysis from_study(const PerceptionAnalysisInput& input, const AnalysisOptions& options,
-                         const fs::path& out) {
+AnalysisOptions analysis_options(const PerceptionAnalysisInput& input, const StudyDesign& design) {
+  AnalysisOptions options;
+  options.confidence = input.confidence;
+  options.screening = input.exclude.value_or(design.screening);
+  return options;
+}
+
+StudyAnalysis from_study(const PerceptionAnalysisInput& input, const fs::path& out) {
   StudyDesign design;
   {
     SqliteDatabase db = open_study_database(input.study);
@@ -46,15 +52,14 @@ StudyAnalysis from_study(const PerceptionAnalysisInput& input, const AnalysisOpt
   return analysis;
 }
 
-StudyAnalysis from_files(const PerceptionAnalysisInput& input, const AnalysisOptions& options,
-                         const fs::path& out) {
+StudyAnalysis from_files(const PerceptionAnalysisInput& input, const fs::path& out) {
   const StudyDesign design =
       input.design.empty() ? default_study_design()
                            : parse_study_design(read_file(input.design), input.design.string());
   std::optional<std::vector<ParticipantRecord>> participants;
   if (!input.participants.empty()) participants = read_participants_csv(input.participants);
-  const StudyAnalysis analysis =
-      analyse_study(read_ratings_csv(input.ratings), participants, design.questions, options);
+  const StudyAnalysis analysis = analyse_study(read_ratings_csv(input.ratings), participants,
+                                               design.questions, analysis_options(input, design));
   write_study_analysis(out, analysis,
                        {"Ratings " + input.ratings.string(), all_simulated(analysis)});
   return analysis;
@@ -70,9 +75,8 @@ std::string significant_pairs(const StudyAnalysis& a, const std::vector<PairComp
 
 }  // namespace
 
-StudyAnalysis analyse_perception_test(const PerceptionAnalysisInput& input,
-                                      const AnalysisOptions& options, const fs::path& out) {
-  return input.study.empty() ? from_files(input, options, out) : from_study(input, options, out);
+StudyAnalysis analyse_perception_test(const PerceptionAnalysisInput& input, const fs::path& out) {
+  return input.study.empty() ? from_files(input, out) : from_study(input, out);
 }
 
 std::string format_perception_analysis_summary(const StudyAnalysis& a, const fs::path& out) {

@@ -233,7 +233,7 @@ StudyDesign parse_study_design(std::string_view text, const std::string& file) {
   const JsonNode root(document, "", file, "a study design");
   root.only({"title", "seed", "videos_per_participant", "assignment", "questions", "consent",
              "instructions", "pre_questionnaire", "post_questionnaire", "training",
-             "quality_control", "completion", "max_request_bytes"});
+             "quality_control", "completion", "screening", "max_request_bytes"});
   StudyDesign design = default_study_design();
   if (auto v = root.find("title")) design.title = v->text();
   if (auto v = root.find("seed")) design.seed = v->count();
@@ -261,6 +261,13 @@ StudyDesign parse_study_design(std::string_view text, const std::string& file) {
       if (!design.completion_redirect.empty() && design.completion_redirect.rfind("https://", 0) &&
           design.completion_redirect.rfind("http://", 0))
         r->fail("must be an http:// or https:// address");
+    }
+  }
+  if (auto v = root.find("screening")) {
+    try {
+      design.screening = parse_screening_rules(v->string());
+    } catch (const Error& e) {
+      v->fail(e.what());
     }
   }
   if (auto v = root.find("max_request_bytes")) design.max_request_bytes = v->integer(1024, 1 << 20);
@@ -345,6 +352,7 @@ nlohmann::ordered_json study_design_json(const StudyDesign& design) {
       {"training", training},
       {"quality_control", quality},
       {"completion", {{"code", design.completion_code}, {"redirect", design.completion_redirect}}},
+      {"screening", format_screening_rules(design.screening)},
       {"max_request_bytes", design.max_request_bytes}};
 }
 

@@ -10,6 +10,8 @@
 #include <string_view>
 #include <vector>
 
+#include "study/screening_rules.hpp"
+
 namespace lasyn {
 
 struct RatingQuestion {
@@ -70,6 +72,8 @@ struct StudyDesign {
   TrappingVideo trapping;
   std::vector<GoldVideo> gold;
   std::string completion_code, completion_redirect;
+  // Whom `lasyn study analyse` leaves out unless told otherwise (--exclude); none by default.
+  ScreeningRules screening;
   // Largest accepted sizes of a request body, in bytes.
   int max_request_bytes = 16384;
 };

@@ -15,9 +15,9 @@
 
 #include "core/error.hpp"
 #include "core/files.hpp"
-#include "render/film/png_file.hpp"
 #include "report/run_report.hpp"
 #include "tests/support/command.hpp"
+#include "tests/support/headless_chromium.hpp"
 #include "tests/support/lasyn_program.hpp"
 #include "tests/support/oracles.hpp"
 #include "tests/support/run_quick_fixture.hpp"
@@ -31,31 +31,24 @@ using testing_support::oracle_missing;
 namespace fs = std::filesystem;
 using testing::HasSubstr;
 using testing::Not;
+using testing_support::chromium_command;
 using testing_support::CommandResult;
+using testing_support::kChromium;
+using testing_support::kChromiumSeconds;
 using testing_support::lasyn_command;
+using testing_support::output_tail;
+using testing_support::root_attribute;
 using testing_support::run_checked;
 using testing_support::run_command;
 using testing_support::run_quick_fixture;
 using testing_support::ScratchDir;
-
-constexpr const char* kChromium = "/usr/bin/chromium";
-constexpr int kChromiumSeconds = 180;  // a cold start in a container can take a while
+using testing_support::screenshot_ink;
+using testing_support::ScreenshotInk;
 
 std::size_t count(const std::string& text, const std::string& what) {
   std::size_t n = 0;
   for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
   return n;
-}
-
-// The value of attribute `name` on the <html> element.
-std::string root_attribute(const std::string& html, const std::string& name) {
-  const std::size_t open = html.find("<html");
-  const std::size_t close = html.find('>', open);
-  const std::string tag = html.substr(open, close - open);
-  const std::size_t at = tag.find(" " + name + "=\"");
-  if (at == std::string::npos) return "(absent)";
-  const std::size_t begin = at + name.size() + 3;
-  return tag.substr(begin, tag.find('"', begin) - begin);
 }
 
 // Every value of attribute `name` (src, href) in the page.
@@ -240,18 +233,6 @@ TEST_F(RunReport, SaysSoWhenOptionalInputsAreMissing) {
   EXPECT_EQ(count(html, "<td><span class=\"small\">none</span></td>"), laughs_);
 }
 
-// Chromium's output on a failure, cut to what helps.
-std::string tail(const std::string& text) {
-  return text.size() > 2000 ? text.substr(text.size() - 2000) : text;
-}
-
-std::string chromium(const fs::path& profile, const std::string& arguments) {
-  return "timeout " + std::to_string(kChromiumSeconds) + " " + kChromium +
-         " --headless --no-sandbox --disable-gpu --no-first-run --disable-extensions "
-         "--user-data-dir=" +
-         profile.string() + " " + arguments;
-}
-
 // A user's corpus lives where they keep it: `lasyn run --corpus DIR` reads it there, writes
 // nothing into it and nothing of it into OUT, and the report draws its trajectories from it.
 TEST(RunOnAGivenCorpus, ReadsTheCorpusWhereItIs) {
@@ -279,35 +260,27 @@ TEST(RunOnAGivenCorpus, ReadsTheCorpusWhereItIs) {
 TEST_F(RunReport, LoadsInChromiumWithEveryFigureShown) {
   if (oracle_missing(missing_programs({kChromium}))) return;
   const std::string url = "file://" + (out() / "report.html").string();
-  const auto dom = run_command(chromium(dir_->path() / "profile-dom", "--dump-dom " + url));
+  const auto dom = run_command(chromium_command(dir_->path() / "profile-dom", "--dump-dom " + url));
   ASSERT_EQ(dom.exit_code, 0) << "chromium --dump-dom failed or timed out (exit " << dom.exit_code
                               << ", 124 is the " << kChromiumSeconds
-                              << " s timeout): " << tail(dom.err);
+                              << " s timeout): " << output_tail(dom.err);
   ASSERT_EQ(root_attribute(dom.out, "data-checked"), "yes")
-      << "the page's load check did not run: " << tail(dom.out);
+      << "the page's load check did not run: " << output_tail(dom.out);
   EXPECT_EQ(root_attribute(dom.out, "data-errors"), "");
   EXPECT_EQ(root_attribute(dom.out, "data-figures-shown"), "9");
   EXPECT_EQ(root_attribute(dom.out, "data-images-decoded"), std::to_string(4 * laughs_));
 
   const fs::path shot = dir_->path() / "report-screenshot.png";
-  const auto s = run_command(chromium(
+  const auto s = run_command(chromium_command(
       dir_->path() / "profile-shot",
       "--hide-scrollbars --window-size=1280,2000 --screenshot=" + shot.string() + " " + url));
-  ASSERT_EQ(s.exit_code, 0) << "chromium --screenshot failed or timed out: " << tail(s.err);
-  const Image8 image = read_png(shot);
-  EXPECT_EQ(image.width, 1280);
-  EXPECT_EQ(image.height, 2000);
-  std::size_t inked = 0;
-  std::set<int> colours;
-  for (std::size_t p = 0; p + 2 < image.rgb.size(); p += 3) {
-    const int r = image.rgb[p], g = image.rgb[p + 1], b = image.rgb[p + 2];
-    if (r + g + b < 600) ++inked;
-    colours.insert(r << 16 | g << 8 | b);
-  }
-  const double fraction = double(inked) / (double(image.width) * image.height);
-  EXPECT_GT(fraction, 0.01) << "the screenshot is nearly blank";
-  EXPECT_LT(fraction, 0.6) << "the screenshot is nearly all dark";
-  EXPECT_GT(colours.size(), 50u) << "text, tables and plots give many colours";
+  ASSERT_EQ(s.exit_code, 0) << "chromium --screenshot failed or timed out: " << output_tail(s.err);
+  const ScreenshotInk ink = screenshot_ink(shot);
+  EXPECT_EQ(ink.width, 1280);
+  EXPECT_EQ(ink.height, 2000);
+  EXPECT_GT(ink.inked, 0.01) << "the screenshot is nearly blank";
+  EXPECT_LT(ink.inked, 0.6) << "the screenshot is nearly all dark";
+  EXPECT_GT(ink.colours, 50u) << "text, tables and plots give many colours";
   // LASYN_KEEP_REPORT=DIR keeps the page and its screenshot for a person to look at.
   if (const char* keep = std::getenv("LASYN_KEEP_REPORT")) {
     fs::create_directories(keep);

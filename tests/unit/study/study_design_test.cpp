@@ -40,6 +40,7 @@ TEST(StudyDesign, DefaultsAreThePapers) {
                                            "laughter_research", "listening"}));
   EXPECT_EQ(d.post_questionnaire.back().id, "comment");
   EXPECT_FALSE(d.post_questionnaire.back().required);
+  EXPECT_EQ(format_screening_rules(d.screening), "");  // nobody is screened out unless told
 }
 
 TEST(StudyDesign, EveryFieldReadsBackAsWritten) {
@@ -51,6 +52,7 @@ TEST(StudyDesign, EveryFieldReadsBackAsWritten) {
   d.trapping = {true, 1};
   d.completion_code = "ABC";
   d.completion_redirect = "https://example.org/done?cc=ABC";
+  d.screening = parse_screening_rules("trapping,fast=1.5");
   const nlohmann::ordered_json written = study_design_json(d);
   EXPECT_EQ(study_design_json(parse_study_design(written.dump(), "design.json")), written);
   // An empty design is the default one.
@@ -80,6 +82,8 @@ TEST(StudyDesign, ThePublicPartNamesNoStimulus) {
 TEST(StudyDesign, ErrorsNameTheFileAndTheField) {
   EXPECT_THAT(error_of("{\"videos_per_participant\": 0}"),
               HasSubstr("design.json: /videos_per_participant: must be between 1 and 1000"));
+  EXPECT_THAT(error_of("{\"screening\": \"trapping,kurtosis\"}"),
+              HasSubstr("design.json: /screening: unknown rule 'kurtosis'"));
   EXPECT_THAT(error_of("{\"assignment\": {\"rul\": 1}}"),
               HasSubstr("/assignment/rul: is not a field of a study design"));
   EXPECT_THAT(error_of("{\"assignment\": {\"rule\": \"fair\"}}"),

@@ -1,4 +1,4 @@
-#include "analysis/screening_rules.hpp"
+#include "study/screening_rules.hpp"
 
 #include <fmt/format.h>
 
@@ -14,14 +14,12 @@ namespace {
 double threshold(std::string_view rule, std::string_view value) {
   const auto number = parse_finite_double(value);
   if (value.empty() || !number || *number < 0)
-    throw Error(fmt::format("--exclude: rule '{}' needs a threshold of 0 or more, as {}=VALUE",
-                            rule, rule));
+    throw Error(fmt::format("rule '{}' needs a threshold of 0 or more, as {}=VALUE", rule, rule));
   return *number;
 }
 
 void no_threshold(std::string_view rule, std::string_view value, bool has_value) {
-  if (has_value || !value.empty())
-    throw Error(fmt::format("--exclude: rule '{}' takes no threshold", rule));
+  if (has_value || !value.empty()) throw Error(fmt::format("rule '{}' takes no threshold", rule));
 }
 
 void add_rule(ScreeningRules& rules, std::string_view item) {
@@ -42,7 +40,7 @@ void add_rule(ScreeningRules& rules, std::string_view item) {
     rules.condition_correlation = threshold(rule, value);
   } else {
     throw Error(
-        fmt::format("--exclude: unknown rule {} (known: trapping, gold, not-ended, fast=S, "
+        fmt::format("unknown rule {} (known: trapping, gold, not-ended, fast=S, "
                     "straightlining=V, video-correlation=R, condition-correlation=R)",
                     quoted_token(rule)));
   }
@@ -55,11 +53,11 @@ ScreeningRules parse_screening_rules(std::string_view text) {
   while (!text.empty()) {
     const auto comma = text.find(',');
     const std::string_view item = text.substr(0, comma);
-    if (item.empty()) throw Error("--exclude: an empty rule in the list");
+    if (item.empty()) throw Error("an empty rule in the list");
     add_rule(rules, item);
     if (comma == std::string_view::npos) break;
     text.remove_prefix(comma + 1);
-    if (text.empty()) throw Error("--exclude: an empty rule at the end of the list");
+    if (text.empty()) throw Error("an empty rule at the end of the list");
   }
   return rules;
 }

@@ -1,7 +1,8 @@
 #pragma once
 
-// Which participants and ratings the analysis leaves out, as `--exclude` writes them: a comma
-// list of rules, each with its threshold where it has one, e.g.
+// Which participants and ratings the analysis leaves out, as a study design's "screening" and
+// `lasyn study analyse --exclude` write them: a comma list of rules, each with its threshold
+// where it has one, e.g.
 //   trapping,gold,not-ended,fast=1,straightlining=0.15,video-correlation=0.75
 // Every rule is off unless named.
 #include <optional>
@@ -21,7 +22,8 @@ struct ScreeningRules {
   std::optional<double> video_correlation, condition_correlation;
 };
 
-// Throws Error naming the rule for an unknown rule, a missing or bad threshold.
+// Throws Error naming the rule for an unknown rule, a missing or bad threshold (the caller
+// says where the text came from).
 ScreeningRules parse_screening_rules(std::string_view text);
 // The text parse_screening_rules reads back to the same rules; "" when none is on.
 std::string format_screening_rules(const ScreeningRules& rules);

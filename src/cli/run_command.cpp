@@ -70,6 +70,11 @@ void add_run_command(CLI::App& app) {
       "Go on to make a perception study of the stimuli in OUT/study (lasyn study init)");
   run_app->add_option("--study-design", o.study_design,
                       "The study's design (default: the paper's)");
+  run_app
+      ->add_option("--simulated-participants", o.simulated_participants,
+                   "End with a study taken by N simulated raters (OUT/simulated-study, apart "
+                   "from the real one) and its analysis, shown in the report as simulated")
+      ->check(CLI::Range(0, 100000));
   add_render_overrides(*run_app, o.overrides);
   add_threads_option(*run_app, args->threads);
   run_app->callback([args] { run(*args); });

@@ -36,12 +36,10 @@ void analyse(const AnalyseArguments& a) {
     throw Error(
         "lasyn study analyse: --participants and --design go with --ratings; a study "
         "brings its own");
-  AnalysisOptions options;
-  options.confidence = a.confidence;
-  options.screening = parse_screening_rules(a.exclude);
+  PerceptionAnalysisInput input{a.study, a.ratings, a.participants, a.design, {}, a.confidence};
+  if (a.exclude) input.exclude = exclude_rules(*a.exclude);
   const ThreadLimit limit(a.threads);
-  const StudyAnalysis analysis =
-      analyse_perception_test({a.study, a.ratings, a.participants, a.design}, options, a.out);
+  const StudyAnalysis analysis = analyse_perception_test(input, a.out);
   std::fputs(format_perception_analysis_summary(analysis, a.out).c_str(), stdout);
 }
 

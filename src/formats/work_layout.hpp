@@ -68,6 +68,10 @@ struct WorkLayout {
   std::filesystem::path timings() const { return run / "timings.json"; }
   std::filesystem::path report() const { return run / "report.html"; }
   std::filesystem::path stage_keys() const { return run / "stages"; }
+  // `lasyn run --simulated-participants N`: a study taken by simulated raters, apart from the
+  // real one, and its analysis.
+  std::filesystem::path simulated_study() const { return run / "simulated-study"; }
+  std::filesystem::path simulated_analysis() const { return run / "simulated-analysis"; }
 };
 
 }  // namespace lasyn

@@ -42,9 +42,10 @@ StudyAnalysis from_study(const PerceptionAnalysisInput& input, const fs::path& o
   create_parent_directories(out);
   ScratchDirectory exported{temporary_sibling(out)};
   export_study(input.study, exported.path);
-  const StudyAnalysis analysis = analyse_study(
-      read_ratings_csv(exported.path / "ratings.csv"),
-      read_participants_csv(exported.path / "participants.csv"), design.questions, options);
+  const StudyAnalysis analysis =
+      analyse_study(read_ratings_csv(exported.path / "ratings.csv"),
+                    read_participants_csv(exported.path / "participants.csv"), design.questions,
+                    analysis_options(input, design));
   write_study_analysis(
       out, analysis,
       {"Study " + input.study.string() + " (its export: export/)", all_simulated(analysis)},

@@ -208,6 +208,26 @@ std::vector<std::string> trajectory_examples(const WorkLayout& layout,
   return chosen;
 }
 
+// The analysis of the simulated study, when the run made one: its Figure 5 and a link to its
+// own report, both said to come from simulated raters.
+std::string perception_section(const WorkLayout& layout) {
+  const std::optional<std::string> svg =
+      read_optional_text(layout.simulated_analysis() / "figure5.svg");
+  if (!svg)
+    return missing_note(
+        "a perception test's analysis (lasyn run --simulated-participants N "
+        "analyses one taken by simulated raters)");
+  return "<p class=\"missing\">Simulated raters: the study in simulated-study/ was taken by "
+         "<code>lasyn study simulate</code>, not by people. The figure shows the analysis at "
+         "work, not how the videos are judged. The whole analysis: <a "
+         "href=\"simulated-analysis/report.html\">simulated-analysis/report.html</a>.</p>\n"
+         "<div class=\"figures\">\n" +
+         figure(*svg, "figure5",
+                "Mean score per condition and question (± SE) from simulated raters, as the "
+                "paper's Figure 5.") +
+         "</div>\n";
+}
+
 std::string trajectories_section(const WorkLayout& layout, const std::vector<std::string>& laughs) {
   const std::vector<std::string> examples = trajectory_examples(layout, laughs);
   if (examples.empty())
@@ -226,11 +246,13 @@ void write_run_report(const WorkLayout& layout) {
   const RunTimings timings = read_run_timings(layout.timings());
   const CorpusStatsSummary stats = read_corpus_stats(layout.corpus_stats());
   const StimuliSection stimuli = stimuli_section(layout);
-  const std::string body = run_section(timings) + corpus_section(stats) + visual_section(layout) +
-                           trajectories_section(layout, stimuli.laughs) +
-                           html_section("scores", "Objective scores", scores_html(layout)) +
-                           html_section("voices", "Voice training", voices_html(layout)) +
-                           html_section("stimuli", "Stimuli", stimuli.html);
+  const std::string body =
+      run_section(timings) + corpus_section(stats) + visual_section(layout) +
+      trajectories_section(layout, stimuli.laughs) +
+      html_section("scores", "Objective scores", scores_html(layout)) +
+      html_section("voices", "Voice training", voices_html(layout)) +
+      html_section("stimuli", "Stimuli", stimuli.html) +
+      html_section("perception", "Perception test (simulated)", perception_section(layout));
   write_file(layout.report(), html_page("lasyn run: " + timings.corpus,
                                         {{"run", "Run"},
                                          {"corpus", "Corpus"},
@@ -238,7 +260,8 @@ void write_run_report(const WorkLayout& layout) {
                                          {"trajectories", "Trajectories"},
                                          {"scores", "Scores"},
                                          {"voices", "Voices"},
-                                         {"stimuli", "Stimuli"}},
+                                         {"stimuli", "Stimuli"},
+                                         {"perception", "Perception test"}},
                                         body));
 }
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "analysis/study_simulation.hpp"
 #include "core/console.hpp"
 #include "core/files.hpp"
 #include "core/sha256.hpp"
@@ -12,6 +13,7 @@
 #include "formats/stimulus_manifest.hpp"
 #include "prepare/audio_prepare.hpp"
 #include "prepare/visual_prepare.hpp"
+#include "report/perception_analysis.hpp"
 #include "report/run_report.hpp"
 #include "stimuli/comparison_grid.hpp"
 #include "stimuli/stimulus_batch.hpp"
@@ -141,6 +143,14 @@ void write_timings(const RunOptions& o, const WorkLayout& p,
                                   render_description(o), stages});
 }
 
+StudyInitOptions study_options(const RunOptions& o, const fs::path& stimuli,
+                               const fs::path& study) {
+  StudyInitOptions options{stimuli, study};
+  if (!o.study_design.empty())
+    options.design = parse_study_design(read_file(o.study_design), o.study_design.string());
+  return options;
+}
+
 // A study is made once: it may hold participants' answers by the next run.
 bool make_run_study(const RunOptions& o, const WorkLayout& p) {
   if (std::filesystem::exists(study_database_path(p.study))) {
@@ -148,11 +158,24 @@ bool make_run_study(const RunOptions& o, const WorkLayout& p) {
                                 p.study.string()));
     return false;
   }
-  StudyInitOptions study{p.stimuli, p.study};
-  if (!o.study_design.empty())
-    study.design = parse_study_design(read_file(o.study_design), o.study_design.string());
-  console().print(format_study_init_summary(init_study(study)));
+  console().print(format_study_init_summary(init_study(study_options(o, p.stimuli, p.study))));
   return true;
+}
+
+// Simulated raters take a study of their own, made afresh, so that the real one never holds
+// their answers; the analysis of it shows the analysis at work in the report.
+void simulate_run_study(const RunOptions& o, const WorkLayout& p) {
+  fs::remove_all(p.simulated_study());
+  console().print(
+      format_study_init_summary(init_study(study_options(o, p.stimuli, p.simulated_study()))));
+  StudySimulationOptions simulation;
+  simulation.study = p.simulated_study();
+  simulation.participants = o.simulated_participants;
+  console().print(format_study_simulation_summary(simulation, simulate_study(simulation)));
+  PerceptionAnalysisInput input;
+  input.study = p.simulated_study();
+  console().print(format_perception_analysis_summary(
+      analyse_perception_test(input, p.simulated_analysis()), p.simulated_analysis()));
 }
 
 }  // namespace
@@ -193,6 +216,14 @@ std::vector<StageTiming> run_pipeline(const RunOptions& o) {
     clock.restart();
     const bool made = make_run_study(o, p);
     stages.record("study", clock.seconds(), !made);
+  }
+  if (o.simulated_participants > 0) {
+    // As current as the stimuli it rates and the raters' number.
+    key = fmt::format("simulated study: {} participants, design {}, stimuli {}",
+                      o.simulated_participants, o.study_design.string(),
+                      sha256_file(p.stimuli_manifest()));
+    stages.run("simulated-study", key, {p.simulated_analysis() / "report.html"},
+               [&] { simulate_run_study(o, p); });
   }
 
   console().print("== report\n");

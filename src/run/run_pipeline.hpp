@@ -12,6 +12,9 @@
 //   grids    a comparison grid and contact sheet per laugh into OUT/stimuli/grids (lasyn grid)
 //   study    with --study: a perception study of the stimuli in OUT/study (lasyn study
 //            init), ready for lasyn study serve; an existing study is never replaced
+//   simulated-study  with --simulated-participants N: a study of the stimuli taken by N
+//            simulated raters (lasyn study simulate) in OUT/simulated-study, never the real
+//            one, and its analysis in OUT/simulated-analysis (lasyn study analyse)
 //   report   OUT/report.html, and OUT/timings.json
 // Stages whose outputs are up to date are skipped (run_stages.hpp); stimuli and grids keep
 // their own books per video.
@@ -38,6 +41,7 @@ struct RunOptions {
   RenderOverrides overrides;           // over the above
   bool study = false;                  // go on to lasyn study init
   std::filesystem::path study_design;  // empty: the paper's design
+  int simulated_participants = 0;      // none: no simulated study
 };
 
 inline constexpr int kDefaultRunUtterances = 12;

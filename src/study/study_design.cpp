@@ -5,6 +5,7 @@
 #include <cctype>
 #include <set>
 
+#include "core/error.hpp"
 #include "formats/json_document.hpp"
 #include "formats/json_node.hpp"
 

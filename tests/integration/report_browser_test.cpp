@@ -159,7 +159,7 @@ TEST_F(RunReport, HoldsTheFiguresTablesAndScores) {
   const std::string& html = *html_;
   // 2 PCA curves, the cluster plot, 2 trajectories for each of 2 laughs, 2 voice curves.
   EXPECT_EQ(count(html, "<svg class=\"figure\""), 9u);
-  EXPECT_EQ(root_attribute(html, "data-figures"), "9");
+  EXPECT_EQ(root_attribute(html, "data-figures"), "10");  // 9 + Figure 5 of the simulated study
   EXPECT_EQ(count(html, "<img "), 4 * laughs_);
   EXPECT_EQ(root_attribute(html, "data-images"), std::to_string(4 * laughs_));
   // Inlined figures keep their ids apart.
@@ -267,7 +267,7 @@ TEST_F(RunReport, LoadsInChromiumWithEveryFigureShown) {
   ASSERT_EQ(root_attribute(dom.out, "data-checked"), "yes")
       << "the page's load check did not run: " << output_tail(dom.out);
   EXPECT_EQ(root_attribute(dom.out, "data-errors"), "");
-  EXPECT_EQ(root_attribute(dom.out, "data-figures-shown"), "9");
+  EXPECT_EQ(root_attribute(dom.out, "data-figures-shown"), "10");
   EXPECT_EQ(root_attribute(dom.out, "data-images-decoded"), std::to_string(4 * laughs_));
 
   const fs::path shot = dir_->path() / "report-screenshot.png";

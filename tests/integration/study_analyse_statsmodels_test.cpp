@@ -4,6 +4,7 @@
 // interval, the one-way ANOVA, Tukey HSD at 99 % (pairwise_tukeyhsd), and the crossed mixed
 // model (MixedLM with variance components). Then the screening rules, and report.html in
 // headless Chromium.
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -86,7 +87,7 @@ void write_study_files(const fs::path& dir) {
 // Reads the ratings and lasyn's tables, recomputes each with scipy and statsmodels, and prints
 // a JSON object of the largest absolute differences (and the values they come from).
 constexpr const char* kOracle = R"(
-import json, sys
+import itertools, json, sys
 import numpy as np, pandas as pd
 from scipy import stats
 import statsmodels.api as sm
@@ -132,14 +133,15 @@ for _, a in anova.iterrows():
     worst('anova_f', a.f, f); worst('anova_p', a.p, p)
     t = pairwise_tukeyhsd(q.score.to_numpy(), q.condition.to_numpy(), alpha=0.01)
     ours = pairs[(pairs.question == a.question) & (pairs.analysis == 'tukey-hsd')]
-    table = pd.DataFrame(t._results_table.data[1:], columns=t._results_table.data[0])
-    for i, ((_, o), (_, s)) in enumerate(zip(ours.iterrows(), table.iterrows())):
-        assert (o.condition_a, o.condition_b) == (s.group1, s.group2)
-        worst('tukey_difference', o.difference, s.meandiff)
-        worst('tukey_interval', [o.low, o.high], [s.lower, s.upper])
+    # The unrounded arrays (the summary table rounds to 4 places), pairs in itertools order.
+    names = list(itertools.combinations(t.groupsunique, 2))
+    for i, (_, o) in enumerate(ours.iterrows()):
+        assert (o.condition_a, o.condition_b) == names[i]
+        worst('tukey_difference', o.difference, t.meandiffs[i])
+        worst('tukey_interval', [o.low, o.high], t.confint[i])
         worst('tukey_p', o.p_adjusted, t.pvalues[i])
-        diff['tukey_reject_mismatches'] += int(bool(o.significant) != bool(s.reject))
-        diff['tukey_rejections'] += int(bool(s.reject))
+        diff['tukey_reject_mismatches'] += int(bool(o.significant) != bool(t.reject[i]))
+        diff['tukey_rejections'] += int(bool(t.reject[i]))
     model = sm.MixedLM.from_formula(
         'score ~ 0 + C(condition)', groups=np.ones(len(q)), re_formula='0',
         vc_formula={'participant': '0 + C(participant)', 'video': '0 + C(video)'},
@@ -203,12 +205,13 @@ TEST_F(StudyAnalyse, AgreesWithScipyAndStatsmodels) {
   EXPECT_LT(d["anova_f"], 1e-9);
   EXPECT_LT(d["anova_p"], 1e-12);
   EXPECT_LT(d["tukey_difference"], 1e-12);
-  EXPECT_LT(d["tukey_interval"], 1e-6);
-  EXPECT_LT(d["tukey_p"], 1e-6);
+  EXPECT_LT(d["tukey_interval"], 1e-10);
+  EXPECT_LT(d["tukey_p"], 1e-10);
   EXPECT_EQ(d["tukey_reject_mismatches"], 0);
   EXPECT_GE(d["tukey_rejections"], 6);  // the effects are the paper's: most pairs differ
-  // statsmodels' optimiser stops at a gradient tolerance; lasyn's REML optimum is tighter.
-  EXPECT_LT(d["mixed_beta"], 1e-4);
+  // Both optimisers stop at a tolerance of their own (measured: 6e-7 on the means, 6e-6 on
+  // the variances, 2e-8 on the REML log-likelihood).
+  EXPECT_LT(d["mixed_beta"], 1e-5);
   EXPECT_LT(d["mixed_variance"], 1e-4);
   EXPECT_LT(d["mixed_llf"], 1e-6);
   std::cout << "largest differences from scipy/statsmodels: " << d.dump() << "\n";

@@ -10,8 +10,8 @@ namespace lasyn {
 
 namespace {
 
-constexpr int kWidth = 720, kHeight = 420;
-constexpr int kLeft = 150, kRight = 130, kTop = 56, kBottom = 48;
+constexpr int kWidth = 800, kHeight = 420;
+constexpr int kLeft = 110, kRight = 210, kTop = 56, kBottom = 48;
 constexpr const char* kColours[] = {"#4c72b0", "#dd8452", "#55a868", "#c44e52", "#8172b3"};
 
 struct Frame {

@@ -33,10 +33,10 @@ void run(RunArguments& a) {
   std::string summary;
   for (const StageTiming& stage : run_pipeline(a.options)) {
     total += stage.seconds;
-    summary += fmt::format("  {:<8} {}\n", stage.name,
+    summary += fmt::format("  {:<15} {}\n", stage.name,
                            stage.skipped ? "up to date" : fmt::format("{:.1f} s", stage.seconds));
   }
-  fmt::print("stages:\n{}  in all   {:.1f} min\n", summary, total / 60);
+  fmt::print("stages:\n{}  {:<15} {:.1f} min\n", summary, "in all", total / 60);
 }
 
 }  // namespace

@@ -10,6 +10,8 @@
 #include <thread>
 
 #include "cli/study_analyse_command.hpp"
+#include "cli/study_power_command.hpp"
+#include "cli/study_simulate_command.hpp"
 #include "cli/threads_flag.hpp"
 #include "core/error.hpp"
 #include "core/files.hpp"
@@ -134,6 +136,8 @@ void add_study_command(CLI::App& app) {
   status_command->callback([args] { std::fputs(study_status(args->study).c_str(), stdout); });
 
   add_study_analyse_command(*study);
+  add_study_simulate_command(*study);
+  add_study_power_command(*study);
 }
 
 }  // namespace lasyn

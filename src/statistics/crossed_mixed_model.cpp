@@ -17,7 +17,8 @@
 //   C = [L'Z'Z L + I, L'Z'M; M'Z L, M'M],  M = [X y],  L = diag(l1 I, l2 I),
 // and one Cholesky factor of C gives everything the REML criterion needs: log|H| is the log
 // determinant of the random-effects block, log|X'H^-1 X| that of the X block once the random
-// effects are eliminated, and r^2 = y'H^-1 y - (GLS fit) the square of the last pivot. The
+// effects are eliminated, and r^2 = (y - X b)'H^-1 (y - X b) at the GLS estimate b the square
+// of the last pivot. The
 // factor with more levels ("outer") has a diagonal block (l^2 n_a + 1, one per level), which is
 // eliminated analytically; the Schur complement on the other ("inner") factor, X and y is
 // factored densely. C is a function of the cross-products alone, computed once, so that an
@@ -86,7 +87,7 @@ struct CrossProducts {
   std::vector<int> pair_start;               // outer level a's pairs: [start[a], start[a+1])
   std::vector<int> pair_inner;               // the inner level of each pair, ascending
   std::vector<double> pair_count;            // and its number of rows
-  Eigen::MatrixXd outer_m, inner_m, m_m;     // Zo'M, Zi'M, M'M with M = [X y]
+  Eigen::MatrixXd m_outer, m_inner, m_m;     // M'Zo, M'Zi, M'M with M = [X y]
   int inner_levels() const { return int(inner_count.size()); }
 };
 
@@ -97,14 +98,14 @@ CrossProducts cross_products(const Eigen::MatrixXd& m, const std::vector<int>& o
   c.fixed = int(m.cols()) - 1;
   c.outer_count = Eigen::VectorXd::Zero(outer_levels);
   c.inner_count = Eigen::VectorXd::Zero(inner_levels);
-  c.outer_m = Eigen::MatrixXd::Zero(outer_levels, m.cols());
-  c.inner_m = Eigen::MatrixXd::Zero(inner_levels, m.cols());
+  c.m_outer = Eigen::MatrixXd::Zero(m.cols(), outer_levels);
+  c.m_inner = Eigen::MatrixXd::Zero(m.cols(), inner_levels);
   std::vector<std::pair<int, int>> pairs(m.rows());
   for (Eigen::Index i = 0; i < m.rows(); ++i) {
     c.outer_count[outer[i]] += 1;
     c.inner_count[inner[i]] += 1;
-    c.outer_m.row(outer[i]) += m.row(i);
-    c.inner_m.row(inner[i]) += m.row(i);
+    c.m_outer.col(outer[i]) += m.row(i).transpose();
+    c.m_inner.col(inner[i]) += m.row(i).transpose();
     pairs[i] = {outer[i], inner[i]};
   }
   c.m_m = m.transpose() * m;
@@ -124,27 +125,32 @@ CrossProducts cross_products(const Eigen::MatrixXd& m, const std::vector<int>& o
 }
 
 // The Schur complement of the outer block in C (lower triangle only), and log|outer block|.
+// Each outer level a subtracts w_a v_a v_a', v_a = [inner_root Zi'Zo e_a; M'Zo e_a], whose
+// nonzeros are its pairs and M's k columns; the loops touch only those.
 double outer_eliminated(const CrossProducts& c, double outer_root, double inner_root,
                         Eigen::MatrixXd& s) {
   const int q = c.inner_levels(), k = c.fixed + 1;
   s.setZero(q + k, q + k);
   s.diagonal().head(q) = (inner_root * inner_root) * c.inner_count.array() + 1;
-  s.block(q, 0, k, q) = inner_root * c.inner_m.transpose();
+  s.bottomLeftCorner(k, q) = inner_root * c.m_inner;
+  s.bottomRightCorner(k, k) = c.m_m;
   const Eigen::VectorXd pivot = (outer_root * outer_root) * c.outer_count.array() + 1;
-  // Each outer level a subtracts w_a v_a v_a', v_a = [inner_root Zi'Zo e_a; Zo'M e_a].
-  const Eigen::VectorXd weight = (outer_root * outer_root) * pivot.cwiseInverse();
-  s.block(q, q, k, k) = c.m_m - c.outer_m.transpose() * weight.asDiagonal() * c.outer_m;
-  if (inner_root != 0)
-    for (Eigen::Index a = 0; a < c.outer_count.size(); ++a) {
-      if (weight[a] == 0) continue;
-      const Eigen::VectorXd m_a = (weight[a] * inner_root) * c.outer_m.row(a).transpose();
-      for (int i = c.pair_start[a]; i < c.pair_start[a + 1]; ++i) {
-        const int b = c.pair_inner[i];
-        const double wv = weight[a] * inner_root * inner_root * c.pair_count[i];
-        for (int j = c.pair_start[a]; j <= i; ++j) s(b, c.pair_inner[j]) -= wv * c.pair_count[j];
-        s.block(q, b, k, 1) -= c.pair_count[i] * m_a;
-      }
+  if (outer_root == 0) return 0;
+  for (Eigen::Index a = 0; a < c.outer_count.size(); ++a) {
+    const double w = outer_root * outer_root / pivot[a];
+    const double* m_a = c.m_outer.col(a).data();
+    for (int l = 0; l < k; ++l)
+      for (int j = l; j < k; ++j) s(q + j, q + l) -= w * m_a[j] * m_a[l];
+    if (inner_root == 0) continue;
+    for (int i = c.pair_start[a]; i < c.pair_start[a + 1]; ++i) {
+      const int b = c.pair_inner[i];
+      const double wv = w * inner_root * c.pair_count[i];
+      for (int j = c.pair_start[a]; j <= i; ++j)
+        s(b, c.pair_inner[j]) -= wv * inner_root * c.pair_count[j];
+      double* column = &s(q, b);
+      for (int j = 0; j < k; ++j) column[j] -= wv * m_a[j];
     }
+  }
   return pivot.array().log().sum();
 }
 

@@ -26,10 +26,17 @@ struct CrossedMixedModelFit {
 };
 
 // Fits by restricted maximum likelihood (REML), profiling out beta and s^2 and optimising the
-// two variance ratios s1^2 / s^2 and s2^2 / s^2 (either may reach 0). The work per evaluation
-// grows with the rows and the smaller factor's levels cubed, never with levels1 x levels2, so
-// that a study's ~800 random effects fit in milliseconds. Throws Error for inconsistent sizes,
-// a level out of range, or a rank-deficient X.
+// two variance ratios s1^2 / s^2 and s2^2 / s^2 (either may reach 0, exactly). The work per
+// evaluation grows with the pairs of levels that share a row and the smaller factor's levels
+// cubed, never with levels1 x levels2, so that a study's ~800 random effects fit in
+// milliseconds. reml_log_likelihood is statsmodels' MixedLM llf for a REML fit (-1/2 lme4's
+// REML criterion). Levels no row uses change nothing; a factor with a single level in use
+// gets variance 0 (it cannot be told from the intercept). Where the design cannot separate two
+// components (every video rated once), the split between them is arbitrary, though
+// deterministic: the same input gives the same result, bit for bit. Throws Error for
+// inconsistent sizes, a level out of range, values that are not finite, no residual degrees
+// of freedom, a rank-deficient X, and data without residual variance (fitted exactly by X, or
+// by X and the random effects).
 CrossedMixedModelFit fit_crossed_mixed_model(const CrossedMixedModelData& data);
 
 }  // namespace lasyn

@@ -272,11 +272,12 @@ TEST(CrossedMixedModel, UnusedLevelsChangeNothing) {
   for (int& l : gaps.level1) l = 2 * l + 1;
   for (int& l : gaps.level2) l += 3;
   const CrossedMixedModelFit a = fit_crossed_mixed_model(data), b = fit_crossed_mixed_model(gaps);
-  EXPECT_NEAR(a.variance1, b.variance1, 1e-10);
-  EXPECT_NEAR(a.variance2, b.variance2, 1e-10);
-  EXPECT_NEAR(a.residual_variance, b.residual_variance, 1e-10);
+  // Rounding differs, and so the simplex's path: the two agree to its tolerance.
+  EXPECT_NEAR(a.variance1, b.variance1, 1e-6 * a.variance1);
+  EXPECT_NEAR(a.variance2, b.variance2, 1e-6 * a.variance2);
+  EXPECT_NEAR(a.residual_variance, b.residual_variance, 1e-6 * a.residual_variance);
   EXPECT_NEAR(a.reml_log_likelihood, b.reml_log_likelihood, 1e-9);
-  for (int k = 0; k < 4; ++k) EXPECT_NEAR(a.beta[k], b.beta[k], 1e-10);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(a.beta[k], b.beta[k], 1e-7);
 }
 
 // The factor with more levels is eliminated analytically whichever it is.

@@ -57,14 +57,16 @@ std::vector<Rating> parse_ratings_csv(std::string_view text, const std::string& 
   std::vector<Rating> ratings;
   for (std::size_t row = 0; row < table.rows(); ++row) {
     Rating r;
+    const auto* k = optional_field(table, row, kind);
+    r.kind = k ? *k : "test";
     r.participant = required_text(table, row, participant);
     r.video = required_text(table, row, video);
-    r.condition = required_text(table, row, condition);
+    // The trapping video belongs to no condition.
+    r.condition =
+        r.kind == "test" ? required_text(table, row, condition) : table.at(row, condition);
     r.question = required_text(table, row, question);
     r.score = number_at(table, row, score);
     if (const auto* u = optional_field(table, row, utterance)) r.utterance = *u;
-    const auto* k = optional_field(table, row, kind);
-    r.kind = k ? *k : "test";
     if (optional_field(table, row, seconds)) r.seconds_to_rate = number_at(table, row, *seconds);
     r.ended = flag_at(table, row, ended);
     ratings.push_back(std::move(r));

@@ -17,7 +17,7 @@ TEST(RatingTable, ReadsTheStudyExport) {
   const std::string text = std::string(kExportHeader) +
                            "3,v9,C2,laugh_01,test,Q1,4,2026-12-24T05:00:00.000Z,"
                            "2026-12-24T05:00:09.000Z,2.5,1,true,5\n"
-                           "3,v7,C4,laugh_02,trapping,Q2,3,,,,0,false,6\n";
+                           "3,v7,,,trapping,Q2,3,,,,0,false,6\n";  // no condition
   const auto ratings = parse_ratings_csv(text, "ratings.csv");
   ASSERT_EQ(ratings.size(), 2u);
   EXPECT_EQ(ratings[0].participant, "3");
@@ -30,6 +30,7 @@ TEST(RatingTable, ReadsTheStudyExport) {
   EXPECT_EQ(*ratings[0].seconds_to_rate, 2.5);
   EXPECT_TRUE(*ratings[0].ended);
   EXPECT_EQ(ratings[1].kind, "trapping");
+  EXPECT_EQ(ratings[1].condition, "");
   EXPECT_FALSE(ratings[1].seconds_to_rate);
   EXPECT_FALSE(*ratings[1].ended);
 }
@@ -53,6 +54,8 @@ TEST(RatingTable, NamesTheBadRecord) {
             "r.csv:2: score 'nan' is not a number");
   EXPECT_EQ(error_of([&] { parse_ratings_csv(header + "p,,C1,Q1,1,true\n", "r.csv"); }),
             "r.csv:2: empty video");
+  EXPECT_EQ(error_of([&] { parse_ratings_csv(header + "p,v,,Q1,1,true\n", "r.csv"); }),
+            "r.csv:2: empty condition");
   EXPECT_EQ(error_of([&] { parse_ratings_csv(header + "p,v,C1,Q1,1,yes\n", "r.csv"); }),
             "r.csv:2: ended 'yes' is neither true nor false");
 }

@@ -1,7 +1,10 @@
 #include "statistics/pairwise_comparison.hpp"
 
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <numeric>
+#include <tuple>
 
 #include "core/error.hpp"
 #include "statistics/one_way_anova.hpp"
@@ -18,6 +21,22 @@ double p_adjusted(double difference, double se, int k, double df) {
   return studentized_range_upper_tail(std::sqrt(2.0) * std::abs(difference) / se, k, df);
 }
 
+// q_(confidence, k, df) / sqrt(2), remembered: it depends on those three alone, a power
+// simulation asks for the same few thousands of times, and one costs as much as all else a
+// replicate's tests do.
+double critical_value(double confidence, int k, double df) {
+  static std::mutex mutex;
+  static std::map<std::tuple<double, int, double>, double> known;
+  const auto key = std::tuple(confidence, k, df);
+  {
+    const std::lock_guard lock(mutex);
+    if (const auto it = known.find(key); it != known.end()) return it->second;
+  }
+  const double critical = studentized_range_quantile(confidence, k, df) / std::sqrt(2.0);
+  const std::lock_guard lock(mutex);
+  return known.emplace(key, critical).first->second;
+}
+
 }  // namespace
 
 std::vector<PairComparison> tukey_adjusted_pairs(const std::vector<double>& estimates,
@@ -29,7 +48,7 @@ std::vector<PairComparison> tukey_adjusted_pairs(const std::vector<double>& esti
     throw Error("Tukey adjustment: needs one standard error for each of the k (k - 1) / 2 pairs");
   if (!(confidence > 0 && confidence < 1))
     throw Error("Tukey adjustment: the confidence must lie in (0, 1)");
-  const double critical = studentized_range_quantile(confidence, k, df) / std::sqrt(2.0);
+  const double critical = critical_value(confidence, k, df);
   std::vector<PairComparison> pairs;
   for (int a = 0; a < k; ++a) {
     for (int b = a + 1; b < k; ++b) {

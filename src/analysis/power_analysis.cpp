@@ -276,6 +276,17 @@ std::vector<AssignableVideo> power_pool(const fs::path& stimuli, const StudyDesi
   return pool;
 }
 
+std::vector<AssignableVideo> planned_pool(int laughs, const StudyDesign& design) {
+  if (laughs < 1) throw Error("--laughs: needs at least one laugh");
+  if (!design.training.empty() || !design.gold.empty())
+    throw Error("--laughs: the design names training or gold videos, which only --stimuli has");
+  std::vector<AssignableVideo> pool;
+  for (int laugh = 1; laugh <= laughs; ++laugh)
+    for (const char* condition : {"C1", "C2", "C3", "C4"})
+      pool.push_back({condition, fmt::format("laugh_{:03}", laugh)});
+  return pool;
+}
+
 std::vector<int> parse_participant_counts(std::string_view text) {
   std::vector<int> counts;
   const std::vector<std::string_view> range = split(text, ':');
@@ -334,6 +345,7 @@ std::string power_svg(const PowerResult& result) {
   plot.y_label = "power";
   plot.y_min = 0;
   plot.y_max = 1;
+  plot.legend_below = true;
   plot.integer_x_ticks = true;
   const std::string first = result.counts.empty() ? "" : result.counts.front().question;
   for (std::size_t a = 0; a < 2; ++a) {

@@ -26,6 +26,10 @@ namespace lasyn {
 std::vector<AssignableVideo> power_pool(const std::filesystem::path& stimuli,
                                         const StudyDesign& design);
 
+// For planning before any video exists: `laughs` laughs ("laugh_001", ...) x C1..C4, as the
+// paper's 190 x 4 = 760. The design may name no training or gold video (Error otherwise).
+std::vector<AssignableVideo> planned_pool(int laughs, const StudyDesign& design);
+
 // "46", "10,20,46" or FROM:TO:STEP ("10:100:10"): ascending distinct counts of at least one
 // participant. Throws Error beginning "--participants" otherwise.
 std::vector<int> parse_participant_counts(std::string_view text);

@@ -6,6 +6,7 @@
 #include "analysis/power_analysis.hpp"
 #include "cli/rating_model_flags.hpp"
 #include "cli/threads_flag.hpp"
+#include "core/error.hpp"
 #include "core/files.hpp"
 #include "core/parallel.hpp"
 
@@ -14,6 +15,7 @@ namespace {
 
 struct PowerArguments {
   std::string design, stimuli, participants, out;
+  int laughs = 0;
   PowerOptions options;
   RatingModelFlags model;
   unsigned threads = 0;
@@ -22,7 +24,10 @@ struct PowerArguments {
 void power(PowerArguments& a) {
   PowerOptions& options = a.options;
   if (!a.design.empty()) options.design = parse_study_design(read_file(a.design), a.design);
-  options.videos = power_pool(a.stimuli, options.design);
+  if (a.stimuli.empty() == (a.laughs == 0))
+    throw Error("lasyn study power: give either --stimuli or --laughs");
+  options.videos = a.stimuli.empty() ? planned_pool(a.laughs, options.design)
+                                     : power_pool(a.stimuli, options.design);
   options.participants = parse_participant_counts(a.participants);
   options.model = rating_model_of(a.model);
   const ThreadLimit limit(a.threads);
@@ -41,8 +46,9 @@ void add_study_power_command(CLI::App& study) {
   CLI::App* command = study.add_subcommand(
       "power", "How many participants a design needs: the power of its tests, by simulation");
   command->add_option("--design", args->design, "Design file (default: the paper's)");
-  command->add_option("--stimuli", args->stimuli, "Stimuli directory (lasyn stimuli --out)")
-      ->required();
+  command->add_option("--stimuli", args->stimuli, "Stimuli directory (lasyn stimuli --out)");
+  command->add_option("--laughs", args->laughs,
+                      "Or, before any video exists, this many laughs x C1..C4 (the paper: 190)");
   command
       ->add_option("--participants", args->participants,
                    "Participant counts: N, N1,N2,... or FROM:TO:STEP, e.g. 10:100:10")

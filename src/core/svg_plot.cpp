@@ -268,11 +268,12 @@ std::string legend(const Frame& f, const Plot& plot, const std::vector<std::stri
   if (entries == 0) return "";
   const double row = kFontSize + 6, sample = 20;
   const double width = 3 * kGap + sample + kCharWidth * static_cast<double>(widest) + kGap;
-  const double x = f.left + f.width - width - kGap, y = f.top + kGap;
-  std::string out = "<g class=\"legend\">\n" +
-                    rect(x, y, width, row * static_cast<double>(entries) + kGap,
-                         "fill=\"white\" fill-opacity=\"0.85\" stroke=\"#999999\"") +
-                    "\n";
+  const double height = row * static_cast<double>(entries) + kGap;
+  const double x = f.left + f.width - width - kGap,
+               y = plot.legend_below ? f.top + f.height - height - kGap : f.top + kGap;
+  std::string out =
+      "<g class=\"legend\">\n" +
+      rect(x, y, width, height, "fill=\"white\" fill-opacity=\"0.85\" stroke=\"#999999\"") + "\n";
   double cy = y + kGap / 2 + row / 2;
   for (std::size_t i = 0; i < plot.series.size(); ++i) {
     const PlotSeries& s = plot.series[i];

@@ -23,6 +23,8 @@ struct Plot {
   // Axis ranges; by default the data's range, widened to round tick values.
   std::optional<double> x_min, x_max, y_min, y_max;
   bool integer_x_ticks = false;  // ticks at whole numbers (component counts)
+  bool legend_below = false;     // the legend in the lower right corner, not the upper
+                                 // (for curves that rise to the top right, as power does)
   int width = 640, height = 420;
 };
 

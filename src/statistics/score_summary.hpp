@@ -10,8 +10,8 @@ namespace lasyn {
 // recommend for MOS values).
 struct ScoreSummary {
   int n = 0;
-  double mean = 0, sd = 0, se = 0;      // sd with n - 1; sd and se are 0 when n < 2
-  double t_low = 0, t_high = 0;         // Student t interval; NaN when n < 2
+  double mean = 0, sd = 0, se = 0;  // sd with n - 1; sd and se are 0 when n < 2
+  double t_low = 0, t_high = 0;     // Student t interval; NaN when n < 2
   double bounded_low = 0, bounded_high = 0;
 };
 

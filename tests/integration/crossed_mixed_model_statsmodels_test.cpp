@@ -121,10 +121,8 @@ Statsmodels statsmodels_fit(const ScratchDir& dir, const CrossedMixedModelData& 
   std::snprintf(ratios, sizeof ratios, "%.17g %.17g\n", fit.variance1 / fit.residual_variance,
                 fit.variance2 / fit.residual_variance);
   write_file(dir / "ratios.txt", ratios);
-  write_file(dir / "fit.py", kScript);
-  const testing_support::CommandResult r =
-      run_command("/usr/bin/python3 " + (dir / "fit.py").string() + " " +
-                  (dir / "ratings.csv").string() + " " + (dir / "ratios.txt").string());
+  const testing_support::CommandResult r = testing_support::run_python_script(
+      dir / "fit.py", kScript, {dir / "ratings.csv", dir / "ratios.txt"});
   if (r.exit_code != 0) throw std::runtime_error("statsmodels failed: " + r.err);
   std::istringstream out(r.out);
   Statsmodels s;

@@ -126,10 +126,8 @@ TEST(GmmSklearn, ReachesScikitLearnsBestAndScoresLikeIt) {
 
   write_file(dir / "data.txt", rows_text(data));
   write_file(dir / "model.txt", rows_text(parameter_rows(fit.model)));
-  write_file(dir / "check.py", kScript);
-  const testing_support::CommandResult r =
-      run_command("/usr/bin/python3 " + (dir / "check.py").string() + " " +
-                  (dir / "data.txt").string() + " " + (dir / "model.txt").string());
+  const testing_support::CommandResult r = testing_support::run_python_script(
+      dir / "check.py", kScript, {dir / "data.txt", dir / "model.txt"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::istringstream out(r.out);
   double best = 0, sklearn_of_ours = 0, scipy_of_ours = 0;

@@ -149,17 +149,21 @@ TEST_F(RunReport, RefersToNothingOutsideTheRun) {
     EXPECT_TRUE(fs::is_regular_file(out() / href)) << href;
     ++relative_links;
   }
-  // Each video, and each grid's video and contact sheet (--quick makes two grids).
-  EXPECT_EQ(relative_links, videos_ + 2 * 2);
+  // Each video, each grid's video and contact sheet (--quick makes two grids), and the
+  // simulated study's analysis.
+  EXPECT_EQ(relative_links, videos_ + 2 * 2 + 1);
+  EXPECT_THAT(html, HasSubstr("href=\"simulated-analysis/report.html\""));
   EXPECT_THAT(html, HasSubstr("href=\"stimuli/grids/" + *grid_laugh_ + ".png\""));
   EXPECT_EQ(html.find("url("), html.find("url(#"));  // only references inside the page
 }
 
 TEST_F(RunReport, HoldsTheFiguresTablesAndScores) {
   const std::string& html = *html_;
-  // 2 PCA curves, the cluster plot, 2 trajectories for each of 2 laughs, 2 voice curves.
-  EXPECT_EQ(count(html, "<svg class=\"figure\""), 9u);
-  EXPECT_EQ(root_attribute(html, "data-figures"), "10");  // 9 + Figure 5 of the simulated study
+  // 2 PCA curves, the cluster plot, 2 trajectories for each of 2 laughs, 2 voice curves, and
+  // the simulated study's Figure 5.
+  EXPECT_EQ(count(html, "<svg class=\"figure\""), 10u);
+  EXPECT_EQ(root_attribute(html, "data-figures"), "10");
+  EXPECT_THAT(html, HasSubstr("Simulated raters"));
   EXPECT_EQ(count(html, "<img "), 4 * laughs_);
   EXPECT_EQ(root_attribute(html, "data-images"), std::to_string(4 * laughs_));
   // Inlined figures keep their ids apart.

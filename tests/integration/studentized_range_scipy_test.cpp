@@ -83,10 +83,8 @@ TEST(StudentizedRangeScipy, CdfUpperTailAndQuantileAgree) {
     ppf_text += std::to_string(point.k) + " " + df_text(point.df) + " " + number(point.p) + "\n";
   write_file(dir / "grid.txt", grid_text);
   write_file(dir / "ppf.txt", ppf_text);
-  write_file(dir / "check.py", kScript);
-  const testing_support::CommandResult r =
-      run_command("/usr/bin/python3 " + (dir / "check.py").string() + " " +
-                  (dir / "grid.txt").string() + " " + (dir / "ppf.txt").string());
+  const testing_support::CommandResult r = testing_support::run_python_script(
+      dir / "check.py", kScript, {dir / "grid.txt", dir / "ppf.txt"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
 
   std::istringstream out(r.out);

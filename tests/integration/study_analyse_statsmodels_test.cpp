@@ -188,11 +188,10 @@ TEST_F(StudyAnalyse, WritesEveryTableFigureAndTheReport) {
 
 TEST_F(StudyAnalyse, AgreesWithScipyAndStatsmodels) {
   if (oracle_missing(missing_python_modules({"numpy", "pandas", "scipy", "statsmodels"}))) return;
-  const fs::path script = *dir_ / "oracle.py";
-  write_file(script, kOracle);
-  const auto d = nlohmann::json::parse(run_checked("/usr/bin/python3 " + script.string() + " " +
-                                                   (*dir_ / "ratings.csv").string() + " " +
-                                                   (*dir_ / "plain").string()));
+  const auto r = testing_support::run_python_script(*dir_ / "oracle.py", kOracle,
+                                                    {*dir_ / "ratings.csv", *dir_ / "plain"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto d = nlohmann::json::parse(r.out);
   EXPECT_EQ(d["n"], 0);
   EXPECT_LT(d["mean"], 1e-12);
   EXPECT_LT(d["sd"], 1e-12);

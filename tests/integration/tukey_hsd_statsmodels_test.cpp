@@ -114,9 +114,8 @@ TEST(TukeyHsdStatsmodels, EveryPairAgrees) {
   std::string text;
   for (const Groups& groups : sets) text += data_line(groups);
   write_file(dir / "data.txt", text);
-  write_file(dir / "check.py", kScript);
-  const testing_support::CommandResult r = run_command(
-      "/usr/bin/python3 " + (dir / "check.py").string() + " " + (dir / "data.txt").string());
+  const testing_support::CommandResult r =
+      testing_support::run_python_script(dir / "check.py", kScript, {dir / "data.txt"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
 
   std::istringstream out(r.out);

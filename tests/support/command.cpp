@@ -9,6 +9,8 @@
 #include <cerrno>
 #include <stdexcept>
 
+#include "core/files.hpp"
+
 namespace lasyn::testing_support {
 namespace {
 
@@ -89,6 +91,14 @@ std::string shell_quoted(const std::string& text) {
   std::string quoted = "'";
   for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return quoted + "'";
+}
+
+CommandResult run_python_script(const std::filesystem::path& file, const std::string& script,
+                                const std::vector<std::filesystem::path>& arguments) {
+  write_file(file, script);
+  std::string command = "/usr/bin/python3 " + shell_quoted(file.string());
+  for (const auto& argument : arguments) command += " " + shell_quoted(argument.string());
+  return run_command(command);
 }
 
 }  // namespace lasyn::testing_support

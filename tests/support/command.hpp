@@ -2,7 +2,9 @@
 
 // The one way tests run another program: a shell command line, its standard output and
 // standard error captured apart (binary-safe), and how it ended.
+#include <filesystem>
 #include <string>
+#include <vector>
 
 namespace lasyn::testing_support {
 
@@ -17,6 +19,11 @@ CommandResult run_command(const std::string& command);
 // Runs `command`, which must succeed, and returns its standard output; a non-zero exit throws
 // std::runtime_error naming the command, its status and what it said.
 std::string run_checked(const std::string& command);
+
+// Writes `script` to `file` and runs it with /usr/bin/python3, Debian's interpreter, whose
+// modules (numpy, scipy, pandas, statsmodels, ...) ci/install-deps installs, on `arguments`.
+CommandResult run_python_script(const std::filesystem::path& file, const std::string& script,
+                                const std::vector<std::filesystem::path>& arguments);
 
 // `text` as one single-quoted shell word.
 std::string shell_quoted(const std::string& text);

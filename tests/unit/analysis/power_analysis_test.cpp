@@ -73,6 +73,18 @@ TEST(PowerPool, TheStimuliBesideTrainingAndGoldVideos) {
   EXPECT_THROW(power_pool(dir / "missing", design), Error);
 }
 
+TEST(PowerPool, PlannedLaughsTimesTheFourConditions) {
+  StudyDesign design = default_study_design();
+  const std::vector<AssignableVideo> pool = planned_pool(190, design);
+  ASSERT_EQ(pool.size(), 760u);
+  EXPECT_EQ(pool.front().utterance, "laugh_001");
+  EXPECT_EQ(pool.back().utterance, "laugh_190");
+  EXPECT_EQ(pool.back().condition, "C4");
+  EXPECT_THROW(planned_pool(0, design), Error);
+  design.gold = {{{"C4", "laugh_005"}, 0, 1}};
+  EXPECT_THROW(planned_pool(10, design), Error);
+}
+
 TEST(PowerAnalysis, RefusesBadOptionsNamingThem) {
   PowerOptions o = options({10}, 0, default_rating_effects());
   EXPECT_THROW(run_power_analysis(o), Error);

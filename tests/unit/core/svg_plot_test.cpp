@@ -309,3 +309,28 @@ TEST(SvgPlot, RejectsInvalidInput) {
 
 }  // namespace
 }  // namespace lasyn
+
+namespace lasyn {
+namespace {
+
+// The y of the legend's box.
+double legend_top(const std::string& svg) {
+  const std::size_t at = svg.find("y=\"", svg.find("<g class=\"legend\">"));
+  return std::stod(svg.substr(at + 3));
+}
+
+TEST(SvgPlot, TheLegendGoesBelowWhenAsked) {
+  Plot plot;
+  PlotSeries rising;
+  rising.label = "rising";
+  rising.x = {0, 1, 2};
+  rising.y = {0, 0.5, 1};
+  plot.series.push_back(rising);
+  const double top = legend_top(format_svg_plot(plot));
+  plot.legend_below = true;
+  const double below = legend_top(format_svg_plot(plot));
+  EXPECT_GT(below, top + plot.height / 2.0);
+}
+
+}  // namespace
+}  // namespace lasyn

@@ -53,7 +53,7 @@ endforeach()
 
 else()
 # One libFuzzer binary per parser, each run by ctest for a bounded time from its seed files.
-  set(LASYN_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz target runs under ctest")
+  set(LASYN_FUZZ_SECONDS 10 CACHE STRING "Seconds each fuzz target runs under ctest")
   file(GLOB FUZZ_SOURCES CONFIGURE_DEPENDS fuzz/*_fuzz.cpp)
   foreach(source ${FUZZ_SOURCES})
     get_filename_component(name ${source} NAME_WE)

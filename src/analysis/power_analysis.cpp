@@ -16,6 +16,7 @@
 #include "core/svg_plot.hpp"
 #include "formats/stimulus_manifest.hpp"
 #include "statistics/pairwise_comparison.hpp"
+#include "study/study_init.hpp"
 
 namespace lasyn {
 namespace {
@@ -27,23 +28,6 @@ constexpr const char* kAnalysisLabels[] = {"ANOVA + Tukey HSD (the paper's)",
                                            "mixed model, Tukey-adjusted"};
 constexpr const char* kColours[] = {"#1f77b4", "#d62728"};
 constexpr int kMostCounts = 1000, kMostParticipants = 100000;
-
-bool is_apart(const StimulusRecord& video, const StudyDesign& design) {
-  const auto is = [&](const StimulusReference& ref) {
-    return ref.condition == video.condition && ref.utterance == video.utterance;
-  };
-  return std::any_of(design.training.begin(), design.training.end(), is) ||
-         std::any_of(design.gold.begin(), design.gold.end(),
-                     [&](const GoldVideo& g) { return is(g.stimulus); });
-}
-
-void check_present(const StimulusManifest& manifest, const StimulusReference& ref, const char* what,
-                   const fs::path& file) {
-  for (const StimulusRecord& v : manifest.videos)
-    if (v.condition == ref.condition && v.utterance == ref.utterance) return;
-  throw Error(file.string(), fmt::format("the design's {} video {} {} is not among the stimuli",
-                                         what, ref.condition, ref.utterance));
-}
 
 [[noreturn]] void refuse_counts(std::string_view text) {
   throw Error(
@@ -267,11 +251,12 @@ std::pair<double, double> wilson_interval(int k, int n) {
 std::vector<AssignableVideo> power_pool(const fs::path& stimuli, const StudyDesign& design) {
   const fs::path file = stimuli / "manifest.json";
   const StimulusManifest manifest = read_stimulus_manifest(file);
-  for (const StimulusReference& t : design.training) check_present(manifest, t, "training", file);
-  for (const GoldVideo& g : design.gold) check_present(manifest, g.stimulus, "gold", file);
   std::vector<AssignableVideo> pool;
-  for (const StimulusRecord& v : manifest.videos)
-    if (!is_apart(v, design)) pool.push_back({v.condition, v.utterance});
+  try {
+    pool = drawable_pool(manifest, design);
+  } catch (const Error& e) {
+    throw Error(file.string(), e.what());
+  }
   if (pool.empty()) throw Error(file.string(), "has no videos to draw from");
   return pool;
 }

@@ -55,21 +55,6 @@ std::size_t find_stimulus(const StimulusManifest& manifest, const StimulusRefere
                           ref.condition, ref.utterance));
 }
 
-// The videos a participant's draw comes from: the stimuli that are neither training nor gold.
-std::vector<AssignableVideo> drawable_pool(const StimulusManifest& manifest,
-                                           const StudyDesign& design) {
-  std::set<std::size_t> apart;
-  for (const StimulusReference& t : design.training)
-    apart.insert(find_stimulus(manifest, t, "training"));
-  for (const GoldVideo& g : design.gold) apart.insert(find_stimulus(manifest, g.stimulus, "gold"));
-  std::vector<AssignableVideo> pool;
-  for (std::size_t i = 0; i < manifest.videos.size(); ++i) {
-    if (!apart.count(i))
-      pool.push_back({manifest.videos[i].condition, manifest.videos[i].utterance});
-  }
-  return pool;
-}
-
 std::string new_video_id(std::set<std::string>& ids) {
   std::string id;
   do id = secure_random_hex(8);
@@ -126,6 +111,20 @@ void write_database(const fs::path& file, const StudyInitOptions& options,
 }
 
 }  // namespace
+
+std::vector<AssignableVideo> drawable_pool(const StimulusManifest& manifest,
+                                           const StudyDesign& design) {
+  std::set<std::size_t> apart;
+  for (const StimulusReference& t : design.training)
+    apart.insert(find_stimulus(manifest, t, "training"));
+  for (const GoldVideo& g : design.gold) apart.insert(find_stimulus(manifest, g.stimulus, "gold"));
+  std::vector<AssignableVideo> pool;
+  for (std::size_t i = 0; i < manifest.videos.size(); ++i) {
+    if (!apart.count(i))
+      pool.push_back({manifest.videos[i].condition, manifest.videos[i].utterance});
+  }
+  return pool;
+}
 
 StudyInitResult init_study(const StudyInitOptions& options) {
   const fs::path database = study_database_path(options.study);

@@ -4,8 +4,11 @@
 #include <cstddef>
 #include <filesystem>
 #include <string>
+#include <vector>
 
+#include "formats/stimulus_manifest.hpp"
 #include "study/study_design.hpp"
+#include "study/video_assignment.hpp"
 
 namespace lasyn {
 
@@ -25,6 +28,11 @@ struct StudyInitResult {
 // videos exist, a participant's videos can be drawn), then writes STUDY/study.sqlite whole or
 // not at all.
 StudyInitResult init_study(const StudyInitOptions& options);
+
+// The videos a participant's draw comes from: the stimuli that are neither the design's
+// training nor its gold videos. Throws Error when the manifest lacks one of those.
+std::vector<AssignableVideo> drawable_pool(const StimulusManifest& manifest,
+                                           const StudyDesign& design);
 
 std::string format_study_init_summary(const StudyInitResult& result);
 

@@ -6,7 +6,15 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(embree 3 REQUIRED)  # the render benchmark's raw Embree reference
 find_package(assimp REQUIRED)
-include(GoogleTest)
+
+# lasyn_gtest(TARGET LABEL): TARGET is one ctest test, run whole, so that a suite's shared
+# fixture (a prepared corpus, a trained voice, a rendered batch) is built once per executable
+# instead of once per test, as per-test discovery would; GoogleTest still reports every test.
+function(lasyn_gtest target label)
+  add_test(NAME ${target} COMMAND ${target})
+  set_tests_properties(${target} PROPERTIES LABELS ${label} TIMEOUT 1500
+    ENVIRONMENT "${LASYN_SANITIZER_ENVIRONMENT}")
+endfunction()
 
 # What the tests share: scratch directories, running commands, the oracles and what to do when
 # one is missing (LASYN_REQUIRE_ORACLES), readers of what the oracles write.
@@ -37,8 +45,7 @@ foreach(source ${INTEGRATION_SOURCES})
     lasyn_study lasyn_analysis lasyn_test_support assimp::assimp PkgConfig::HTTPLIB
     GTest::gtest_main)
   add_dependencies(${target} lasyn)
-  gtest_discover_tests(${target} TEST_PREFIX ${target}.
-    PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60)
+  lasyn_gtest(${target} integration)
 endforeach()
 
 # Benchmarks: measure and print; never part of the pass/fail suite.

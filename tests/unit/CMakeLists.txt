@@ -16,8 +16,7 @@ foreach(source ${sources})
   set(target unit_${prefix}_${name})
   add_executable(${target} ${source})
   target_link_libraries(${target} PRIVATE ${library} lasyn_test_support GTest::gtest_main)
-  gtest_discover_tests(${target} TEST_PREFIX ${target}.
-    PROPERTIES LABELS unit ENVIRONMENT "${LASYN_SANITIZER_ENVIRONMENT}" DISCOVERY_TIMEOUT 60)
+  lasyn_gtest(${target} unit)
 endforeach()
 
 # What some tests use besides their library, each for a reason of its own: an oracle that is a

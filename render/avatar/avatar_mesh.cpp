@@ -32,6 +32,22 @@ void check_size(std::size_t size, std::size_t expected, const char* what,
   }
 }
 
+void check_expression(const ExpressionShape& shape, std::size_t vertices,
+                      const std::string& source) {
+  if (shape.deltas.size() != shape.vertices.size()) {
+    throw Error(source, fmt::format("expression {}: {} deltas for {} vertices", shape.name,
+                                    shape.deltas.size(), shape.vertices.size()));
+  }
+  for (std::size_t k = 0; k < shape.vertices.size(); ++k) {
+    const int v = shape.vertices[k];
+    if (v < 0 || static_cast<std::size_t>(v) >= vertices || (k > 0 && v <= shape.vertices[k - 1]))
+      throw Error(source,
+                  fmt::format("expression {}: vertex {} is out of order or range", shape.name, v));
+    if (!shape.deltas[k].allFinite())
+      throw Error(source, fmt::format("expression {}: vertex {} is not finite", shape.name, v));
+  }
+}
+
 }  // namespace
 
 void validate_avatar_mesh(const AvatarMesh& mesh, const std::string& source) {
@@ -61,6 +77,7 @@ void validate_avatar_mesh(const AvatarMesh& mesh, const std::string& source) {
       throw Error(source, fmt::format("triangle {} repeats a vertex", t));
     }
   }
+  for (const ExpressionShape& shape : mesh.expressions) check_expression(shape, vertices, source);
   for (int m = 0; m < kMarkerCount; ++m) {
     const int v = mesh.marker_vertices[m];
     if (v < 0 || static_cast<std::size_t>(v) >= vertices) {

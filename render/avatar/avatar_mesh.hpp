@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -35,6 +36,14 @@ enum class RigPart : std::uint8_t {
   Body,      // neck base and shoulders: no head pose
 };
 
+// An expression shape (a blendshape, a glTF morph target) at full weight: how far it moves each
+// vertex it moves from the neutral.
+struct ExpressionShape {
+  std::string name;                     // the rig's name for it (the scene may rename the file's)
+  std::vector<int> vertices;            // ascending: the vertices it moves
+  std::vector<Eigen::Vector3f> deltas;  // per entry of `vertices`, head frame, cm
+};
+
 // An avatar at rest: a triangle mesh in the head frame (marker_set.hpp conventions: cm, origin
 // between the ears, x to the subject's left, y up, z forward), with everything the rig and the
 // renderer need per vertex and per triangle. The topology never changes; a frame is a new set
@@ -52,6 +61,9 @@ struct AvatarMesh {
   // The closed-eyelid pose of each eye: per vertex the position when that eye's lids are shut
   // (equal to `positions` wherever the lids do not move). Empty when the avatar cannot blink.
   std::vector<Eigen::Vector3f> blink_left, blink_right;
+
+  // The head's expression shapes, empty for a head that has none (the procedural one).
+  std::vector<ExpressionShape> expressions;
 
   // The marker binding: the vertex carrying each marker of marker_set() (same order). Their
   // neutral positions are the avatar's own marker layout, onto which an actor's is retargeted.

@@ -12,11 +12,13 @@
 #include <map>
 #include <numeric>
 #include <optional>
+#include <set>
 #include <unordered_map>
 
 #include "core/error.hpp"
 #include "face/face_motion.hpp"
 #include "render/avatar/disjoint_sets.hpp"
+#include "render/avatar/mesh_instances.hpp"
 
 namespace lasyn {
 namespace {
@@ -27,15 +29,6 @@ enum class PartCode { Skull, Jaw, Teeth, EyeLeft, EyeRight, Body, Face };
 struct Context {
   std::string scene, mesh;
   Error error(const std::string& message) const { return Error(scene, mesh + ": " + message); }
-};
-
-struct Placement {
-  Eigen::Matrix3f linear;
-  Eigen::Vector3f translation;
-  Eigen::Vector3f operator()(const Eigen::Vector3f& p) const { return linear * p + translation; }
-  Eigen::Vector3f operator()(const aiVector3D& p) const {
-    return (*this)(Eigen::Vector3f(p.x, p.y, p.z));
-  }
 };
 
 Placement placement(const SceneAvatar& avatar, const Context& context) {
@@ -56,9 +49,7 @@ const aiScene* read_mesh_file(Assimp::Importer& importer, const std::filesystem:
   // them before it, and they abort the process on such a face.
   const aiScene* scene = importer.ReadFile(file.string(), 0);
   if (scene != nullptr) scene = importer.ApplyPostProcessing(aiProcess_ValidateDataStructure);
-  if (scene != nullptr) {
-    scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_PreTransformVertices);
-  }
+  if (scene != nullptr) scene = importer.ApplyPostProcessing(aiProcess_Triangulate);
   if (scene == nullptr || scene->mNumMeshes == 0) {
     const std::string why = scene == nullptr ? importer.GetErrorString() : "no meshes";
     throw context.error(fmt::format("cannot import: {}", why));
@@ -110,34 +101,31 @@ T mapped(const std::map<std::string, std::string>& map, const std::string& key, 
   return found == map.end() ? fallback : parse(found->second, context);
 }
 
-struct PositionKey {
-  std::uint32_t x, y, z;
-  bool operator==(const PositionKey&) const = default;
-};
-struct PositionHash {
-  std::size_t operator()(const PositionKey& k) const {
-    return (std::size_t{k.x} * 73856093u) ^ (std::size_t{k.y} * 19349663u) ^
-           (std::size_t{k.z} * 83492791u);
-  }
-};
-
-// Welds bit-identical positions; returns the corner -> vertex map and fills the positions.
-std::vector<std::vector<int>> weld(const aiScene* scene, const Placement& place,
+// Welds the corners that every shape puts at bit-identical positions: across UV seams and
+// material borders, but not across a lip seam that is closed at rest and opens in a shape
+// (assimp's JoinIdenticalVertices compares the base alone, assimp issue #5353). Returns the
+// corner -> vertex map and fills the base positions.
+std::vector<std::vector<int>> weld(const CornerPositions& base,
+                                   const std::vector<const CornerPositions*>& shapes,
                                    std::vector<Eigen::Vector3f>& positions) {
-  std::unordered_map<PositionKey, int, PositionHash> index;
-  std::vector<std::vector<int>> corner_vertex(scene->mNumMeshes);
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh* mesh = scene->mMeshes[m];
-    corner_vertex[m].resize(mesh->mNumVertices);
-    for (unsigned k = 0; k < mesh->mNumVertices; ++k) {
-      const aiVector3D& p = mesh->mVertices[k];
+  std::unordered_map<std::string, int> index;
+  std::vector<std::vector<int>> corner_vertex(base.size());
+  std::string key;
+  const auto append = [&key](const Eigen::Vector3f& p) {
+    for (int k = 0; k < 3; ++k) {
       // +0.0f folds -0 into 0, which compare equal but differ in bits.
-      const PositionKey key{std::bit_cast<std::uint32_t>(p.x + 0.0f),
-                            std::bit_cast<std::uint32_t>(p.y + 0.0f),
-                            std::bit_cast<std::uint32_t>(p.z + 0.0f)};
+      const auto bits = std::bit_cast<std::array<char, 4>>(p[k] + 0.0f);
+      key.append(bits.data(), bits.size());
+    }
+  };
+  for (std::size_t i = 0; i < base.size(); ++i) {
+    for (std::size_t k = 0; k < base[i].size(); ++k) {
+      key.clear();
+      append(base[i][k]);
+      for (const CornerPositions* shape : shapes) append((*shape)[i][k]);
       const auto [it, added] = index.try_emplace(key, static_cast<int>(positions.size()));
-      if (added) positions.push_back(place(p));
-      corner_vertex[m][k] = it->second;
+      if (added) positions.push_back(base[i][k]);
+      corner_vertex[i].push_back(it->second);
     }
   }
   return corner_vertex;
@@ -159,6 +147,7 @@ float split_height(std::vector<float> heights) {
 
 struct ImportBuilder {
   const aiScene* scene;
+  const std::vector<MeshInstance>& instances;
   const SceneAvatar& avatar;
   const Context& context;
   const std::vector<std::vector<int>>& corner_vertex;
@@ -169,8 +158,8 @@ struct ImportBuilder {
 
 void build_triangles(ImportBuilder& b) {
   b.visible.assign(b.mesh.vertex_count(), false);
-  for (unsigned m = 0; m < b.scene->mNumMeshes; ++m) {
-    const aiMesh* mesh = b.scene->mMeshes[m];
+  for (std::size_t m = 0; m < b.instances.size(); ++m) {
+    const aiMesh* mesh = b.instances[m].mesh;
     const auto material = mapped<std::optional<Material>>(
         b.avatar.materials, material_of(b.scene, mesh), Material::Skin, parse_material, b.context);
     if (!material) continue;
@@ -191,8 +180,8 @@ void build_triangles(ImportBuilder& b) {
 void assign_parts_and_albedo(ImportBuilder& b) {
   b.codes.assign(b.mesh.vertex_count(), PartCode::Face);
   b.mesh.albedo.assign(b.mesh.vertex_count(), Eigen::Vector3f::Constant(-1));
-  for (unsigned m = 0; m < b.scene->mNumMeshes; ++m) {
-    const aiMesh* mesh = b.scene->mMeshes[m];
+  for (std::size_t m = 0; m < b.instances.size(); ++m) {
+    const aiMesh* mesh = b.instances[m].mesh;
     const std::string name = material_of(b.scene, mesh);
     const PartCode code = mapped(b.avatar.parts, name, PartCode::Face, parse_part, b.context);
     aiColor3D diffuse(0.6f, 0.6f, 0.6f);
@@ -218,8 +207,8 @@ void assign_parts_and_albedo(ImportBuilder& b) {
 void split_teeth(ImportBuilder& b) {
   const std::size_t n = b.mesh.vertex_count();
   DisjointSets rows(n);
-  for (unsigned m = 0; m < b.scene->mNumMeshes; ++m) {
-    const aiMesh* mesh = b.scene->mMeshes[m];
+  for (std::size_t m = 0; m < b.instances.size(); ++m) {
+    const aiMesh* mesh = b.instances[m].mesh;
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
       for (unsigned k = 1; k < face.mNumIndices; ++k) {
@@ -347,6 +336,37 @@ Eigen::Vector3f estimate_jaw_pivot(const AvatarMesh& mesh) {
       .cast<float>();
 }
 
+// Applies the scene's renaming (from the names the file and the scene gave) and refuses what
+// would make a shape ambiguous: two shapes of one name, or a renaming of a name no shape has.
+void rename_expressions(std::vector<MorphTarget>& expressions,
+                        const std::map<std::string, std::string>& names, const Context& context) {
+  std::set<std::string> original, renamed;
+  for (MorphTarget& target : expressions) {
+    original.insert(target.name);
+    if (const auto found = names.find(target.name); found != names.end()) {
+      target.name = found->second;
+    }
+    if (!renamed.insert(target.name).second)
+      throw context.error(fmt::format("two expressions are named \"{}\"", target.name));
+  }
+  for (const auto& [from, to] : names) {
+    if (!original.contains(from))
+      throw context.error(fmt::format("expression_names: no expression is named \"{}\"", from));
+  }
+}
+
+ExpressionShape expression_shape(std::string name, const std::vector<Eigen::Vector3f>& neutral,
+                                 const std::vector<Eigen::Vector3f>& shape) {
+  ExpressionShape expression{std::move(name), {}, {}};
+  for (std::size_t v = 0; v < neutral.size(); ++v) {
+    const Eigen::Vector3f delta = shape[v] - neutral[v];
+    if (delta.isZero(0)) continue;
+    expression.vertices.push_back(static_cast<int>(v));
+    expression.deltas.push_back(delta);
+  }
+  return expression;
+}
+
 }  // namespace
 
 AvatarImport::AvatarImport(const SceneAvatar& avatar, const std::string& scene_file)
@@ -357,12 +377,29 @@ AvatarImport::AvatarImport(const SceneAvatar& avatar, const std::string& scene_f
   const aiScene* scene = read_mesh_file(importer, avatar.mesh, context);
   check_map_keys(avatar.materials, "materials", scene, context);
   check_map_keys(avatar.parts, "parts", scene, context);
-
-  layout_.corner_vertex = weld(scene, place, mesh_.positions);
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    layout_.face_counts.push_back(scene->mMeshes[m]->mNumFaces);
+  const std::vector<MeshInstance> instances = mesh_instances(scene, place);
+  if (instances.empty()) throw context.error("no node places a mesh");
+  for (const MeshInstance& instance : instances) {
+    layout_.vertex_counts.push_back(instance.mesh->mNumVertices);
+    layout_.face_counts.push_back(instance.mesh->mNumFaces);
   }
-  ImportBuilder builder{scene, avatar, context, layout_.corner_vertex, mesh_, {}, {}};
+
+  std::vector<MorphTarget> expressions = morph_targets(instances);
+  for (const auto& [name, file] : avatar.expressions) {
+    expressions.push_back({name, shape_corners(file)});
+  }
+  rename_expressions(expressions, avatar.expression_names, context);
+  std::vector<MorphTarget> blinks;
+  for (const auto* file : {&avatar.blink_left, &avatar.blink_right}) {
+    if (!file->empty()) blinks.push_back({file->string(), shape_corners(*file)});
+  }
+  std::vector<const CornerPositions*> shapes;
+  for (const auto* targets : {&expressions, &blinks}) {
+    for (const MorphTarget& target : *targets) shapes.push_back(&target.corners);
+  }
+  layout_.corner_vertex = weld(base_corners(instances), shapes, mesh_.positions);
+
+  ImportBuilder builder{scene, instances, avatar, context, layout_.corner_vertex, mesh_, {}, {}};
   build_triangles(builder);
   assign_parts_and_albedo(builder);
   split_teeth(builder);
@@ -372,36 +409,56 @@ AvatarImport::AvatarImport(const SceneAvatar& avatar, const std::string& scene_f
   mesh_.jaw_pivot =
       avatar.jaw_pivot ? place(avatar.jaw_pivot->cast<float>()) : estimate_jaw_pivot(mesh_);
   if (!mesh_.jaw_pivot.allFinite()) throw context.error("the jaw pivot is not finite");
-  if (!avatar.blink_left.empty()) mesh_.blink_left = shape(avatar.blink_left);
-  if (!avatar.blink_right.empty()) mesh_.blink_right = shape(avatar.blink_right);
+  for (const MorphTarget& target : expressions) {
+    mesh_.expressions.push_back(
+        expression_shape(target.name, mesh_.positions, to_vertices(target.corners)));
+  }
+  std::size_t blink = 0;
+  if (!avatar.blink_left.empty()) mesh_.blink_left = to_vertices(blinks[blink++].corners);
+  if (!avatar.blink_right.empty()) mesh_.blink_right = to_vertices(blinks[blink].corners);
   validate_avatar_mesh(mesh_, scene_file + ": " + avatar.mesh.string());
 }
 
 std::vector<Eigen::Vector3f> AvatarImport::shape(const std::filesystem::path& file) const {
+  return to_vertices(shape_corners(file));
+}
+
+CornerPositions AvatarImport::shape_corners(const std::filesystem::path& file) const {
   const Context context{scene_file_, file.string()};
   Assimp::Importer importer;
   const aiScene* scene = read_mesh_file(importer, file, context);
-  const auto& corners = layout_.corner_vertex;
-  if (scene->mNumMeshes != corners.size()) {
-    throw context.error(fmt::format("{} meshes, the avatar's {} has {}", scene->mNumMeshes,
-                                    avatar_.mesh.string(), corners.size()));
+  const std::vector<MeshInstance> instances = mesh_instances(scene, placement(avatar_, context));
+  if (instances.size() != layout_.vertex_counts.size()) {
+    throw context.error(fmt::format("{} meshes, the avatar's {} has {}", instances.size(),
+                                    avatar_.mesh.string(), layout_.vertex_counts.size()));
   }
-  const Placement place = placement(avatar_, context);
-  std::vector<Eigen::Vector3f> positions(mesh_.vertex_count());
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh* mesh = scene->mMeshes[m];
-    if (mesh->mNumVertices != corners[m].size() || mesh->mNumFaces != layout_.face_counts[m]) {
+  for (std::size_t m = 0; m < instances.size(); ++m) {
+    const aiMesh* mesh = instances[m].mesh;
+    if (mesh->mNumVertices != layout_.vertex_counts[m] ||
+        mesh->mNumFaces != layout_.face_counts[m]) {
       throw context.error(
           fmt::format("mesh {} has {} vertices and {} faces, the avatar's {} has {} and {}", m,
-                      mesh->mNumVertices, mesh->mNumFaces, avatar_.mesh.string(), corners[m].size(),
-                      layout_.face_counts[m]));
-    }
-    for (unsigned k = 0; k < mesh->mNumVertices; ++k) {
-      positions[corners[m][k]] = place(mesh->mVertices[k]);
+                      mesh->mNumVertices, mesh->mNumFaces, avatar_.mesh.string(),
+                      layout_.vertex_counts[m], layout_.face_counts[m]));
     }
   }
-  for (const Eigen::Vector3f& p : positions) {
-    if (!p.allFinite()) throw context.error("a vertex is not finite");
+  CornerPositions corners = base_corners(instances);
+  for (const std::vector<Eigen::Vector3f>& mesh : corners) {
+    for (const Eigen::Vector3f& p : mesh) {
+      if (!p.allFinite()) throw context.error("a vertex is not finite");
+    }
+  }
+  return corners;
+}
+
+std::vector<Eigen::Vector3f> AvatarImport::to_vertices(const CornerPositions& corners) const {
+  // Before welding (an expression file is read to weld by) no vertex exists yet; corners that
+  // share a vertex agree, since every shape took part in the weld.
+  std::vector<Eigen::Vector3f> positions(mesh_.vertex_count());
+  for (std::size_t m = 0; m < corners.size(); ++m) {
+    for (std::size_t k = 0; k < corners[m].size(); ++k) {
+      positions[layout_.corner_vertex[m][k]] = corners[m][k];
+    }
   }
   return positions;
 }

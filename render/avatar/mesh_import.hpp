@@ -3,14 +3,21 @@
 // Imported avatars: a head mesh read through assimp (OBJ, PLY, glTF, FBX) and bound to the rig
 // by the scene file's avatar entry (scene_file.hpp: SceneAvatar).
 //
-// Vertices. assimp is asked to triangulate and to bake node transforms; it hands out one
-// vertex per face corner for most formats, so corners with bit-identical positions are welded
-// into one vertex, which also joins the skin across UV seams and material borders. Vertex i is
-// the i-th distinct position met walking assimp's meshes (for OBJ: one per material, in order
-// of first use; for glTF: one per primitive) and each mesh's vertices in order: for an OBJ whose
-// faces list their vertices in file order this is the file's vertex order; it is the order a marker
-// anchor's "vertex" index refers to. Corners of one vertex that faces of a single mesh reuse become
-// one triangle index; triangles whose corners weld together are dropped.
+// Vertices. assimp is asked to triangulate; the node transforms are applied here, mesh by
+// mesh instance (mesh_instances.hpp). assimp hands out one vertex per face corner for most
+// formats, so corners are welded into one vertex where the neutral and every shape of the head
+// (morph targets, expression files, blink shapes) put them at bit-identical positions: that
+// joins the skin across UV seams and material borders, but not the lips where they touch at
+// rest. Vertex i is the i-th distinct corner met walking the mesh instances (for OBJ: one per
+// material, in order of first use; for glTF: one per primitive) and each mesh's vertices in
+// order: for an OBJ whose faces list their vertices in file order this is the file's vertex
+// order; it is the order a marker anchor's "vertex" index refers to. Corners of one vertex that
+// faces of a single mesh reuse become one triangle index; triangles whose corners weld together
+// are dropped.
+//
+// Expressions. The file's morph targets (glTF), then the scene's expression files, each named
+// as the file names it or as the scene's expression_names renames it; each becomes an
+// ExpressionShape of the vertices it moves.
 //
 // Materials and parts. The scene maps each mesh material name to a lasyn material (or
 // "hidden": those triangles are left out, their vertices stay) and to a rig part; unmapped
@@ -38,6 +45,7 @@
 
 #include "formats/scene_file.hpp"
 #include "render/avatar/avatar_mesh.hpp"
+#include "render/avatar/mesh_instances.hpp"
 
 namespace lasyn {
 
@@ -60,9 +68,13 @@ class AvatarImport {
 
  private:
   struct Layout {
-    std::vector<std::vector<int>> corner_vertex;  // per assimp mesh, per corner: our vertex
-    std::vector<std::size_t> face_counts;         // per assimp mesh
+    std::vector<std::vector<int>> corner_vertex;       // per mesh instance, per corner: our vertex
+    std::vector<unsigned> vertex_counts, face_counts;  // per mesh instance
   };
+
+  // A shape file's corner positions, checked against the avatar's meshes.
+  CornerPositions shape_corners(const std::filesystem::path& file) const;
+  std::vector<Eigen::Vector3f> to_vertices(const CornerPositions& corners) const;
 
   SceneAvatar avatar_;
   std::string scene_file_;

@@ -61,6 +61,16 @@ struct SceneAvatar {
   std::vector<MarkerAnchor> markers;  // every marker of the set; the importer checks the names
   // Optional closed-eye shapes on the same topology (e.g. the eyeBlink blend shapes).
   std::filesystem::path blink_left, blink_right;
+  // Expression shapes besides the file's own morph targets: shape name -> a file on the same
+  // topology (ICT FaceKit's folder of OBJs); and names the file or this map uses -> the names
+  // the rig knows (ARKit's, face/arkit_shapes.hpp), for heads whose exporter spells them its
+  // own way.
+  std::map<std::string, std::filesystem::path> expressions;
+  std::map<std::string, std::string> expression_names;
+  // How the markers drive the head: Auto is the shape solve when the head has expression
+  // shapes and the marker interpolant when it has none.
+  enum class Rig { Auto, Markers, Shapes };
+  Rig rig = Rig::Auto;
   std::optional<Eigen::Vector3d> jaw_pivot;  // mesh coordinates; estimated when absent
   // Maps the mesh's coordinates to the head frame: p_head = scale * R(rotation_deg) p +
   // translation.

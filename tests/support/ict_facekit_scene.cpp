@@ -37,7 +37,15 @@ const std::filesystem::path& ict_facekit_assets() {
   return assets;
 }
 
-std::optional<std::filesystem::path> write_ict_facekit_scene(const std::filesystem::path& dir) {
+const std::vector<std::string>& ict_facekit_expression_files() {
+  static const std::vector<std::string> names{
+      "jawOpen",        "mouthClose",    "mouthSmile_L",  "mouthSmile_R",  "mouthStretch_L",
+      "mouthStretch_R", "cheekSquint_L", "cheekSquint_R", "browInnerUp_L", "browInnerUp_R"};
+  return names;
+}
+
+std::optional<std::filesystem::path> write_ict_facekit_scene(const std::filesystem::path& dir,
+                                                             IctHead head) {
   const std::filesystem::path neutral = ict_facekit_assets() / "generic_neutral_mesh.obj";
   if (!std::filesystem::exists(neutral)) return std::nullopt;
   static const std::array<std::pair<const char*, int>, 33> kMarkerVertices{{
@@ -59,13 +67,11 @@ std::optional<std::filesystem::path> write_ict_facekit_scene(const std::filesyst
     const Eigen::Vector3d& p = vertices.at(vertex);
     markers[marker] = {{"point", {p.x(), p.y(), p.z()}}};
   }
-  const nlohmann::json scene = {
+  nlohmann::json scene = {
       {"format", "lasyn-scene"},
       {"avatar",
        {{"kind", "mesh"},
         {"mesh", neutral.string()},
-        {"blink_left", (ict_facekit_assets() / "eyeBlink_L.obj").string()},
-        {"blink_right", (ict_facekit_assets() / "eyeBlink_R.obj").string()},
         // The eye occlusion, blend and tear-film shells are transparent layers in the kit:
         // lasyn's opaque materials would paint them grey over the eyes.
         {"materials",
@@ -95,6 +101,17 @@ std::optional<std::filesystem::path> write_ict_facekit_scene(const std::filesyst
           {"M_EyeOcclusion", "face"},
           {"M_EyeLashes", "face"}}},
         {"markers", markers}}}};
+  nlohmann::json& avatar = scene["avatar"];
+  if (head == IctHead::Gltf) {
+    avatar["mesh"] = (ict_facekit_assets() / "ict-facekit-arkit.glb").string();
+  } else {
+    avatar["blink_left"] = (ict_facekit_assets() / "eyeBlink_L.obj").string();
+    avatar["blink_right"] = (ict_facekit_assets() / "eyeBlink_R.obj").string();
+  }
+  if (head == IctHead::ObjWithExpressions) {
+    for (const std::string& name : ict_facekit_expression_files())
+      avatar["expressions"][name] = (ict_facekit_assets() / (name + ".obj")).string();
+  }
   const std::filesystem::path path = dir / "ict-facekit.json";
   write_file(path, scene.dump(2));
   return path;

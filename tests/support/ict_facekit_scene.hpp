@@ -10,13 +10,24 @@
 // each marker by the vertex's position, so it does not depend on the importer's vertex order.
 #include <filesystem>
 #include <optional>
+#include <string>
+#include <vector>
 
 namespace lasyn::testing_support {
 
 // ../shared/assets/ict-facekit: the neutral head and its expression shapes as OBJ files.
 const std::filesystem::path& ict_facekit_assets();
 
+// The kit's expression OBJs besides the blinks, by their file names (jawOpen, mouthClose, ...).
+const std::vector<std::string>& ict_facekit_expression_files();
+
+// How the scene brings the head in: the neutral OBJ with the blink OBJs as its closed-eye
+// shapes; the same with every expression OBJ as the scene's expressions (the folder style);
+// or the glb with all 53 expressions as morph targets.
+enum class IctHead { Obj, ObjWithExpressions, Gltf };
+
 // Writes DIR/ict-facekit.json and returns its path, or nothing when the kit is absent.
-std::optional<std::filesystem::path> write_ict_facekit_scene(const std::filesystem::path& dir);
+std::optional<std::filesystem::path> write_ict_facekit_scene(const std::filesystem::path& dir,
+                                                             IctHead head = IctHead::Obj);
 
 }  // namespace lasyn::testing_support

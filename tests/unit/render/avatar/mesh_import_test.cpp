@@ -154,6 +154,37 @@ TEST_F(MeshImport, AppliesTheTransformAndReadsBlinkShapes) {
   EXPECT_TRUE(mesh.blink_right.empty());
 }
 
+// A skin triangle hangs off the grid's corner (6, 5) by a vertex of its own at the same place,
+// as a lower lip touches the upper at rest. The expression "open" moves that vertex away: the
+// weld must keep it apart from the grid's, which a weld of the neutral alone would not.
+TEST_F(MeshImport, ReadsExpressionFilesAndWeldsByEveryShape) {
+  const auto with_flap = [&](const std::string& name, double flap_y) {
+    std::ifstream in(write_obj());
+    std::stringstream obj;
+    obj << in.rdbuf() << "v 6 " << flap_y << " 10\nv 7 5 10\nv 7 6 10\nusemtl Skin\nf 53 54 55\n";
+    return write(name, obj.str());
+  };
+  SceneAvatar a = avatar(with_flap("neutral.obj", 5));
+  const std::size_t welded = import_avatar(a, "scene.json").vertex_count();
+  a.expressions["open"] = with_flap("open.obj", 5.5);
+  a.expression_names["open"] = "jawOpen";
+  const AvatarMesh mesh = import_avatar(a, "scene.json");
+  EXPECT_EQ(mesh.vertex_count(), welded + 1);
+  ASSERT_EQ(mesh.expressions.size(), 1u);
+  const ExpressionShape& open = mesh.expressions[0];
+  EXPECT_EQ(open.name, "jawOpen");
+  ASSERT_EQ(open.vertices.size(), 1u);
+  EXPECT_EQ(mesh.positions[open.vertices[0]], Eigen::Vector3f(6, 5, 10));
+  EXPECT_EQ(open.deltas[0], Eigen::Vector3f(0, 0.5f, 0));
+  EXPECT_NE(index_of(mesh, {6, 5, 10}), open.vertices[0]);  // the grid's own corner stays
+
+  a.expression_names = {{"shut", "mouthClose"}};
+  EXPECT_THROW(import_avatar(a, "scene.json"), Error);
+  a.expression_names = {{"open", "jawOpen"}};
+  a.expressions["other"] = write_obj(0, true);
+  EXPECT_THROW(import_avatar(a, "scene.json"), Error);
+}
+
 TEST_F(MeshImport, ReadsPlyVertexColours) {
   std::string ply =
       "ply\nformat ascii 1.0\nelement vertex 42\nproperty float x\nproperty float y\n"

@@ -158,7 +158,8 @@ class IctFacekit : public ::testing::Test {
 
 TEST_F(IctFacekit, ImportsTheHeadWithItsParts) {
   const AvatarMesh& mesh = import_->mesh();
-  EXPECT_EQ(mesh.vertex_count(), 26374u);  // 26719 OBJ vertices, coincident ones welded
+  // 26719 OBJ vertices, welded where the neutral and both blink shapes put them together.
+  EXPECT_EQ(mesh.vertex_count(), 26383u);
   int jaw = 0, eyes = 0;
   for (const RigPart part : mesh.parts) {
     jaw += part == RigPart::Jaw;

@@ -8,7 +8,8 @@ namespace {
 Placement compose(const Placement& outer, const aiMatrix4x4& m) {
   Eigen::Matrix3f linear;
   linear << m.a1, m.a2, m.a3, m.b1, m.b2, m.b3, m.c1, m.c2, m.c3;
-  return {outer.linear * linear, outer.linear * Eigen::Vector3f(m.a4, m.b4, m.c4) + outer.translation};
+  return {outer.linear * linear,
+          outer.linear * Eigen::Vector3f(m.a4, m.b4, m.c4) + outer.translation};
 }
 
 void walk(const aiScene* scene, const aiNode* node, const Placement& parent,

@@ -110,18 +110,10 @@ std::vector<MarkerAnchor> read_markers(const JsonNode& node) {
   return markers;
 }
 
-SceneAvatar::Rig read_rig(const JsonNode& node) {
-  const std::string name = node.text();
-  if (name == "auto") return SceneAvatar::Rig::Auto;
-  if (name == "markers") return SceneAvatar::Rig::Markers;
-  if (name == "shapes") return SceneAvatar::Rig::Shapes;
-  node.fail("must be \"auto\", \"markers\" or \"shapes\"");
-}
-
 SceneAvatar read_avatar(const JsonNode& node, const std::filesystem::path& directory) {
   node.only({"kind", "parameters", "seed", "mesh", "materials", "parts", "markers", "blink_left",
-             "blink_right", "expressions", "expression_names", "rig", "jaw_pivot", "scale",
-             "rotation_deg", "translation"});
+             "blink_right", "expressions", "expression_names", "jaw_pivot", "scale", "rotation_deg",
+             "translation"});
   SceneAvatar avatar;
   const auto path = [&](const JsonNode& n) { return directory / n.text(); };
   if (const auto kind = node.find("kind")) {
@@ -147,7 +139,6 @@ SceneAvatar read_avatar(const JsonNode& node, const std::filesystem::path& direc
     for (const auto& [name, file] : expressions->members()) avatar.expressions[name] = path(file);
   }
   optional(node, "expression_names", avatar.expression_names, read_names);
-  if (const auto rig = node.find("rig")) avatar.rig = read_rig(*rig);
   if (const auto pivot = node.find("jaw_pivot")) avatar.jaw_pivot = vector3(*pivot);
   optional(node, "scale", avatar.scale, [](const JsonNode& n) { return n.positive(); });
   optional(node, "rotation_deg", avatar.rotation_deg, vector3);

@@ -67,10 +67,6 @@ struct SceneAvatar {
   // own way.
   std::map<std::string, std::filesystem::path> expressions;
   std::map<std::string, std::string> expression_names;
-  // How the markers drive the head: Auto is the shape solve when the head has expression
-  // shapes and the marker interpolant when it has none.
-  enum class Rig { Auto, Markers, Shapes };
-  Rig rig = Rig::Auto;
   std::optional<Eigen::Vector3d> jaw_pivot;  // mesh coordinates; estimated when absent
   // Maps the mesh's coordinates to the head frame: p_head = scale * R(rotation_deg) p +
   // translation.

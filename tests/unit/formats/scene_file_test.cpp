@@ -62,6 +62,7 @@ TEST(SceneFile, ReadsAMeshAvatarWithPathsBesideTheSceneFile) {
       "CHIN_C": {"point": [0, -10, 9.5]}, "NOSE_L": {"vertex": 7},
       "CHIN_R": {"point": [0, -10, 9.5]}}}})");
   EXPECT_EQ(scene.avatar.kind, SceneAvatar::Kind::Mesh);
+  EXPECT_TRUE(scene.avatar.expressions.empty());
   EXPECT_EQ(scene.avatar.mesh, std::filesystem::path("/scenes/heads/a.obj"));
   EXPECT_EQ(scene.avatar.blink_left, std::filesystem::path("/scenes/l.obj"));
   EXPECT_TRUE(scene.avatar.blink_right.empty());
@@ -78,6 +79,16 @@ TEST(SceneFile, ReadsAMeshAvatarWithPathsBesideTheSceneFile) {
     }
   }
   EXPECT_EQ(by_point, 3);
+}
+
+TEST(SceneFile, ReadsExpressionShapes) {
+  const SceneDescription scene = parse(R"({"avatar": {
+      "expressions": {"jawOpen": "heads/jawOpen.obj"}, "expression_names": {"JawDrop": "jawOpen"}}})");
+  EXPECT_EQ(scene.avatar.expressions.at("jawOpen"),
+            std::filesystem::path("/scenes/heads/jawOpen.obj"));
+  EXPECT_EQ(scene.avatar.expression_names.at("JawDrop"), "jawOpen");
+  EXPECT_EQ(error_for(R"({"avatar": {"expressions": {"jawOpen": 1}}})"),
+            "s.json: /avatar/expressions/jawOpen: must be a non-empty string");
 }
 
 TEST(SceneFile, ErrorsNameTheFileAndTheField) {

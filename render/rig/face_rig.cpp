@@ -36,10 +36,15 @@ void check_frame(const RigFrame& frame) {
   }
 }
 
+// The blend and the weights index the mesh by its own numbers: they must be in range first.
+const AvatarMesh& validated(const AvatarMesh& mesh) {
+  validate_avatar_mesh(mesh, "face rig");
+  return mesh;
+}
+
 }  // namespace
 
-FaceRig::FaceRig(const AvatarMesh& mesh) : mesh_(mesh) {
-  validate_avatar_mesh(mesh_, "face rig");
+FaceRig::FaceRig(const AvatarMesh& mesh) : mesh_(validated(mesh)), expressions_(mesh_) {
   weights_ = marker_weights(mesh_);
   for (std::size_t v = 0; v < mesh_.vertex_count(); ++v) {
     if (mesh_.parts[v] == RigPart::Jaw) jaw_vertices_.push_back(static_cast<int>(v));
@@ -70,14 +75,21 @@ FaceRig::BlinkDelta FaceRig::blink_delta(const AvatarMesh& mesh,
 void FaceRig::deform(const RigFrame& frame, std::vector<Eigen::Vector3f>& positions) const {
   check_frame(frame);
   positions = mesh_.positions;
-  const Eigen::Matrix3Xd offsets = frame.marker_offsets -
-                                   frame.blink_left * blink_left_.at_markers -
-                                   frame.blink_right * blink_right_.at_markers;
+  Eigen::Matrix3Xd offsets = offsets_without_lids(frame);
+  if (frame.expression_weights.size() > 0) {
+    expressions_.apply(frame.expression_weights, positions);
+    offsets -= expressions_.marker_displacement(frame.expression_weights);
+  }
   move_face(offsets.cast<float>(), positions);
   move_jaw(offsets, positions);
   close_lids(blink_left_, frame.blink_left, positions);
   close_lids(blink_right_, frame.blink_right, positions);
   apply_head_pose(frame.head, positions);
+}
+
+Eigen::Matrix3Xd FaceRig::offsets_without_lids(const RigFrame& frame) const {
+  return frame.marker_offsets - frame.blink_left * blink_left_.at_markers -
+         frame.blink_right * blink_right_.at_markers;
 }
 
 void FaceRig::move_face(const Eigen::Matrix3Xf& offsets,

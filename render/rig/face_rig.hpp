@@ -2,7 +2,11 @@
 
 // The face rig: turns one frame of marker motion into the avatar's vertex positions.
 //
-// Per vertex p (neutral, head frame) by rig part:
+// Expression shapes first, where the head has them and the frame gives their weights w:
+//   p = neutral + sum_k w_k delta_k          (expression_blend.hpp, every part the shapes move)
+// and the marker offsets d_j become what the shapes leave unexplained, d_j - sum_k w_k
+// delta_k(marker j), so the interpolant below adds only that and every marker still lands on
+// its captured position. Then per vertex p by rig part:
 //   Face:   p + sum_j W[v][j] d_j          (marker_weights.hpp: geodesic RBF of the offsets d
 //                                           near the markers, its harmonic extension beyond)
 //   Jaw:    J p                            (jaw_motion.hpp: hinge fitted to the chin markers)
@@ -21,6 +25,7 @@
 
 #include "face/face_motion.hpp"
 #include "render/avatar/avatar_mesh.hpp"
+#include "render/rig/expression_blend.hpp"
 #include "render/rig/marker_weights.hpp"
 
 namespace lasyn {
@@ -31,6 +36,7 @@ struct RigFrame {
   double blink_left = 0, blink_right = 0;  // 0 open .. 1 shut
   HeadPose head;                           // rigid head pose applied last (translation already
                                            // relative: the caller subtracts the mean position)
+  Eigen::VectorXd expression_weights;      // one per AvatarMesh::expressions, or empty: none
 };
 
 class FaceRig {
@@ -42,13 +48,19 @@ class FaceRig {
   std::size_t vertex_count() const { return mesh_.vertex_count(); }
 
   // World positions of every vertex for this frame (resized to vertex_count()). Throws Error
-  // when the offsets are not 3 x 33 and finite, a closure is outside [0, 1], or the pose is
-  // not finite.
+  // when the offsets are not 3 x 33 and finite, a closure is outside [0, 1], the pose is not
+  // finite, or the expression weights are neither empty nor one finite value per shape.
   void deform(const RigFrame& frame, std::vector<Eigen::Vector3f>& positions) const;
 
   // Per vertex: FaceRegion index of the geodesically nearest marker on Face vertices, -1
   // elsewhere (the renderer's marker-region AOV).
   const std::vector<std::int8_t>& vertex_regions() const { return weights_.regions; }
+
+  const ExpressionBlend& expressions() const { return expressions_; }
+
+  // What the expression shapes are solved against in a frame: the marker offsets less what
+  // the frame's eyelid closure does at the markers.
+  Eigen::Matrix3Xd offsets_without_lids(const RigFrame& frame) const;
 
  private:
   struct BlinkDelta {
@@ -66,6 +78,7 @@ class FaceRig {
 
   AvatarMesh mesh_;
   MarkerWeights weights_;
+  ExpressionBlend expressions_;
   std::vector<int> jaw_vertices_;
   BlinkDelta blink_left_, blink_right_;
 };

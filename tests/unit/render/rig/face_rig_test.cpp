@@ -178,6 +178,47 @@ TEST(FaceRig, BlinksLerpTowardsTheShutLids) {
   EXPECT_THROW(rig.deform(frame, positions), Error);
 }
 
+// A "smile" shape raises the face sheet by a smooth field and moves the jaw probe forward.
+// Driven by exactly what the shape does at the markers, the rig reproduces the shape
+// everywhere (the interpolant has nothing left to add, and the jaw's hinge sees no residual);
+// with one marker moved further, that marker still lands on its captured position.
+TEST(FaceRig, ExpressionShapesFirstTheMarkerInterpolantOnWhatTheyLeave) {
+  TestFace f = test_face();
+  ExpressionShape smile{"mouthSmileLeft", {}, {}};
+  for (std::size_t v = 0; v < f.mesh.vertex_count(); ++v) {
+    const Eigen::Vector3f& p = f.mesh.positions[v];
+    if (f.mesh.parts[v] == RigPart::Face) {
+      smile.vertices.push_back(static_cast<int>(v));
+      smile.deltas.emplace_back(0.05f * p.x(), 0.3f * std::exp(-p.squaredNorm() / 50), 0);
+    } else if (f.mesh.parts[v] == RigPart::Jaw) {
+      smile.vertices.push_back(static_cast<int>(v));
+      smile.deltas.emplace_back(0, 0, 0.2f);
+    }
+  }
+  f.mesh.expressions.push_back(smile);
+  const FaceRig rig(f.mesh);
+  RigFrame frame = rest();
+  frame.expression_weights = Eigen::VectorXd::Constant(1, 0.7);
+  frame.marker_offsets = rig.expressions().marker_displacement(frame.expression_weights);
+  std::vector<Eigen::Vector3f> positions;
+  rig.deform(frame, positions);
+  for (std::size_t k = 0; k < smile.vertices.size(); ++k) {
+    const int v = smile.vertices[k];
+    EXPECT_LT((positions[v] - f.mesh.positions[v] - 0.7f * smile.deltas[k]).norm(), 1e-5f) << v;
+  }
+  EXPECT_LT((positions[f.skull] - f.mesh.positions[f.skull]).norm(), 1e-6f);
+
+  const int lip = *marker_index("UPPER_LIP_C");
+  frame.marker_offsets.col(lip) += Eigen::Vector3d(0, 0.4, 0.1);
+  rig.deform(frame, positions);
+  const int v = f.mesh.marker_vertices[lip];
+  EXPECT_LT(
+      (positions[v] - f.mesh.positions[v] - frame.marker_offsets.col(lip).cast<float>()).norm(),
+      1e-5f);
+  frame.expression_weights = Eigen::VectorXd::Zero(2);
+  EXPECT_THROW(rig.deform(frame, positions), Error);
+}
+
 TEST(FaceRig, RejectsBadFramesAndMeshes) {
   TestFace f = test_face();
   const FaceRig rig(f.mesh);

@@ -33,3 +33,5 @@ target_link_libraries(unit_render_avatar_mesh_import_test PRIVATE assimp::assimp
 target_link_libraries(unit_synth_audio_features_test PRIVATE lasyn_demo_corpus)
 # The demo corpus's laughing face is the motion the world markers are fitted to.
 target_link_libraries(unit_face_world_markers_test PRIVATE lasyn_demo_corpus)
+# assimp reads the animated glTF back: its targets, names and keys.
+target_link_libraries(unit_formats_gltf_animation_test PRIVATE assimp::assimp)

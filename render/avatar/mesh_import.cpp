@@ -16,6 +16,7 @@
 #include <unordered_map>
 
 #include "core/error.hpp"
+#include "face/arkit_shapes.hpp"
 #include "face/face_motion.hpp"
 #include "render/avatar/disjoint_sets.hpp"
 #include "render/avatar/mesh_instances.hpp"
@@ -367,6 +368,18 @@ ExpressionShape expression_shape(std::string name, const std::vector<Eigen::Vect
   return expression;
 }
 
+// A head whose shapes include the eye blinks closes its lids with them; empty when it has none.
+std::vector<Eigen::Vector3f> shut_lids(const AvatarMesh& mesh, ArkitShape blink) {
+  for (const ExpressionShape& shape : mesh.expressions) {
+    if (canonical_shape(shape.name) != blink) continue;
+    std::vector<Eigen::Vector3f> shut = mesh.positions;
+    for (std::size_t k = 0; k < shape.vertices.size(); ++k)
+      shut[shape.vertices[k]] += shape.deltas[k];
+    return shut;
+  }
+  return {};
+}
+
 }  // namespace
 
 AvatarImport::AvatarImport(const SceneAvatar& avatar, const std::string& scene_file)
@@ -416,6 +429,8 @@ AvatarImport::AvatarImport(const SceneAvatar& avatar, const std::string& scene_f
   std::size_t blink = 0;
   if (!avatar.blink_left.empty()) mesh_.blink_left = to_vertices(blinks[blink++].corners);
   if (!avatar.blink_right.empty()) mesh_.blink_right = to_vertices(blinks[blink].corners);
+  if (mesh_.blink_left.empty()) mesh_.blink_left = shut_lids(mesh_, ArkitShape::eyeBlinkLeft);
+  if (mesh_.blink_right.empty()) mesh_.blink_right = shut_lids(mesh_, ArkitShape::eyeBlinkRight);
   validate_avatar_mesh(mesh_, scene_file + ": " + avatar.mesh.string());
 }
 

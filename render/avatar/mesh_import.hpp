@@ -17,7 +17,8 @@
 //
 // Expressions. The file's morph targets (glTF), then the scene's expression files, each named
 // as the file names it or as the scene's expression_names renames it; each becomes an
-// ExpressionShape of the vertices it moves.
+// ExpressionShape of the vertices it moves. Without blink files, shapes that are the eye blinks
+// (eyeBlinkLeft, eyeBlink_L, ...: face/arkit_shapes.hpp) give the closed-eye poses.
 //
 // Materials and parts. The scene maps each mesh material name to a lasyn material (or
 // "hidden": those triangles are left out, their vertices stay) and to a rig part; unmapped

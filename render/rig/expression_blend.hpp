@@ -33,8 +33,8 @@ class ExpressionBlend {
     int shape;
     Eigen::Vector3f delta;
   };
-  std::vector<int> moved_;                 // the vertices some shape moves, ascending
-  std::vector<std::size_t> entry_begin_;   // per moved vertex, its first entry; one past the end
+  std::vector<int> moved_;                // the vertices some shape moves, ascending
+  std::vector<std::size_t> entry_begin_;  // per moved vertex, its first entry; one past the end
   std::vector<Entry> entries_;
   Eigen::MatrixXd at_markers_;
 };

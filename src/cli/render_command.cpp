@@ -35,8 +35,11 @@ void parse_frames(const std::string& text, RenderOptions& options) {
 }
 
 void run(RenderArguments& a) {
-  if (a.options.out.empty() && a.options.png_dir.empty() && a.options.exr_dir.empty()) {
-    throw CLI::ValidationError("render", "give --out V.mp4, --png DIR or --exr DIR");
+  const RenderOptions& o = a.options;
+  if (o.out.empty() && o.png_dir.empty() && o.exr_dir.empty() && o.weights_csv.empty() &&
+      o.gltf.empty()) {
+    throw CLI::ValidationError(
+        "render", "give --out V.mp4, --png DIR, --exr DIR, --weights-csv F.csv or --gltf F.glb");
   }
   if (!a.frames.empty()) parse_frames(a.frames, a.options);
   const ThreadLimit limit(a.threads);
@@ -65,6 +68,12 @@ void add_render_command(CLI::App& app) {
   render->add_option("--neutral", options.neutral,
                      "The actor's neutral face: WORK/visual/model.json or a BVH (first frame); "
                      "default: the motion's first frame");
+  render->add_option("--weights-csv", options.weights_csv,
+                     "Also write every video frame's expression weights and head angles as a Live "
+                     "Link Face CSV (a head with expression shapes)");
+  render->add_option("--gltf", options.gltf,
+                     "Also write the head and its performance as an animated glTF binary (.glb: "
+                     "morph weights over time, the head's rotation on its node)");
   add_render_overrides(*render, options.overrides);
   render->add_option("--frames", args->frames,
                      "Only video frames A to B (inclusive), e.g. 0:24, 100: or 50");

@@ -164,6 +164,35 @@ SceneBlinks read_blinks(const JsonNode& node) {
   return blinks;
 }
 
+SceneRig read_rig(const JsonNode& node) {
+  node.only({"kind", "ridge", "l1", "symmetry", "temporal", "marker_noise", "off"});
+  SceneRig rig;
+  if (const auto kind = node.find("kind")) {
+    const std::string name = kind->text();
+    if (name == "markers") {
+      rig.kind = SceneRig::Kind::Markers;
+    } else if (name == "shapes") {
+      rig.kind = SceneRig::Kind::Shapes;
+    } else if (name != "auto") {
+      kind->fail("must be \"auto\", \"markers\" or \"shapes\"");
+    }
+  }
+  const auto not_negative = [](const JsonNode& n) {
+    const double value = n.number();
+    if (value < 0) n.fail("must not be negative");
+    return value;
+  };
+  optional(node, "ridge", rig.ridge, not_negative);
+  optional(node, "l1", rig.l1, not_negative);
+  optional(node, "symmetry", rig.symmetry, not_negative);
+  optional(node, "temporal", rig.temporal, not_negative);
+  optional(node, "marker_noise", rig.marker_noise, not_negative);
+  if (const auto off = node.find("off")) {
+    for (const JsonNode& name : off->elements(-1, "")) rig.off.push_back(name.text());
+  }
+  return rig;
+}
+
 SceneRender read_render(const JsonNode& node) {
   node.only({"width", "height", "fps", "spp", "denoise", "exposure", "crf", "preset",
              "audio_bitrate", "seed"});
@@ -187,8 +216,8 @@ SceneRender read_render(const JsonNode& node) {
 }
 
 SceneDescription read_root(const JsonNode& root, const std::filesystem::path& directory) {
-  root.only(
-      {"format", "camera", "lights", "background", "environment", "avatar", "blinks", "render"});
+  root.only({"format", "camera", "lights", "background", "environment", "avatar", "blinks", "rig",
+             "render"});
   if (const auto format = root.find("format")) {
     if (format->text() != kSceneFormat)
       format->fail("must be \"" + std::string(kSceneFormat) + "\"");
@@ -205,6 +234,7 @@ SceneDescription read_root(const JsonNode& root, const std::filesystem::path& di
   optional(root, "environment", scene.environment, colour);
   if (const auto avatar = root.find("avatar")) scene.avatar = read_avatar(*avatar, directory);
   optional(root, "blinks", scene.blinks, read_blinks);
+  optional(root, "rig", scene.rig, read_rig);
   optional(root, "render", scene.render, read_render);
   return scene;
 }

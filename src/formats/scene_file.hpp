@@ -82,6 +82,16 @@ struct SceneBlinks {
   std::uint64_t seed = 1;
 };
 
+// How the markers drive the head (render/rig/expression_solve.hpp for the solve's terms).
+struct SceneRig {
+  // Auto: the shape solve when the head has expression shapes, else the marker interpolant.
+  enum class Kind { Auto, Markers, Shapes };
+  Kind kind = Kind::Auto;
+  double ridge = 1e-3, l1 = 1e-2, symmetry = 0, temporal = 0.02;
+  double marker_noise = 0.03;    // cm per coordinate: the capture's
+  std::vector<std::string> off;  // shapes held at 0 besides those the markers cannot see
+};
+
 struct SceneRender {
   int width = 640, height = 480;
   double fps = 25.0;
@@ -101,6 +111,7 @@ struct SceneDescription {
   Eigen::Vector3d environment{0.10, 0.10, 0.11};  // uniform sky radiance, occluded (AO)
   SceneAvatar avatar;
   SceneBlinks blinks;
+  SceneRig rig;
   SceneRender render;
 };
 
@@ -113,7 +124,8 @@ std::vector<SceneLight> default_lights();
 // Parses a scene: a JSON object whose optional members mirror the structs above ("format":
 // "lasyn-scene", "camera", "lights" (an array; replaces the default rig), "background",
 // "environment", "avatar" ("markers" is an object: marker name -> {"vertex": i} or
-// {"point": [x, y, z]}), "blinks", "render"). Unknown members are refused. `file` names the source
+// {"point": [x, y, z]}), "blinks", "rig" ("kind": "auto", "markers" or "shapes"),
+// "render"). Unknown members are refused. `file` names the source
 // in errors, which give the JSON pointer of the field
 // ("scenes/x.json: /render/spp: expected a positive whole number"). Relative paths are
 // resolved against `directory`.

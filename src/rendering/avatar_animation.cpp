@@ -1,5 +1,8 @@
 #include "rendering/avatar_animation.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/error.hpp"
 #include "face/face_bvh.hpp"
 #include "face/head_pose_features.hpp"
@@ -55,13 +58,48 @@ Eigen::Matrix3Xd marker_layout(const AvatarMesh& avatar) {
   return layout;
 }
 
+ExpressionSolveSettings solve_settings(const SceneRig& rig) {
+  ExpressionSolveSettings settings;
+  settings.ridge = rig.ridge;
+  settings.l1 = rig.l1;
+  settings.symmetry = rig.symmetry;
+  settings.temporal = rig.temporal;
+  settings.marker_noise = rig.marker_noise;
+  settings.off = rig.off;
+  return settings;
+}
+
+// Frame i's weights of rows sampled at `rate`, at t: linear between neighbours and clamped at
+// the ends, as sample_motion takes the markers.
+Eigen::VectorXd interpolate(const std::vector<Eigen::VectorXd>& rows, double rate, double t) {
+  const double position = std::clamp(t * rate, 0.0, static_cast<double>(rows.size() - 1));
+  const auto i = static_cast<std::size_t>(std::floor(position));
+  const double w = position - static_cast<double>(i);
+  if (i + 1 >= rows.size() || w < 1e-9) return rows[i];
+  return (1 - w) * rows[i] + w * rows[i + 1];
+}
+
 }  // namespace
 
 std::shared_ptr<const RiggedAvatar> rig_scene_avatar(const SceneDescription& scene,
                                                      const std::string& scene_name) {
   AvatarMesh mesh = build_avatar(scene.avatar, scene_name);
   FaceRig rig(mesh);
-  return std::make_shared<const RiggedAvatar>(RiggedAvatar{std::move(mesh), std::move(rig)});
+  const bool shapes = scene.rig.kind == SceneRig::Kind::Shapes ||
+                      (scene.rig.kind == SceneRig::Kind::Auto && !mesh.expressions.empty());
+  if (shapes && mesh.expressions.empty()) {
+    throw Error(scene_name, "/rig/kind: \"shapes\", but the head has no expression shapes");
+  }
+  std::unique_ptr<const ExpressionSolve> solve;
+  try {
+    if (shapes)
+      solve = std::make_unique<const ExpressionSolve>(mesh, rig.expressions(),
+                                                      solve_settings(scene.rig));
+  } catch (const Error& e) {
+    throw Error(scene_name, std::string("/rig: ") + e.what());
+  }
+  return std::make_shared<const RiggedAvatar>(
+      RiggedAvatar{std::move(mesh), std::move(rig), std::move(solve)});
 }
 
 AvatarAnimation::AvatarAnimation(std::shared_ptr<const RiggedAvatar> avatar,
@@ -78,16 +116,38 @@ AvatarAnimation::AvatarAnimation(std::shared_ptr<const RiggedAvatar> avatar,
       orientation_(rest.orientation),
       centre_(mean_translation(motion_)),
       retargeting_(rest.neutral, marker_layout(avatar_->mesh)),
-      blinks_(blinks, seconds) {}
+      blinks_(blinks, seconds) {
+  if (!avatar_->solve) return;
+  std::vector<Eigen::Matrix3Xd> targets;
+  for (std::size_t i = 0; i < motion_.frames(); ++i) {
+    RigFrame frame;
+    frame.marker_offsets = retargeting_.offsets(
+        as_points(motion_.markers.row(static_cast<Eigen::Index>(i)).transpose()));
+    frame.blink_left = frame.blink_right =
+        blinks_.closure(static_cast<double>(i) / motion_.frame_rate);
+    targets.push_back(avatar_->rig.offsets_without_lids(frame));
+  }
+  weights_ = avatar_->solve->solve_sequence(targets);
+}
 
-void AvatarAnimation::positions(double t, std::vector<Eigen::Vector3f>& out) const {
+Eigen::VectorXd AvatarAnimation::expression_weights(double t) const {
+  if (weights_.empty()) return {};
+  return interpolate(weights_, motion_.frame_rate, t);
+}
+
+RigFrame AvatarAnimation::rig_frame(double t) const {
   const FacePose pose = sample_motion(motion_, t);
   RigFrame frame;
   frame.marker_offsets = retargeting_.offsets(as_points(pose.markers));
   frame.blink_left = frame.blink_right = blinks_.closure(t);
   frame.head.translation = pose.head.translation - centre_;
   frame.head.rotation_deg = zxy_euler_degrees(orientation_.transpose() * pose.head.rotation());
-  avatar_->rig.deform(frame, out);
+  frame.expression_weights = expression_weights(t);
+  return frame;
+}
+
+void AvatarAnimation::positions(double t, std::vector<Eigen::Vector3f>& out) const {
+  avatar_->rig.deform(rig_frame(t), out);
 }
 
 }  // namespace lasyn

@@ -10,6 +10,7 @@
 #include "formats/scene_file.hpp"
 #include "render/avatar/avatar_mesh.hpp"
 #include "render/rig/blink_model.hpp"
+#include "render/rig/expression_solve.hpp"
 #include "render/rig/face_rig.hpp"
 #include "render/rig/retargeting.hpp"
 
@@ -26,11 +27,16 @@ namespace lasyn {
 // empty: the motion's first frame (laughs in the corpus start at rest). The head's rotation is
 // performed relative to the reference orientation (the model's, else the motion's mean) and its
 // translation relative to the motion's mean position, so the head stays framed.
+// With the shape solve, the expression weights are solved once, at the motion's own frames in
+// order (each tied to the one before), and interpolated linearly in between as the markers are.
 // The scene's avatar and its rig, built once for any number of performances: building the head
 // and the rig's weights takes over a second, as long as rendering dozens of small frames.
+// `solve` is the marker-to-expression solve when the scene's rig uses the head's shapes
+// (SceneRig: "shapes", or "auto" on a head that has them), else empty.
 struct RiggedAvatar {
   AvatarMesh mesh;
   FaceRig rig;
+  std::unique_ptr<const ExpressionSolve> solve;
 };
 std::shared_ptr<const RiggedAvatar> rig_scene_avatar(const SceneDescription& scene,
                                                      const std::string& scene_name);
@@ -44,6 +50,10 @@ class AvatarAnimation {
   const AvatarMesh& avatar() const { return avatar_->mesh; }
   const FaceRig& rig() const { return avatar_->rig; }
   void positions(double t, std::vector<Eigen::Vector3f>& out) const;
+  // The expression weights at t (one per AvatarMesh::expressions), empty without the shape
+  // solve; and the rig frame the avatar is deformed by at t.
+  Eigen::VectorXd expression_weights(double t) const;
+  RigFrame rig_frame(double t) const;
 
  private:
   struct ActorRest;
@@ -56,6 +66,7 @@ class AvatarAnimation {
   Eigen::Vector3d centre_;
   Retargeting retargeting_;
   BlinkModel blinks_;
+  std::vector<Eigen::VectorXd> weights_;  // per motion frame, with the shape solve
 };
 
 }  // namespace lasyn

@@ -12,6 +12,7 @@
 #include "render/film/exr_file.hpp"
 #include "render/film/png_file.hpp"
 #include "render/video/video_writer.hpp"
+#include "rendering/performance_export.hpp"
 
 namespace lasyn {
 namespace {
@@ -51,10 +52,13 @@ RenderResult render_video(const RenderOptions& options) {
     throw Error(fmt::format("--frames {}:{} is outside the video's frames 0:{}", first,
                             options.last_frame.value_or(total - 1), total - 1));
   }
+  if (!options.weights_csv.empty()) write_weights_csv(options.weights_csv, animation, video, total);
+  if (!options.gltf.empty()) write_performance_gltf(options.gltf, animation, video, total);
+  RenderResult result;
+  if (options.out.empty() && options.png_dir.empty() && options.exr_dir.empty()) return result;
   std::optional<VideoWriter> writer;
   if (!options.out.empty())
     writer.emplace(options.out, video, audio_for_frames(audio, first, last, scene.render.fps));
-  RenderResult result;
   result.seconds_setup = setup_clock.seconds();
 
   const double fps = static_cast<double>(video.fps_numerator) / video.fps_denominator;

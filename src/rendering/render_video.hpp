@@ -19,7 +19,10 @@ struct RenderOptions {
   std::filesystem::path out;               // MP4; empty: no video (PNG/EXR frames only)
   std::filesystem::path png_dir, exr_dir;  // empty: none
   std::filesystem::path neutral;           // the actor's neutral face (avatar_animation.hpp)
-  RenderOverrides overrides;               // of the scene's render settings
+  // The expression weights and head pose of every video frame as a Live Link Face CSV, and
+  // the head and its performance as an animated glTF (performance_export.hpp); empty: none.
+  std::filesystem::path weights_csv, gltf;
+  RenderOverrides overrides;  // of the scene's render settings
   // Only frames first..last (inclusive, video frame numbers); the video then holds those
   // frames and the matching stretch of audio.
   std::optional<std::size_t> first_frame, last_frame;

@@ -81,12 +81,20 @@ TEST(SceneFile, ReadsAMeshAvatarWithPathsBesideTheSceneFile) {
   EXPECT_EQ(by_point, 3);
 }
 
-TEST(SceneFile, ReadsExpressionShapes) {
+TEST(SceneFile, ReadsExpressionShapesAndTheRig) {
   const SceneDescription scene = parse(R"({"avatar": {
       "expressions": {"jawOpen": "heads/jawOpen.obj"}, "expression_names": {"JawDrop": "jawOpen"}}})");
   EXPECT_EQ(scene.avatar.expressions.at("jawOpen"),
             std::filesystem::path("/scenes/heads/jawOpen.obj"));
   EXPECT_EQ(scene.avatar.expression_names.at("JawDrop"), "jawOpen");
+  const SceneRig rig = parse(R"({"rig": {"kind": "shapes", "l1": 0, "off": ["jawForward"]}})").rig;
+  EXPECT_EQ(rig.kind, SceneRig::Kind::Shapes);
+  EXPECT_EQ(rig.l1, 0.0);
+  EXPECT_EQ(rig.ridge, SceneRig{}.ridge);
+  EXPECT_EQ(rig.off, std::vector<std::string>{"jawForward"});
+  EXPECT_EQ(error_for(R"({"rig": {"kind": "bones"}})"),
+            "s.json: /rig/kind: must be \"auto\", \"markers\" or \"shapes\"");
+  EXPECT_EQ(error_for(R"({"rig": {"ridge": -1}})"), "s.json: /rig/ridge: must not be negative");
   EXPECT_EQ(error_for(R"({"avatar": {"expressions": {"jawOpen": 1}}})"),
             "s.json: /avatar/expressions/jawOpen: must be a non-empty string");
 }

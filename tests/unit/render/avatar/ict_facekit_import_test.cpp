@@ -77,6 +77,8 @@ TEST(IctFacekitImport, TheGlbsMorphTargetsAreTheKitsExpressions) {
   const AvatarMesh obj = import_ict(IctHead::ObjWithExpressions);
   ASSERT_EQ(glb.expressions.size(), 53u);
   EXPECT_EQ(glb.expressions.front().name, "browDown_L");
+  EXPECT_EQ(glb.blink_left.size(), glb.vertex_count());  // from eyeBlink_L, there being no file
+  EXPECT_EQ(glb.blink_right.size(), glb.vertex_count());
   std::printf("vertices: OBJ with 10 expressions and 2 blinks %zu, glb with 53 targets %zu\n",
               obj.vertex_count(), glb.vertex_count());
   EXPECT_GE(glb.vertex_count(), obj.vertex_count());

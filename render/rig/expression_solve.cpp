@@ -15,15 +15,18 @@ namespace {
 // No marker sits on the eyeballs, the eyelids' edges or the tongue.
 bool unseen_by_markers(ArkitShape shape) {
   switch (shape) {
-    case ArkitShape::eyeLookDownLeft: case ArkitShape::eyeLookInLeft:
-    case ArkitShape::eyeLookOutLeft: case ArkitShape::eyeLookUpLeft:
-    case ArkitShape::eyeLookDownRight: case ArkitShape::eyeLookInRight:
-    case ArkitShape::eyeLookOutRight: case ArkitShape::eyeLookUpRight:
-    case ArkitShape::eyeBlinkLeft: case ArkitShape::eyeBlinkRight:
-    case ArkitShape::tongueOut:
-      return true;
-    default:
-      return false;
+    case ArkitShape::eyeLookDownLeft:
+    case ArkitShape::eyeLookInLeft:
+    case ArkitShape::eyeLookOutLeft:
+    case ArkitShape::eyeLookUpLeft:
+    case ArkitShape::eyeLookDownRight:
+    case ArkitShape::eyeLookInRight:
+    case ArkitShape::eyeLookOutRight:
+    case ArkitShape::eyeLookUpRight:
+    case ArkitShape::eyeBlinkLeft:
+    case ArkitShape::eyeBlinkRight:
+    case ArkitShape::tongueOut: return true;
+    default: return false;
   }
 }
 
@@ -33,8 +36,8 @@ constexpr double kTrusted = 0.1, kDistrusted = 0.3;
 
 void check_setting(double value, const char* name) {
   if (!(std::isfinite(value) && value >= 0)) {
-    throw Error(fmt::format("expression solve: {} must be a finite number >= 0, got {}", name,
-                            value));
+    throw Error(
+        fmt::format("expression solve: {} must be a finite number >= 0, got {}", name, value));
   }
 }
 

@@ -26,7 +26,7 @@ double frame_time(const VideoOptions& video, std::size_t k) {
 
 // The frame's weights by canonical ARKit shape, the lids from the blink model.
 std::array<double, kArkitShapeCount> canonical_weights(const AvatarMesh& mesh,
-                                                        const RigFrame& frame) {
+                                                       const RigFrame& frame) {
   std::array<double, kArkitShapeCount> weights{};
   for (std::size_t k = 0; k < mesh.expressions.size(); ++k) {
     if (const auto shape = canonical_shape(mesh.expressions[k].name)) {
@@ -125,9 +125,9 @@ void write_performance_gltf(const std::filesystem::path& path, const AvatarAnima
     // added after them are eyeBlink*).
     for (std::size_t t = 0; t < gltf.targets.size(); ++t) {
       const auto& shape = targets.shapes[t];
-      pose.weights.push_back(static_cast<float>(
-          shape ? by_name[index_of(*shape)]
-                : frame.expression_weights[static_cast<Eigen::Index>(t)]));
+      pose.weights.push_back(
+          static_cast<float>(shape ? by_name[index_of(*shape)]
+                                   : frame.expression_weights[static_cast<Eigen::Index>(t)]));
     }
     pose.rotation = Eigen::Quaterniond(frame.head.rotation());
     pose.translation = frame.head.translation;

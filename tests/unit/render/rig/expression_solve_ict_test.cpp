@@ -179,10 +179,11 @@ TEST_F(ExpressionSolveIct, RandomSparseCombinations) {
     clean.push_back(drive(weights, solve, nullptr));
   }
   const Errors with_noise = mean(noisy), without = mean(clean);
-  std::printf("500 sparse combinations: marker rig %.1f%%, shape rig %.1f%% (without noise %.1f%%, "
-              "%.1f%%)\n",
-              100 * with_noise.markers, 100 * with_noise.shapes, 100 * without.markers,
-              100 * without.shapes);
+  std::printf(
+      "500 sparse combinations: marker rig %.1f%%, shape rig %.1f%% (without noise %.1f%%, "
+      "%.1f%%)\n",
+      100 * with_noise.markers, 100 * with_noise.shapes, 100 * without.markers,
+      100 * without.shapes);
   EXPECT_LT(with_noise.shapes, with_noise.markers);
   EXPECT_LT(with_noise.shapes, 0.30);
   EXPECT_LT(without.shapes, 0.10);

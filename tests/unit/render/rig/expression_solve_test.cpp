@@ -13,8 +13,8 @@
 namespace lasyn {
 namespace {
 
-const char* const kNames[] = {"jawOpen",        "mouthLeft",       "mouthRight", "eyeLookUp_L",
-                              "mouthSmile_L",   "mouthSmile_R",    "wrinkle"};
+const char* const kNames[] = {"jawOpen",      "mouthLeft",    "mouthRight", "eyeLookUp_L",
+                              "mouthSmile_L", "mouthSmile_R", "wrinkle"};
 constexpr int kShapes = 7;
 
 AvatarMesh shaped_head(std::uint64_t seed) {
@@ -113,7 +113,8 @@ TEST(ExpressionSolve, TheTemporalTermCalmsNoisyFrames) {
   const auto jitter = [&](double temporal) {
     ExpressionSolveSettings settings;
     settings.temporal = temporal;
-    const std::vector<Eigen::VectorXd> w = ExpressionSolve(mesh, blend, settings).solve_sequence(frames);
+    const std::vector<Eigen::VectorXd> w =
+        ExpressionSolve(mesh, blend, settings).solve_sequence(frames);
     double sum = 0;
     for (std::size_t f = 101; f < w.size(); ++f) sum += (w[f] - w[f - 1]).squaredNorm();
     return std::sqrt(sum / 99);

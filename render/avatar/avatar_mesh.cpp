@@ -23,6 +23,11 @@ std::string_view material_name(Material material) {
   return "?";
 }
 
+bool is_mouth_material(Material material) {
+  return material == Material::Lips || material == Material::Teeth || material == Material::Gums ||
+         material == Material::Tongue || material == Material::MouthCavity;
+}
+
 namespace {
 
 void check_size(std::size_t size, std::size_t expected, const char* what,

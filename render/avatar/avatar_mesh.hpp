@@ -24,6 +24,8 @@ enum class Material : std::uint8_t {
 };
 inline constexpr int kMaterialCount = 9;
 std::string_view material_name(Material material);
+// The lips and what lies behind them: teeth, gums, tongue and the mouth cavity's wall.
+bool is_mouth_material(Material material);
 
 // How the rig moves a vertex.
 enum class RigPart : std::uint8_t {

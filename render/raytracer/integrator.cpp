@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "render/raytracer/local_frame.hpp"
 #include "render/raytracer/materials.hpp"
@@ -56,22 +57,38 @@ SurfacePoint surface_point(const ShadingScene& scene, const Eigen::Vector3f& ori
   return point;
 }
 
+// The dimension of bounce `bounce`'s ambient ray; its lights' come just before it. Bounce 0
+// (the camera hit) has its own, ahead of its lights.
+int ambient_dimension(const ShadingScene& scene, int bounce) {
+  const int lights = static_cast<int>(scene.lights.size());
+  return bounce == 0 ? kAmbientDimension
+                     : kFirstLightDimension + bounce * (lights + 1) + lights - 1;
+}
+
+int first_light_dimension(const ShadingScene& scene, int bounce) {
+  return bounce == 0 ? kFirstLightDimension
+                     : ambient_dimension(scene, bounce) - static_cast<int>(scene.lights.size());
+}
+
+// What each light gives by light sampling; the specular lobes only when `specular` (their
+// weight then leaves room for specular_sampling's share of the same integral).
 Eigen::Vector3f light_sampling(const ShadingScene& scene, const SurfacePoint& point,
                                const Bsdf& bsdf, const PixelSampler& sampler, int sample,
-                               RayCounts& counts) {
+                               int bounce, bool specular, RayCounts& counts) {
   Eigen::Vector3f sum = Eigen::Vector3f::Zero();
   const auto& lights = scene.lights;
+  const int first = first_light_dimension(scene, bounce);
   for (std::size_t k = 0; k < lights.size(); ++k) {
     const LightSample ls =
-        lights[k].sample(point.position, sampler.get_2d(sample, kFirstLightDimension + k));
+        lights[k].sample(point.position, sampler.get_2d(sample, first + static_cast<int>(k)));
     if (!(ls.pdf > 0.0f) || point.geometric_normal.dot(ls.direction) <= 0.0f) continue;
     const Eigen::Vector3f diffuse = bsdf.eval_diffuse(ls.direction);
-    float specular = 0.0f;
-    if (bsdf.has_specular()) {
-      specular = bsdf.eval_specular(ls.direction) *
-                 power_heuristic(ls.pdf, bsdf.specular_pdf(ls.direction));
+    float glossy = 0.0f;
+    if (specular && bsdf.has_specular()) {
+      glossy = bsdf.eval_specular(ls.direction) *
+               power_heuristic(ls.pdf, bsdf.specular_pdf(ls.direction));
     }
-    const Eigen::Vector3f reflectance = diffuse.array() + specular;
+    const Eigen::Vector3f reflectance = diffuse.array() + glossy;
     if (reflectance.maxCoeff() <= 0.0f) continue;
     ++counts.shadow;
     if (scene.geometry.occluded(point.ray_origin, ls.direction, 0.0f, ls.distance * 0.999f)) {
@@ -105,22 +122,47 @@ Eigen::Vector3f specular_sampling(const ShadingScene& scene, const SurfacePoint&
   return sum;
 }
 
-Eigen::Vector3f ambient(const ShadingScene& scene, const SurfacePoint& point, const Bsdf& bsdf,
-                        const PixelSampler& sampler, int sample, RayCounts& counts) {
-  if (scene.environment.maxCoeff() <= 0.0f) return Eigen::Vector3f::Zero();
-  const LocalFrame frame(point.shading_normal);
-  const Eigen::Vector3f wi =
-      frame.to_world(sample_cosine_hemisphere(sampler.get_2d(sample, kAmbientDimension)));
-  // Below the true surface the sky is hidden by the surface itself.
-  if (point.geometric_normal.dot(wi) <= 0.0f) return Eigen::Vector3f::Zero();
-  ++counts.ambient;
-  if (scene.geometry.occluded(point.ray_origin, wi, 0.0f, kAmbientDistance)) {
-    return Eigen::Vector3f::Zero();
-  }
+Eigen::Vector3f sky(const ShadingScene& scene, const Bsdf& bsdf) {
   return (scene.environment.array() * bsdf.ambient_reflectance().array()).matrix();
 }
 
+// The ambient term A of the point reached at bounce `bounce`, `left` bounces still to go.
+Eigen::Vector3f ambient(const ShadingScene& scene, const SurfacePoint& point, const Bsdf& bsdf,
+                        const PixelSampler& sampler, int sample, int bounce, int left,
+                        RayCounts& counts) {
+  if (left == 0 && scene.environment.maxCoeff() <= 0.0f) return Eigen::Vector3f::Zero();
+  const LocalFrame frame(point.shading_normal);
+  const Eigen::Vector3f local =
+      sample_cosine_hemisphere(sampler.get_2d(sample, ambient_dimension(scene, bounce)));
+  const Eigen::Vector3f wi = frame.to_world(local);
+  // Below the true surface the sky is hidden by the surface itself.
+  if (point.geometric_normal.dot(wi) <= 0.0f) return Eigen::Vector3f::Zero();
+  if (left == 0) {
+    ++counts.ambient;
+    if (scene.geometry.occluded(point.ray_origin, wi, 0.0f, kAmbientDistance)) {
+      return Eigen::Vector3f::Zero();
+    }
+    return sky(scene, bsdf);
+  }
+  ++counts.indirect;
+  const RayHit hit = scene.geometry.intersect(point.ray_origin, wi, 0.0f, kAmbientDistance);
+  if (!hit.hit()) return sky(scene, bsdf);
+  const SurfacePoint next = surface_point(scene, point.ray_origin, wi, hit);
+  const Bsdf next_bsdf(next.material, next.albedo, next.shading_normal, -wi);
+  const Eigen::Vector3f incoming =
+      light_sampling(scene, next, next_bsdf, sampler, sample, bounce + 1, false, counts) +
+      ambient(scene, next, next_bsdf, sampler, sample, bounce + 1, left - 1, counts);
+  // f_d cos / pdf with pdf = cos / pi about the shading normal (local z > 0: u < 1).
+  const Eigen::Vector3f weight = bsdf.eval_diffuse(wi) * (std::numbers::pi_v<float> / local.z());
+  return (weight.array() * incoming.array()).matrix();
+}
+
 }  // namespace
+
+bool gathers_indirect(const IndirectLight& indirect, Material material) {
+  return indirect.bounces > 0 &&
+         (indirect.materials == IndirectMaterials::All || is_mouth_material(material));
+}
 
 CameraSample trace_camera_ray(const ShadingScene& scene, const Eigen::Vector3f& origin,
                               const Eigen::Vector3f& dir, const PixelSampler& sampler, int sample,
@@ -135,9 +177,10 @@ CameraSample trace_camera_ray(const ShadingScene& scene, const Eigen::Vector3f& 
   }
   const SurfacePoint point = surface_point(scene, origin, dir, hit);
   const Bsdf bsdf(point.material, point.albedo, point.shading_normal, -dir);
-  result.radiance = light_sampling(scene, point, bsdf, sampler, sample, counts) +
+  const int bounces = gathers_indirect(scene.indirect, point.material) ? scene.indirect.bounces : 0;
+  result.radiance = light_sampling(scene, point, bsdf, sampler, sample, 0, true, counts) +
                     specular_sampling(scene, point, bsdf, sampler, sample, counts) +
-                    ambient(scene, point, bsdf, sampler, sample, counts);
+                    ambient(scene, point, bsdf, sampler, sample, 0, bounces, counts);
   result.hit = true;
   result.distance = hit.t;
   result.albedo = point.albedo;

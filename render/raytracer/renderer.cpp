@@ -36,6 +36,14 @@ void check_positions(const std::vector<Eigen::Vector3f>& positions, std::size_t 
   }
 }
 
+IndirectLight checked_indirect(const IndirectLight& indirect) {
+  if (indirect.bounces < 0 || indirect.bounces > kMaxIndirectBounces) {
+    throw Error(fmt::format("renderer: indirect bounces must be in [0, {}], not {}",
+                            kMaxIndirectBounces, indirect.bounces));
+  }
+  return indirect;
+}
+
 }  // namespace
 
 struct Renderer::Tile {
@@ -49,6 +57,7 @@ Renderer::Renderer(const RendererOptions& options, const AvatarMesh& mesh,
       seed_(options.seed),
       background_(checked_colour(options.background, "background")),
       environment_(checked_colour(options.environment, "environment")),
+      indirect_(checked_indirect(options.indirect)),
       camera_(std::make_unique<PinholeCamera>(options.camera, width_, height_)) {
   validate_avatar_mesh(mesh, "renderer");
   if (vertex_regions.size() != mesh.vertex_count()) {
@@ -73,7 +82,7 @@ void Renderer::set_positions(const std::vector<Eigen::Vector3f>& positions) {
 
 void Renderer::render_tile(const Tile& tile, int spp, std::uint64_t frame, FrameBuffers& buffers,
                            TileFilm& film, RayCounts& counts) const {
-  const ShadingScene scene{*geometry_, surface_, lights_, environment_, background_};
+  const ShadingScene scene{*geometry_, surface_, lights_, environment_, background_, indirect_};
   for (int y = tile.y0; y < tile.y1; ++y) {
     for (int x = tile.x0; x < tile.x1; ++x) {
       const PixelSampler sampler(seed_, frame, static_cast<std::uint32_t>(x),

@@ -19,8 +19,8 @@ class PinholeCamera;
 class TileFilm;
 
 // What the renderer is given besides the mesh: the image, the camera, the lights, the sky and
-// the background, and the sampling seed. The renderer knows no file format; a scene file
-// becomes these options in src/rendering (scene_setup.hpp).
+// the background, the bounced light, and the sampling seed. The renderer knows no file format; a
+// scene file becomes these options in src/rendering (scene_setup.hpp).
 struct RendererOptions {
   int width = 0, height = 0;
   std::uint64_t seed = 1;  // of pixel sampling
@@ -28,6 +28,7 @@ struct RendererOptions {
   std::vector<AreaLightOptions> lights;
   Eigen::Vector3d background = Eigen::Vector3d::Zero();   // linear RGB seen behind the avatar
   Eigen::Vector3d environment = Eigen::Vector3d::Zero();  // uniform sky radiance, occluded (AO)
+  IndirectLight indirect;                                 // diffuse bounces, and on which surfaces
   GeometryUpdate update = GeometryUpdate::Refit;
 };
 
@@ -51,7 +52,8 @@ struct RenderedFrame {
 class Renderer {
  public:
   // vertex_regions: per vertex, the marker region id for the region AOV (-1: none).
-  // Throws Error on an invalid mesh, camera or light, or a region list of the wrong size.
+  // Throws Error on an invalid mesh, camera or light, a bounce count outside
+  // [0, kMaxIndirectBounces], or a region list of the wrong size.
   Renderer(const RendererOptions& options, const AvatarMesh& mesh,
            std::vector<std::int8_t> vertex_regions);
   ~Renderer();
@@ -73,6 +75,7 @@ class Renderer {
   int width_, height_;
   std::uint64_t seed_;
   Eigen::Vector3f background_, environment_;
+  IndirectLight indirect_;
   std::unique_ptr<PinholeCamera> camera_;
   std::vector<AreaLight> lights_;
   SurfaceShading surface_;

@@ -36,11 +36,25 @@ void check_frame(const RigFrame& frame) {
   }
 }
 
+// The markers' regions, with the whole mouth as its region: the teeth, gums, tongue and
+// cavity carry no marker and are mostly no face skin, yet they are what an open mouth shows.
+std::vector<std::int8_t> regions_with_mouth(const AvatarMesh& mesh,
+                                            std::vector<std::int8_t> regions) {
+  for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+    if (!is_mouth_material(mesh.materials[t])) continue;
+    for (int k = 0; k < 3; ++k) {
+      regions[mesh.triangles[t][k]] = static_cast<std::int8_t>(FaceRegion::Mouth);
+    }
+  }
+  return regions;
+}
+
 }  // namespace
 
 FaceRig::FaceRig(const AvatarMesh& mesh) : mesh_(mesh) {
   validate_avatar_mesh(mesh_, "face rig");
   weights_ = marker_weights(mesh_);
+  regions_ = regions_with_mouth(mesh_, weights_.regions);
   for (std::size_t v = 0; v < mesh_.vertex_count(); ++v) {
     if (mesh_.parts[v] == RigPart::Jaw) jaw_vertices_.push_back(static_cast<int>(v));
   }

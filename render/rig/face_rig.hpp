@@ -46,9 +46,10 @@ class FaceRig {
   // not finite.
   void deform(const RigFrame& frame, std::vector<Eigen::Vector3f>& positions) const;
 
-  // Per vertex: FaceRegion index of the geodesically nearest marker on Face vertices, -1
-  // elsewhere (the renderer's marker-region AOV).
-  const std::vector<std::int8_t>& vertex_regions() const { return weights_.regions; }
+  // Per vertex (the renderer's marker-region AOV): FaceRegion::Mouth on the lips and inside
+  // the mouth (is_mouth_material: teeth, gums, tongue, cavity), else the FaceRegion index of
+  // the geodesically nearest marker on Face vertices, -1 elsewhere.
+  const std::vector<std::int8_t>& vertex_regions() const { return regions_; }
 
  private:
   struct BlinkDelta {
@@ -66,6 +67,7 @@ class FaceRig {
 
   AvatarMesh mesh_;
   MarkerWeights weights_;
+  std::vector<std::int8_t> regions_;
   std::vector<int> jaw_vertices_;
   BlinkDelta blink_left_, blink_right_;
 };

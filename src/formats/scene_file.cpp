@@ -159,9 +159,16 @@ SceneBlinks read_blinks(const JsonNode& node) {
   return blinks;
 }
 
+SceneRender::IndirectMaterials indirect_materials(const JsonNode& node) {
+  const std::string name = node.text();
+  if (name == "mouth") return SceneRender::IndirectMaterials::Mouth;
+  if (name != "all") node.fail("must be \"mouth\" or \"all\"");
+  return SceneRender::IndirectMaterials::All;
+}
+
 SceneRender read_render(const JsonNode& node) {
-  node.only({"width", "height", "fps", "spp", "denoise", "exposure", "crf", "preset",
-             "audio_bitrate", "seed"});
+  node.only({"width", "height", "fps", "spp", "indirect_bounces", "indirect_materials", "denoise",
+             "exposure", "crf", "preset", "audio_bitrate", "seed"});
   SceneRender render;
   optional(node, "width", render.width, even_size);
   optional(node, "height", render.height, even_size);
@@ -171,6 +178,9 @@ SceneRender read_render(const JsonNode& node) {
     return fps;
   });
   optional(node, "spp", render.spp, [](const JsonNode& n) { return n.integer(1, 65536); });
+  optional(node, "indirect_bounces", render.indirect_bounces,
+           [](const JsonNode& n) { return n.integer(0, 16); });
+  optional(node, "indirect_materials", render.indirect_materials, indirect_materials);
   optional(node, "denoise", render.denoise, [](const JsonNode& n) { return n.boolean(); });
   optional(node, "exposure", render.exposure, [](const JsonNode& n) { return n.number(); });
   optional(node, "crf", render.crf, [](const JsonNode& n) { return n.integer(0, 51); });

@@ -77,9 +77,17 @@ struct SceneBlinks {
 };
 
 struct SceneRender {
+  // Which surfaces gather diffuse light bounced off the rest of the scene: the mouth's (lips,
+  // teeth, gums, tongue, cavity) or all.
+  enum class IndirectMaterials { Mouth, All };
+
   int width = 640, height = 480;
   double fps = 25.0;
   int spp = 4;  // samples per pixel, denoised (render_bench measures the quality)
+  // Diffuse bounces after the camera hit, 0 to 16 (0: direct light and ambient occlusion only;
+  // mouth_light_bench measures what one costs and brings).
+  int indirect_bounces = 1;
+  IndirectMaterials indirect_materials = IndirectMaterials::Mouth;
   bool denoise = true;
   double exposure = 0.0;          // stops, before the filmic tone map
   int crf = 18;                   // libx264 constant rate factor

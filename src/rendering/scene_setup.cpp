@@ -48,6 +48,10 @@ RendererOptions renderer_options(const SceneDescription& scene) {
     r.lights.push_back({l.name, l.position, l.look_at, l.width, l.height, l.color, l.intensity});
   r.background = scene.background;
   r.environment = scene.environment;
+  r.indirect.bounces = scene.render.indirect_bounces;
+  r.indirect.materials = scene.render.indirect_materials == SceneRender::IndirectMaterials::All
+                             ? IndirectMaterials::All
+                             : IndirectMaterials::Mouth;
   return r;
 }
 

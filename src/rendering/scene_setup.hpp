@@ -26,7 +26,7 @@ std::string scene_name(const std::filesystem::path& scene);  // for messages
 
 // The encoder's options; rates such as 29.97 become 30000/1001.
 VideoOptions video_options(const SceneRender& render);
-// The ray tracer's options: image, camera, lights, sky, background, seed.
+// The ray tracer's options: image, camera, lights, sky, background, bounced light, seed.
 RendererOptions renderer_options(const SceneDescription& scene);
 
 }  // namespace lasyn

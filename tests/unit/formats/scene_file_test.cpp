@@ -48,6 +48,8 @@ TEST(SceneFile, TheDefaultSceneFileSaysWhatTheDefaultsAre) {
   EXPECT_EQ(file.render.width, 640);
   EXPECT_EQ(file.render.height, 480);
   EXPECT_EQ(file.render.spp, empty.render.spp);
+  EXPECT_EQ(file.render.indirect_bounces, empty.render.indirect_bounces);
+  EXPECT_EQ(file.render.indirect_materials, empty.render.indirect_materials);
   EXPECT_EQ(file.render.fps, empty.render.fps);
   EXPECT_EQ(file.render.crf, empty.render.crf);
   EXPECT_EQ(file.render.preset, empty.render.preset);
@@ -83,6 +85,10 @@ TEST(SceneFile, ReadsAMeshAvatarWithPathsBesideTheSceneFile) {
 TEST(SceneFile, ErrorsNameTheFileAndTheField) {
   EXPECT_EQ(error_for(R"({"render": {"spp": 0}})"),
             "s.json: /render/spp: must be between 1 and 65536");
+  EXPECT_EQ(error_for(R"({"render": {"indirect_bounces": 17}})"),
+            "s.json: /render/indirect_bounces: must be between 0 and 16");
+  EXPECT_EQ(error_for(R"({"render": {"indirect_materials": "teeth"}})"),
+            "s.json: /render/indirect_materials: must be \"mouth\" or \"all\"");
   EXPECT_EQ(error_for(R"({"render": {"width": 641}})"),
             "s.json: /render/width: must be even (the video's chroma is subsampled by two)");
   EXPECT_EQ(error_for(R"({"camera": {"fov": 20}})"),
@@ -100,6 +106,16 @@ TEST(SceneFile, ErrorsNameTheFileAndTheField) {
   EXPECT_EQ(error_for("{\"render\": "), "s.json: not valid JSON");
   EXPECT_THAT(error_of([] { read_scene("/nonexistent/scene.json"); }),
               HasSubstr("/nonexistent/scene.json"));
+}
+
+TEST(SceneFile, IndirectLightDefaultsToOneBounceInTheMouth) {
+  const SceneDescription empty = parse("{}");
+  EXPECT_EQ(empty.render.indirect_bounces, 1);
+  EXPECT_EQ(empty.render.indirect_materials, SceneRender::IndirectMaterials::Mouth);
+  const SceneDescription all =
+      parse(R"({"render": {"indirect_bounces": 0, "indirect_materials": "all"}})");
+  EXPECT_EQ(all.render.indirect_bounces, 0);
+  EXPECT_EQ(all.render.indirect_materials, SceneRender::IndirectMaterials::All);
 }
 
 TEST(SceneFile, ALightsArrayReplacesTheDefaultRig) {

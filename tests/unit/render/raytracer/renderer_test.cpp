@@ -99,6 +99,26 @@ TEST(Renderer, SamePixelsForAnyThreadCountAndAcrossRenders) {
   EXPECT_GT(differing, static_cast<int>(one.pixels() / 4));
 }
 
+TEST(Renderer, BouncedLightIsTheSameForAnyThreadCount) {
+  SphereScene s(32, 24);
+  s.scene.indirect = {3, IndirectMaterials::All};
+  const Renderer renderer(s.scene, s.mesh, s.regions);
+  RenderedFrame one, two;
+  {
+    const ThreadLimit limit(1);
+    one = renderer.render(4, 5);
+  }
+  {
+    const ThreadLimit limit(2);
+    two = renderer.render(4, 5);
+  }
+  expect_identical(one.buffers, two.buffers);
+  EXPECT_EQ(one.rays.indirect, two.rays.indirect);
+  // The sphere's bounce rays reach the backdrop beneath it.
+  EXPECT_GT(one.rays.indirect, 0u);
+  EXPECT_LE(one.rays.indirect, 3 * one.rays.primary);
+}
+
 TEST(Renderer, RayCountsFollowSamplesAndPixels) {
   // A matte plane filling the view with all lights in front of it: every camera ray hits,
   // and casts one AO ray and one shadow ray per light; matte surfaces cast no specular rays.
@@ -118,6 +138,7 @@ TEST(Renderer, RayCountsFollowSamplesAndPixels) {
   EXPECT_EQ(counts.ambient, primary);
   EXPECT_EQ(counts.shadow, 3 * primary);
   EXPECT_EQ(counts.specular, 0u);
+  EXPECT_EQ(counts.indirect, 0u);  // cloth gathers no bounced light by default
   EXPECT_EQ(counts.total(), 5 * primary);
 }
 
@@ -179,6 +200,9 @@ TEST(Renderer, RejectsBadInput) {
   RendererOptions dark = s.scene;
   dark.environment = {-1.0, 0.0, 0.0};
   EXPECT_THROW(Renderer(dark, s.mesh, s.regions), Error);
+  RendererOptions deep = s.scene;
+  deep.indirect.bounces = kMaxIndirectBounces + 1;
+  EXPECT_THROW(Renderer(deep, s.mesh, s.regions), Error);
 }
 
 }  // namespace

@@ -128,6 +128,21 @@ TEST(FaceRig, RegionsComeFromTheNearestMarker) {
   EXPECT_EQ(regions[f.vertex(0, -10.5f)], static_cast<int>(FaceRegion::Chin));
   EXPECT_EQ(regions[f.vertex(0, 9.0f)], static_cast<int>(FaceRegion::Forehead));
   EXPECT_EQ(regions[f.skull], -1);
+  EXPECT_EQ(regions[f.jaw], -1);
+}
+
+TEST(FaceRig, TheInsideOfTheMouthIsTheMouthRegion) {
+  // The jaw probe (the last triangle but three: skull, jaw, eye and body come last) made a
+  // tongue: no marker is near it, and it is no face skin.
+  TestFace f = test_face();
+  f.mesh.materials[f.mesh.triangle_count() - 3] = Material::Tongue;
+  const FaceRig rig(f.mesh);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(rig.vertex_regions()[f.jaw + k], static_cast<int>(FaceRegion::Mouth));
+  }
+  EXPECT_EQ(rig.vertex_regions()[f.skull], -1);
+  EXPECT_EQ(rig.vertex_regions()[f.body], -1);
+  EXPECT_EQ(rig.vertex_regions()[f.vertex(0, -10.5f)], static_cast<int>(FaceRegion::Chin));
 }
 
 TEST(FaceRig, RigidPartsAndTheHeadPose) {

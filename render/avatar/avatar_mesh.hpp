@@ -31,7 +31,7 @@ bool is_mouth_material(Material material);
 enum class RigPart : std::uint8_t {
   Face,      // skin driven by the marker displacements (includes the eyelids)
   Skull,     // rigid with the head: scalp, ears, nose bridge, upper teeth, palate
-  Jaw,       // rigid with the mandible: lower teeth, lower gums
+  Jaw,       // rigid with the mandible: lower teeth, lower gums, tongue
   EyeLeft,   // rigid eyeball, subject's left
   EyeRight,  // rigid eyeball, subject's right
   Body,      // neck base and shoulders: no head pose

@@ -138,6 +138,13 @@ Row row_of(bool upper) {
   return upper ? Row{9.15f, lip_line_y(0) - 0.2f} : Row{8.55f, lip_line_y(0) + 0.05f};
 }
 
+// The tongue, cm: its centre below the lower incisal edge, its tip's gap behind the lower row's
+// labial face (the incisors are 0.52 cm deep, the lateral ones stand further back on the
+// arch), its half-length, its half-width (inside the arch's lingual faces: 1.4 meets the
+// premolars) and how far its back rises (1.35 meets the back of the cavity).
+constexpr float kTongueDepth = 0.6f, kTongueGap = 1.2f, kTongueLength = 1.7f,
+                kTongueHalfWidth = 1.2f, kTongueRise = 1.15f;
+
 PartMesh tooth_row(bool upper, Rng& rng) {
   PartMesh row{{}, {}, {}, Material::Teeth, upper ? RigPart::Skull : RigPart::Jaw};
   const auto [front_z, edge] = row_of(upper);
@@ -190,22 +197,22 @@ PartMesh gum(bool upper) {
 }
 
 PartMesh tongue() {
-  // On the skull, not the mandible: the lower lip's inside follows a dropping jaw only about
-  // half way (the face rig's marker interpolant), so a tongue riding the jaw would sink out of
-  // sight behind it; held up, it lies where a laughing mouth shows it, while the lower teeth
-  // drop away beneath it.
-  PartMesh t{{}, {}, {}, Material::Tongue, RigPart::Skull};
-  // The tip rests just behind the lower incisors' lingual face and the dorsum a little below
-  // their edges, where it fills the view into the open mouth, as in a laugh.
+  PartMesh t{{}, {}, {}, Material::Tongue, RigPart::Jaw};
+  // On the mandible, so that it goes where the jaw carries it. The tip rests behind the lower
+  // incisors' lingual face, below their edge, and the body bends up toward the back (by
+  // kTongueRise ((1 - cos theta) / 2)^1.5 from the tip), as a tongue at rest rises to the
+  // palate: the lower lip follows a dropping jaw only part way (the face rig's marker
+  // interpolant) and hides the lower teeth, but the back of the tongue still shows above it.
   const Row lower = row_of(false);
-  const V centre(0, lower.edge - 0.85f, lower.front_z - 0.6f - 1.95f);
+  const V centre(0, lower.edge - kTongueDepth, lower.front_z - kTongueGap - kTongueLength);
   lathe(t, spaced(0, 1, 20), 32, [&](float u, float v) {
     const float theta = u * kPi, phi = 2 * kPi * v;
     // Pole at the tip; flatter on top, with a shallow median groove.
     V d(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
     if (d.y() > 0) d.y() *= 0.7f * (1 - 0.3f * std::exp(-d.x() * d.x() * 20));
     t.albedo.push_back(V(0.48f, 0.17f, 0.17f));
-    return V(centre + V(1.85f * d.x(), 0.6f * d.y(), 1.95f * d.z()));
+    const float rise = kTongueRise * std::pow(0.5f * (1 - d.z()), 1.5f);
+    return V(centre + V(kTongueHalfWidth * d.x(), 0.6f * d.y() + rise, kTongueLength * d.z()));
   });
   return t;
 }

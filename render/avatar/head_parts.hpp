@@ -10,9 +10,9 @@
 // edge 2 mm below the lip line, the lower row 6 mm further back with its edge 2.5 mm above
 // the upper's (overbite), so the parted lips at rest hide both and an open mouth shows the
 // upper row under the upper lip. Gums: tubes along the arch over the crowns' cervical third.
-// Tongue: a flattened ellipsoid, tip just behind the lower incisors, dorsum 0.4 cm below
-// their edges; rigid with the skull (see tongue() for why). All lie inside the mouth cavity of
-// head_shape_field.hpp.
+// Tongue: a flattened ellipsoid inside the lower arch, tip behind the lower incisors and
+// below their edge, bending up toward the back; rigid with the jaw (see tongue()). All lie
+// inside the mouth cavity of head_shape_field.hpp.
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>

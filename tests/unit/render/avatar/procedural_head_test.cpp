@@ -191,14 +191,16 @@ TEST_F(ProceduralHead, UpperAndLowerLipsAreSeparateSurfaces) {
 
 TEST_F(ProceduralHead, TeethHideBehindTheLipsAtRestAndOverlapWithAnOverbite) {
   float upper_edge = 1e9f, lower_edge = -1e9f, upper_front = -1e9f, lower_front = -1e9f;
-  float tongue_top = -1e9f;
+  float tongue_tip = -1e9f, tongue_front_top = -1e9f, tongue_top = -1e9f;
   for (std::size_t t = 0; t < head().triangle_count(); ++t) {
     for (int k = 0; k < 3; ++k) {
       const int v = head().triangles[t][k];
       const V& q = head().positions[v];
       if (head().materials[t] == Material::Tongue) {
-        EXPECT_EQ(head().parts[v], RigPart::Skull);
+        EXPECT_EQ(head().parts[v], RigPart::Jaw);
+        tongue_tip = std::max(tongue_tip, q.z());
         tongue_top = std::max(tongue_top, q.y());
+        if (q.z() > 6.5f) tongue_front_top = std::max(tongue_front_top, q.y());
       }
       if (head().materials[t] != Material::Teeth || std::abs(q.x()) > 0.5f) continue;
       if (head().parts[v] == RigPart::Skull) {
@@ -214,7 +216,12 @@ TEST_F(ProceduralHead, TeethHideBehindTheLipsAtRestAndOverlapWithAnOverbite) {
   EXPECT_NEAR(upper_edge, lip_line_y(0) - 0.2f, 0.02f);
   EXPECT_NEAR(lower_edge - upper_edge, 0.25f, 0.03f);
   EXPECT_NEAR(upper_front - lower_front, 0.6f, 0.03f);
-  EXPECT_LT(tongue_top, lower_edge - 0.3f);
+  // The tongue's tip 1.2 cm behind the lower incisors' labial face, below their edge as far
+  // back as the premolars; its back rises 6 mm above it toward the palate (jaw_motion_test checks
+  // that it clears the teeth, gums and cavity wall, and shows when the jaw opens).
+  EXPECT_NEAR(lower_front - tongue_tip, 1.2f, 0.02f);
+  EXPECT_LT(tongue_front_top, lower_edge - 0.1f);
+  EXPECT_NEAR(tongue_top - lower_edge, 0.6f, 0.05f);
   // Seen from the front at rest: lip above and below the slit, the incisors through it.
   const V back(0, 0, -1);
   EXPECT_EQ(first_hit(head(), head().positions, V(0, lip_line_y(0) + 0.2f, 20), back),

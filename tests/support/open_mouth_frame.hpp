@@ -1,0 +1,73 @@
+#pragma once
+
+// A frame of the default head with its mouth open, and figures over the mouth's pixels: what
+// the mouth-light integration test and mouth_light_bench share.
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "face/marker_set.hpp"
+#include "render/film/frame_buffers.hpp"
+#include "render/rig/face_rig.hpp"
+
+namespace lasyn::testing_support {
+
+// The jaw opened through the rig as render_test opens it: the chin, jaw and lower-lip markers
+// `drop` cm down, every other marker at rest.
+inline RigFrame jaw_open_frame(double drop) {
+  RigFrame frame;
+  frame.marker_offsets = Eigen::Matrix3Xd::Zero(3, kMarkerCount);
+  for (int m = 0; m < kMarkerCount; ++m) {
+    const FaceRegion region = marker_set()[m].region;
+    if (region == FaceRegion::Chin || region == FaceRegion::Jaw ||
+        marker_set()[m].name.starts_with("LOWER_LIP")) {
+      frame.marker_offsets(1, m) = -drop;
+    }
+  }
+  return frame;
+}
+
+// The pixels the region AOV calls the mouth: the lips and what shows between them.
+inline std::vector<bool> mouth_pixels(const FrameBuffers& frame) {
+  std::vector<bool> mask(frame.pixels());
+  for (std::size_t i = 0; i < mask.size(); ++i) {
+    mask[i] = frame.region[i] == static_cast<std::int8_t>(FaceRegion::Mouth);
+  }
+  return mask;
+}
+
+// The Rec. 709 luminance of the linear beauty, averaged over the mask's pixels.
+inline double mean_luminance(const FrameBuffers& frame, const std::vector<bool>& mask) {
+  double sum = 0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < mask.size(); ++i) {
+    if (!mask[i]) continue;
+    const Eigen::Vector3f& c = frame.beauty[i];
+    sum += 0.2126 * c.x() + 0.7152 * c.y() + 0.0722 * c.z();
+    ++count;
+  }
+  return count == 0 ? 0.0 : sum / static_cast<double>(count);
+}
+
+// PSNR (peak 255) over the three channels of the mask's pixels, as image_quality.hpp's psnr
+// is over the whole picture.
+inline double masked_psnr(const Image8& image, const Image8& reference,
+                          const std::vector<bool>& mask) {
+  double squared = 0;
+  std::size_t samples = 0;
+  for (std::size_t i = 0; i < mask.size(); ++i) {
+    if (!mask[i]) continue;
+    for (std::size_t c = 0; c < 3; ++c) {
+      const double d = double(image.rgb[3 * i + c]) - double(reference.rgb[3 * i + c]);
+      squared += d * d;
+    }
+    samples += 3;
+  }
+  if (squared == 0) return std::numeric_limits<double>::infinity();
+  return 10 * std::log10(255.0 * 255.0 / (squared / static_cast<double>(samples)));
+}
+
+}  // namespace lasyn::testing_support

@@ -5,9 +5,9 @@
 //                    kind of ray the renderer casts: coherent camera rays (nearest hit), and
 //                    incoherent rays leaving the skin in random outward directions as shadow
 //                    rays (occlusion up to the lights, 100 cm), ambient rays (occlusion up to
-//                    kAmbientDistance) and specular rays (nearest hit); against the renderer's
-//                    effective rays per second. The time the renderer spends outside ray
-//                    casting is its render time minus its rays costed at those raw rates;
+//                    kAmbientDistance) and specular and indirect rays (nearest hit); against
+//                    the renderer's effective rays per second. The time the renderer spends outside
+//                    ray casting is its render time minus its rays costed at those raw rates;
 //   quality          per samples-per-pixel setting, the time per frame (render + denoise + tone
 //                    map) and PSNR / SSIM against a 1024-spp reference of the same frame;
 //   a laugh          `render_video` of the first two seconds of a demo laugh (H.264 + AAC),
@@ -174,7 +174,8 @@ void ray_throughput(const SceneDescription& scene, const AvatarAnimation& animat
   const RayCounts counts = renderer.render(scene.render.spp, 0).rays;
   const double seconds = clock.seconds();
   const double casting = counts.primary / coherent + counts.shadow / shadow +
-                         counts.ambient / ambient + counts.specular / incoherent;
+                         counts.ambient / ambient +
+                         (counts.specular + counts.indirect) / incoherent;
   std::printf("\n== ray throughput (Mrays/s, all cores)\n");
   std::printf(
       "  Embree raw: camera rays %.2f, incoherent nearest-hit %.2f, occlusion to 100 cm %.2f, "
@@ -182,9 +183,10 @@ void ray_throughput(const SceneDescription& scene, const AvatarAnimation& animat
       coherent / 1e6, incoherent / 1e6, shadow / 1e6, kAmbientDistance, ambient / 1e6);
   std::printf(
       "  renderer at %d spp: %.3f s, %.2f Mrays cast (primary %.2f, shadow %.2f, "
-      "ambient %.2f, specular %.2f): %.2f Mrays/s effective\n",
+      "ambient %.2f, specular %.2f, indirect %.2f): %.2f Mrays/s effective\n",
       scene.render.spp, seconds, counts.total() / 1e6, counts.primary / 1e6, counts.shadow / 1e6,
-      counts.ambient / 1e6, counts.specular / 1e6, counts.total() / seconds / 1e6);
+      counts.ambient / 1e6, counts.specular / 1e6, counts.indirect / 1e6,
+      counts.total() / seconds / 1e6);
   std::printf(
       "  those rays cost %.3f s at the raw rates: %.0f %% of the time is outside ray "
       "casting\n",
@@ -198,11 +200,11 @@ void ray_throughput(const SceneDescription& scene, const AvatarAnimation& animat
            fmt::format("{:.2f}", ambient / 1e6)});
   results() += fmt::format(
       "\n### Ray throughput\n\n{}\nThe renderer at {} spp: {:.3f} s for {:.2f} Mrays (primary "
-      "{:.2f}, shadow {:.2f}, ambient {:.2f}, specular {:.2f}), {:.2f} Mrays/s effective; those "
-      "rays cost {:.3f} s at the raw rates, so {:.0f} % of its time is spent outside ray "
-      "casting.\n",
+      "{:.2f}, shadow {:.2f}, ambient {:.2f}, specular {:.2f}, indirect {:.2f}), {:.2f} Mrays/s "
+      "effective; those rays cost {:.3f} s at the raw rates, so {:.0f} % of its time is spent "
+      "outside ray casting.\n",
       raw.str(), scene.render.spp, seconds, counts.total() / 1e6, counts.primary / 1e6,
-      counts.shadow / 1e6, counts.ambient / 1e6, counts.specular / 1e6,
+      counts.shadow / 1e6, counts.ambient / 1e6, counts.specular / 1e6, counts.indirect / 1e6,
       counts.total() / seconds / 1e6, casting, 100 * std::max(0.0, 1 - casting / seconds));
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "face/marker_set.hpp"
+#include "render/avatar/avatar_mesh.hpp"
 #include "render/film/frame_buffers.hpp"
 #include "render/rig/face_rig.hpp"
 
@@ -30,7 +31,23 @@ inline RigFrame jaw_open_frame(double drop) {
   return frame;
 }
 
-// The pixels the region AOV calls the mouth: the lips and what shows between them.
+// Per vertex, FaceRegion::Mouth on the inside of the mouth alone (teeth, gums, tongue, cavity
+// wall) and -1 elsewhere: given to a renderer instead of the rig's regions, its region AOV
+// tells the pixels that look into the mouth from the lips and the skin around them, which the
+// rig's mouth region holds too.
+inline std::vector<std::int8_t> mouth_inside_regions(const AvatarMesh& mesh) {
+  std::vector<std::int8_t> regions(mesh.vertex_count(), -1);
+  for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+    const Material m = mesh.materials[t];
+    if (!is_mouth_material(m) || m == Material::Lips) continue;
+    for (int k = 0; k < 3; ++k) {
+      regions[mesh.triangles[t][k]] = static_cast<std::int8_t>(FaceRegion::Mouth);
+    }
+  }
+  return regions;
+}
+
+// The pixels whose region AOV is the mouth.
 inline std::vector<bool> mouth_pixels(const FrameBuffers& frame) {
   std::vector<bool> mask(frame.pixels());
   for (std::size_t i = 0; i < mask.size(); ++i) {

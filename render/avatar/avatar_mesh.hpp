@@ -25,12 +25,14 @@ enum class Material : std::uint8_t {
 };
 inline constexpr int kMaterialCount = 9;
 std::string_view material_name(Material material);
+// The lips and what lies behind them: teeth, gums, tongue and the mouth cavity's wall.
+bool is_mouth_material(Material material);
 
 // How the rig moves a vertex.
 enum class RigPart : std::uint8_t {
   Face,      // skin driven by the marker displacements (includes the eyelids)
   Skull,     // rigid with the head: scalp, ears, nose bridge, upper teeth, palate
-  Jaw,       // rigid with the mandible: lower teeth, lower gums
+  Jaw,       // rigid with the mandible: lower teeth, lower gums, tongue
   EyeLeft,   // rigid eyeball, subject's left
   EyeRight,  // rigid eyeball, subject's right
   Body,      // neck base and shoulders: no head pose

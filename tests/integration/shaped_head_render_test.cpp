@@ -68,28 +68,31 @@ class ShapedHeadRender : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new ScratchDir("shaped_head_render");
     const fs::path d = dir_->path();
-    write_file(d / "neutral.obj", sheet([](const Eigen::Vector3d&) { return Eigen::Vector3d::Zero(); }));
+    write_file(d / "neutral.obj",
+               sheet([](const Eigen::Vector3d&) { return Eigen::Vector3d::Zero(); }));
     write_file(d / "jaw.obj", sheet([](const Eigen::Vector3d& p) {
                  return Eigen::Vector3d(0, -2 * kDrop * below(p.y(), -5.8, -6.4), 0);
                }));
     for (const int side : {1, -1}) {
       write_file(d / (side > 0 ? "smile_l.obj" : "smile_r.obj"),
                  sheet([side](const Eigen::Vector3d& p) {
-                   const double near = std::exp(-(std::pow(p.x() - 2.5 * side, 2) +
-                                                  std::pow(p.y() + 5.5, 2)) / 2);
+                   const double near =
+                       std::exp(-(std::pow(p.x() - 2.5 * side, 2) + std::pow(p.y() + 5.5, 2)) / 2);
                    return Eigen::Vector3d(0.4 * side * near, 0.6 * near, 0);
                  }));
     }
     nlohmann::json markers;
-    for (const MarkerInfo& m : marker_set()) markers[std::string(m.name)] = {{"point", {m.x, m.y, 10}}};
-    nlohmann::json scene = {
-        {"blinks", {{"enabled", false}}},
-        {"avatar",
-         {{"kind", "mesh"},
-          {"mesh", "neutral.obj"},
-          {"markers", markers},
-          {"expressions",
-           {{"jawOpen", "jaw.obj"}, {"mouthSmile_L", "smile_l.obj"}, {"mouthSmile_R", "smile_r.obj"}}}}}};
+    for (const MarkerInfo& m : marker_set())
+      markers[std::string(m.name)] = {{"point", {m.x, m.y, 10}}};
+    nlohmann::json scene = {{"blinks", {{"enabled", false}}},
+                            {"avatar",
+                             {{"kind", "mesh"},
+                              {"mesh", "neutral.obj"},
+                              {"markers", markers},
+                              {"expressions",
+                               {{"jawOpen", "jaw.obj"},
+                                {"mouthSmile_L", "smile_l.obj"},
+                                {"mouthSmile_R", "smile_r.obj"}}}}}};
     write_file(d / "shaped.json", scene.dump());
     scene["rig"] = {{"kind", "markers"}};
     write_file(d / "markers.json", scene.dump());
@@ -149,7 +152,8 @@ TEST_F(ShapedHeadRender, WeightsComeOutAsLiveLinkFaceCsvAndAnimatedGltf) {
   ASSERT_EQ(mesh->mNumAnimMeshes, 3u);
   int jaw_target = -1;
   for (unsigned t = 0; t < mesh->mNumAnimMeshes; ++t) {
-    if (std::string(mesh->mAnimMeshes[t]->mName.C_Str()) == "jawOpen") jaw_target = static_cast<int>(t);
+    if (std::string(mesh->mAnimMeshes[t]->mName.C_Str()) == "jawOpen")
+      jaw_target = static_cast<int>(t);
   }
   ASSERT_GE(jaw_target, 0);
   ASSERT_EQ(scene->mNumAnimations, 1u);

@@ -2,14 +2,17 @@
 // today's integrator (0 bounces: direct light and ambient occlusion), the default (1 diffuse
 // bounce on the mouth's materials) and two heavier settings (2 bounces on the mouth, 1 bounce
 // everywhere):
-//   cost        seconds per frame (render + denoise + tone map at the default spp, the mean of
-//               3 renders) and the rays cast;
+//   cost        seconds per frame (render + denoise + tone map at the default spp, the fastest
+//               of 3 rounds over the settings) and the rays cast;
 //   accuracy    against a many-bounce reference of the same frame by lasyn itself (8 bounces on
-//               every material, not denoised): PSNR and SSIM of the whole frame, PSNR of the
-//               mouth region (the pixels the region AOV calls the mouth: lips, teeth, gums,
-//               tongue, cavity) and its mean luminance (linear Rec. 709);
-//   noise       for 0 and 1 bounce, the whole frame's PSNR against its own converged render
-//               (same setting, reference samples), as render_bench's quality table measures.
+//               every material, not denoised): PSNR and SSIM of the whole frame; PSNR and
+//               mean luminance (linear Rec. 709) of the mouth region (the pixels the region
+//               AOV calls the mouth: the lips, the skin nearest the mouth markers and the
+//               inside) and of the inside of the mouth alone (teeth, gums, tongue, cavity);
+//   noise       the whole frame's PSNR against the setting's own converged render (the
+//               reference's samples, not denoised), as render_bench's quality table measures,
+//               and the inside of the mouth's mean luminance in that converged render (the
+//               denoised one's differs from it by the denoiser's bias and the noise).
 // Two frames: the first demo laugh where the jaw is lowest (render_bench's frame) and the jaw
 // opened 1.5 cm through the rig (the chin, jaw and lower-lip markers down, as mouth_light_test
 // opens it). LASYN_BENCH_REFERENCE_SPP sets the references' samples (default 256).
@@ -19,6 +22,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
@@ -34,16 +38,17 @@
 #include "render/raytracer/renderer.hpp"
 #include "rendering/avatar_animation.hpp"
 #include "rendering/scene_setup.hpp"
-#include "tests/support/open_mouth_frame.hpp"
+#include "tests/integration/open_mouth_frame.hpp"
 
 namespace lasyn {
 namespace {
 
 namespace fs = std::filesystem;
-using testing_support::jaw_open_frame;
-using testing_support::masked_psnr;
-using testing_support::mean_luminance;
-using testing_support::mouth_pixels;
+using mouth_light::jaw_open_frame;
+using mouth_light::masked_psnr;
+using mouth_light::mean_luminance;
+using mouth_light::mouth_inside_regions;
+using mouth_light::mouth_pixels;
 
 const fs::path kDir = "/tmp/lasyn_mouth_light_bench";
 
@@ -86,18 +91,37 @@ class FrameRenderer {
     return out;
   }
 
-  // Render, denoise and tone map at the scene's samples, as a video frame costs.
-  double seconds_per_frame(IndirectLight indirect) const {
+  // The pixels that look into the mouth (teeth, gums, tongue, cavity).
+  std::vector<bool> inside() const {
     RendererOptions options = renderer_options(scene_);
-    options.indirect = indirect;
-    Renderer renderer(options, avatar_.mesh, avatar_.rig.vertex_regions());
+    options.indirect.bounces = 0;
+    Renderer renderer(options, avatar_.mesh, mouth_inside_regions(avatar_.mesh));
     renderer.set_positions(frame_.positions);
-    Stopwatch clock;
-    for (int k = 1; k <= 3; ++k) {
-      const FrameBuffers buffers = renderer.render(scene_.render.spp, k).buffers;
-      tone_map(denoise(buffers), buffers.width, buffers.height, scene_.render.exposure);
+    return mouth_pixels(renderer.render(16, 0).buffers);
+  }
+
+  // Render, denoise and tone map at the scene's samples, as a video frame costs: per setting
+  // the fastest of 3 rounds, each round rendering every setting once, so that what else runs
+  // on the machine weighs on all settings alike.
+  std::vector<double> seconds_per_frame() const {
+    std::vector<std::unique_ptr<Renderer>> renderers;
+    for (const Setting& setting : kSettings) {
+      RendererOptions options = renderer_options(scene_);
+      options.indirect = setting.indirect;
+      renderers.push_back(
+          std::make_unique<Renderer>(options, avatar_.mesh, avatar_.rig.vertex_regions()));
+      renderers.back()->set_positions(frame_.positions);
     }
-    return clock.seconds() / 3;
+    std::vector<double> fastest(renderers.size(), 1e30);
+    for (int round = 1; round <= 3; ++round) {
+      for (std::size_t k = 0; k < renderers.size(); ++k) {
+        Stopwatch clock;
+        const FrameBuffers buffers = renderers[k]->render(scene_.render.spp, round).buffers;
+        tone_map(denoise(buffers), buffers.width, buffers.height, scene_.render.exposure);
+        fastest[k] = std::min(fastest[k], clock.seconds());
+      }
+    }
+    return fastest;
   }
 
  private:
@@ -138,44 +162,57 @@ std::string measure(const SceneDescription& scene, const RiggedAvatar& avatar, c
   Stopwatch clock;
   const Finished reference = renderer.render(kReference, reference_spp, false);
   const double reference_seconds = clock.seconds();
-  const std::vector<bool> mouth = mouth_pixels(reference.buffers);
-  const std::size_t pixels = std::count(mouth.begin(), mouth.end(), true);
-  const double reference_luminance = mean_luminance(reference.buffers, mouth);
+  const std::vector<bool> region = mouth_pixels(reference.buffers), inside = renderer.inside();
+  const std::size_t region_pixels = std::count(region.begin(), region.end(), true);
+  const std::size_t inside_pixels = std::count(inside.begin(), inside.end(), true);
   std::printf(
-      "\n== %s: reference (%d bounces, all materials, %d spp) in %.0f s; %zu mouth pixels\n",
-      frame.name.c_str(), kReference.bounces, reference_spp, reference_seconds, pixels);
-  std::printf("  %-30s %9s %8s %8s %8s %9s %9s %9s\n", "integrator", "s/frame", "Mrays", "PSNR dB",
-              "SSIM", "mouth dB", "mouth L", "own dB");
+      "\n== %s: reference (%d bounces, all materials, %d spp) in %.0f s; mouth region %zu "
+      "pixels, inside the mouth %zu\n",
+      frame.name.c_str(), kReference.bounces, reference_spp, reference_seconds, region_pixels,
+      inside_pixels);
+  std::printf("  %-30s %8s %7s %8s %7s %9s %8s %9s %8s %8s %7s\n", "integrator", "s/frame", "Mrays",
+              "PSNR dB", "SSIM", "mouth dB", "mouth L", "inside dB", "inside L", "conv. L",
+              "own dB");
   bench::MarkdownTable table({"integrator", "s per frame", "Mrays", "whole frame PSNR dB",
-                              "whole frame SSIM", "mouth PSNR dB", "mouth mean luminance",
-                              "PSNR against its own reference dB"});
-  for (const Setting& setting : kSettings) {
+                              "whole frame SSIM", "mouth region PSNR dB", "mouth region luminance",
+                              "inside PSNR dB", "inside luminance", "inside luminance, converged",
+                              "whole frame PSNR against its own "
+                              "converged render dB"});
+  const std::vector<double> seconds = renderer.seconds_per_frame();
+  for (std::size_t k = 0; k < std::size(kSettings); ++k) {
+    const Setting& setting = kSettings[k];
     const Finished image = renderer.render(setting.indirect, scene.render.spp, true);
-    const double seconds = renderer.seconds_per_frame(setting.indirect);
+    const Finished converged = renderer.render(setting.indirect, reference_spp, false);
     const double whole = psnr(image.image, reference.image);
     const double structure = ssim(image.image, reference.image);
-    const double mouth_psnr = masked_psnr(image.image, reference.image, mouth);
-    const double luminance = mean_luminance(image.buffers, mouth);
-    std::string own = "";
-    if (setting.indirect.bounces <= 1 && setting.indirect.materials == IndirectMaterials::Mouth) {
-      own = fmt::format(
-          "{:.2f}",
-          psnr(image.image, renderer.render(setting.indirect, reference_spp, false).image));
-    }
-    std::printf("  %-30s %9.3f %8.2f %8.2f %8.4f %9.2f %9.4f %9s\n", setting.name, seconds,
-                image.rays.total() / 1e6, whole, structure, mouth_psnr, luminance, own.c_str());
-    table.row({setting.name, fmt::format("{:.3f}", seconds),
+    const double region_psnr = masked_psnr(image.image, reference.image, region);
+    const double region_luminance = mean_luminance(image.buffers, region);
+    const double inside_psnr = masked_psnr(image.image, reference.image, inside);
+    const double inside_luminance = mean_luminance(image.buffers, inside);
+    const double inside_converged = mean_luminance(converged.buffers, inside);
+    const double own = psnr(image.image, converged.image);
+    std::printf("  %-30s %8.3f %7.2f %8.2f %7.4f %9.2f %8.4f %9.2f %8.4f %8.4f %7.2f\n",
+                setting.name, seconds[k], image.rays.total() / 1e6, whole, structure, region_psnr,
+                region_luminance, inside_psnr, inside_luminance, inside_converged, own);
+    table.row({setting.name, fmt::format("{:.3f}", seconds[k]),
                fmt::format("{:.2f}", image.rays.total() / 1e6), fmt::format("{:.2f}", whole),
-               fmt::format("{:.4f}", structure), fmt::format("{:.2f}", mouth_psnr),
-               fmt::format("{:.4f}", luminance), own});
+               fmt::format("{:.4f}", structure), fmt::format("{:.2f}", region_psnr),
+               fmt::format("{:.4f}", region_luminance), fmt::format("{:.2f}", inside_psnr),
+               fmt::format("{:.4f}", inside_luminance), fmt::format("{:.4f}", inside_converged),
+               fmt::format("{:.2f}", own)});
   }
-  std::printf("  %-30s %9s %8.2f %8s %8s %9s %9.4f\n", "reference", "",
-              reference.rays.total() / 1e6, "", "", "", reference_luminance);
+  const double reference_region = mean_luminance(reference.buffers, region);
+  const double reference_inside = mean_luminance(reference.buffers, inside);
+  std::printf("  %-30s %8s %7.2f %8s %7s %9s %8.4f %9s %8.4f %8.4f\n", "reference", "",
+              reference.rays.total() / 1e6, "", "", "", reference_region, "", reference_inside,
+              reference_inside);
   return fmt::format(
-      "\n### {}\n\n{} mouth pixels; the reference's mouth mean luminance is {:.4f} ({:.0f} s to "
+      "\n### {}\n\nThe mouth region (the region AOV's mouth: lips, the skin nearest the mouth "
+      "markers, and the inside) is {} pixels, the inside of the mouth (teeth, gums, tongue, "
+      "cavity) {}; in the reference their mean luminance is {:.4f} and {:.4f} ({:.0f} s to "
       "render, {:.0f} Mrays).\n\n{}",
-      frame.name, pixels, reference_luminance, reference_seconds, reference.rays.total() / 1e6,
-      table.str());
+      frame.name, region_pixels, inside_pixels, reference_region, reference_inside,
+      reference_seconds, reference.rays.total() / 1e6, table.str());
 }
 
 }  // namespace
@@ -191,7 +228,7 @@ int main() {
       "## mouth_light_bench: light in the open mouth\n\nThe default scene ({} x {}, {} spp, "
       "denoised); each integrator against a reference of the same frame with {} bounces on "
       "every material at {} spp, not denoised; seconds per frame are render + denoise + tone "
-      "map, the mean of 3.\n",
+      "map, the fastest of 3 rounds over the settings; luminance is linear Rec. 709.\n",
       scene.render.width, scene.render.height, scene.render.spp, kReference.bounces, reference_spp);
   results += measure(scene, *avatar, widest_laugh_frame(scene, avatar), reference_spp);
   results += measure(scene, *avatar, jaw_open(*avatar), reference_spp);

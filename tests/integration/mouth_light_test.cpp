@@ -16,12 +16,12 @@
 #include "render/raytracer/renderer.hpp"
 #include "rendering/avatar_animation.hpp"
 #include "rendering/scene_setup.hpp"
-#include "tests/support/open_mouth_frame.hpp"
+#include "tests/integration/open_mouth_frame.hpp"
 
 namespace lasyn {
 namespace {
 
-using namespace testing_support;
+using namespace mouth_light;
 
 constexpr int kReferenceSpp = 256;
 

@@ -7,14 +7,29 @@
 #include <cmath>
 #include <optional>
 
+#include "face/marker_set.hpp"
 #include "render/avatar/procedural_head.hpp"
 #include "render/rig/face_rig.hpp"
-#include "tests/support/open_mouth_frame.hpp"
 
 namespace lasyn {
 namespace {
 
 using V = Eigen::Vector3f;
+
+// The jaw opened through the rig as render_test opens it: the chin, jaw and lower-lip markers
+// 1.5 cm down, every other marker at rest.
+RigFrame jaw_open_frame() {
+  RigFrame frame;
+  frame.marker_offsets = Eigen::Matrix3Xd::Zero(3, kMarkerCount);
+  for (int m = 0; m < kMarkerCount; ++m) {
+    const FaceRegion region = marker_set()[m].region;
+    if (region == FaceRegion::Chin || region == FaceRegion::Jaw ||
+        marker_set()[m].name.starts_with("LOWER_LIP")) {
+      frame.marker_offsets(1, m) = -1.5;
+    }
+  }
+  return frame;
+}
 
 // The default head, its rig and the pose of a 1.5 cm jaw opening, built once.
 class OpenJaw : public ::testing::Test {
@@ -23,7 +38,7 @@ class OpenJaw : public ::testing::Test {
     head_ = new AvatarMesh(build_procedural_head({}, 1, "scene"));
     rig_ = new FaceRig(*head_);
     open_ = new std::vector<V>();
-    rig_->deform(testing_support::jaw_open_frame(1.5), *open_);
+    rig_->deform(jaw_open_frame(), *open_);
   }
   static void TearDownTestSuite() {
     delete open_;
@@ -132,8 +147,7 @@ bool is_skin(Material m) {
 }
 
 TEST_F(OpenJaw, TheTongueRidesWithTheJaw) {
-  const Eigen::Isometry3f jaw =
-      jaw_motion(head(), testing_support::jaw_open_frame(1.5).marker_offsets).cast<float>();
+  const Eigen::Isometry3f jaw = jaw_motion(head(), jaw_open_frame().marker_offsets).cast<float>();
   float drop = 0;
   const std::vector<int> tongue = vertices_of(head(), Material::Tongue);
   ASSERT_GT(tongue.size(), 100u);

@@ -1,7 +1,7 @@
 #pragma once
 
 // A frame of the default head with its mouth open, and figures over the mouth's pixels: what
-// the mouth-light integration test and mouth_light_bench share.
+// mouth_light_test and mouth_light_bench share.
 
 #include <Eigen/Core>
 #include <cmath>
@@ -14,7 +14,7 @@
 #include "render/film/frame_buffers.hpp"
 #include "render/rig/face_rig.hpp"
 
-namespace lasyn::testing_support {
+namespace lasyn::mouth_light {
 
 // The jaw opened through the rig as render_test opens it: the chin, jaw and lower-lip markers
 // `drop` cm down, every other marker at rest.
@@ -87,4 +87,4 @@ inline double masked_psnr(const Image8& image, const Image8& reference,
   return 10 * std::log10(255.0 * 255.0 / (squared / static_cast<double>(samples)));
 }
 
-}  // namespace lasyn::testing_support
+}  // namespace lasyn::mouth_light

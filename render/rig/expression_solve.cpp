@@ -61,50 +61,72 @@ ExpressionSolve::ExpressionSolve(const AvatarMesh& mesh, const ExpressionBlend& 
   check_setting(settings.temporal, "temporal");
   check_setting(settings.marker_noise, "marker_noise");
   noise_floor_ = 3.0 * kMarkerCount * settings.marker_noise * settings.marker_noise;
-  const std::size_t n = mesh.expressions.size();
   std::vector<std::optional<ArkitShape>> canonical;
   for (const ExpressionShape& shape : mesh.expressions) {
     canonical.push_back(canonical_shape(shape.name));
   }
-  const double largest = n == 0 ? 0.0 : a_.colwise().norm().maxCoeff();
-  for (std::size_t k = 0; k < n; ++k) {
-    active_.push_back(!(canonical[k] && unseen_by_markers(*canonical[k])) &&
-                      a_.col(k).norm() > 1e-9 * largest);
-  }
-  for (const std::string& name : settings.off) {
-    const auto found = std::find_if(mesh.expressions.begin(), mesh.expressions.end(),
-                                    [&](const ExpressionShape& s) { return s.name == name; });
-    if (found == mesh.expressions.end()) {
-      throw Error(fmt::format("expression solve: \"{}\" (off) is not a shape of the head", name));
-    }
-    active_[found - mesh.expressions.begin()] = false;
-  }
-
-  double scale = 0;
-  int counted = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (active_[k]) scale += a_.col(k).squaredNorm(), ++counted;
-  }
-  scale = counted > 0 ? scale / counted : 1.0;
-  r_ = settings.ridge * scale * Eigen::MatrixXd::Identity(n, n);
+  active_ = active_shapes(mesh, canonical, settings.off);
+  const double scale = column_scale();
   const std::vector<int> index = shape_of_canonical(canonical);
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto mirror = canonical[k] ? mirror_shape(*canonical[k]) : std::nullopt;
-    const int j = mirror ? index[index_of(*mirror)] : -1;
-    if (j <= static_cast<int>(k) || !active_[k] || !active_[j]) continue;
-    Eigen::VectorXd difference = Eigen::VectorXd::Zero(n);
-    difference[k] = 1, difference[j] = -1;
-    r_ += settings.symmetry * scale * difference * difference.transpose();
-  }
+  r_ = regularisation(canonical, index, settings.ridge * scale, settings.symmetry * scale);
   for (const auto& [first, second] : opposing_shapes()) {
     const int i = index[index_of(first)], j = index[index_of(second)];
     if (i >= 0 && j >= 0) opposing_.emplace_back(i, j);
   }
   mu_ = settings.l1 * scale;
   tau_ = settings.temporal * scale;
-  std::vector<bool> off(n);
-  for (std::size_t k = 0; k < n; ++k) off[k] = !active_[k];
-  solver_ = std::make_unique<BoundedLeastSquares>(solver(off));
+  solver_ = std::make_unique<BoundedLeastSquares>(solver(switched_off()));
+}
+
+std::vector<bool> ExpressionSolve::active_shapes(
+    const AvatarMesh& mesh, const std::vector<std::optional<ArkitShape>>& canonical,
+    const std::vector<std::string>& off) const {
+  const double largest = a_.cols() == 0 ? 0.0 : a_.colwise().norm().maxCoeff();
+  std::vector<bool> active;
+  for (Eigen::Index k = 0; k < a_.cols(); ++k) {
+    active.push_back(!(canonical[k] && unseen_by_markers(*canonical[k])) &&
+                     a_.col(k).norm() > 1e-9 * largest);
+  }
+  for (const std::string& name : off) {
+    const auto found = std::find_if(mesh.expressions.begin(), mesh.expressions.end(),
+                                    [&](const ExpressionShape& s) { return s.name == name; });
+    if (found == mesh.expressions.end()) {
+      throw Error(fmt::format("expression solve: \"{}\" (off) is not a shape of the head", name));
+    }
+    active[found - mesh.expressions.begin()] = false;
+  }
+  return active;
+}
+
+double ExpressionSolve::column_scale() const {
+  double sum = 0;
+  int counted = 0;
+  for (Eigen::Index k = 0; k < a_.cols(); ++k) {
+    if (active_[k]) sum += a_.col(k).squaredNorm(), ++counted;
+  }
+  return counted > 0 ? sum / counted : 1.0;
+}
+
+Eigen::MatrixXd ExpressionSolve::regularisation(
+    const std::vector<std::optional<ArkitShape>>& canonical, const std::vector<int>& index,
+    double ridge, double symmetry) const {
+  const Eigen::Index n = a_.cols();
+  Eigen::MatrixXd r = ridge * Eigen::MatrixXd::Identity(n, n);
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const auto mirror = canonical[k] ? mirror_shape(*canonical[k]) : std::nullopt;
+    const int j = mirror ? index[index_of(*mirror)] : -1;
+    if (j <= k || !active_[k] || !active_[j]) continue;
+    Eigen::VectorXd difference = Eigen::VectorXd::Zero(n);
+    difference[k] = 1, difference[j] = -1;
+    r += symmetry * difference * difference.transpose();
+  }
+  return r;
+}
+
+std::vector<bool> ExpressionSolve::switched_off() const {
+  std::vector<bool> off(active_.size());
+  for (std::size_t k = 0; k < off.size(); ++k) off[k] = !active_[k];
+  return off;
 }
 
 BoundedLeastSquares ExpressionSolve::solver(const std::vector<bool>& off) const {
@@ -129,8 +151,7 @@ Eigen::VectorXd ExpressionSolve::solve(const Eigen::Matrix3Xd& offsets,
   }
   const Eigen::VectorXd b = Eigen::Map<const Eigen::VectorXd>(offsets.data(), offsets.size());
   Eigen::VectorXd w = solver_->solve(b, previous, previous).x;
-  std::vector<bool> off(active_.size());
-  for (std::size_t k = 0; k < off.size(); ++k) off[k] = !active_[k];
+  std::vector<bool> off = switched_off();
   // Each round switches one more shape off, so this ends after at most one round per pair.
   for (std::size_t round = 0; round < opposing_.size(); ++round) {
     const auto both_on = std::find_if(opposing_.begin(), opposing_.end(), [&](const auto& pair) {

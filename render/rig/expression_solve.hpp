@@ -34,10 +34,12 @@
 // laughs, retargeted onto that head, leave about a tenth (README, "The rig").
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "face/arkit_shapes.hpp"
 #include "render/avatar/avatar_mesh.hpp"
 #include "render/rig/bounded_least_squares.hpp"
 #include "render/rig/expression_blend.hpp"
@@ -68,6 +70,14 @@ class ExpressionSolve {
   std::vector<Eigen::VectorXd> solve_sequence(const std::vector<Eigen::Matrix3Xd>& offsets) const;
 
  private:
+  std::vector<bool> active_shapes(const AvatarMesh& mesh,
+                                  const std::vector<std::optional<ArkitShape>>& canonical,
+                                  const std::vector<std::string>& off) const;
+  double column_scale() const;  // the mean squared norm of the active shapes' columns
+  Eigen::MatrixXd regularisation(const std::vector<std::optional<ArkitShape>>& canonical,
+                                 const std::vector<int>& index, double ridge,
+                                 double symmetry) const;
+  std::vector<bool> switched_off() const;
   BoundedLeastSquares solver(const std::vector<bool>& off) const;
   // The share c in [0, 1] of the solved weights kept (see "Trust" above).
   double trust(const Eigen::VectorXd& b, const Eigen::VectorXd& w) const;

@@ -69,7 +69,7 @@ ExpressionSolveSettings solve_settings(const SceneRig& rig) {
   return settings;
 }
 
-// Frame i's weights of rows sampled at `rate`, at t: linear between neighbours and clamped at
+// The weights at t of rows sampled at `rate`: linear between neighbours and clamped at
 // the ends, as sample_motion takes the markers.
 Eigen::VectorXd interpolate(const std::vector<Eigen::VectorXd>& rows, double rate, double t) {
   const double position = std::clamp(t * rate, 0.0, static_cast<double>(rows.size() - 1));

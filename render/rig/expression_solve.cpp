@@ -53,7 +53,7 @@ std::vector<int> shape_of_canonical(const std::vector<std::optional<ArkitShape>>
 }  // namespace
 
 ExpressionSolve::ExpressionSolve(const AvatarMesh& mesh, const ExpressionBlend& blend,
-                                 const ExpressionSolveSettings& settings)
+                                 const SceneRig& settings)
     : a_(blend.at_markers()) {
   check_setting(settings.ridge, "ridge");
   check_setting(settings.l1, "l1");

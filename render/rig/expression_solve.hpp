@@ -40,24 +40,19 @@
 #include <vector>
 
 #include "face/arkit_shapes.hpp"
+#include "formats/scene_file.hpp"
 #include "render/avatar/avatar_mesh.hpp"
 #include "render/rig/bounded_least_squares.hpp"
 #include "render/rig/expression_blend.hpp"
 
 namespace lasyn {
 
-struct ExpressionSolveSettings {
-  double ridge = 1e-3, l1 = 1e-2, symmetry = 0, temporal = 0.02;
-  double marker_noise = 0.03;    // cm, per coordinate: the capture's (the demo corpus's)
-  std::vector<std::string> off;  // shape names (the mesh's) held at 0 besides the defaults
-};
-
 class ExpressionSolve {
  public:
   // Throws Error naming a setting that is negative or not finite, or an "off" name that is
   // not one of the mesh's shapes.
-  ExpressionSolve(const AvatarMesh& mesh, const ExpressionBlend& blend,
-                  const ExpressionSolveSettings& settings);
+  // The settings are the scene's rig section (its kind is the caller's business).
+  ExpressionSolve(const AvatarMesh& mesh, const ExpressionBlend& blend, const SceneRig& settings);
 
   std::size_t size() const { return active_.size(); }
   // Whether shape k takes part (not switched off).

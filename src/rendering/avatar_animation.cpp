@@ -58,17 +58,6 @@ Eigen::Matrix3Xd marker_layout(const AvatarMesh& avatar) {
   return layout;
 }
 
-ExpressionSolveSettings solve_settings(const SceneRig& rig) {
-  ExpressionSolveSettings settings;
-  settings.ridge = rig.ridge;
-  settings.l1 = rig.l1;
-  settings.symmetry = rig.symmetry;
-  settings.temporal = rig.temporal;
-  settings.marker_noise = rig.marker_noise;
-  settings.off = rig.off;
-  return settings;
-}
-
 // The weights at t of rows sampled at `rate`: linear between neighbours and clamped at
 // the ends, as sample_motion takes the markers.
 Eigen::VectorXd interpolate(const std::vector<Eigen::VectorXd>& rows, double rate, double t) {
@@ -92,9 +81,7 @@ std::shared_ptr<const RiggedAvatar> rig_scene_avatar(const SceneDescription& sce
   }
   std::unique_ptr<const ExpressionSolve> solve;
   try {
-    if (shapes)
-      solve = std::make_unique<const ExpressionSolve>(mesh, rig.expressions(),
-                                                      solve_settings(scene.rig));
+    if (shapes) solve = std::make_unique<const ExpressionSolve>(mesh, rig.expressions(), scene.rig);
   } catch (const Error& e) {
     throw Error(scene_name, std::string("/rig: ") + e.what());
   }

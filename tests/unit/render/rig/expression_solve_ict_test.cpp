@@ -39,8 +39,8 @@ using testing_support::write_ict_facekit_scene;
 
 constexpr double kNoise = 0.03;  // cm, per marker coordinate
 // Single frames: no frame before to tie to.
-ExpressionSolveSettings single_frame() {
-  ExpressionSolveSettings settings;
+SceneRig single_frame() {
+  SceneRig settings;
   settings.temporal = 0;
   return settings;
 }
@@ -131,7 +131,7 @@ TEST_F(ExpressionSolveIct, EachExpressionFromTheOthers) {
   double worst = 0;
   for (std::size_t e = 0; e < mesh_->expressions.size(); ++e) {
     if (!full.active(e)) continue;
-    ExpressionSolveSettings settings = single_frame();
+    SceneRig settings = single_frame();
     settings.off = {mesh_->expressions[e].name};
     const ExpressionSolve without(*mesh_, rig_->expressions(), settings);
     Eigen::VectorXd weights = Eigen::VectorXd::Zero(mesh_->expressions.size());

@@ -35,8 +35,8 @@ AvatarMesh shaped_head(std::uint64_t seed) {
   return mesh;
 }
 
-ExpressionSolveSettings exact() {
-  ExpressionSolveSettings settings;
+SceneRig exact() {
+  SceneRig settings;
   settings.ridge = 1e-9, settings.l1 = 0, settings.temporal = 0, settings.marker_noise = 0;
   return settings;
 }
@@ -59,7 +59,7 @@ TEST(ExpressionSolve, RecoversWeightsTheMarkersDetermine) {
 TEST(ExpressionSolve, HoldsShapesOffAndNeverBothOfAnOpposingPair) {
   const AvatarMesh mesh = shaped_head(2);
   const ExpressionBlend blend(mesh);
-  ExpressionSolveSettings settings = exact();
+  SceneRig settings = exact();
   settings.off = {"wrinkle"};
   const ExpressionSolve solve(mesh, blend, settings);
   Eigen::VectorXd impossible(kShapes);  // the mouth pulled both ways at once
@@ -83,7 +83,7 @@ TEST(ExpressionSolve, HoldsShapesOffAndNeverBothOfAnOpposingPair) {
 TEST(ExpressionSolve, TrustsShapesOnlyAsFarAsTheyExplainTheMarkers) {
   const AvatarMesh mesh = shaped_head(3);
   const ExpressionBlend blend(mesh);
-  ExpressionSolveSettings settings = exact();
+  SceneRig settings = exact();
   const ExpressionSolve solve(mesh, blend, settings);
   Eigen::VectorXd truth = Eigen::VectorXd::Zero(kShapes);
   truth[0] = 0.8;
@@ -111,7 +111,7 @@ TEST(ExpressionSolve, TheTemporalTermCalmsNoisyFrames) {
     frames.push_back(noisy);
   }
   const auto jitter = [&](double temporal) {
-    ExpressionSolveSettings settings;
+    SceneRig settings;
     settings.temporal = temporal;
     const std::vector<Eigen::VectorXd> w =
         ExpressionSolve(mesh, blend, settings).solve_sequence(frames);

@@ -40,10 +40,9 @@ void ExpressionBlend::apply(const Eigen::VectorXd& weights,
                             weights.size(), size()));
   }
   const Eigen::VectorXf w = weights.cast<float>();
-  constexpr std::size_t kChunk = 4096;
-  parallel_for((moved_.size() + kChunk - 1) / kChunk, [&](std::size_t chunk) {
-    const std::size_t end = std::min(moved_.size(), (chunk + 1) * kChunk);
-    for (std::size_t i = chunk * kChunk; i < end; ++i) {
+  constexpr std::size_t kChunk = 4096;  // moved vertices per task, as the face rig's
+  parallel_for_chunks(moved_.size(), kChunk, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
       Eigen::Vector3f sum = Eigen::Vector3f::Zero();
       for (std::size_t e = entry_begin_[i]; e < entry_begin_[i + 1]; ++e) {
         sum += w[entries_[e].shape] * entries_[e].delta;

@@ -15,12 +15,6 @@ namespace {
 // Vertices per parallel task: large enough that scheduling costs nothing next to the work.
 constexpr std::size_t kChunk = 4096;
 
-void for_chunks(std::size_t count, const std::function<void(std::size_t, std::size_t)>& body) {
-  parallel_for((count + kChunk - 1) / kChunk, [&](std::size_t chunk) {
-    body(chunk * kChunk, std::min(count, (chunk + 1) * kChunk));
-  });
-}
-
 void check_frame(const RigFrame& frame) {
   if (frame.marker_offsets.cols() != kMarkerCount || !frame.marker_offsets.allFinite()) {
     throw Error(fmt::format("face rig: marker offsets must be 3 x {} finite values, got 3 x {}",
@@ -108,7 +102,7 @@ Eigen::Matrix3Xd FaceRig::offsets_without_lids(const RigFrame& frame) const {
 
 void FaceRig::move_face(const Eigen::Matrix3Xf& offsets,
                         std::vector<Eigen::Vector3f>& positions) const {
-  for_chunks(weights_.vertices.size(), [&](std::size_t begin, std::size_t end) {
+  parallel_for_chunks(weights_.vertices.size(), kChunk, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       positions[weights_.vertices[i]] += offsets * weights_.weights.row(i).transpose();
     }
@@ -134,7 +128,7 @@ void FaceRig::close_lids(const BlinkDelta& blink, double closure,
 void FaceRig::apply_head_pose(const HeadPose& head, std::vector<Eigen::Vector3f>& positions) const {
   const Eigen::Matrix3f rotation = head.rotation().cast<float>();
   const Eigen::Vector3f translation = head.translation.cast<float>();
-  for_chunks(positions.size(), [&](std::size_t begin, std::size_t end) {
+  parallel_for_chunks(positions.size(), kChunk, [&](std::size_t begin, std::size_t end) {
     for (std::size_t v = begin; v < end; ++v) {
       const Eigen::Vector3f p = positions[v];
       const float w = mesh_.head_weight[v];

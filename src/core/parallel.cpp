@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <exception>
 #include <mutex>
 
@@ -37,6 +38,12 @@ void parallel_for(std::size_t count, const std::function<void(std::size_t)>& bod
     tbb::task_arena(static_cast<int>(threads)).execute(loop);
   }
   if (failure) std::rethrow_exception(failure);
+}
+
+void parallel_for_chunks(std::size_t count, std::size_t chunk,
+                         const std::function<void(std::size_t, std::size_t)>& body) {
+  parallel_for((count + chunk - 1) / chunk,
+               [&](std::size_t k) { body(k * chunk, std::min(count, (k + 1) * chunk)); });
 }
 
 struct ThreadLimit::Control {

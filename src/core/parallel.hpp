@@ -16,6 +16,12 @@ namespace lasyn {
 void parallel_for(std::size_t count, const std::function<void(std::size_t)>& body,
                   unsigned threads = 0);
 
+// Runs body(begin, end) over [0, count) cut into consecutive runs of `chunk` items (the last
+// one shorter), the runs in parallel as parallel_for runs its items: for items too cheap to
+// schedule one by one, such as a mesh's vertices.
+void parallel_for_chunks(std::size_t count, std::size_t chunk,
+                         const std::function<void(std::size_t, std::size_t)>& body);
+
 // While it lives, every parallel loop of the process runs on at most `threads` threads (0: one
 // per core): what a command's --threads sets. The most restrictive of several alive wins.
 class ThreadLimit {

@@ -402,13 +402,13 @@ AvatarImport::AvatarImport(const SceneAvatar& avatar, const std::string& scene_f
     expressions.push_back({name, shape_corners(file)});
   }
   rename_expressions(expressions, avatar.expression_names, context);
-  std::vector<MorphTarget> blinks;
-  for (const auto* file : {&avatar.blink_left, &avatar.blink_right}) {
-    if (!file->empty()) blinks.push_back({file->string(), shape_corners(*file)});
-  }
+  std::optional<CornerPositions> blink_left, blink_right;
+  if (!avatar.blink_left.empty()) blink_left = shape_corners(avatar.blink_left);
+  if (!avatar.blink_right.empty()) blink_right = shape_corners(avatar.blink_right);
   std::vector<const CornerPositions*> shapes;
-  for (const auto* targets : {&expressions, &blinks}) {
-    for (const MorphTarget& target : *targets) shapes.push_back(&target.corners);
+  for (const MorphTarget& target : expressions) shapes.push_back(&target.corners);
+  for (const auto* blink : {&blink_left, &blink_right}) {
+    if (*blink) shapes.push_back(&**blink);
   }
   layout_.corner_vertex = weld(base_corners(instances), shapes, mesh_.positions);
 
@@ -426,11 +426,10 @@ AvatarImport::AvatarImport(const SceneAvatar& avatar, const std::string& scene_f
     mesh_.expressions.push_back(
         expression_shape(target.name, mesh_.positions, to_vertices(target.corners)));
   }
-  std::size_t blink = 0;
-  if (!avatar.blink_left.empty()) mesh_.blink_left = to_vertices(blinks[blink++].corners);
-  if (!avatar.blink_right.empty()) mesh_.blink_right = to_vertices(blinks[blink].corners);
-  if (mesh_.blink_left.empty()) mesh_.blink_left = shut_lids(mesh_, ArkitShape::eyeBlinkLeft);
-  if (mesh_.blink_right.empty()) mesh_.blink_right = shut_lids(mesh_, ArkitShape::eyeBlinkRight);
+  mesh_.blink_left =
+      blink_left ? to_vertices(*blink_left) : shut_lids(mesh_, ArkitShape::eyeBlinkLeft);
+  mesh_.blink_right =
+      blink_right ? to_vertices(*blink_right) : shut_lids(mesh_, ArkitShape::eyeBlinkRight);
   validate_avatar_mesh(mesh_, scene_file + ": " + avatar.mesh.string());
 }
 
@@ -467,8 +466,8 @@ CornerPositions AvatarImport::shape_corners(const std::filesystem::path& file) c
 }
 
 std::vector<Eigen::Vector3f> AvatarImport::to_vertices(const CornerPositions& corners) const {
-  // Before welding (an expression file is read to weld by) no vertex exists yet; corners that
-  // share a vertex agree, since every shape took part in the weld.
+  // Corners welded into one vertex agree in every shape that took part in the weld; for a
+  // shape read after it (shape()), the last corner of a vertex wins.
   std::vector<Eigen::Vector3f> positions(mesh_.vertex_count());
   for (std::size_t m = 0; m < corners.size(); ++m) {
     for (std::size_t k = 0; k < corners[m].size(); ++k) {

@@ -19,7 +19,7 @@ endfunction()
 # What the tests share: scratch directories, running commands, the oracles and what to do when
 # one is missing (LASYN_REQUIRE_ORACLES), readers of what the oracles write.
 lasyn_library(test_support support PUBLIC lasyn_formats GTest::gtest GTest::gmock
-  PRIVATE lasyn_film PkgConfig::HTTPLIB)
+  PRIVATE lasyn_face lasyn_film PkgConfig::HTTPLIB)
 target_compile_definitions(lasyn_test_support PRIVATE
   LASYN_BINARY="$<TARGET_FILE:lasyn>"
   LASYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -13,21 +13,14 @@
 #include "render/avatar/avatar_mesh.hpp"
 #include "render/film/frame_buffers.hpp"
 #include "render/rig/face_rig.hpp"
+#include "tests/support/jaw_drop.hpp"
 
 namespace lasyn::mouth_light {
 
-// The jaw opened through the rig as render_test opens it: the chin, jaw and lower-lip markers
-// `drop` cm down, every other marker at rest.
+// The jaw opened through the rig as render_test opens it (tests/support/jaw_drop.hpp).
 inline RigFrame jaw_open_frame(double drop) {
   RigFrame frame;
-  frame.marker_offsets = Eigen::Matrix3Xd::Zero(3, kMarkerCount);
-  for (int m = 0; m < kMarkerCount; ++m) {
-    const FaceRegion region = marker_set()[m].region;
-    if (region == FaceRegion::Chin || region == FaceRegion::Jaw ||
-        marker_set()[m].name.starts_with("LOWER_LIP")) {
-      frame.marker_offsets(1, m) = -drop;
-    }
-  }
+  frame.marker_offsets = testing_support::jaw_drop_offsets(drop);
   return frame;
 }
 

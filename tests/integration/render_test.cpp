@@ -14,6 +14,7 @@
 #include "tests/support/ffmpeg_reader.hpp"
 #include "tests/support/ffprobe.hpp"
 #include "tests/support/ict_facekit_scene.hpp"
+#include "tests/support/jaw_drop.hpp"
 #include "tests/support/lasyn_program.hpp"
 #include "tests/support/oracles.hpp"
 #include "tests/support/scratch_dir.hpp"
@@ -28,21 +29,7 @@ constexpr double kEventSeconds = 1.0;
 
 // Two seconds at rest, except that the jaw drops 2 cm at exactly kEventSeconds, while a click
 // sounds at the same instant: the picture and the sound each have one known event.
-FaceMotion jaw_drop_motion() {
-  FaceMotion motion;
-  const int frames = 200;
-  motion.head.assign(frames, HeadPose{{0.0, 160.0, 0.0}, Eigen::Vector3d::Zero()});
-  motion.markers = neutral_template().transpose().replicate(frames, 1);
-  for (int f = static_cast<int>(kEventSeconds * motion.frame_rate); f < frames; ++f) {
-    for (int m = 0; m < kMarkerCount; ++m) {
-      const FaceRegion region = marker_set()[m].region;
-      const bool lower = region == FaceRegion::Chin || region == FaceRegion::Jaw ||
-                         marker_set()[m].name.starts_with("LOWER_LIP");
-      if (lower) motion.markers(f, 3 * m + 1) -= 2.0;
-    }
-  }
-  return motion;
-}
+FaceMotion jaw_drop_motion() { return testing_support::jaw_drop_motion(2.0, kEventSeconds); }
 
 Audio click_audio() {
   Audio audio;

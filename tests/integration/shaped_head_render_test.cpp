@@ -20,6 +20,7 @@
 #include "formats/audio_file.hpp"
 #include "formats/live_link_face_csv.hpp"
 #include "tests/support/command.hpp"
+#include "tests/support/jaw_drop.hpp"
 #include "tests/support/lasyn_program.hpp"
 #include "tests/support/scratch_dir.hpp"
 
@@ -30,11 +31,6 @@ namespace fs = std::filesystem;
 using namespace testing_support;
 
 constexpr double kDropSeconds = 1.0, kDrop = 1.5;  // cm
-
-bool lower_face(const MarkerInfo& marker) {
-  return marker.region == FaceRegion::Chin || marker.region == FaceRegion::Jaw ||
-         marker.name.starts_with("LOWER_LIP");
-}
 
 // The face sheet (x -8..8, y -13..11, z 10, 0.5 cm) as an OBJ, each vertex moved by `move`.
 template <typename Move>
@@ -97,16 +93,7 @@ class ShapedHeadRender : public ::testing::Test {
     scene["rig"] = {{"kind", "markers"}};
     write_file(d / "markers.json", scene.dump());
 
-    FaceMotion motion;
-    const int frames = 200;
-    motion.head.assign(frames, HeadPose{{0.0, 160.0, 0.0}, Eigen::Vector3d::Zero()});
-    motion.markers = neutral_template().transpose().replicate(frames, 1);
-    for (int f = static_cast<int>(kDropSeconds * motion.frame_rate); f < frames; ++f) {
-      for (int m = 0; m < kMarkerCount; ++m) {
-        if (lower_face(marker_set()[m])) motion.markers(f, 3 * m + 1) -= kDrop;
-      }
-    }
-    write_face_motion(d / "drop.bvh", motion);
+    write_face_motion(d / "drop.bvh", jaw_drop_motion(kDrop, kDropSeconds));
     Audio audio;
     audio.sample_rate = 16000;
     audio.samples.assign(32000, 0.0f);

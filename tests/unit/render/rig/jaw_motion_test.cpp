@@ -10,24 +10,17 @@
 #include "face/marker_set.hpp"
 #include "render/avatar/procedural_head.hpp"
 #include "render/rig/face_rig.hpp"
+#include "tests/support/jaw_drop.hpp"
 
 namespace lasyn {
 namespace {
 
 using V = Eigen::Vector3f;
 
-// The jaw opened through the rig as render_test opens it: the chin, jaw and lower-lip markers
-// 1.5 cm down, every other marker at rest.
+// The jaw opened through the rig as render_test opens it (tests/support/jaw_drop.hpp): 1.5 cm.
 RigFrame jaw_open_frame() {
   RigFrame frame;
-  frame.marker_offsets = Eigen::Matrix3Xd::Zero(3, kMarkerCount);
-  for (int m = 0; m < kMarkerCount; ++m) {
-    const FaceRegion region = marker_set()[m].region;
-    if (region == FaceRegion::Chin || region == FaceRegion::Jaw ||
-        marker_set()[m].name.starts_with("LOWER_LIP")) {
-      frame.marker_offsets(1, m) = -1.5;
-    }
-  }
+  frame.marker_offsets = testing_support::jaw_drop_offsets(1.5);
   return frame;
 }
 

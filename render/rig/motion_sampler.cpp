@@ -19,10 +19,10 @@ void check_motion(const FaceMotion& motion) {
     throw Error(
         fmt::format("face motion: frame rate {:f} is not a positive number", motion.frame_rate));
   if (motion.markers.rows() != static_cast<Eigen::Index>(motion.frames()) ||
-      motion.markers.cols() != 3 * kMarkerCount)
+      motion.markers.cols() != motion.layout.coordinates())
     throw Error(fmt::format("face motion: marker matrix is {} x {}, expected {} x {}",
                             motion.markers.rows(), motion.markers.cols(), motion.frames(),
-                            3 * kMarkerCount));
+                            motion.layout.coordinates()));
 }
 
 FacePose frame_pose(const FaceMotion& motion, std::size_t i) {

@@ -23,7 +23,7 @@
 namespace lasyn {
 
 struct FacePose {
-  Eigen::VectorXd markers;  // 99 values, cm, head frame, marker_set() order
+  Eigen::VectorXd markers;  // 3 per marker of the motion's layout, cm, head frame
   HeadPose head;
 };
 

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <Eigen/Geometry>
-#include <Eigen/LU>
 
 #include "core/error.hpp"
 
@@ -32,39 +31,14 @@ Retargeting::Retargeting(const Eigen::Matrix3Xd& actor_neutral,
   check_layout(avatar_neutral, n, "the avatar's neutral markers");
 
   similarity_ = Eigen::umeyama(actor_neutral, avatar_neutral, true);
-  centres_ = apply(similarity_, actor_neutral);
-  // The thin-plate system [K P; P^T 0] [w; a] = [r; 0], P = [y_i^T 1].
-  Eigen::MatrixXd system = Eigen::MatrixXd::Zero(n + 4, n + 4);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    for (Eigen::Index j = 0; j < n; ++j) {
-      system(i, j) = (centres_.col(i) - centres_.col(j)).norm();
-    }
-    system.block<1, 3>(i, n) = centres_.col(i).transpose();
-    system(i, n + 3) = 1.0;
-  }
-  system.bottomLeftCorner(4, n) = system.topRightCorner(n, 4).transpose();
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n + 4, 3);
-  rhs.topRows(n) = (avatar_neutral - centres_).transpose();
-  const Eigen::FullPivLU<Eigen::MatrixXd> lu(system);
-  if (!lu.isInvertible()) {
-    throw Error("retargeting: the neutral markers are degenerate (all in one plane?)");
-  }
-  const Eigen::MatrixXd solution = lu.solve(rhs);
-  kernel_weights_ = solution.topRows(n).transpose();
-  affine_ = solution.bottomRows(4).transpose();
+  const Eigen::Matrix3Xd centres = apply(similarity_, actor_neutral);
+  residual_.emplace(centres, avatar_neutral - centres, "retargeting: the neutral markers");
 }
 
 Eigen::Matrix3Xd Retargeting::warp(const Eigen::Matrix3Xd& actor_points) const {
   if (!actor_points.allFinite()) throw Error("retargeting: actor markers are not finite");
   const Eigen::Matrix3Xd y = apply(similarity_, actor_points);
-  Eigen::Matrix3Xd result = y;
-  for (Eigen::Index k = 0; k < y.cols(); ++k) {
-    result.col(k) += affine_.leftCols<3>() * y.col(k) + affine_.col(3);
-    for (Eigen::Index i = 0; i < centres_.cols(); ++i) {
-      result.col(k) += kernel_weights_.col(i) * (y.col(k) - centres_.col(i)).norm();
-    }
-  }
-  return result;
+  return y + residual_->evaluate(y);
 }
 
 Eigen::Matrix3Xd Retargeting::offsets(const Eigen::Matrix3Xd& actor_markers) const {

@@ -12,6 +12,9 @@
 //   offsets = warp(actor markers) - avatar_neutral,
 // zero for the actor's neutral and the identity map when both layouts are equal.
 #include <Eigen/Core>
+#include <optional>
+
+#include "render/rig/thin_plate_spline.hpp"
 
 namespace lasyn {
 
@@ -28,9 +31,7 @@ class Retargeting {
 
  private:
   Eigen::Matrix4d similarity_;
-  Eigen::Matrix3Xd centres_;            // y_i
-  Eigen::Matrix3Xd kernel_weights_;     // w_i as columns
-  Eigen::Matrix<double, 3, 4> affine_;  // [A | b]
+  std::optional<ThinPlateSpline> residual_;  // what the similarity leaves, at y = S(x)
   Eigen::Matrix3Xd avatar_neutral_;
 };
 

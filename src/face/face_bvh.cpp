@@ -67,39 +67,61 @@ bool is_zxy(const BvhJoint& root) {
   return rotations == std::vector<C>{C::Zrotation, C::Xrotation, C::Yrotation};
 }
 
-// The marker joints in marker_set() order when `bvh` has the corpus layout (a 6-channel Head
-// root with every marker as a child carrying its 3 position channels), else none.
+// The marker joints when `bvh` has the corpus layout (a 6-channel Head root whose children
+// carry 3 position channels each: every such child is a marker), else none. In file order, or
+// in marker_set() order when they are exactly the template's markers.
 std::vector<const BvhJoint*> head_layout_markers(const Bvh& bvh) {
   const BvhJoint& root = bvh.joints.front();
   const std::size_t rotations =
       std::count_if(root.channels.begin(), root.channels.end(), is_rotation);
   if (root.name != kHeadJointName || !has_all_positions(root) || rotations != 3) return {};
   std::vector<const BvhJoint*> markers;
-  for (const MarkerInfo& m : marker_set()) {
-    const std::optional<int> index = bvh.find_joint(m.name);
-    if (!index) return {};
-    const BvhJoint& joint = bvh.joints[*index];
-    if (joint.parent != 0 || !has_all_positions(joint)) return {};
-    markers.push_back(&joint);
+  for (const BvhJoint& joint : bvh.joints) {
+    if (joint.parent == 0 && has_all_positions(joint)) markers.push_back(&joint);
   }
-  return markers;
+  std::vector<const BvhJoint*> in_template_order;
+  for (const MarkerInfo& m : marker_set()) {
+    const auto it = std::find_if(markers.begin(), markers.end(),
+                                 [&](const BvhJoint* j) { return j->name == m.name; });
+    if (it != markers.end()) in_template_order.push_back(*it);
+  }
+  return in_template_order.size() == markers.size() && markers.size() == kMarkerCount
+             ? in_template_order
+             : markers;
 }
 
-FaceMotion read_head_layout(const Bvh& bvh, const std::vector<const BvhJoint*>& markers) {
+MarkerLayout layout_of(const std::vector<const BvhJoint*>& markers) {
+  std::vector<std::string> names;
+  Eigen::Matrix3Xd rest(3, static_cast<Eigen::Index>(markers.size()));
+  for (std::size_t i = 0; i < markers.size(); ++i) {
+    names.push_back(markers[i]->name);
+    rest.col(static_cast<Eigen::Index>(i)) = markers[i]->offset;
+  }
+  return marker_layout(std::move(names), rest);
+}
+
+FaceMotion read_head_layout(const Bvh& bvh, const std::vector<const BvhJoint*>& markers,
+                            const std::string& file) {
   const BvhJoint& root = bvh.joints.front();
   FaceMotion motion;
+  motion.layout = layout_of(markers);
+  for (std::size_t i = 0; i < markers.size(); ++i) {
+    if (motion.layout.find(markers[i]->name) != static_cast<int>(i))
+      throw Error(file, "marker joint \"" + markers[i]->name + "\" appears twice");
+  }
   motion.frame_rate = 1.0 / bvh.frame_time;
   motion.head.reserve(bvh.frame_count);
-  motion.markers.resize(static_cast<Eigen::Index>(bvh.frame_count), 3 * kMarkerCount);
+  motion.markers.resize(static_cast<Eigen::Index>(bvh.frame_count), motion.layout.coordinates());
   const bool zxy = is_zxy(root);
   for (std::size_t f = 0; f < bvh.frame_count; ++f) {
     const std::span<const double> frame = bvh.frame(f);
     motion.head.push_back(root_pose(root, frame, zxy));
-    for (int i = 0; i < kMarkerCount; ++i) {
+    for (std::size_t i = 0; i < markers.size(); ++i) {
       const BvhJoint& joint = *markers[i];
       for (std::size_t k = 0; k < joint.channels.size(); ++k) {
         if (is_rotation(joint.channels[k])) continue;
-        motion.markers(static_cast<Eigen::Index>(f), 3 * i + axis_of(joint.channels[k])) =
+        motion.markers(static_cast<Eigen::Index>(f),
+                       3 * static_cast<Eigen::Index>(i) + axis_of(joint.channels[k])) =
             frame[joint.first_channel + k];
       }
     }
@@ -151,11 +173,12 @@ Bvh face_motion_to_bvh(const FaceMotion& motion) {
   if (!motion.head.empty()) root.offset = motion.head.front().translation;
   bvh.joints.push_back(root);
   std::size_t column = root.channels.size();
-  for (const MarkerInfo& m : marker_set()) {
+  const MarkerLayout& layout = motion.layout;
+  for (int m = 0; m < layout.size(); ++m) {
     BvhJoint joint;
-    joint.name = std::string(m.name);
+    joint.name = layout.names[static_cast<std::size_t>(m)];
     joint.parent = 0;
-    joint.offset = Eigen::Vector3d(m.x, m.y, m.z);
+    joint.offset = layout.rest.col(m);
     joint.channels = {C::Xposition, C::Yposition, C::Zposition};
     joint.end_site = Eigen::Vector3d::Zero();
     joint.first_channel = column;
@@ -168,7 +191,8 @@ Bvh face_motion_to_bvh(const FaceMotion& motion) {
     const Eigen::Vector3d& t = pose.translation;
     const Eigen::Vector3d& r = pose.rotation_deg;
     bvh.motion.insert(bvh.motion.end(), {t.x(), t.y(), t.z(), r.z(), r.x(), r.y()});
-    for (int k = 0; k < 3 * kMarkerCount; ++k) bvh.motion.push_back(motion.markers(f, k));
+    for (Eigen::Index k = 0; k < layout.coordinates(); ++k)
+      bvh.motion.push_back(motion.markers(static_cast<Eigen::Index>(f), k));
   }
   return bvh;
 }
@@ -176,7 +200,7 @@ Bvh face_motion_to_bvh(const FaceMotion& motion) {
 FaceMotion face_motion_from_bvh(const Bvh& bvh, const std::string& file) {
   if (bvh.joints.empty()) throw Error(file, "no joints");
   const std::vector<const BvhJoint*> markers = head_layout_markers(bvh);
-  return markers.empty() ? read_world_markers(bvh, file) : read_head_layout(bvh, markers);
+  return markers.empty() ? read_world_markers(bvh, file) : read_head_layout(bvh, markers, file);
 }
 
 FaceMotion read_face_motion(const std::filesystem::path& path) {

@@ -11,9 +11,11 @@ namespace lasyn {
 // The corpus's BVH layout for facial motion capture:
 //   ROOT Head      6 channels: Xposition Yposition Zposition Zrotation Xrotation Yrotation
 //                  (the head pose, HeadPose conventions: cm and degrees)
-//     JOINT <marker>  one per marker of marker_set(), in its order; OFFSET = the neutral
-//                     template position, 3 channels Xposition Yposition Zposition = the marker's
-//                     position in the head frame (cm); an End Site at offset 0 closes each.
+//     JOINT <marker>  one per marker of the motion's layout (marker_layout.hpp), in its order:
+//                     the template's 33 for the demo corpus, a corpus's own set after import;
+//                     OFFSET = the marker's rest position, 3 channels Xposition Yposition
+//                     Zposition = its position in the head frame (cm); an End Site at offset 0
+//                     closes each.
 // Position channels replace the OFFSET (as in assimp and most BVH tools), so any BVH viewer
 // shows the markers moving on the moving head, and the rest pose is the neutral face.
 inline constexpr std::string_view kHeadJointName = "Head";
@@ -22,9 +24,10 @@ Bvh face_motion_to_bvh(const FaceMotion& motion);
 
 // Reads two kinds of BVH. `file` names the source in errors.
 // - This layout: a first ROOT named Head with 3 position and 3 rotation channels (rotations in
-//   any order, converted to the ZXY convention), and every marker joint, found by name, a child
-//   of it with its 3 position channels (in any order). Read directly: the root's channels are
-//   the head pose and the markers' channels their head-frame positions.
+//   any order, converted to the ZXY convention); every child of it with 3 position channels (in
+//   any order) is a marker. Read directly: the root's channels are the head pose and the
+//   markers' channels their head-frame positions. The markers keep the file's order, unless
+//   they are exactly the template's, which are put in marker_set() order.
 // - Any other hierarchy whose joints include the 33 markers by name: world-space marker mocap,
 //   such as a root of any name (with or without channels) whose children are the markers with
 //   3 position channels each, or each marker its own ROOT. The markers' world positions come

@@ -11,7 +11,6 @@
 #include "core/parallel.hpp"
 #include "core/progress.hpp"
 #include "face/face_bvh.hpp"
-#include "face/marker_set.hpp"
 #include "formats/audio_file.hpp"
 
 namespace lasyn {
@@ -21,16 +20,6 @@ namespace {
 // Markers that move less than this (cm) over a whole utterance count as still: well below
 // the 1e-4 cm the demo corpus stores and any optical system's noise.
 constexpr double kStillRange = 1e-6;
-
-void check_markers(const CorpusManifest& manifest, const fs::path& dir) {
-  for (const std::string& name : manifest.markers) {
-    if (!marker_index(name)) {
-      throw Error(
-          (dir / kCorpusManifestName).string(),
-          fmt::format("marker \"{}\" is not one of lasyn's {} facial markers", name, kMarkerCount));
-    }
-  }
-}
 
 std::optional<std::string> check_sync(const FaceMotion& motion, const fs::path& bvh,
                                       const fs::path& wav, const std::string& name) {
@@ -45,6 +34,15 @@ std::optional<std::string> check_sync(const FaceMotion& motion, const fs::path& 
   return std::nullopt;
 }
 
+// corpus.json may leave its marker list out; then the first utterance's markers are the
+// corpus's, and every other must carry the same in the same order.
+void check_same_markers(const FaceMotion& motion, const MarkerLayout& layout, const fs::path& bvh) {
+  if (motion.layout.names != layout.names)
+    throw Error(bvh.string(), fmt::format("its {} markers are not the {} of the corpus's first "
+                                          "utterance, and corpus.json lists none",
+                                          motion.layout.size(), layout.size()));
+}
+
 bool face_is_still(const FaceMotion& motion) {
   const Eigen::VectorXd range =
       motion.markers.colwise().maxCoeff() - motion.markers.colwise().minCoeff();
@@ -55,6 +53,8 @@ bool face_is_still(const FaceMotion& motion) {
 
 FaceMotion read_corpus_motion(const fs::path& bvh, const CorpusManifest& manifest) {
   FaceMotion motion = read_face_motion(bvh);
+  if (!manifest.markers.empty())
+    motion = with_marker_order(std::move(motion), manifest.markers, bvh.string());
   if (std::abs(motion.frame_rate - manifest.motion_rate) > 1e-3 * manifest.motion_rate) {
     throw Error(bvh.string(), fmt::format("frame rate is {:g} Hz, but corpus.json says {:g} Hz",
                                           motion.frame_rate, manifest.motion_rate));
@@ -72,7 +72,6 @@ FaceCorpus read_face_corpus(const fs::path& corpus_dir, unsigned threads) {
   FaceCorpus corpus;
   corpus.directory = corpus_dir;
   corpus.manifest = read_corpus_manifest(corpus_dir);
-  check_markers(corpus.manifest, corpus_dir);
   const std::vector<CorpusUtterance>& list = corpus.manifest.utterances;
   corpus.utterances.resize(list.size());
   std::vector<std::optional<std::string>> sync(list.size());
@@ -89,7 +88,10 @@ FaceCorpus read_face_corpus(const fs::path& corpus_dir, unsigned threads) {
         progress.advance();
       },
       threads);
+  corpus.layout =
+      corpus.utterances.empty() ? template_layout() : corpus.utterances[0].motion.layout;
   for (std::size_t i = 0; i < list.size(); ++i) {
+    check_same_markers(corpus.utterances[i].motion, corpus.layout, corpus_dir / list[i].bvh);
     if (sync[i]) corpus.warnings.push_back(*sync[i]);
     if (still[i]) {
       corpus.warnings.push_back("utterance " + list[i].name +

@@ -63,4 +63,21 @@ Eigen::VectorXd neutral_template() {
   return values;
 }
 
+Eigen::Matrix3Xd template_positions(const std::vector<int>& markers) {
+  Eigen::Matrix3Xd points(3, static_cast<Eigen::Index>(markers.size()));
+  for (std::size_t i = 0; i < markers.size(); ++i) {
+    const MarkerInfo& m = kMarkers[static_cast<std::size_t>(markers[i])];
+    points.col(static_cast<Eigen::Index>(i)) << m.x, m.y, m.z;
+  }
+  return points;
+}
+
+Eigen::VectorXd head_fit_weights(const std::vector<int>& markers) {
+  Eigen::VectorXd weights(static_cast<Eigen::Index>(markers.size()));
+  for (std::size_t i = 0; i < markers.size(); ++i)
+    weights[static_cast<Eigen::Index>(i)] = kMarkers[static_cast<std::size_t>(markers[i])].stable;
+  if (weights.sum() < 3) weights.setOnes();
+  return weights;
+}
+
 }  // namespace lasyn

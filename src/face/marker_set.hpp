@@ -4,6 +4,7 @@
 #include <array>
 #include <optional>
 #include <string_view>
+#include <vector>
 
 namespace lasyn {
 
@@ -33,5 +34,12 @@ std::optional<int> marker_index(std::string_view name);
 
 // The neutral template as 99 values (x0 y0 z0 x1 ...).
 Eigen::VectorXd neutral_template();
+
+// For some of the template's markers (indices into marker_set(), in the order given): their
+// neutral positions, 3 x k, and weights to fit a head pose with, 1 for the stable ones and 0
+// for the rest, or 1 for all of them when fewer than three are stable (a corpus without forehead
+// markers: its face then steadies its head, as far as anything can).
+Eigen::Matrix3Xd template_positions(const std::vector<int>& markers);
+Eigen::VectorXd head_fit_weights(const std::vector<int>& markers);
 
 }  // namespace lasyn

@@ -30,8 +30,8 @@ MarkerMapping parse_mapping(const std::string& name, const JsonNode& role_node,
   return {name, MarkerRole::Template, static_cast<int>(it - template_names.begin())};
 }
 
-// Each template marker must be given exactly once: prepare, train and synth still model exactly
-// the template's markers, so a corpus without one of them could not be prepared.
+// Each template marker at most once, and at least kMinTemplateMarkers of them: the avatar is
+// bound to a corpus through the template markers it has.
 void check_template_coverage(const MarkerMap& map, const JsonNode& markers,
                              const std::vector<std::string_view>& template_names) {
   std::vector<const MarkerMapping*> owner(template_names.size(), nullptr);
@@ -44,11 +44,12 @@ void check_template_coverage(const MarkerMap& map, const JsonNode& markers,
     }
     owner[i] = &m;
   }
-  for (std::size_t i = 0; i < owner.size(); ++i) {
-    if (!owner[i]) {
-      markers.fail(fmt::format("no marker maps to {} (all {} template markers are needed)",
-                               template_names[i], template_names.size()));
-    }
+  const auto given = std::count(owner.begin(), owner.end(), nullptr);
+  if (static_cast<int>(owner.size() - static_cast<std::size_t>(given)) < kMinTemplateMarkers) {
+    markers.fail(
+        fmt::format("{} markers map to template names; at least {} are needed, to place "
+                    "the head and bind the avatar",
+                    owner.size() - static_cast<std::size_t>(given), kMinTemplateMarkers));
   }
 }
 

@@ -7,11 +7,12 @@
 //    "markers": {"Face:LeftMouthCorner": "MOUTH_CORNER_L", ..., "HeadRig:Top": "rigid",
 //                "Body:Chest": "drop", "Face:Extra1": "keep"}}
 //
-// Each file marker gets one role: one of the template markers (each at most once, and for now
-// every one of them, because prepare, train and synth model exactly the template's markers),
-// "rigid" (rigid with the skull: it helps fit the head pose), "drop" or "keep" (carried into the
-// import report only). The template's names are the caller's (face/marker_set.hpp), so that this
-// parser stays below the face library.
+// Each file marker gets one role: one of the template markers (each at most once, at least
+// kMinTemplateMarkers of them: the avatar is bound to the corpus through them), "rigid" (rigid
+// with the skull: it helps fit the head pose), "drop", or "keep" (carried into the corpus under
+// its own name: prepare, train and synth model it with the rest, and the avatar is bound to it
+// by its neutral position). The template's names are the caller's (face/marker_set.hpp), so that
+// this parser stays below the face library.
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -20,6 +21,8 @@
 namespace lasyn {
 
 enum class MarkerRole { Template, Rigid, Drop, Keep };
+
+inline constexpr int kMinTemplateMarkers = 4;
 
 struct MarkerMapping {
   std::string file_name;  // as the capture file names the marker
@@ -34,8 +37,8 @@ struct MarkerMap {
 inline constexpr std::string_view kMarkerMapFormat = "lasyn-marker-map";
 
 // Throws Error naming `file` and the JSON pointer of the field at fault: a role that is neither
-// a template name nor rigid/drop/keep, a template name given twice, a template name missing,
-// an empty marker name, unknown fields.
+// a template name nor rigid/drop/keep, a template name given twice, fewer than kMinTemplateMarkers
+// template names, an empty marker name, unknown fields.
 MarkerMap parse_marker_map(std::string_view text, const std::string& file,
                            const std::vector<std::string_view>& template_names);
 MarkerMap read_marker_map(const std::filesystem::path& path,

@@ -13,7 +13,6 @@
 #include "core/svg_plot.hpp"
 #include "face/face_corpus.hpp"
 #include "face/head_pose_features.hpp"
-#include "face/marker_set.hpp"
 #include "formats/htk_label.hpp"
 #include "formats/htk_parameters.hpp"
 #include "formats/npy.hpp"
@@ -30,7 +29,7 @@ namespace {
 
 // Every frame of the corpus, utterance after utterance.
 struct StackedFrames {
-  Eigen::MatrixXd markers;           // frames x 99, head frame
+  Eigen::MatrixXd markers;           // frames x 3 markers, head frame
   Eigen::MatrixXd head;              // frames x 6, head_pose_features
   Eigen::Matrix3d head_reference;    // the mean head orientation
   std::vector<std::size_t> offsets;  // first row of each utterance, then the row count
@@ -53,7 +52,7 @@ StackedFrames stack_frames(const FaceCorpus& corpus, unsigned threads) {
   }
   s.head_reference = nearest_rotation(rotation_sum);
   const auto n = static_cast<Eigen::Index>(s.offsets.back());
-  s.markers.resize(n, 3 * kMarkerCount);
+  s.markers.resize(n, corpus.layout.coordinates());
   s.head.resize(n, kHeadPoseFeatures);
   parallel_for(
       corpus.utterances.size(),
@@ -129,13 +128,13 @@ UtteranceOutput transcribe(const std::string& name, const Eigen::MatrixXd& class
   return out;
 }
 
-VisualModel make_model(const CorpusManifest& manifest, const Pca& pca, int k,
-                       const StackedFrames& frames, const GaussianMixture& gmm,
-                       const VisualClasses& classes, double min_segment_seconds) {
+VisualModel make_model(const FaceCorpus& corpus, const Pca& pca, int k, const StackedFrames& frames,
+                       const GaussianMixture& gmm, const VisualClasses& classes,
+                       double min_segment_seconds) {
   VisualModel m;
-  m.frame_rate = manifest.motion_rate;
-  m.units = manifest.units;
-  for (const MarkerInfo& marker : marker_set()) m.markers.emplace_back(marker.name);
+  m.frame_rate = corpus.manifest.motion_rate;
+  m.units = corpus.manifest.units;
+  m.markers = corpus.layout.names;
   m.neutral = classes.neutral;
   m.pca_mean = pca.mean() - classes.neutral;
   m.pca_basis = pca.basis().leftCols(k);
@@ -232,8 +231,8 @@ void write_visual_dir(const WorkLayout& layout, const ModalityFiles& staging,
       staging, corpus, frames, scores, posteriors, r.min_segment_frames, options.threads);
   for (const UtteranceOutput& out : outputs) r.utterances.push_back(out.transcription);
   r.truth = score_against_truth(layout, corpus, outputs);
-  write_visual_model(staging.model(), make_model(corpus.manifest, pca, r.components, frames, gmm,
-                                                 r.classes, options.min_segment_seconds));
+  write_visual_model(staging.model(), make_model(corpus, pca, r.components, frames, gmm, r.classes,
+                                                 options.min_segment_seconds));
   write_file(staging.dir / "pca.csv", pca_table(r));
   write_file(staging.dir / "utterances.csv", utterance_table(r.utterances));
   write_file(staging.dir / "gmm_log_likelihood.csv", log_likelihood_table(r.gmm_log_likelihood));

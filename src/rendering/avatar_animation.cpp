@@ -1,5 +1,7 @@
 #include "rendering/avatar_animation.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -14,13 +16,20 @@ namespace lasyn {
 namespace {
 
 Eigen::Matrix3Xd as_points(const Eigen::VectorXd& markers) {
-  return Eigen::Map<const Eigen::Matrix3Xd>(markers.data(), 3, kMarkerCount);
+  return Eigen::Map<const Eigen::Matrix3Xd>(markers.data(), 3, markers.size() / 3);
+}
+
+void check_markers(const std::vector<std::string>& neutral, const FaceMotion& motion,
+                   const std::filesystem::path& file) {
+  if (neutral != motion.layout.names)
+    throw Error(file.string(), fmt::format("its {} markers are not the motion's {}", neutral.size(),
+                                           motion.layout.size()));
 }
 
 }  // namespace
 
-// The actor's neutral face (3 x 33) and the orientation the head is performed relative to,
-// with the neutral file read once.
+// The actor's neutral face (3 x the motion's markers) and the orientation the head is performed
+// relative to, with the neutral file read once.
 struct AvatarAnimation::ActorRest {
   Eigen::Matrix3Xd neutral;
   Eigen::Matrix3d orientation;
@@ -28,9 +37,7 @@ struct AvatarAnimation::ActorRest {
   ActorRest(const std::filesystem::path& file, const FaceMotion& motion) {
     if (file.extension() == ".json") {
       const VisualModel model = read_visual_model(file);
-      if (model.dimensions() != 3 * kMarkerCount) {
-        throw Error(file.string(), "the visual model does not hold the 33 markers");
-      }
+      check_markers(model.markers, motion, file);
       neutral = as_points(model.neutral);
       orientation = model.head_reference;
       return;
@@ -38,7 +45,9 @@ struct AvatarAnimation::ActorRest {
     if (file.empty()) {
       neutral = as_points(motion.markers.row(0).transpose());
     } else {
-      neutral = as_points(read_face_motion(file).markers.row(0).transpose());
+      const FaceMotion first = read_face_motion(file);
+      check_markers(first.layout.names, motion, file);
+      neutral = as_points(first.markers.row(0).transpose());
     }
     orientation = mean_rotation(motion.head);
   }
@@ -102,14 +111,14 @@ AvatarAnimation::AvatarAnimation(std::shared_ptr<const RiggedAvatar> avatar,
       motion_(std::move(motion)),
       orientation_(rest.orientation),
       centre_(mean_translation(motion_)),
-      retargeting_(rest.neutral, marker_layout(avatar_->mesh)),
+      binding_(motion_.layout, rest.neutral, marker_layout(avatar_->mesh)),
       blinks_(blinks, seconds) {
   if (!avatar_->solve) return;
   std::vector<Eigen::Matrix3Xd> targets;
   for (std::size_t i = 0; i < motion_.frames(); ++i) {
     RigFrame frame;
-    frame.marker_offsets = retargeting_.offsets(
-        as_points(motion_.markers.row(static_cast<Eigen::Index>(i)).transpose()));
+    frame.marker_offsets =
+        binding_.offsets(as_points(motion_.markers.row(static_cast<Eigen::Index>(i)).transpose()));
     frame.blink_left = frame.blink_right =
         blinks_.closure(static_cast<double>(i) / motion_.frame_rate);
     targets.push_back(avatar_->rig.offsets_without_lids(frame));
@@ -125,7 +134,7 @@ Eigen::VectorXd AvatarAnimation::expression_weights(double t) const {
 RigFrame AvatarAnimation::rig_frame(double t) const {
   const FacePose pose = sample_motion(motion_, t);
   RigFrame frame;
-  frame.marker_offsets = retargeting_.offsets(as_points(pose.markers));
+  frame.marker_offsets = binding_.offsets(as_points(pose.markers));
   frame.blink_left = frame.blink_right = blinks_.closure(t);
   frame.head.translation = pose.head.translation - centre_;
   frame.head.rotation_deg = zxy_euler_degrees(orientation_.transpose() * pose.head.rotation());

@@ -12,15 +12,16 @@
 #include "render/rig/blink_model.hpp"
 #include "render/rig/expression_solve.hpp"
 #include "render/rig/face_rig.hpp"
-#include "render/rig/retargeting.hpp"
+#include "rendering/marker_binding.hpp"
 
 namespace lasyn {
 
 // A facial motion performed by a scene's avatar: the vertex positions at any time t.
 //
 // The motion is sampled at t (markers interpolated between the 100 Hz frames, head rotation
-// slerped), the markers' displacements from the actor's neutral face are retargeted onto the
-// avatar's marker layout, and the rig deforms the mesh, with blinks from the scene's blink model.
+// slerped), the markers' displacements from the actor's neutral face are carried onto the
+// avatar's marker layout (marker_binding.hpp: retargeted, and bound where the motion's markers
+// are not the template's), and the rig deforms the mesh, with blinks from the scene's blink model.
 //
 // The actor's neutral face is `neutral`: a visual model (WORK/visual/model.json, whose neutral
 // face and mean head orientation the synthesized motions share) or a BVH (its first frame);
@@ -64,7 +65,7 @@ class AvatarAnimation {
   FaceMotion motion_;
   Eigen::Matrix3d orientation_;
   Eigen::Vector3d centre_;
-  Retargeting retargeting_;
+  MarkerBinding binding_;
   BlinkModel blinks_;
   std::vector<Eigen::VectorXd> weights_;  // per motion frame, with the shape solve
 };

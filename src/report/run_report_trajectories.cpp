@@ -3,7 +3,7 @@
 #include "core/error.hpp"
 #include "core/svg_plot.hpp"
 #include "face/face_bvh.hpp"
-#include "face/marker_set.hpp"
+#include "face/lip_opening.hpp"
 #include "formats/corpus_manifest.hpp"
 #include "report/run_report_html.hpp"
 
@@ -27,16 +27,6 @@ const std::string& corpus_bvh(const fs::path& corpus, const CorpusManifest& mani
     if (u.name == name) return u.bvh;
   throw Error((corpus / kCorpusManifestName).string(),
               "no utterance '" + name + "' to draw the trajectory of");
-}
-
-std::vector<double> lip_opening(const FaceMotion& motion) {
-  const int upper = *marker_index("UPPER_LIP_C"), lower = *marker_index("LOWER_LIP_C");
-  std::vector<double> gap(motion.frames());
-  for (std::size_t f = 0; f < gap.size(); ++f) {
-    const auto row = motion.markers.row(static_cast<Eigen::Index>(f));
-    gap[f] = (row.segment<3>(3 * upper) - row.segment<3>(3 * lower)).norm();
-  }
-  return gap;
 }
 
 std::vector<double> head_pitch(const FaceMotion& motion) {
@@ -81,14 +71,17 @@ std::string trajectory_figures(const WorkLayout& layout, const std::vector<std::
     const FaceMotion original =
         read_motion(layout.corpus / corpus_bvh(layout.corpus, manifest, name));
     const FaceMotion synthesized = read_motion(layout.synth_visual / (name + ".bvh"));
-    const Plot lips = comparison(name + ": lip opening", "cm", original, synthesized, lip_opening);
     const Plot head =
         comparison(name + ": head pitch", "degrees", original, synthesized, head_pitch);
-    out += "<div class=\"figures\">\n" +
-           figure(lips, id_prefix + name + "-lips",
-                  "Distance between the upper- and lower-lip centre markers (UPPER_LIP_C, "
-                  "LOWER_LIP_C), head frame.") +
-           figure(head, id_prefix + name + "-pitch",
+    out += "<div class=\"figures\">\n";
+    if (!lip_opening(original).empty()) {
+      const Plot lips =
+          comparison(name + ": lip opening", "cm", original, synthesized, lip_opening);
+      out += figure(lips, id_prefix + name + "-lips",
+                    "Distance between the upper- and lower-lip centre markers (UPPER_LIP_C, "
+                    "LOWER_LIP_C), head frame.");
+    }
+    out += figure(head, id_prefix + name + "-pitch",
                   "Head rotation about the x axis (pitch), from the BVH root.") +
            "</div>\n";
   }

@@ -6,26 +6,24 @@
 
 #include "core/error.hpp"
 #include "face/head_pose_features.hpp"
-#include "face/marker_set.hpp"
 
 namespace lasyn {
 namespace {
 
-constexpr Eigen::Index kCoordinates = 3 * kMarkerCount;
-
 void check_model(const VisualModel& model) {
   const std::string where = "visual model";
-  if (model.neutral.size() != kCoordinates) {
-    throw Error(where, fmt::format("neutral has {} values, expected {}", model.neutral.size(),
-                                   kCoordinates));
+  const auto coordinates = static_cast<Eigen::Index>(3 * model.markers.size());
+  if (model.neutral.size() != coordinates) {
+    throw Error(where, fmt::format("neutral has {} values, expected {} (3 per marker)",
+                                   model.neutral.size(), coordinates));
   }
-  if (model.pca_mean.size() != kCoordinates) {
+  if (model.pca_mean.size() != coordinates) {
     throw Error(where, fmt::format("pca mean has {} values, expected {}", model.pca_mean.size(),
-                                   kCoordinates));
+                                   coordinates));
   }
-  if (model.pca_basis.rows() != kCoordinates) {
+  if (model.pca_basis.rows() != coordinates) {
     throw Error(where, fmt::format("pca basis has {} rows, expected {}", model.pca_basis.rows(),
-                                   kCoordinates));
+                                   coordinates));
   }
   if (!std::isfinite(model.frame_rate) || model.frame_rate <= 0) {
     throw Error(where, "frame rate is not positive");
@@ -52,13 +50,18 @@ void check_finite(const Eigen::MatrixXd& m, const std::string& where) {
 
 }  // namespace
 
+MarkerLayout marker_layout_of(const VisualModel& model) {
+  return marker_layout(model.markers, Eigen::Map<const Eigen::Matrix3Xd>(model.neutral.data(), 3,
+                                                                         model.neutral.size() / 3));
+}
+
 void check_face_motion(const FaceMotion& motion, const std::string& what) {
   if (!std::isfinite(motion.frame_rate) || motion.frame_rate <= 0) {
     throw Error(what, "frame rate is not positive");
   }
-  if (motion.markers.cols() != kCoordinates) {
-    throw Error(what, fmt::format("markers have {} columns, expected {}", motion.markers.cols(),
-                                  kCoordinates));
+  if (motion.markers.cols() != motion.layout.coordinates()) {
+    throw Error(what, fmt::format("markers have {} columns, expected {} (3 per marker)",
+                                  motion.markers.cols(), motion.layout.coordinates()));
   }
   if (static_cast<std::size_t>(motion.markers.rows()) != motion.head.size()) {
     throw Error(what, fmt::format("{} marker frames but {} head poses", motion.markers.rows(),
@@ -86,6 +89,7 @@ FaceMotion motion_from_visual_features(const VisualModel& model, const Eigen::Ma
 
   FaceMotion motion;
   motion.frame_rate = model.frame_rate;
+  motion.layout = marker_layout_of(model);
   const Eigen::VectorXd rest = model.neutral + model.pca_mean;
   motion.markers = (statics.leftCols(k) * model.pca_basis.transpose()).rowwise() + rest.transpose();
   motion.head.reserve(static_cast<std::size_t>(statics.rows()));
@@ -100,6 +104,8 @@ Eigen::MatrixXd visual_features_from_motion(const VisualModel& model, const Face
   check_model(model);
   check_face_motion(motion, "face motion");
   if (motion.frames() == 0) throw Error("face motion", "no frames");
+  if (motion.layout.names != model.markers)
+    throw Error("face motion", "its markers are not the visual model's");
   const int k = model.components();
   const Eigen::VectorXd rest = model.neutral + model.pca_mean;
   Eigen::MatrixXd statics(motion.markers.rows(), model.static_size());

@@ -10,7 +10,6 @@
 
 #include "core/error.hpp"
 #include "face/head_pose_features.hpp"
-#include "face/marker_set.hpp"
 #include "face/visual_segments.hpp"
 #include "synthesis/visual_motion_synthesis.hpp"
 
@@ -18,21 +17,22 @@ namespace lasyn {
 namespace {
 
 constexpr double kDegrees = 180.0 / std::numbers::pi;
-constexpr Eigen::Index kCoordinates = 3 * kMarkerCount;
 constexpr std::size_t kClasses = kVisualClassNames.size();
 
 bool same_rate(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(a, b); }
 
 void check_model_face(const VisualModel& model) {
-  if (model.neutral.size() != kCoordinates || !model.neutral.allFinite()) {
-    throw Error("visual model", fmt::format("neutral must hold {} finite values", kCoordinates));
+  const auto coordinates = static_cast<Eigen::Index>(3 * model.markers.size());
+  if (model.neutral.size() != coordinates || !model.neutral.allFinite()) {
+    throw Error("visual model",
+                fmt::format("neutral must hold {} finite values, 3 per marker", coordinates));
   }
   if (!std::isfinite(model.frame_rate) || model.frame_rate <= 0) {
     throw Error("visual model", "frame rate is not positive");
   }
 }
 
-void check_means(const ClassMeans& means) {
+void check_means(const ClassMeans& means, Eigen::Index coordinates) {
   const bool shaped = means.classes.size() == kClasses && means.markers.size() == kClasses &&
                       means.head.size() == kClasses && means.frames.size() == kClasses;
   if (!shaped) throw Error("class means", "expected one entry per class N, B, L");
@@ -41,7 +41,7 @@ void check_means(const ClassMeans& means) {
       throw Error("class means", fmt::format("class {} is \"{}\", expected {}", c, means.classes[c],
                                              kVisualClassNames[c]));
     }
-    if (means.markers[c].size() != kCoordinates) {
+    if (means.markers[c].size() != coordinates) {
       throw Error("class means", fmt::format("markers of class {} have {} values", means.classes[c],
                                              means.markers[c].size()));
     }
@@ -56,6 +56,7 @@ FaceMotion still_motion(const VisualModel& model, std::size_t frames, const Head
   }
   FaceMotion motion;
   motion.frame_rate = model.frame_rate;
+  motion.layout = marker_layout_of(model);
   motion.markers = model.neutral.transpose().replicate(static_cast<Eigen::Index>(frames), 1);
   motion.head.assign(frames, pose);
   return motion;
@@ -84,6 +85,7 @@ void ScoreTotals::add(const ScoreTotals& other) {
   movement_translation_squares += other.movement_translation_squares;
   movement_rotation_squares += other.movement_rotation_squares;
   frames += other.frames;
+  marker_values += other.marker_values;
   largest_marker_jump_cm = std::max(largest_marker_jump_cm, other.largest_marker_jump_cm);
 }
 
@@ -91,7 +93,7 @@ MotionError ScoreTotals::finish() const {
   if (frames == 0) throw Error("motion scores: no frames to score");
   const double n = static_cast<double>(frames);
   MotionError e;
-  e.marker_rmse_cm = std::sqrt(marker_squares / (n * static_cast<double>(kCoordinates)));
+  e.marker_rmse_cm = std::sqrt(marker_squares / static_cast<double>(marker_values));
   e.head_translation_rmse_cm = std::sqrt(translation_squares / (3 * n));
   e.head_rotation_rmse_deg = std::sqrt(rotation_squares / n);
   e.largest_marker_jump_cm = largest_marker_jump_cm;
@@ -111,7 +113,7 @@ double largest_marker_jump(const FaceMotion& motion) {
   check_face_motion(motion, "face motion");
   double largest = 0;
   for (Eigen::Index t = 1; t < motion.markers.rows(); ++t) {
-    for (int m = 0; m < kMarkerCount; ++m) {
+    for (int m = 0; m < motion.layout.size(); ++m) {
       const double jump =
           (motion.markers.row(t).segment<3>(3 * m) - motion.markers.row(t - 1).segment<3>(3 * m))
               .norm();
@@ -133,8 +135,11 @@ ScoreTotals motion_error_sums(const FaceMotion& synthesized, const FaceMotion& o
                 fmt::format("synthesized motion is at {:f} Hz, the original at {:f} Hz",
                             synthesized.frame_rate, original.frame_rate));
   }
+  if (synthesized.layout.names != original.layout.names)
+    throw Error("motion scores", "the synthesized motion's markers are not the original's");
   ScoreTotals sums;
   sums.frames = original.frames();
+  sums.marker_values = static_cast<std::size_t>(original.markers.size());
   const MeanPose synthesized_mean = mean_pose(synthesized), original_mean = mean_pose(original);
   sums.marker_squares = (synthesized.markers - original.markers).squaredNorm();
   for (std::size_t t = 0; t < sums.frames; ++t) {
@@ -165,7 +170,7 @@ ClassMeans class_means(const VisualModel& model, const std::vector<FaceMotion>& 
     throw Error("class means", fmt::format("{} training motions but {} label lists",
                                            training.size(), training_labels.size()));
   }
-  std::vector<Eigen::VectorXd> marker_sums(kClasses, Eigen::VectorXd::Zero(kCoordinates));
+  std::vector<Eigen::VectorXd> marker_sums(kClasses, Eigen::VectorXd::Zero(model.dimensions()));
   std::vector<HeadPoseVector> head_sums(kClasses, HeadPoseVector::Zero());
   ClassMeans means;
   means.frames.assign(kClasses, 0);
@@ -207,7 +212,7 @@ FaceMotion neutral_baseline(const VisualModel& model, const ClassMeans& means, s
 FaceMotion class_mean_baseline(const VisualModel& model, const ClassMeans& means,
                                const std::vector<Label>& labels, std::size_t frames) {
   check_model_face(model);
-  check_means(means);
+  check_means(means, model.dimensions());
   FaceMotion motion = neutral_baseline(model, means, frames);
   const std::vector<int> classes =
       frame_classes(labels, static_cast<int>(frames), model.frame_rate, "baseline labels");

@@ -30,11 +30,12 @@ struct MotionError {
 // every frame of every utterance (long utterances weigh more), not a mean of per-utterance
 // RMSEs.
 struct ScoreTotals {
-  double marker_squares = 0;       // cm^2, summed over frames x 99 coordinates
+  double marker_squares = 0;       // cm^2, summed over frames x 3 coordinates per marker
   double translation_squares = 0;  // cm^2, summed over frames x 3 values
   double rotation_squares = 0;     // deg^2, summed over frames
   double movement_translation_squares = 0, movement_rotation_squares = 0;  // posture removed
   std::size_t frames = 0;
+  std::size_t marker_values = 0;      // the coordinates marker_squares sums over
   double largest_marker_jump_cm = 0;  // the largest of any utterance added
 
   void add(const ScoreTotals& other);
@@ -42,7 +43,8 @@ struct ScoreTotals {
   MotionError finish() const;
 };
 
-// Both motions are checked (check_face_motion) and must have the same frame count and rate.
+// Both motions are checked (check_face_motion) and must have the same markers, frame count and
+// rate.
 ScoreTotals motion_error_sums(const FaceMotion& synthesized, const FaceMotion& original);
 MotionError score_motion(const FaceMotion& synthesized, const FaceMotion& original);
 
@@ -57,10 +59,11 @@ double rotation_angle_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b);
 // features (head_pose_features about model.head_reference) over the training frames of that
 // class, and the mean head features over every training frame.
 struct ClassMeans {
-  std::vector<std::string> classes;      // N, B, L
-  std::vector<Eigen::VectorXd> markers;  // 99 each; the neutral face for a class never seen
-  std::vector<HeadPoseVector> head;      // overall_head for a class never seen
-  std::vector<std::size_t> frames;       // training frames of each class
+  std::vector<std::string> classes;  // N, B, L
+  std::vector<Eigen::VectorXd>
+      markers;                       // 3 per marker each; the neutral face for a class never seen
+  std::vector<HeadPoseVector> head;  // overall_head for a class never seen
+  std::vector<std::size_t> frames;   // training frames of each class
   HeadPoseVector overall_head = HeadPoseVector::Zero();
 };
 

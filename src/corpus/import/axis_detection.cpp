@@ -8,7 +8,6 @@
 #include "core/error.hpp"
 #include "face/marker_set.hpp"
 #include "face/rigid_fit.hpp"
-#include "face/world_markers.hpp"
 
 namespace lasyn {
 namespace {
@@ -28,15 +27,15 @@ SignedAxis nearest_axis(const Eigen::Vector3d& direction, int excluded) {
 }
 
 // The template's up and forward directions as the file sees them, summed over frames.
-std::pair<Eigen::Vector3d, Eigen::Vector3d> summed_head_directions(const Eigen::MatrixXd& markers) {
-  const Eigen::VectorXd neutral = neutral_template();
-  const Eigen::Map<const Eigen::Matrix3Xd> from(neutral.data(), 3, kMarkerCount);
-  const Eigen::VectorXd weights = stable_marker_weights();
+std::pair<Eigen::Vector3d, Eigen::Vector3d> summed_head_directions(
+    const Eigen::MatrixXd& markers, const std::vector<int>& present) {
+  const Eigen::Matrix3Xd from = template_positions(present);
+  const Eigen::VectorXd weights = head_fit_weights(present);
   const Eigen::Index step = std::max<Eigen::Index>(1, markers.rows() / kFramesToFit);
   Eigen::Vector3d up = Eigen::Vector3d::Zero(), forward = Eigen::Vector3d::Zero();
   for (Eigen::Index f = 0; f < markers.rows(); f += step) {
     const Eigen::VectorXd row = markers.row(f).transpose();
-    const Eigen::Map<const Eigen::Matrix3Xd> to(row.data(), 3, kMarkerCount);
+    const Eigen::Map<const Eigen::Matrix3Xd> to(row.data(), 3, from.cols());
     const Eigen::Matrix3d rotation = fit_rigid(from, to, weights).linear();
     up += rotation.col(1);
     forward += rotation.col(2);
@@ -78,13 +77,13 @@ SignedAxis parse_signed_axis(std::string_view text, const std::string& option) {
 }
 
 CaptureAxes detect_capture_axes(const Eigen::MatrixXd& template_markers,
-                                std::optional<SignedAxis> up, std::optional<SignedAxis> forward,
-                                const std::string& file) {
+                                const std::vector<int>& present, std::optional<SignedAxis> up,
+                                std::optional<SignedAxis> forward, const std::string& file) {
   if (up && forward && up->axis == forward->axis) {
     throw Error(file, fmt::format("--up {} and --forward {} are not perpendicular", up->name(),
                                   forward->name()));
   }
-  const auto [up_sum, forward_sum] = summed_head_directions(template_markers);
+  const auto [up_sum, forward_sum] = summed_head_directions(template_markers, present);
   check_given("--up", up, up_sum, file);
   check_given("--forward", forward, forward_sum, file);
   if (up && forward) return {*up, *forward};

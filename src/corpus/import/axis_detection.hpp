@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace lasyn {
 
@@ -28,17 +29,18 @@ struct CaptureAxes {
   SignedAxis up, forward;
 };
 
-// The axes of a recording whose template markers (frames x 99, marker_set() order, no NaN) are
-// given: each of up to 100 frames spread over the recording is fitted rigidly by its stable
-// markers (forehead, nose bridge) to the template, and the template's up (y) and forward (z)
+// The axes of a recording whose template markers (frames x 3 per marker of `present`, the
+// template indices they are, no NaN) are given: each of up to 100 frames spread over the
+// recording is fitted rigidly by its stable markers (forehead, nose bridge; head_fit_weights) to
+// the template, and the template's up (y) and forward (z)
 // directions, carried into the file by the fits and summed, name the file's axes: up the axis
 // nearest to the summed up direction, forward the nearest of the other two. An axis given is
 // taken as it is, and the other found among the axes perpendicular to it. Throws Error naming
 // `file` when given axes are not perpendicular, or when one lies more than 60 degrees from the
 // direction the markers give it (a wrong flag, not a tilted head).
 CaptureAxes detect_capture_axes(const Eigen::MatrixXd& template_markers,
-                                std::optional<SignedAxis> up, std::optional<SignedAxis> forward,
-                                const std::string& file);
+                                const std::vector<int>& present, std::optional<SignedAxis> up,
+                                std::optional<SignedAxis> forward, const std::string& file);
 
 // The rotation taking file coordinates to lasyn's world axes: up to y, forward to z.
 Eigen::Matrix3d capture_to_world(const CaptureAxes& axes);

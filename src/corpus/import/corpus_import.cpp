@@ -86,7 +86,7 @@ CorpusManifest manifest_of(const CorpusImportOptions& o, const std::vector<Utter
   manifest.subject = o.subject.empty() ? manifest.name : o.subject;
   manifest.audio_rate = common_audio_rate(u);
   manifest.motion_rate = o.motion.motion_rate;
-  for (const MarkerInfo& m : marker_set()) manifest.markers.emplace_back(m.name);
+  manifest.markers = u.front().markers;
   for (const UtteranceReport& r : u) manifest.utterances.push_back(corpus_paths(r.name));
   return manifest;
 }

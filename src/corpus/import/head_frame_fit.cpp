@@ -9,7 +9,6 @@
 #include "face/face_bvh.hpp"
 #include "face/marker_set.hpp"
 #include "face/rigid_fit.hpp"
-#include "face/world_markers.hpp"
 
 namespace lasyn {
 namespace {
@@ -36,12 +35,13 @@ std::vector<Eigen::Index> neutral_frames(const Eigen::MatrixXd& head_markers) {
   return frames;
 }
 
-Eigen::Matrix3Xd rigid_head_positions(const FaceMotion& first, const Eigen::MatrixXd& rigid_world) {
-  Eigen::Matrix3Xd sum = Eigen::Matrix3Xd::Zero(3, rigid_world.cols() / 3);
-  const std::vector<Eigen::Index> frames = neutral_frames(first.markers);
+// Where markers rigid with the head sit in its frame: their mean there over `frames`.
+Eigen::Matrix3Xd head_positions(const std::vector<HeadPose>& poses, const Eigen::MatrixXd& world,
+                                const std::vector<Eigen::Index>& frames) {
+  Eigen::Matrix3Xd sum = Eigen::Matrix3Xd::Zero(3, world.cols() / 3);
   for (Eigen::Index f : frames) {
-    const HeadPose& pose = first.head[static_cast<std::size_t>(f)];
-    sum += pose.rotation().transpose() * (row_points(rigid_world, f).colwise() - pose.translation);
+    const HeadPose& pose = poses[static_cast<std::size_t>(f)];
+    sum += pose.rotation().transpose() * (row_points(world, f).colwise() - pose.translation);
   }
   return sum / static_cast<double>(frames.size());
 }
@@ -62,39 +62,61 @@ HeadPose fit_frame(const Eigen::Matrix3Xd& from, const Eigen::Matrix3Xd& observe
   return pose;
 }
 
+std::vector<HeadPose> fit_poses(const Eigen::Matrix3Xd& from, const Eigen::MatrixXd& observed,
+                                const Eigen::VectorXd& weights, const std::string& file) {
+  std::vector<HeadPose> poses;
+  for (Eigen::Index f = 0; f < observed.rows(); ++f)
+    poses.push_back(fit_frame(from, row_points(observed, f), weights, f, file));
+  return poses;
+}
+
+// Through the pose as stored, so that HeadPose::to_world gives the observed markers back.
+Eigen::MatrixXd in_head_frame(const std::vector<HeadPose>& poses, const Eigen::MatrixXd& world) {
+  Eigen::MatrixXd head(world.rows(), world.cols());
+  for (Eigen::Index f = 0; f < world.rows(); ++f) {
+    const HeadPose& pose = poses[static_cast<std::size_t>(f)];
+    const Eigen::Matrix3Xd points =
+        pose.rotation().transpose() * (row_points(world, f).colwise() - pose.translation);
+    head.row(f) = Eigen::Map<const Eigen::RowVectorXd>(points.data(), points.size());
+  }
+  return head;
+}
+
+MarkerLayout layout_of(const WorldMarkers& world, const Eigen::Matrix3Xd& kept_rest) {
+  std::vector<std::string> names;
+  for (int t : world.template_indices) names.emplace_back(marker_set()[t].name);
+  names.insert(names.end(), world.kept_names.begin(), world.kept_names.end());
+  Eigen::Matrix3Xd rest(3, static_cast<Eigen::Index>(names.size()));
+  rest << template_positions(world.template_indices), kept_rest;
+  return marker_layout(std::move(names), rest);
+}
+
 }  // namespace
 
-HeadFrameFit fit_head_frame(const Eigen::MatrixXd& template_world,
-                            const Eigen::MatrixXd& rigid_world, double frame_rate,
-                            const std::string& file) {
-  HeadFrameFit result;
-  result.motion = face_motion_from_world_markers(template_world, frame_rate, file);
-  result.rigid_positions.resize(3, rigid_world.cols() / 3);
-  if (rigid_world.cols() == 0) return result;
-  result.rigid_positions = rigid_head_positions(result.motion, rigid_world);
-
-  const Eigen::Index rigid = result.rigid_positions.cols();
-  Eigen::Matrix3Xd from(3, kMarkerCount + rigid);
-  const Eigen::VectorXd neutral = neutral_template();
-  from.leftCols(kMarkerCount) = Eigen::Map<const Eigen::Matrix3Xd>(neutral.data(), 3, kMarkerCount);
-  from.rightCols(rigid) = result.rigid_positions;
-  Eigen::VectorXd weights(kMarkerCount + rigid);
-  weights << stable_marker_weights(), Eigen::VectorXd::Ones(rigid);
-
-  FaceMotion& motion = result.motion;
-  for (Eigen::Index f = 0; f < template_world.rows(); ++f) {
-    Eigen::Matrix3Xd observed(3, kMarkerCount + rigid);
-    observed.leftCols(kMarkerCount) = row_points(template_world, f);
-    observed.rightCols(rigid) = row_points(rigid_world, f);
-    const HeadPose pose = fit_frame(from, observed, weights, f, file);
-    // Through the pose as stored, as face_motion_from_world_markers does, so that
-    // HeadPose::to_world gives the observed markers back.
-    const Eigen::Matrix3Xd head = pose.rotation().transpose() *
-                                  (observed.leftCols(kMarkerCount).colwise() - pose.translation);
-    motion.markers.row(f) = Eigen::Map<const Eigen::RowVectorXd>(head.data(), 3 * kMarkerCount);
-    motion.head[static_cast<std::size_t>(f)] = pose;
+FaceMotion fit_head_frame(const WorldMarkers& world, double frame_rate, const std::string& file) {
+  const Eigen::Matrix3Xd from = template_positions(world.template_indices);
+  const Eigen::VectorXd weights = head_fit_weights(world.template_indices);
+  std::vector<HeadPose> poses = fit_poses(from, world.template_markers, weights, file);
+  const std::vector<Eigen::Index> neutral =
+      neutral_frames(in_head_frame(poses, world.template_markers));
+  if (world.rigid.cols() > 0) {
+    const Eigen::Matrix3Xd rigid = head_positions(poses, world.rigid, neutral);
+    Eigen::Matrix3Xd both(3, from.cols() + rigid.cols());
+    both << from, rigid;
+    Eigen::VectorXd both_weights(both.cols());
+    both_weights << weights, Eigen::VectorXd::Ones(rigid.cols());
+    Eigen::MatrixXd observed(world.rigid.rows(),
+                             world.template_markers.cols() + world.rigid.cols());
+    observed << world.template_markers, world.rigid;
+    poses = fit_poses(both, observed, both_weights, file);
   }
-  return result;
+  FaceMotion motion;
+  motion.frame_rate = frame_rate;
+  motion.layout = layout_of(world, head_positions(poses, world.kept, neutral));
+  motion.markers.resize(world.template_markers.rows(), motion.layout.coordinates());
+  motion.markers << in_head_frame(poses, world.template_markers), in_head_frame(poses, world.kept);
+  motion.head = std::move(poses);
+  return motion;
 }
 
 }  // namespace lasyn

@@ -36,7 +36,7 @@ nlohmann::json utterance_json(const UtteranceReport& u) {
         {"long", long_gaps},
         {"flagged_frames", flagged}}},
       {"markers",
-       {{"template", kMarkerCount},
+       {{"carried", u.markers},
         {"rigid", u.rigid},
         {"kept", u.kept},
         {"dropped", u.dropped},

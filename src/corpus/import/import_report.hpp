@@ -26,6 +26,7 @@ struct UtteranceReport {
   long gaps = 0, gap_frames = 0, rigid_fills = 0, cubic_fills = 0;
   std::vector<LongGap> long_gaps;
   std::vector<std::pair<long, long>> flagged_frames;  // output frame ranges [first, last]
+  std::vector<std::string> markers;  // the corpus's markers: the template's it has, then kept
   std::vector<std::string> rigid, kept, dropped, unmapped;
   double audio_rate = 0, audio_seconds = 0, motion_seconds = 0;
   std::string warning;  // empty, or a sync warning

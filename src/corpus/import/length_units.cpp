@@ -12,23 +12,12 @@
 namespace lasyn {
 namespace {
 
-const std::vector<int>& skull_markers() {
-  static const std::vector<int> skull = [] {
-    std::vector<int> found;
-    for (int m = 0; m < kMarkerCount; ++m)
-      if (marker_set()[m].stable) found.push_back(m);
-    return found;
-  }();
-  return skull;
-}
-
-// The RMS distance of the skull markers from their centroid in one frame (99 values), or NaN
+// The RMS distance of some markers (column indices) from their centroid in one frame, or NaN
 // where one is missing.
-double skull_spread(const Eigen::Ref<const Eigen::RowVectorXd>& frame) {
-  const std::vector<int>& skull = skull_markers();
-  Eigen::Matrix3Xd points(3, static_cast<Eigen::Index>(skull.size()));
-  for (std::size_t k = 0; k < skull.size(); ++k)
-    points.col(static_cast<Eigen::Index>(k)) = frame.segment<3>(3 * skull[k]).transpose();
+double spread(const Eigen::Ref<const Eigen::RowVectorXd>& frame, const std::vector<int>& columns) {
+  Eigen::Matrix3Xd points(3, static_cast<Eigen::Index>(columns.size()));
+  for (std::size_t k = 0; k < columns.size(); ++k)
+    points.col(static_cast<Eigen::Index>(k)) = frame.segment<3>(3 * columns[k]).transpose();
   const Eigen::Vector3d centre = points.rowwise().mean();
   return std::sqrt((points.colwise() - centre).squaredNorm() / static_cast<double>(points.cols()));
 }
@@ -43,16 +32,25 @@ double centimetres_per_unit(std::string_view units, const std::string& where) {
   throw Error(where, fmt::format("units \"{}\" are not mm, cm or m: give --units", units));
 }
 
-void check_head_size(const Eigen::MatrixXd& template_markers, std::string_view units,
-                     const std::string& where) {
+void check_head_size(const Eigen::MatrixXd& template_markers, const std::vector<int>& present,
+                     std::string_view units, const std::string& where) {
+  // The skull's markers where there are enough of them, else all the template's there are.
+  const Eigen::VectorXd weights = head_fit_weights(present);
+  std::vector<int> columns;
+  for (Eigen::Index i = 0; i < weights.size(); ++i)
+    if (weights[i] > 0) columns.push_back(static_cast<int>(i));
+  if (columns.size() < 2) return;
   std::vector<double> spreads;
   for (Eigen::Index f = 0; f < template_markers.rows(); ++f) {
-    const double spread = skull_spread(template_markers.row(f));
-    if (std::isfinite(spread)) spreads.push_back(spread);
+    const double s = spread(template_markers.row(f), columns);
+    if (std::isfinite(s)) spreads.push_back(s);
   }
   if (spreads.empty()) return;  // gap filling reports the missing markers
   std::nth_element(spreads.begin(), spreads.begin() + spreads.size() / 2, spreads.end());
-  const double ratio = spreads[spreads.size() / 2] / skull_spread(neutral_template().transpose());
+  const Eigen::Matrix3Xd reference = template_positions(present);
+  const double ratio =
+      spreads[spreads.size() / 2] /
+      spread(Eigen::Map<const Eigen::RowVectorXd>(reference.data(), reference.size()), columns);
   if (ratio >= 0.5 && ratio <= 2) return;
   throw Error(where, fmt::format("read in {} the skull markers spread {:.3g} times as far as a "
                                  "head's: give the file's units with --units mm|cm|m",

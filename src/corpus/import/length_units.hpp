@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace lasyn {
 
@@ -12,11 +13,11 @@ namespace lasyn {
 double centimetres_per_unit(std::string_view units, const std::string& where);
 
 // Units a file does not state (BVH) or states wrongly turn a head into a tenth or ten times its
-// size, and the rest of the import would go on with it. `template_markers` (frames x 99, cm as
-// the units say, NaN for missing samples) must have skull markers (forehead, nose bridge)
-// spread between half and twice the template's; otherwise Error naming `where`, the size found
-// and `units`.
-void check_head_size(const Eigen::MatrixXd& template_markers, std::string_view units,
-                     const std::string& where);
+// size, and the rest of the import would go on with it. `template_markers` (frames x 3 per
+// marker of `present`, the template indices they are, cm as the units say, NaN for missing
+// samples) must have skull markers (forehead, nose bridge; head_fit_weights) spread between half
+// and twice the template's; otherwise Error naming `where`, the size found and `units`.
+void check_head_size(const Eigen::MatrixXd& template_markers, const std::vector<int>& present,
+                     std::string_view units, const std::string& where);
 
 }  // namespace lasyn

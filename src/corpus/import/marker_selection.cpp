@@ -43,7 +43,7 @@ MarkerSelection select_by_map(const std::vector<std::string>& names, const Marke
   MarkerSelection s;
   s.template_markers.assign(kMarkerCount, -1);
   for (const MarkerMapping& m : map.markers) {
-    const bool needed = m.role == MarkerRole::Template || m.role == MarkerRole::Rigid;
+    const bool needed = m.role != MarkerRole::Drop;
     if (needed && file_index(names, m.file_name) < 0)
       throw Error(file, fmt::format("no marker \"{}\", which the marker map maps", m.file_name));
   }
@@ -61,6 +61,10 @@ MarkerSelection select_by_map(const std::vector<std::string>& names, const Marke
     else
       s.dropped.push_back(names[i]);
   }
+  // In the map's order, so that every file of a corpus carries them in one order.
+  std::sort(s.kept.begin(), s.kept.end(), [&](int a, int b) {
+    return names[static_cast<std::size_t>(a)] < names[static_cast<std::size_t>(b)];
+  });
   return s;
 }
 

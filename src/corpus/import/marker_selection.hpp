@@ -11,14 +11,14 @@
 namespace lasyn {
 
 struct MarkerSelection {
-  std::vector<int> template_markers;  // file marker index of each template marker, in order
+  std::vector<int> template_markers;  // per template marker, its file marker index or -1
   std::vector<int> rigid;             // file marker indices, file order
-  std::vector<int> kept;              // file marker indices, file order
+  std::vector<int> kept;              // file marker indices, in the order of their names
   std::vector<std::string> dropped;   // file names the map drops
   std::vector<std::string> unmapped;  // file names absent from the map, dropped too
 };
 
-// With a map, every mapped template and rigid marker must be in the file; without one, the file
+// With a map, every marker it does not drop must be in the file; without one, the file
 // must name every template marker itself (other names are unmapped). Throws Error naming `file`
 // and the first marker that is missing.
 MarkerSelection select_markers(const std::vector<std::string>& file_names,

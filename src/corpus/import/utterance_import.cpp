@@ -11,7 +11,6 @@
 #include "corpus/import/marker_selection.hpp"
 #include "corpus/import/motion_resampling.hpp"
 #include "corpus/import/raw_motion_file.hpp"
-#include "face/marker_set.hpp"
 
 namespace lasyn {
 namespace {
@@ -75,17 +74,25 @@ MotionImport import_motion(const std::filesystem::path& path, const MotionImport
   r.dropped = selection.dropped;
   r.unmapped = selection.unmapped;
 
-  std::vector<int> carried = selection.template_markers;
+  std::vector<int> present, carried;
+  for (int t = 0; t < static_cast<int>(selection.template_markers.size()); ++t) {
+    if (selection.template_markers[static_cast<std::size_t>(t)] < 0) continue;
+    present.push_back(t);
+    carried.push_back(selection.template_markers[static_cast<std::size_t>(t)]);
+  }
+  const auto template_columns = 3 * static_cast<Eigen::Index>(present.size());
+  const auto rigid_columns = 3 * static_cast<Eigen::Index>(selection.rigid.size());
   carried.insert(carried.end(), selection.rigid.begin(), selection.rigid.end());
+  carried.insert(carried.end(), selection.kept.begin(), selection.kept.end());
   Eigen::MatrixXd columns = carried_columns(raw, carried, r.centimetres_per_unit);
-  check_head_size(columns.leftCols(3 * kMarkerCount), r.units, file);
+  check_head_size(columns.leftCols(template_columns), present, r.units, file);
   const std::vector<std::string> names = names_of(raw, carried);
   const auto max_gap = static_cast<Eigen::Index>(std::floor(o.max_gap_seconds * r.source_rate));
   const GapFilling filling = fill_gaps(columns, names, max_gap, file);
   report_gaps(r, filling, names);
 
   const CaptureAxes axes =
-      detect_capture_axes(columns.leftCols(3 * kMarkerCount), o.up, o.forward, file);
+      detect_capture_axes(columns.leftCols(template_columns), present, o.up, o.forward, file);
   r.up = axes.up.name();
   r.forward = axes.forward.name();
   r.up_detected = !o.up;
@@ -101,10 +108,14 @@ MotionImport import_motion(const std::filesystem::path& path, const MotionImport
   r.frames = columns.rows();
   r.flagged_frames = flagged_ranges(flags);
 
-  const HeadFrameFit fit =
-      fit_head_frame(columns.leftCols(3 * kMarkerCount),
-                     columns.rightCols(columns.cols() - 3 * kMarkerCount), o.motion_rate, file);
-  result.motion = fit.motion;
+  WorldMarkers world;
+  world.template_markers = columns.leftCols(template_columns);
+  world.template_indices = present;
+  world.rigid = columns.middleCols(template_columns, rigid_columns);
+  world.kept = columns.rightCols(columns.cols() - template_columns - rigid_columns);
+  world.kept_names = r.kept;
+  result.motion = fit_head_frame(world, o.motion_rate, file);
+  r.markers = result.motion.layout.names;
   r.motion_seconds = result.motion.duration();
   return result;
 }

@@ -13,7 +13,7 @@
 #include "corpus/stats/bout_structure.hpp"
 #include "face/face_bvh.hpp"
 #include "face/face_corpus.hpp"
-#include "face/marker_set.hpp"
+#include "face/lip_opening.hpp"
 #include "face/visual_segments.hpp"
 #include "formats/audio_file.hpp"
 #include "formats/htk_label.hpp"
@@ -132,12 +132,8 @@ class UtteranceMeter {
     std::vector<int> classes(motion.frames(), 0);
     if (visual_dir) classes = frame_classes(motion, *visual_dir / (u_.name + ".lab"));
     const double scale = centimetres_per_unit(manifest_.units);
-    const int upper = *marker_index("UPPER_LIP_C"), lower = *marker_index("LOWER_LIP_C");
-    for (std::size_t f = 0; f < motion.frames(); ++f) {
-      const auto row = motion.markers.row(static_cast<Eigen::Index>(f));
-      const double gap = (row.segment<3>(3 * upper) - row.segment<3>(3 * lower)).norm() * scale;
-      s_.lip_gap[classes[f]].push_back(gap);
-    }
+    const std::vector<double> gaps = lip_opening(motion);
+    for (std::size_t f = 0; f < gaps.size(); ++f) s_.lip_gap[classes[f]].push_back(gaps[f] * scale);
     for (int axis = 0; axis < 3; ++axis) {
       auto [low, high] = std::minmax_element(motion.head.begin(), motion.head.end(),
                                              [axis](const HeadPose& a, const HeadPose& b) {

@@ -67,17 +67,19 @@ bool is_zxy(const BvhJoint& root) {
   return rotations == std::vector<C>{C::Zrotation, C::Xrotation, C::Yrotation};
 }
 
-// The marker joints when `bvh` has the corpus layout (a 6-channel Head root whose children
-// carry 3 position channels each: every such child is a marker), else none. In file order, or
-// in marker_set() order when they are exactly the template's markers.
+// The marker joints when `bvh` has the corpus layout (a 6-channel Head root and every other
+// joint a child of it with 3 position channels: a marker), else none. In file order, or in
+// marker_set() order when they are exactly the template's markers.
 std::vector<const BvhJoint*> head_layout_markers(const Bvh& bvh) {
   const BvhJoint& root = bvh.joints.front();
   const std::size_t rotations =
       std::count_if(root.channels.begin(), root.channels.end(), is_rotation);
   if (root.name != kHeadJointName || !has_all_positions(root) || rotations != 3) return {};
   std::vector<const BvhJoint*> markers;
-  for (const BvhJoint& joint : bvh.joints) {
-    if (joint.parent == 0 && has_all_positions(joint)) markers.push_back(&joint);
+  for (std::size_t j = 1; j < bvh.joints.size(); ++j) {
+    const BvhJoint& joint = bvh.joints[j];
+    if (joint.parent != 0 || !has_all_positions(joint)) return {};
+    markers.push_back(&joint);
   }
   std::vector<const BvhJoint*> in_template_order;
   for (const MarkerInfo& m : marker_set()) {

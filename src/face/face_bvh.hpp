@@ -24,10 +24,10 @@ Bvh face_motion_to_bvh(const FaceMotion& motion);
 
 // Reads two kinds of BVH. `file` names the source in errors.
 // - This layout: a first ROOT named Head with 3 position and 3 rotation channels (rotations in
-//   any order, converted to the ZXY convention); every child of it with 3 position channels (in
-//   any order) is a marker. Read directly: the root's channels are the head pose and the
-//   markers' channels their head-frame positions. The markers keep the file's order, unless
-//   they are exactly the template's, which are put in marker_set() order.
+//   any order, converted to the ZXY convention), and every other joint a child of it with 3
+//   position channels (in any order): a marker, of any name. Read directly: the root's channels are
+//   the head pose and the markers' channels their head-frame positions. The markers keep the file's
+//   order, unless they are exactly the template's, which are put in marker_set() order.
 // - Any other hierarchy whose joints include the 33 markers by name: world-space marker mocap,
 //   such as a root of any name (with or without channels) whose children are the markers with
 //   3 position channels each, or each marker its own ROOT. The markers' world positions come

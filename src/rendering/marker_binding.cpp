@@ -31,13 +31,15 @@ Eigen::Matrix3Xd present(const std::vector<int>& template_of, const Eigen::Matri
   return out.leftCols(n);
 }
 
-Retargeting retarget_present(const std::vector<int>& template_of, const Eigen::Matrix3Xd& actor_neutral,
-                 const Eigen::Matrix3Xd& avatar_layout) {
+Retargeting retarget_present(const std::vector<int>& template_of,
+                             const Eigen::Matrix3Xd& actor_neutral,
+                             const Eigen::Matrix3Xd& avatar_layout) {
   const Eigen::Matrix3Xd from = present(template_of, actor_neutral, true);
   if (from.cols() < 4) {
-    throw Error(fmt::format("the motion has {} of the template's {} markers; binding it to the "
-                            "avatar needs at least 4",
-                            from.cols(), kMarkerCount));
+    throw Error(
+        fmt::format("the motion has {} of the template's {} markers; binding it to the "
+                    "avatar needs at least 4",
+                    from.cols(), kMarkerCount));
   }
   return Retargeting(from, present(template_of, avatar_layout, false));
 }
@@ -54,7 +56,8 @@ MarkerBinding::MarkerBinding(const MarkerLayout& layout, const Eigen::Matrix3Xd&
   for (int t = 0; t < kMarkerCount; ++t) {
     if (template_of_[t] >= 0) bound_.col(template_of_[t]) = avatar_layout.col(t);
   }
-  const bool missing = std::find(template_of_.begin(), template_of_.end(), -1) != template_of_.end();
+  const bool missing =
+      std::find(template_of_.begin(), template_of_.end(), -1) != template_of_.end();
   if (!missing) return;
   const ThinPlateSpline spline(bound_, Eigen::MatrixXd::Identity(layout.size(), layout.size()),
                                "binding the motion's markers");

@@ -265,6 +265,10 @@ TEST(CorpusImport, GivesTheOriginalMarkersBack) {
   EXPECT_FALSE(first["gaps"]["flagged_frames"].empty());
   EXPECT_EQ(first["markers"]["rigid"], nlohmann::json({"HeadRig:Top", "HeadRig:Side"}));
   EXPECT_EQ(first["markers"]["kept"], nlohmann::json({"Face:Extra1"}));
+  // The kept marker goes into the corpus after the template's, under its own name.
+  ASSERT_EQ(first["markers"]["carried"].size(), static_cast<std::size_t>(kMarkerCount + 1));
+  EXPECT_EQ(first["markers"]["carried"].back(), "Face:Extra1");
+  EXPECT_EQ(read_corpus_manifest(dir / "imported").markers.back(), "Face:Extra1");
   EXPECT_EQ(first["markers"]["dropped"], nlohmann::json({"Body:Chest"}));
   EXPECT_EQ(first["markers"]["unmapped"], nlohmann::json({"Mystery"}));
   EXPECT_EQ(report["utterances"][1]["rate"]["resampled"], false);

@@ -7,6 +7,7 @@
 // run's directory (`lasyn run --quick --corpus`).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -31,15 +32,39 @@ using testing_support::ScratchDir;
 
 void lasyn(const std::string& arguments) { run_checked(lasyn_command(arguments) + " >/dev/null"); }
 
-// `corpus import` of what `corpus --as-mocap` wrote into `raw`.
-std::string import_arguments(const fs::path& raw, const fs::path& out) {
+// `corpus import` of what `corpus --as-mocap` wrote into `raw`, by its own marker map or `map`.
+std::string import_arguments(const fs::path& raw, const fs::path& out, fs::path map = {}) {
+  if (map.empty()) map = raw / "marker-map.json";
   return "corpus import --motion " + (raw / "motion").string() + " --audio " +
          (raw / "audio").string() + " --labels " + (raw / "labels").string() + " --markers " +
-         (raw / "marker-map.json").string() + " --out " + out.string();
+         map.string() + " --out " + out.string();
 }
 
 void import(const fs::path& raw, const fs::path& out, const std::string& extra = "") {
   lasyn(import_arguments(raw, out) + extra);
+}
+
+// A marker set of the corpus's own, as another lab's would be: the export's map with three
+// template markers dropped and three others kept under their capture names, so 27 template
+// markers and 3 of the corpus's own (90 dimensions, not 99).
+const std::vector<std::string> kDroppedTemplate{"BROW_L_MID", "BROW_R_MID", "CHEEK_R"};
+const std::vector<std::string> kOwnTemplate{"NASOLABIAL_L", "NASOLABIAL_R", "JAW_L"};
+
+fs::path own_marker_map(const fs::path& raw) {
+  nlohmann::json map = nlohmann::json::parse(read_file(raw / "marker-map.json"));
+  for (auto& [name, role] : map["markers"].items()) {
+    const std::string r = role.get<std::string>();
+    if (std::find(kDroppedTemplate.begin(), kDroppedTemplate.end(), r) != kDroppedTemplate.end())
+      role = "drop";
+    if (std::find(kOwnTemplate.begin(), kOwnTemplate.end(), r) != kOwnTemplate.end()) role = "keep";
+  }
+  const fs::path path = raw / "own-marker-map.json";
+  write_file(path, map.dump(1));
+  return path;
+}
+
+void import_own_markers(const fs::path& raw, const fs::path& out) {
+  lasyn(import_arguments(raw, out, own_marker_map(raw)));
 }
 
 // The class of every 10 ms frame of an HTK label file (100 ns units).
@@ -50,6 +75,27 @@ std::vector<std::string> frame_classes(const fs::path& lab) {
   std::string name;
   while (lines >> start >> end >> name) classes.resize(end / 100000, name);
   return classes;
+}
+
+// The class agreement of a prepared corpus with the raw export's planned classes.
+double agreement(const fs::path& raw, const fs::path& work, const char* what) {
+  double agree = 0, frames = 0;
+  for (const auto& entry : fs::directory_iterator(raw / "truth" / "visual")) {
+    const std::vector<std::string> truth = frame_classes(entry.path());
+    const std::vector<std::string> found =
+        frame_classes(work / "visual" / "lab" / entry.path().filename());
+    EXPECT_EQ(found.size(), truth.size()) << entry.path();
+    for (std::size_t f = 0; f < std::min(truth.size(), found.size()); ++f)
+      agree += found[f] == truth[f];
+    frames += static_cast<double>(truth.size());
+  }
+  std::printf("[ figures  ] %s: %.1f %% of %.0f frames agree with the plan\n", what,
+              100 * agree / frames, frames);
+  return agree / frames;
+}
+
+std::vector<std::string> model_markers(const fs::path& work) {
+  return nlohmann::json::parse(read_file(work / "visual" / "model.json"))["markers"];
 }
 
 double variance_kept(const fs::path& work) {
@@ -72,7 +118,8 @@ class RawMocapPipeline : public testing::Test {
     lasyn("corpus --out " + (d / "original").string() + " --utterances 30");
     lasyn("corpus --as-mocap c3d --out " + (d / "raw").string() + " --utterances 30");
     import(d / "raw", d / "imported");
-    for (const char* corpus : {"original", "imported"}) {
+    import_own_markers(d / "raw", d / "own-markers");
+    for (const char* corpus : {"original", "imported", "own-markers"}) {
       lasyn("prepare --modality visual --corpus " + (d / corpus).string() + " --work " +
             (d / (std::string(corpus) + "-work")).string());
     }
@@ -85,18 +132,25 @@ class RawMocapPipeline : public testing::Test {
 ScratchDir* RawMocapPipeline::dir_ = nullptr;
 
 TEST_F(RawMocapPipeline, TranscriptionsOfTheImportAgreeWithThePlannedClasses) {
-  double agree = 0, frames = 0;
-  for (const auto& entry : fs::directory_iterator(dir() / "raw" / "truth" / "visual")) {
-    const std::vector<std::string> truth = frame_classes(entry.path());
-    const std::vector<std::string> found =
-        frame_classes(dir() / "imported-work" / "visual" / "lab" / entry.path().filename());
-    ASSERT_EQ(found.size(), truth.size()) << entry.path();
-    for (std::size_t f = 0; f < truth.size(); ++f) agree += found[f] == truth[f];
-    frames += static_cast<double>(truth.size());
-  }
-  std::printf("[ figures  ] imported raw C3D: %.1f %% of %.0f frames agree with the plan\n",
-              100 * agree / frames, frames);
-  EXPECT_GE(agree / frames, 0.97);
+  EXPECT_GE(agreement(dir() / "raw", dir() / "imported-work", "imported raw C3D"), 0.97);
+}
+
+// The corpus's own marker set goes through prepare as the template's does: the PCA runs on its
+// 90 dimensions, the model names its 30 markers, own ones included, and the classes agree.
+TEST_F(RawMocapPipeline, ACorpussOwnMarkerSetIsPreparedLikeTheTemplates) {
+  EXPECT_GE(agreement(dir() / "raw", dir() / "own-markers-work", "own marker set (30)"), 0.97);
+  const std::vector<std::string> markers = model_markers(dir() / "own-markers-work");
+  ASSERT_EQ(markers.size(), 30u);
+  for (const std::string& dropped : kDroppedTemplate)
+    EXPECT_EQ(std::count(markers.begin(), markers.end(), dropped), 0) << dropped;
+  EXPECT_EQ(markers[27], "Face:LeftJaw");
+  EXPECT_EQ(markers[29], "Face:RightNasolabial");
+  const nlohmann::json model =
+      nlohmann::json::parse(read_file(dir() / "own-markers-work" / "visual" / "model.json"));
+  EXPECT_EQ(model["neutral"].size(), 90u);
+  EXPECT_EQ(model["pca"]["eigenvalues"].size(), 90u);
+  std::printf("[ figures  ] own marker set: PCA(4) keeps %.2f %% of the variance\n",
+              100 * variance_kept(dir() / "own-markers-work"));
 }
 
 TEST_F(RawMocapPipeline, PcaKeepsTheOriginalsVariance) {
@@ -145,15 +199,22 @@ TEST_F(RawMocapPipeline, AMarkerBvhExportImportsToItsOriginalMarkers) {
   EXPECT_LT(rms, 0.1);
 }
 
+// With the corpus's own marker set, too: synthesis writes its markers, and the avatar, bound to
+// them, performs them in the stimuli.
 TEST_F(RawMocapPipeline, TheWholePipelineRunsOnAnImportedCorpusElsewhere) {
   const fs::path raw = dir() / "raw-small", corpus = dir() / "elsewhere" / "imported";
   lasyn("corpus --as-mocap trc --out " + raw.string() + " --utterances 8");
-  import(raw, corpus);
+  import_own_markers(raw, corpus);
   const fs::path out = dir() / "run";
   lasyn("run --quick --corpus " + corpus.string() + " --out " + out.string());
   EXPECT_TRUE(fs::is_regular_file(out / "report.html"));
   EXPECT_TRUE(fs::is_regular_file(out / "stimuli" / "manifest.json"));
   EXPECT_FALSE(fs::exists(out / "corpus"));  // the corpus stayed where it is
+  EXPECT_EQ(model_markers(out / "work").size(), 30u);
+  const FaceMotion synthesized =
+      read_face_motion(out / "work" / "synth" / "visual" / "laugh_001.bvh");
+  EXPECT_EQ(synthesized.layout.names, model_markers(out / "work"));
+  EXPECT_TRUE(fs::is_regular_file(out / "stimuli" / "C3" / "laugh_001.mp4"));
 }
 
 }  // namespace

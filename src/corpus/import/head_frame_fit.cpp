@@ -103,8 +103,14 @@ FaceMotion fit_head_frame(const WorldMarkers& world, double frame_rate, const st
     const Eigen::Matrix3Xd rigid = head_positions(poses, world.rigid, neutral);
     Eigen::Matrix3Xd both(3, from.cols() + rigid.cols());
     both << from, rigid;
+    // The skull's own markers with the rig's, however few of the skull's the corpus has: the
+    // face's markers only steady the first fit, when nothing else could.
+    Eigen::VectorXd stable(from.cols());
+    for (Eigen::Index i = 0; i < stable.size(); ++i)
+      stable[i] = marker_set()[world.template_indices[static_cast<std::size_t>(i)]].stable;
     Eigen::VectorXd both_weights(both.cols());
-    both_weights << weights, Eigen::VectorXd::Ones(rigid.cols());
+    both_weights << (stable.sum() + static_cast<double>(rigid.cols()) >= 3 ? stable : weights),
+        Eigen::VectorXd::Ones(rigid.cols());
     Eigen::MatrixXd observed(world.rigid.rows(),
                              world.template_markers.cols() + world.rigid.cols());
     observed << world.template_markers, world.rigid;

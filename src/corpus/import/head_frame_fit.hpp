@@ -26,9 +26,10 @@ struct WorldMarkers {
 // fitted to a neutral template, fit best.
 inline constexpr double kNeutralFraction = 0.25;
 
-// A first fit of every frame by the template markers (head_fit_weights: the stable ones) places
-// the rigid markers (mean head-frame position over the neutral frames); a second fits the stable
-// and rigid markers together, weighted equally (none rigid: the first fit is the answer). The
+// A first fit of every frame by the template markers (head_fit_weights: the stable ones, or all
+// when fewer than three are stable) places the rigid markers (mean head-frame position over the
+// neutral frames); a second fits the stable and rigid markers together, weighted equally (none
+// rigid: the first fit is the answer). The
 // motion's markers are the template's the recording has, in marker_set() order as given, then
 // the kept ones, which rest at their mean head-frame position over the neutral frames.
 // Errors name `file` and the frame.

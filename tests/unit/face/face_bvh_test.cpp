@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
+#include "face/marker_layout.hpp"
 #include "face/marker_set.hpp"
 #include "formats/bvh_kinematics.hpp"
 
@@ -236,12 +237,41 @@ TEST(FaceBvh, HeadRootsShortOfTheLayoutAreReadByForwardKinematics) {
   expect_markers_at_joints(face_motion_from_bvh(nested, "n.bvh"), nested);
 }
 
-TEST(FaceBvh, MissingMarkersAreNamedFirstOneFirst) {
-  Bvh head = face_motion_to_bvh(random_motion(2, 6));
-  head.joints[5].name = "SOMETHING_ELSE";
-  EXPECT_THAT([&] { face_motion_from_bvh(head, "m.bvh"); },
+// The corpus layout with markers of any names (an imported corpus's own set) keeps them, in the
+// file's order, with their offsets as rest positions; the template's names rest where the
+// template puts them whatever the file says.
+TEST(FaceBvh, ReadsTheCorpusLayoutWithAnyMarkerSet) {
+  FaceMotion motion = random_motion(3, 6);
+  Eigen::Matrix3Xd rest = Eigen::Matrix3Xd::Random(3, kMarkerCount);
+  std::vector<std::string> names = template_layout().names;
+  names[4] = "Face:Extra";
+  std::swap(names[0], names[1]);
+  motion.layout = marker_layout(names, rest);
+  const FaceMotion back =
+      face_motion_from_bvh(parse_bvh(format_bvh(face_motion_to_bvh(motion)), "o.bvh"), "o.bvh");
+  EXPECT_EQ(back.layout.names, names);
+  EXPECT_EQ(back.markers, motion.markers);
+  EXPECT_TRUE(back.layout.rest.col(4).isApprox(rest.col(4), 1e-12));
+  EXPECT_EQ(back.layout.rest.col(0), template_layout().rest.col(1));
+  EXPECT_FALSE(back.layout.is_template());
+
+  // The template's own markers in another order come back in marker_set() order.
+  motion = random_motion(3, 7);
+  Bvh shuffled = face_motion_to_bvh(motion);
+  std::swap(shuffled.joints[1].name, shuffled.joints[2].name);
+  const FaceMotion reordered = face_motion_from_bvh(shuffled, "s.bvh");
+  EXPECT_TRUE(reordered.layout.is_template());
+  EXPECT_EQ(reordered.markers.middleCols<3>(0), motion.markers.middleCols<3>(3));
+  EXPECT_EQ(reordered.markers.middleCols<3>(3), motion.markers.middleCols<3>(0));
+
+  Bvh twice = face_motion_to_bvh(random_motion(2, 8));
+  twice.joints[2].name = twice.joints[1].name;
+  EXPECT_THAT([&] { face_motion_from_bvh(twice, "t.bvh"); },
               testing::ThrowsMessage<Error>(
-                  testing::HasSubstr("m.bvh: marker joint \"BROW_L_MID\" is missing")));
+                  testing::HasSubstr("t.bvh: marker joint \"FOREHEAD_L\" appears twice")));
+}
+
+TEST(FaceBvh, MissingMarkersAreNamedFirstOneFirst) {
   // In file order CHIN_C comes first; the error names the first in marker_set() order.
   Bvh world = marker_mocap(rigid_skull_motion(2, 12), "Markers");
   for (BvhJoint& joint : world.joints) {

@@ -8,16 +8,17 @@ namespace lasyn {
 namespace {
 using testing_support::error_of;
 
-// A three-marker template stands in for lasyn's 33: the parser takes the names it is given.
-const std::vector<std::string_view> kTemplate{"CHIN", "BROW_L", "BROW_R"};
+// A five-marker template stands in for lasyn's 33: the parser takes the names it is given.
+const std::vector<std::string_view> kTemplate{"CHIN", "BROW_L", "BROW_R", "LIP_U", "LIP_D"};
 
 MarkerMap parse(const std::string& text) { return parse_marker_map(text, "map.json", kTemplate); }
 
+// Four of the five template names are given: a corpus need not have every template marker.
 TEST(MarkerMap, ReadsEveryRoleSortedByFileName) {
   const MarkerMap map = parse(R"({"format": "lasyn-marker-map", "markers": {
-      "Face:Chin": "CHIN", "Face:LBrow": "BROW_L", "Face:RBrow": "BROW_R",
+      "Face:Chin": "CHIN", "Face:LBrow": "BROW_L", "Face:RBrow": "BROW_R", "Face:Lip": "LIP_U",
       "HeadRig:Top": "rigid", "Body:Chest": "drop", "Face:Extra1": "keep"}})");
-  ASSERT_EQ(map.markers.size(), 6u);
+  ASSERT_EQ(map.markers.size(), 7u);
   EXPECT_EQ(map.markers[0].file_name, "Body:Chest");
   EXPECT_EQ(map.markers[0].role, MarkerRole::Drop);
   EXPECT_EQ(map.markers[1].file_name, "Face:Chin");
@@ -25,8 +26,9 @@ TEST(MarkerMap, ReadsEveryRoleSortedByFileName) {
   EXPECT_EQ(map.markers[1].template_index, 0);
   EXPECT_EQ(map.markers[2].role, MarkerRole::Keep);
   EXPECT_EQ(map.markers[3].template_index, 1);
-  EXPECT_EQ(map.markers[5].file_name, "HeadRig:Top");
-  EXPECT_EQ(map.markers[5].role, MarkerRole::Rigid);
+  EXPECT_EQ(map.markers[4].template_index, 3);
+  EXPECT_EQ(map.markers[6].file_name, "HeadRig:Top");
+  EXPECT_EQ(map.markers[6].role, MarkerRole::Rigid);
   const MarkerMap again = parse(format_marker_map(map, kTemplate));
   ASSERT_EQ(again.markers.size(), map.markers.size());
   for (std::size_t i = 0; i < map.markers.size(); ++i) {
@@ -43,17 +45,19 @@ TEST(MarkerMap, ErrorsNameTheFileAndTheField) {
               parse(R"({"format": "lasyn-marker-map", "markers": {"a": "CHIN", "b": "BROW_L",
                          "c": "BROW_R", "d": "NOSE"}})");
             }),
-            "map.json: /markers/d: \"NOSE\" is neither one of the 3 template markers nor rigid, "
+            "map.json: /markers/d: \"NOSE\" is neither one of the 5 template markers nor rigid, "
             "drop or keep");
   EXPECT_EQ(error_of([] {
               parse(R"({"format": "lasyn-marker-map", "markers": {"a": "CHIN", "b": "BROW_L",
-                         "c": "BROW_R", "d": "CHIN"}})");
+                         "c": "BROW_R", "e": "LIP_U", "d": "CHIN"}})");
             }),
             "map.json: /markers/d: CHIN is already the role of \"a\"");
   EXPECT_EQ(error_of([] {
-              parse(R"({"format": "lasyn-marker-map", "markers": {"a": "CHIN", "c": "BROW_R"}})");
+              parse(R"({"format": "lasyn-marker-map", "markers": {"a": "CHIN", "b": "BROW_L",
+                         "c": "BROW_R", "d": "keep"}})");
             }),
-            "map.json: /markers: no marker maps to BROW_L (all 3 template markers are needed)");
+            "map.json: /markers: 3 markers map to template names; at least 4 are needed, to place "
+            "the head and bind the avatar");
   EXPECT_EQ(error_of([] { parse(R"({"format": "lasyn-marker-map", "markers": {"a": 3}})"); }),
             "map.json: /markers/a: must be a non-empty string");
   EXPECT_EQ(error_of([] { parse(R"({"format": "lasyn-marker-map", "marker": {}})"); }),

@@ -37,6 +37,7 @@ VisualModel small_model() {
   Rng rng(7);
   VisualModel model;
   model.frame_rate = 100;
+  model.markers = template_layout().names;
   model.neutral = neutral_template();
   model.pca_mean = normal_matrix(rng, 99, 1, 0.05);
   const Eigen::HouseholderQR<Eigen::MatrixXd> qr(normal_matrix(rng, 99, kComponents, 1));
@@ -186,6 +187,12 @@ TEST(VisualMotionSynthesis, BadModelsAndMotionsAreErrors) {
   motion = motion_from_visual_features(model, statics);
   motion.markers.conservativeResize(2, 96);
   EXPECT_THROW(visual_features_from_motion(model, motion), Error);
+  // Markers of another set, even of the same count, are not the model's.
+  motion = motion_from_visual_features(model, statics);
+  motion.layout.names[3] = "Face:Other";
+  EXPECT_THROW(visual_features_from_motion(model, motion), Error);
+  model.markers.pop_back();
+  EXPECT_THROW(motion_from_visual_features(model, statics), Error);
   EXPECT_THROW(visual_features_from_motion(model, FaceMotion{}), Error);
 }
 

@@ -36,6 +36,7 @@ FaceMotion motion_of(const std::vector<double>& values) {
 VisualModel identity_model() {
   VisualModel model;
   model.frame_rate = 100;
+  model.markers = template_layout().names;
   model.neutral = neutral_template();
   model.pca_mean = Eigen::VectorXd::Zero(99);
   model.pca_basis = Eigen::MatrixXd::Identity(99, 2);

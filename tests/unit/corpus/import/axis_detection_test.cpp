@@ -4,6 +4,8 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <numeric>
+#include <vector>
 
 #include "face/marker_set.hpp"
 #include "tests/support/error_text.hpp"
@@ -28,39 +30,47 @@ Eigen::MatrixXd template_in(const Eigen::Matrix3d& to_file) {
   return frames;
 }
 
+const std::vector<int> kAll = [] {
+  std::vector<int> all(kMarkerCount);
+  std::iota(all.begin(), all.end(), 0);
+  return all;
+}();
+
 TEST(AxisDetection, FindsZUpAndYUp) {
   // z up, -y forward (a Vicon volume with the subject facing -y).
   Eigen::Matrix3d z_up;
   z_up << 1, 0, 0, 0, 0, -1, 0, 1, 0;
-  const CaptureAxes a = detect_capture_axes(template_in(z_up), {}, {}, "take.c3d");
+  const CaptureAxes a = detect_capture_axes(template_in(z_up), kAll, {}, {}, "take.c3d");
   EXPECT_EQ(a.up.name(), "z");
   EXPECT_EQ(a.forward.name(), "-y");
   EXPECT_TRUE((capture_to_world(a) * z_up).isIdentity(1e-12));
 
-  const CaptureAxes b = detect_capture_axes(template_in(Eigen::Matrix3d::Identity()), {}, {}, "t");
+  const CaptureAxes b =
+      detect_capture_axes(template_in(Eigen::Matrix3d::Identity()), kAll, {}, {}, "t");
   EXPECT_EQ(b.up.name(), "y");
   EXPECT_EQ(b.forward.name(), "z");
   // Forward given, up still found.
-  const CaptureAxes c = detect_capture_axes(template_in(z_up), {}, SignedAxis{1, -1}, "t");
+  const CaptureAxes c = detect_capture_axes(template_in(z_up), kAll, {}, SignedAxis{1, -1}, "t");
   EXPECT_EQ(c.up.name(), "z");
 }
 
 TEST(AxisDetection, GivenAxesMustBePerpendicularAndAgreeWithTheMarkers) {
   EXPECT_EQ(error_of([] {
-              detect_capture_axes({}, SignedAxis{2, 1}, SignedAxis{2, -1}, "take.c3d");
+              detect_capture_axes({}, kAll, SignedAxis{2, 1}, SignedAxis{2, -1}, "take.c3d");
             }),
             "take.c3d: --up z and --forward -z are not perpendicular");
   // A y-up recording read as z-up.
   const Eigen::MatrixXd y_up = template_in(Eigen::Matrix3d::Identity());
   EXPECT_EQ(error_of([&] {
-              detect_capture_axes(y_up, SignedAxis{2, 1}, {}, "take.c3d");
+              detect_capture_axes(y_up, kAll, SignedAxis{2, 1}, {}, "take.c3d");
             }),
             "take.c3d: --up z disagrees with the stable markers, which point along y");
   EXPECT_EQ(error_of([&] {
-              detect_capture_axes(y_up, SignedAxis{1, 1}, SignedAxis{2, -1}, "t.c3d");
+              detect_capture_axes(y_up, kAll, SignedAxis{1, 1}, SignedAxis{2, -1}, "t.c3d");
             }),
             "t.c3d: --forward -z disagrees with the stable markers, which point along z");
-  EXPECT_EQ(detect_capture_axes(y_up, SignedAxis{1, 1}, SignedAxis{2, 1}, "t").forward.name(), "z");
+  EXPECT_EQ(detect_capture_axes(y_up, kAll, SignedAxis{1, 1}, SignedAxis{2, 1}, "t").forward.name(),
+            "z");
   EXPECT_EQ(error_of([] { parse_signed_axis("w", "--up"); }),
             "--up: \"w\" is not an axis (x, y, z, -x, -y or -z)");
 }

@@ -141,7 +141,11 @@ VisualSynthesisResult synthesize_visual(const WorkLayout& layout,
     r.seconds_generating += seconds[i];
   }
   r.scores = pool_scores(r.utterances);
-  if (scoring) write_file(out / "scores.csv", visual_synthesis_scores_csv(r));
+  r.markers = model.markers;
+  if (scoring) {
+    write_file(out / "scores.csv", visual_synthesis_scores_csv(r));
+    write_file(out / "marker_scores.csv", visual_synthesis_marker_scores_csv(r));
+  }
   r.seconds_total = clock.seconds();
   return r;
 }

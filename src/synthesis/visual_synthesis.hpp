@@ -46,7 +46,8 @@ struct SetScores {
 struct VisualSynthesisResult {
   std::filesystem::path out_dir;
   std::vector<UtteranceSynthesis> utterances;
-  std::vector<SetScores> scores;  // held-out, then train; only with a corpus
+  std::vector<SetScores> scores;     // held-out, then train; only with a corpus
+  std::vector<std::string> markers;  // the model's, for the scores by marker
   std::size_t frames = 0;
   double seconds_generating = 0;  // parameter generation and conversion to motion, all threads
   double seconds_total = 0;
@@ -58,5 +59,8 @@ VisualSynthesisResult synthesize_visual(const WorkLayout& layout,
 std::string format_visual_synthesis_summary(const VisualSynthesisResult& result);
 // One row per scored utterance: RMSEs of the synthesis and both baselines, and the jumps.
 std::string visual_synthesis_scores_csv(const VisualSynthesisResult& result);
+// OUT/marker_scores.csv: one row per set and marker, the marker's RMSE for the synthesis and
+// both baselines, so that the markers a model synthesizes worst can be named.
+std::string visual_synthesis_marker_scores_csv(const VisualSynthesisResult& result);
 
 }  // namespace lasyn

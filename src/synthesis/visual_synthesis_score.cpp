@@ -86,6 +86,10 @@ void ScoreTotals::add(const ScoreTotals& other) {
   movement_rotation_squares += other.movement_rotation_squares;
   frames += other.frames;
   marker_values += other.marker_values;
+  if (squares_by_marker.size() == 0)
+    squares_by_marker = other.squares_by_marker;
+  else if (other.squares_by_marker.size() != 0)
+    squares_by_marker += other.squares_by_marker;
   largest_marker_jump_cm = std::max(largest_marker_jump_cm, other.largest_marker_jump_cm);
 }
 
@@ -100,6 +104,11 @@ MotionError ScoreTotals::finish() const {
   e.head_movement_translation_rmse_cm = std::sqrt(movement_translation_squares / (3 * n));
   e.head_movement_rotation_rmse_deg = std::sqrt(movement_rotation_squares / n);
   return e;
+}
+
+Eigen::VectorXd ScoreTotals::marker_rmse_cm() const {
+  if (frames == 0) throw Error("motion scores: no frames to score");
+  return (squares_by_marker / (3.0 * static_cast<double>(frames))).cwiseSqrt();
 }
 
 double rotation_angle_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
@@ -141,7 +150,14 @@ ScoreTotals motion_error_sums(const FaceMotion& synthesized, const FaceMotion& o
   sums.frames = original.frames();
   sums.marker_values = static_cast<std::size_t>(original.markers.size());
   const MeanPose synthesized_mean = mean_pose(synthesized), original_mean = mean_pose(original);
-  sums.marker_squares = (synthesized.markers - original.markers).squaredNorm();
+  const Eigen::RowVectorXd squares =
+      (synthesized.markers - original.markers).colwise().squaredNorm();
+  sums.marker_squares = squares.sum();
+  sums.squares_by_marker =
+      Eigen::Map<const Eigen::Matrix3Xd>(squares.data(), 3, original.layout.size())
+          .colwise()
+          .sum()
+          .transpose();
   for (std::size_t t = 0; t < sums.frames; ++t) {
     const HeadPose& s = synthesized.head[t];
     const HeadPose& o = original.head[t];

@@ -36,11 +36,14 @@ struct ScoreTotals {
   double movement_translation_squares = 0, movement_rotation_squares = 0;  // posture removed
   std::size_t frames = 0;
   std::size_t marker_values = 0;      // the coordinates marker_squares sums over
+  Eigen::VectorXd squares_by_marker;  // marker_squares marker by marker (empty: none added)
   double largest_marker_jump_cm = 0;  // the largest of any utterance added
 
   void add(const ScoreTotals& other);
   // Throws Error when no frame was added.
   MotionError finish() const;
+  // Per marker, the RMSE over frames and its 3 coordinates, cm. Throws Error as finish().
+  Eigen::VectorXd marker_rmse_cm() const;
 };
 
 // Both motions are checked (check_face_motion) and must have the same markers, frame count and

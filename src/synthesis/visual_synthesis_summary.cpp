@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "core/csv_field.hpp"
 #include "synthesis/visual_synthesis.hpp"
 
 namespace lasyn {
@@ -61,6 +62,21 @@ std::string visual_synthesis_scores_csv(const VisualSynthesisResult& r) {
     out += fmt::format("{},{},{}", u.name, u.set, u.frames) + csv_values(*u.synthesized) +
            csv_values(*u.neutral) + csv_values(*u.class_mean) +
            fmt::format(",{:.6f}\n", u.original_jump_cm);
+  }
+  return out;
+}
+
+std::string visual_synthesis_marker_scores_csv(const VisualSynthesisResult& r) {
+  std::string out = "set,marker,synth_rmse_cm,neutral_rmse_cm,class_mean_rmse_cm\n";
+  for (const SetScores& s : r.scores) {
+    const Eigen::VectorXd synth = s.synthesized.marker_rmse_cm();
+    const Eigen::VectorXd neutral = s.neutral.marker_rmse_cm();
+    const Eigen::VectorXd class_mean = s.class_mean.marker_rmse_cm();
+    for (std::size_t m = 0; m < r.markers.size(); ++m) {
+      const auto i = static_cast<Eigen::Index>(m);
+      out += fmt::format("{},{},{:.6f},{:.6f},{:.6f}\n", s.set, csv_field(r.markers[m]), synth[i],
+                         neutral[i], class_mean[i]);
+    }
   }
   return out;
 }

@@ -9,9 +9,12 @@
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
 
 #include "core/files.hpp"
 #include "face/face_bvh.hpp"
+#include "face/marker_set.hpp"
 #include "formats/question_file.hpp"
 #include "tests/support/command.hpp"
 #include "tests/support/file_tree.hpp"
@@ -138,6 +141,22 @@ TEST_F(TrainSynthCli, SynthesizesBvhForEveryUtteranceAndScoresIt) {
     EXPECT_LT(std::stod(cells[3]), 0.6 * std::stod(cells[9])) << line;
   }
   EXPECT_GT(held_out, 0);
+
+  // Marker by marker, named: the lips move most in a laugh, so the neutral face misses them
+  // by more than it misses the nose bridge, which is rigid with the skull.
+  const std::string by_marker = read_file(out / "marker_scores.csv");
+  EXPECT_EQ(by_marker.substr(0, by_marker.find('\n')),
+            "set,marker,synth_rmse_cm,neutral_rmse_cm,class_mean_rmse_cm");
+  EXPECT_EQ(std::count(by_marker.begin(), by_marker.end(), '\n'), 1 + 2 * kMarkerCount);
+  const auto neutral_error = [&](const std::string& marker) {
+    const std::size_t at = by_marker.find("held-out," + marker + ",");
+    EXPECT_NE(at, std::string::npos) << marker;
+    std::istringstream cells(by_marker.substr(at, by_marker.find('\n', at) - at));
+    std::string cell;
+    for (int c = 0; c < 4; ++c) std::getline(cells, cell, ',');
+    return std::stod(cell);
+  };
+  EXPECT_GT(neutral_error("LOWER_LIP_C"), 5 * neutral_error("NOSE_BRIDGE"));
 }
 
 TEST_F(TrainSynthCli, AnEditedQuestionFileIsUsed) {

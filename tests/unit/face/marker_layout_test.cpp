@@ -44,9 +44,13 @@ TEST(MarkerLayout, MotionsArePutInAnotherMarkerOrderByName) {
   EXPECT_EQ(ordered.layout.names, (std::vector<std::string>{"C", "A", "B"}));
   EXPECT_EQ(ordered.markers.middleCols<3>(0), motion.markers.middleCols<3>(6));
   EXPECT_EQ(ordered.layout.rest.col(1), rest.col(0));
-  EXPECT_EQ(error_of([&] { with_marker_order(motion, {"A", "B"}, "u.bvh"); }),
+  EXPECT_EQ(error_of([&] {
+              with_marker_order(motion, {"A", "B"}, "u.bvh");
+            }),
             "u.bvh: marker \"C\" is not one of the corpus's markers");
-  EXPECT_EQ(error_of([&] { with_marker_order(motion, {"A", "B", "C", "D"}, "u.bvh"); }),
+  EXPECT_EQ(error_of([&] {
+              with_marker_order(motion, {"A", "B", "C", "D"}, "u.bvh");
+            }),
             "u.bvh: no marker \"D\", which the corpus's marker list names");
 }
 

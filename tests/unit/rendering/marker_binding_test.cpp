@@ -75,8 +75,8 @@ TEST(MarkerBinding, FillsMissingTemplateMarkersFromTheBoundOnes) {
 
 TEST(MarkerBinding, NeedsFourTemplateMarkers) {
   Eigen::Matrix3Xd neutral = template_layout().rest.leftCols(5);
-  const MarkerLayout layout = marker_layout({"CHIN_C", "CHIN_L", "CHIN_R", "Face:A", "Face:B"},
-                                            neutral);
+  const MarkerLayout layout =
+      marker_layout({"CHIN_C", "CHIN_L", "CHIN_R", "Face:A", "Face:B"}, neutral);
   EXPECT_EQ(error_of([&] { MarkerBinding(layout, neutral, template_layout().rest); }),
             "the motion has 3 of the template's 33 markers; binding it to the avatar needs at "
             "least 4");

@@ -74,6 +74,23 @@ TEST(VisualSynthesisScore, MarkerRmseAveragesSquaresOverFramesAndCoordinates) {
   EXPECT_NEAR(score_motion(synthesized, original).marker_rmse_cm, expected, 1e-12);
 }
 
+// Marker by marker: coordinate 7 is marker 2's y, so only marker 2 carries that error.
+TEST(VisualSynthesisScore, MarkerRmseByMarkerNamesWhereTheErrorIs) {
+  const FaceMotion original = motion_of({0, 0});
+  FaceMotion synthesized = original;
+  synthesized.markers(0, 7) = 0.6;
+  synthesized.markers.col(30).setConstant(0.1);  // marker 10, x, both frames
+  ScoreTotals totals = motion_error_sums(synthesized, original);
+  totals.add(motion_error_sums(original, original));  // two more exact frames
+  const Eigen::VectorXd by_marker = totals.marker_rmse_cm();
+  ASSERT_EQ(by_marker.size(), kMarkerCount);
+  EXPECT_NEAR(by_marker[2], std::sqrt(0.36 / 12), 1e-12);
+  EXPECT_NEAR(by_marker[10], std::sqrt(0.02 / 12), 1e-12);
+  EXPECT_NEAR(by_marker.squaredNorm() / kMarkerCount, std::pow(totals.finish().marker_rmse_cm, 2),
+              1e-12);
+  EXPECT_EQ(by_marker.sum(), by_marker[2] + by_marker[10]);
+}
+
 TEST(VisualSynthesisScore, HeadTranslationRmseIsOverTheThreeValues) {
   const FaceMotion original = motion_of({1, 2, 3});
   FaceMotion synthesized = original;

@@ -2,14 +2,16 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
+#include <cmath>
 
 #include "core/error.hpp"
 #include "face/marker_set.hpp"
-#include "render/rig/thin_plate_spline.hpp"
 
 namespace lasyn {
 namespace {
+
+// The Gaussian's standard deviation, cm: about half the spacing of neighbouring markers.
+constexpr double kNeighbourRadius = 1.0;
 
 std::vector<int> template_markers(const MarkerLayout& layout) {
   std::vector<int> found(kMarkerCount, -1);
@@ -44,6 +46,17 @@ Retargeting retarget_present(const std::vector<int>& template_of,
   return Retargeting(from, present(template_of, avatar_layout, false));
 }
 
+// Weights of the bound markers for a template marker the motion lacks at `place`: Gaussian in
+// the distance, relative to the nearest (so that none underflows), summing to 1. A missing marker
+// thus moves as the bound markers within a centimetre or two of it do, and the jaw's large
+// motion does not reach a missing brow marker.
+Eigen::VectorXd neighbour_weights(const Eigen::Matrix3Xd& bound, const Eigen::Vector3d& place) {
+  const Eigen::VectorXd d2 = (bound.colwise() - place).colwise().squaredNorm().transpose();
+  const Eigen::VectorXd w =
+      (-(d2.array() - d2.minCoeff()) / (2 * kNeighbourRadius * kNeighbourRadius)).exp();
+  return w / w.sum();
+}
+
 }  // namespace
 
 MarkerBinding::MarkerBinding(const MarkerLayout& layout, const Eigen::Matrix3Xd& actor_neutral,
@@ -54,14 +67,11 @@ MarkerBinding::MarkerBinding(const MarkerLayout& layout, const Eigen::Matrix3Xd&
       fill_(Eigen::MatrixXd::Zero(layout.size(), kMarkerCount)) {
   // Exact, so that a template marker's offset is the retargeting's to the last bit.
   for (int t = 0; t < kMarkerCount; ++t) {
-    if (template_of_[t] >= 0) bound_.col(template_of_[t]) = avatar_layout.col(t);
+    if (template_of_[t] >= 0)
+      bound_.col(template_of_[t]) = avatar_layout.col(t);
+    else
+      fill_.col(t) = neighbour_weights(bound_, avatar_layout.col(t));
   }
-  const bool missing =
-      std::find(template_of_.begin(), template_of_.end(), -1) != template_of_.end();
-  if (!missing) return;
-  const ThinPlateSpline spline(bound_, Eigen::MatrixXd::Identity(layout.size(), layout.size()),
-                               "binding the motion's markers");
-  fill_ = spline.evaluate(avatar_layout);
 }
 
 Eigen::Matrix3Xd MarkerBinding::offsets(const Eigen::Matrix3Xd& actor_markers) const {

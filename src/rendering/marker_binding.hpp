@@ -7,8 +7,8 @@
 // similarity then thin-plate warp of the actor's neutral face onto the avatar's layout. Every
 // other marker of the actor is bound to the avatar where that warp takes its neutral position.
 // A frame's displacements at all the bound markers then give the rig its 33 offsets: a template
-// marker the actor has moves by its own displacement, one the actor lacks by the thin-plate
-// interpolant (rig/thin_plate_spline.hpp) of all the bound markers' displacements at its place.
+// marker the actor has moves by its own displacement, one the actor lacks by a Gaussian-weighted
+// mean (1 cm standard deviation) of the displacements of the bound markers near its place.
 // With exactly the template's markers this is the retargeting alone.
 #include <Eigen/Core>
 #include <vector>
@@ -36,7 +36,7 @@ class MarkerBinding {
   Retargeting retargeting_;
   std::vector<int> template_of_;  // per template marker, its actor marker or -1
   Eigen::Matrix3Xd bound_;
-  Eigen::MatrixXd fill_;  // n x 33: the interpolant's weights at the missing template markers
+  Eigen::MatrixXd fill_;  // n x 33: each missing template marker's weights of the bound ones
 };
 
 }  // namespace lasyn

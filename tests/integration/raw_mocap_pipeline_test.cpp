@@ -12,12 +12,16 @@
 #include <cstdio>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <numeric>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "core/files.hpp"
 #include "face/face_bvh.hpp"
+#include "face/marker_layout.hpp"
+#include "face/marker_set.hpp"
+#include "rendering/marker_binding.hpp"
 #include "tests/support/command.hpp"
 #include "tests/support/lasyn_program.hpp"
 #include "tests/support/scratch_dir.hpp"
@@ -197,6 +201,65 @@ TEST_F(RawMocapPipeline, AMarkerBvhExportImportsToItsOriginalMarkers) {
   const double rms = std::sqrt(squares / count);
   std::printf("[ figures  ] marker BVH imported: markers RMS %.3f cm from the originals\n", rms);
   EXPECT_LT(rms, 0.1);
+}
+
+// The template markers a corpus lacks are filled in for the avatar from the markers it has:
+// dropping three of the demo's (an inner-brow's neighbour on each side and a cheek) and
+// renaming three others, the filled markers' offsets are measured against the ones the three
+// real markers give, over the 30 original laughs, on the template as the avatar's layout.
+TEST_F(RawMocapPipeline, TheAvatarFillsTheTemplateMarkersACorpusLacks) {
+  std::vector<int> carried;
+  std::vector<std::string> names;
+  for (int m = 0; m < kMarkerCount; ++m) {
+    const std::string name(marker_set()[m].name);
+    if (std::find(kDroppedTemplate.begin(), kDroppedTemplate.end(), name) != kDroppedTemplate.end())
+      continue;
+    const bool own =
+        std::find(kOwnTemplate.begin(), kOwnTemplate.end(), name) != kOwnTemplate.end();
+    carried.push_back(m);
+    names.push_back(own ? "Own:" + name : name);
+  }
+  const auto column_points = [](const Eigen::MatrixXd& markers, Eigen::Index f,
+                                const std::vector<int>& which) {
+    Eigen::Matrix3Xd p(3, static_cast<Eigen::Index>(which.size()));
+    for (std::size_t i = 0; i < which.size(); ++i)
+      p.col(static_cast<Eigen::Index>(i)) = markers.row(f).segment<3>(3 * which[i]).transpose();
+    return p;
+  };
+  std::vector<int> all(kMarkerCount);
+  std::iota(all.begin(), all.end(), 0);
+  std::map<std::string, std::pair<double, double>> by_marker;  // squared error, squared motion
+  double count = 0;
+  for (const auto& entry : fs::directory_iterator(dir() / "original" / "bvh")) {
+    const FaceMotion m = read_face_motion(entry.path());
+    const Eigen::Matrix3Xd full_neutral = column_points(m.markers, 0, all);
+    const Eigen::Matrix3Xd neutral = column_points(m.markers, 0, carried);
+    const MarkerBinding full(template_layout(), full_neutral, template_layout().rest);
+    const MarkerBinding part(marker_layout(names, neutral), neutral, template_layout().rest);
+    for (Eigen::Index f = 0; f < m.markers.rows(); f += 5) {
+      const Eigen::Matrix3Xd truth = full.offsets(column_points(m.markers, f, all));
+      const Eigen::Matrix3Xd filled = part.offsets(column_points(m.markers, f, carried));
+      for (const std::string& name : kDroppedTemplate) {
+        const int t = *marker_index(name);
+        by_marker[name].first += (filled.col(t) - truth.col(t)).squaredNorm();
+        by_marker[name].second += truth.col(t).squaredNorm();
+      }
+      ++count;
+    }
+  }
+  // Pooled, the filled markers must be much nearer their real offsets than standing still. Marker
+  // by marker it is the cheek, which the smile moves, that counts: the mid-brows barely move in
+  // these laughs, and their 0.03 cm of noise per coordinate is most of what they do.
+  double error = 0, motion = 0;
+  for (const auto& [name, squares] : by_marker) {
+    std::printf(
+        "[ figures  ] filled-in %s: %.3f cm RMS from the real one, which moves %.3f cm "
+        "RMS\n",
+        name.c_str(), std::sqrt(squares.first / count), std::sqrt(squares.second / count));
+    error += squares.first, motion += squares.second;
+  }
+  EXPECT_LT(std::sqrt(error), 0.6 * std::sqrt(motion));
+  EXPECT_LT(by_marker["CHEEK_R"].first, 0.25 * by_marker["CHEEK_R"].second);
 }
 
 // With the corpus's own marker set, too: synthesis writes its markers, and the avatar, bound to

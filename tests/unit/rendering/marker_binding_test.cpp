@@ -38,39 +38,64 @@ TEST(MarkerBinding, IsTheRetargetingForTheTemplatesMarkers) {
   EXPECT_EQ(binding.offsets(frame), Retargeting(actor, avatar).offsets(frame));
 }
 
-// A corpus without three of the template's markers and with three of its own: the missing
-// markers move as the bound markers around them say. Under an affine displacement field, which
-// the interpolant reproduces exactly, that is the field itself at the missing markers' places.
-TEST(MarkerBinding, FillsMissingTemplateMarkersFromTheBoundOnes) {
-  const std::vector<std::string> dropped{"BROW_L_MID", "CHEEK_R", "JAW_L"};
+// A corpus without three of the template's markers and with three of its own, bound to an
+// avatar that is the template scaled, turned and moved.
+struct PartialCorpus {
   std::vector<std::string> names;
-  for (const std::string& name : template_layout().names)
-    if (std::find(dropped.begin(), dropped.end(), name) == dropped.end()) names.push_back(name);
-  Eigen::Matrix3Xd extra(3, 3);
-  extra << 2.0, -2.0, 0.0, -3.0, -3.0, 6.0, 10.0, 10.0, 10.0;
-  for (const char* name : {"Face:A", "Face:B", "Face:C"}) names.emplace_back(name);
-  Eigen::Matrix3Xd neutral(3, static_cast<Eigen::Index>(names.size()));
-  for (std::size_t i = 0; i + 3 < names.size(); ++i)
-    neutral.col(static_cast<Eigen::Index>(i)) = template_layout().rest.col(*marker_index(names[i]));
-  neutral.rightCols(3) = extra;
-  const MarkerLayout layout = marker_layout(names, neutral);
+  Eigen::Matrix3Xd neutral;
+  Similar s;
 
-  const Similar s;
-  const MarkerBinding binding(layout, neutral, s.apply(template_layout().rest));
-  EXPECT_LT((binding.bound_positions().rightCols(3) - s.apply(extra)).cwiseAbs().maxCoeff(), 1e-9);
+  PartialCorpus() {
+    for (const std::string& name : template_layout().names)
+      if (name != "BROW_L_MID" && name != "CHEEK_R" && name != "JAW_L") names.push_back(name);
+    for (const char* name : {"Face:A", "Face:B", "Face:C"}) names.emplace_back(name);
+    neutral.resize(3, static_cast<Eigen::Index>(names.size()));
+    for (std::size_t i = 0; i + 3 < names.size(); ++i)
+      neutral.col(static_cast<Eigen::Index>(i)) =
+          template_layout().rest.col(*marker_index(names[i]));
+    neutral.rightCols(3) << 2.0, -2.0, 0.0, -3.0, -3.0, 6.0, 10.0, 10.0, 10.0;
+  }
+  MarkerBinding binding() const {
+    return MarkerBinding(marker_layout(names, neutral), neutral, s.apply(template_layout().rest));
+  }
+};
 
-  Eigen::Matrix3d a;
-  a << 0.02, -0.05, 0.01, 0.04, 0.03, -0.02, 0.0, 0.01, 0.05;
-  const Eigen::Vector3d b(0.1, 0.3, -0.2);
-  const Eigen::Matrix3Xd frame = neutral + ((a * neutral).colwise() + b);
-  const Eigen::Matrix3Xd offsets = binding.offsets(frame);
+// The corpus's own markers are bound where the similarity takes them, and when the whole face
+// moves as one, the missing markers move with it, retargeted as the others are.
+TEST(MarkerBinding, FillsMissingTemplateMarkersFromTheBoundOnes) {
+  const PartialCorpus c;
+  const MarkerBinding binding = c.binding();
+  EXPECT_LT((binding.bound_positions().rightCols(3) - c.s.apply(c.neutral.rightCols(3)))
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-9);
+  const Eigen::Vector3d shift(0.1, 0.3, -0.2);
+  const Eigen::Matrix3Xd offsets = binding.offsets(c.neutral.colwise() + shift);
   ASSERT_EQ(offsets.cols(), kMarkerCount);
-  const Eigen::Matrix3Xd truth =
-      (s.scale * s.rotation) * ((a * template_layout().rest).colwise() + b);
   for (int t = 0; t < kMarkerCount; ++t)
-    EXPECT_LT((offsets.col(t) - truth.col(t)).norm(), 1e-9) << marker_set()[t].name;
-  EXPECT_EQ(error_of([&] { binding.offsets(frame.leftCols(5)); }),
+    EXPECT_LT((offsets.col(t) - c.s.scale * c.s.rotation * shift).norm(), 1e-9)
+        << marker_set()[t].name;
+  EXPECT_EQ(error_of([&] { binding.offsets(c.neutral.leftCols(5)); }),
             "marker binding: expected 3 x 33 finite marker positions, got 3 x 5");
+}
+
+// A missing marker follows its neighbours, not the far side of the face: the missing mid-brow
+// moves as the inner and outer brow do, and not at all when only the chin does.
+TEST(MarkerBinding, AMissingMarkerFollowsItsNeighbours) {
+  const PartialCorpus c;
+  const MarkerBinding binding = c.binding();
+  const auto moved = [&](const std::vector<std::string>& which, const Eigen::Vector3d& by) {
+    Eigen::Matrix3Xd frame = c.neutral;
+    for (const std::string& name : which)
+      frame.col(std::find(c.names.begin(), c.names.end(), name) - c.names.begin()) += by;
+    return binding.offsets(frame);
+  };
+  const int brow = *marker_index("BROW_L_MID");
+  const Eigen::Vector3d up(0, 0.5, 0);
+  const Eigen::Vector3d raised = moved({"BROW_L_IN", "BROW_L_OUT"}, up).col(brow);
+  EXPECT_GT(raised.dot(c.s.rotation * up) / (c.s.scale * up.squaredNorm()), 0.8);
+  EXPECT_LT(moved({"CHIN_L", "CHIN_C", "CHIN_R"}, Eigen::Vector3d(0, -1.5, 0)).col(brow).norm(),
+            1e-9);
 }
 
 TEST(MarkerBinding, NeedsFourTemplateMarkers) {

@@ -21,8 +21,8 @@ std::vector<int> template_markers(const MarkerLayout& layout) {
   return found;
 }
 
-// The columns of `points` at the template markers the actor has, or of `template_points` when
-// `actor_side` is false.
+// The points of the template markers the actor has, in the template's order: from the actor's
+// columns (`actor_side`) or from `points` in the template's own order.
 Eigen::Matrix3Xd present(const std::vector<int>& template_of, const Eigen::Matrix3Xd& points,
                          bool actor_side) {
   Eigen::Matrix3Xd out(3, kMarkerCount);
@@ -61,8 +61,8 @@ Eigen::VectorXd neighbour_weights(const Eigen::Matrix3Xd& bound, const Eigen::Ve
 
 MarkerBinding::MarkerBinding(const MarkerLayout& layout, const Eigen::Matrix3Xd& actor_neutral,
                              const Eigen::Matrix3Xd& avatar_layout)
-    : retargeting_(retarget_present(template_markers(layout), actor_neutral, avatar_layout)),
-      template_of_(template_markers(layout)),
+    : template_of_(template_markers(layout)),
+      retargeting_(retarget_present(template_of_, actor_neutral, avatar_layout)),
       bound_(retargeting_.warp(actor_neutral)),
       fill_(Eigen::MatrixXd::Zero(layout.size(), kMarkerCount)) {
   // Exact, so that a template marker's offset is the retargeting's to the last bit.

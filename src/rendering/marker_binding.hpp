@@ -33,8 +33,8 @@ class MarkerBinding {
   const Eigen::Matrix3Xd& bound_positions() const { return bound_; }
 
  private:
-  Retargeting retargeting_;
   std::vector<int> template_of_;  // per template marker, its actor marker or -1
+  Retargeting retargeting_;
   Eigen::Matrix3Xd bound_;
   Eigen::MatrixXd fill_;  // n x 33: each missing template marker's weights of the bound ones
 };

@@ -82,6 +82,7 @@ void validate_avatar_mesh(const AvatarMesh& mesh, const std::string& source) {
   check_size(mesh.albedo.size(), vertices, "albedo", source);
   check_size(mesh.parts.size(), vertices, "parts", source);
   check_size(mesh.head_weight.size(), vertices, "head_weight", source);
+  if (!mesh.jaw_share.empty()) check_size(mesh.jaw_share.size(), vertices, "jaw_share", source);
   check_size(mesh.materials.size(), mesh.triangle_count(), "materials", source);
   for (const auto* blink : {&mesh.blink_left, &mesh.blink_right}) {
     if (!blink->empty()) check_size(blink->size(), vertices, "a blink pose", source);
@@ -89,6 +90,10 @@ void validate_avatar_mesh(const AvatarMesh& mesh, const std::string& source) {
   for (std::size_t v = 0; v < vertices; ++v) {
     if (!mesh.positions[v].allFinite() || !mesh.albedo[v].allFinite()) {
       throw Error(source, fmt::format("vertex {} is not finite", v));
+    }
+    if (!mesh.jaw_share.empty() && !(mesh.jaw_share[v] >= 0 && mesh.jaw_share[v] <= 1)) {
+      throw Error(source,
+                  fmt::format("vertex {}: jaw share {} is outside [0, 1]", v, mesh.jaw_share[v]));
     }
   }
   for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {

@@ -59,6 +59,10 @@ struct AvatarMesh {
   // Per vertex, the share of the head pose it follows: 1 on the head, 0 on the shoulders,
   // blending along the neck.
   std::vector<float> head_weight;
+  // Per vertex, or empty: the share in [0, 1] of the mandible's motion a Face vertex follows
+  // before the markers add what it leaves (face_rig.hpp). Empty, the markers alone move the
+  // face; the procedural head gives its lower lip and chin to the jaw.
+  std::vector<float> jaw_share;
   std::vector<Eigen::Vector3i> triangles;  // counter-clockwise seen from outside
   std::vector<Material> materials;         // per triangle
 
@@ -93,8 +97,8 @@ struct AvatarMesh {
 };
 
 // Throws Error (naming `source`) unless every per-vertex and per-triangle array has the right
-// size, every index is in range, every position and albedo is finite, and no triangle is
-// degenerate in its indices.
+// size, every index is in range, every position and albedo is finite, every jaw share is in
+// [0, 1], and no triangle is degenerate in its indices.
 void validate_avatar_mesh(const AvatarMesh& mesh, const std::string& source);
 
 // Smooth shading normals of `positions` on the mesh's triangles: per vertex the normalised sum

@@ -201,8 +201,8 @@ PartMesh tongue() {
   // On the mandible, so that it goes where the jaw carries it. The tip rests behind the lower
   // incisors' lingual face, below their edge, and the body bends up toward the back (by
   // kTongueRise ((1 - cos theta) / 2)^1.5 from the tip), as a tongue at rest rises to the
-  // palate: the lower lip follows a dropping jaw only part way (the face rig's marker
-  // interpolant) and hides the lower teeth, but the back of the tongue still shows above it.
+  // palate: the lower lip rides on the lower incisors as the jaw drops and hides most of
+  // them, but the back of the tongue still shows above it.
   const Row lower = row_of(false);
   const V centre(0, lower.edge - kTongueDepth, lower.front_z - kTongueGap - kTongueLength);
   lathe(t, spaced(0, 1, 20), 32, [&](float u, float v) {

@@ -140,7 +140,10 @@ HeadShapeField::LipSection HeadShapeField::lip_section(float x, bool upper) cons
   const float f = std::max(std::sqrt(1 - u * u), 0.15f);
   const float full = static_cast<float>(p_.lip_fullness);
   LipSection s;
-  s.ry = (upper ? 0.72f : 0.75f) * full * std::pow(f, 0.6f) + 0.05f;
+  // The red is about 0.9 cm high above the stomion and 1.1 cm below it at the centre and thins
+  // faster than the lips' depth towards the corners: it ends in points there, so the corners
+  // lead when a smile pulls them up and back, and the lower lip does not hang.
+  s.ry = (upper ? 0.6f * std::pow(f, 1.3f) : 0.6f * f) * full + 0.05f;
   s.rz = (upper ? 0.85f : 0.8f) * full * std::sqrt(f) + 0.05f;
   s.yc = upper ? lip_line_y(u * half) + 0.66f * s.ry : lip_line_y(u * half) - 0.98f * s.ry;
   s.zc = (upper ? 10.5f : 10.25f) - 0.13f * u * half * u * half;

@@ -53,6 +53,19 @@ struct Classifier {
     if (q.y() < -7.5f && q.z() > 1.0f) return RigPart::Face;
     return RigPart::Skull;
   }
+
+  // How much of the mandible's motion a Face vertex follows. The lower lip rides on the lower
+  // incisors and the chin on the bone, so the jaw owns them, out to the lower lip's markers and
+  // beyond them to the opening; the share fades towards the mouth corners (held up by
+  // zygomaticus), across the stomion (the upper lip is the maxilla's), towards the jaw's angles
+  // (their markers carry them) and down the throat.
+  float jaw_share(const V& q, RigPart part) const {
+    if (part != RigPart::Face) return 0;
+    const float below = lip_line_y(q.x()) - q.y();
+    const float reach = std::min(2.4f + 0.5f * std::max(below, 0.0f), 4.0f);
+    return smoothstep(-0.03f, 0.03f, below) * smoothstep(reach, reach - 1.2f, std::abs(q.x())) *
+           smoothstep(-12.0f, -10.0f, q.y());
+  }
 };
 
 Material material_of(Region r) {
@@ -175,10 +188,12 @@ void paint_skin(AvatarMesh& mesh, const HeadShapeField& field, const HeadParamet
   mesh.albedo.resize(n);
   mesh.parts.resize(n);
   mesh.head_weight.resize(n);
+  mesh.jaw_share.resize(n);
   for (std::size_t v = 0; v < n; ++v) {
     const V& q = mesh.positions[v];
     mesh.head_weight[v] = smoothstep(-19.0f, -9.0f, q.y());
     mesh.parts[v] = classify.part(q, mesh.head_weight[v]);
+    mesh.jaw_share[v] = classify.jaw_share(q, mesh.parts[v]);
     mesh.albedo[v] = paint.colour(classify.region(q), q).cwiseMax(0.0f).cwiseMin(1.0f);
   }
   mesh.materials.resize(mesh.triangles.size());

@@ -1,7 +1,7 @@
 #pragma once
 
-// What each part of the procedural skin is: materials per triangle, rig parts, head weights
-// and albedo per vertex.
+// What each part of the procedural skin is: materials per triangle, rig parts, head weights,
+// jaw shares and albedo per vertex.
 //
 // Regions come from the shape field's own features: the lip tubes give the vermilion (and
 // the slit's walls in front of the cavity), the cavity the mouth's inside, the hairline the
@@ -10,6 +10,10 @@
 // The face (Face) is the front inside the ellipse (x/7)^2 + ((y+2)/13.5)^2 < 1 below the
 // hairline, the chin's underside and the lips' inner walls; the cavity's deeper wall follows
 // the upper jaw (Skull) above the lip line and the mandible (Jaw) below; the rest is Skull.
+// The jaw's share of the face: 1 on the lower lip and the chin (|x| below 1.2 cm at the lip
+// line, widening to 2.8 cm at the chin), fading over 1.2 cm towards the corners and the jaw's
+// angles, over 0.06 cm across the stomion (inside the slit between the lips) and from y = -10
+// to -12 down the throat; 0 elsewhere and off the face.
 // Albedo: a linear-RGB skin tone from skin_tone, multiplied by seeded low-frequency noise
 // (random plane waves of 2-7 cm wavelength), reddened on the cheeks, nose and ears, darkened
 // around the eyes, lightened on the forehead, shadowed by stubble on the beard area; then the
@@ -24,8 +28,8 @@
 
 namespace lasyn {
 
-// Fills albedo, parts, head_weight (per vertex) and materials (per triangle) of `mesh`, whose
-// positions and triangles are the skin alone.
+// Fills albedo, parts, head_weight, jaw_share (per vertex) and materials (per triangle) of
+// `mesh`, whose positions and triangles are the skin alone.
 void paint_skin(AvatarMesh& mesh, const HeadShapeField& field, const HeadParameters& p,
                 std::uint64_t seed);
 

@@ -17,6 +17,7 @@ void append(AvatarMesh& mesh, const PartMesh& part, float head_weight) {
   mesh.albedo.insert(mesh.albedo.end(), part.albedo.begin(), part.albedo.end());
   mesh.parts.insert(mesh.parts.end(), part.positions.size(), part.part);
   mesh.head_weight.insert(mesh.head_weight.end(), part.positions.size(), head_weight);
+  mesh.jaw_share.insert(mesh.jaw_share.end(), part.positions.size(), 0.0f);
   for (const Eigen::Vector3i& t : part.triangles) {
     mesh.triangles.push_back(t + Eigen::Vector3i::Constant(base));
   }

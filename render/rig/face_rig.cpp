@@ -88,8 +88,9 @@ void FaceRig::deform(const RigFrame& frame, std::vector<Eigen::Vector3f>& positi
     expressions_.apply(frame.expression_weights, positions);
     offsets -= expressions_.marker_displacement(frame.expression_weights);
   }
-  move_face(offsets.cast<float>(), positions);
-  move_jaw(offsets, positions);
+  const Eigen::Isometry3f jaw = jaw_motion(mesh_, offsets).cast<float>();
+  move_face(offsets, jaw, positions);
+  move_jaw(jaw, positions);
   close_lids(blink_left_, frame.blink_left, positions);
   close_lids(blink_right_, frame.blink_right, positions);
   apply_head_pose(frame.head, positions);
@@ -100,19 +101,28 @@ Eigen::Matrix3Xd FaceRig::offsets_without_lids(const RigFrame& frame) const {
          frame.blink_right * blink_right_.at_markers;
 }
 
-void FaceRig::move_face(const Eigen::Matrix3Xf& offsets,
+void FaceRig::move_face(const Eigen::Matrix3Xd& offsets, const Eigen::Isometry3f& jaw,
                         std::vector<Eigen::Vector3f>& positions) const {
+  const std::vector<float>& share = mesh_.jaw_share;
+  // What the jaw leaves of each marker's offset is what the interpolant spreads.
+  Eigen::Matrix3Xf residual = offsets.cast<float>();
+  if (!share.empty()) {
+    for (int m = 0; m < kMarkerCount; ++m) {
+      const Eigen::Vector3f& p = positions[mesh_.marker_vertices[m]];
+      residual.col(m) -= share[mesh_.marker_vertices[m]] * (jaw * p - p);
+    }
+  }
   parallel_for_chunks(weights_.vertices.size(), kChunk, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
-      positions[weights_.vertices[i]] += offsets * weights_.weights.row(i).transpose();
+      Eigen::Vector3f& p = positions[weights_.vertices[i]];
+      const float s = share.empty() ? 0.0f : share[weights_.vertices[i]];
+      p += s * (jaw * p - p) + residual * weights_.weights.row(i).transpose();
     }
   });
 }
 
-void FaceRig::move_jaw(const Eigen::Matrix3Xd& offsets,
+void FaceRig::move_jaw(const Eigen::Isometry3f& jaw,
                        std::vector<Eigen::Vector3f>& positions) const {
-  if (jaw_vertices_.empty()) return;
-  const Eigen::Isometry3f jaw = jaw_motion(mesh_, offsets).cast<float>();
   for (const int v : jaw_vertices_) positions[v] = jaw * positions[v];
 }
 

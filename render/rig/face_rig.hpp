@@ -7,10 +7,16 @@
 // and the marker offsets d_j become what the shapes leave unexplained, d_j - sum_k w_k
 // delta_k(marker j), so the interpolant below adds only that and every marker still lands on
 // its captured position. Then per vertex p by rig part:
-//   Face:   p + sum_j W[v][j] d_j          (marker_weights.hpp: geodesic RBF of the offsets d
+//   Face:   p + s_v (J p - p) + sum_j W[v][j] r_j
+//                                          (marker_weights.hpp: geodesic RBF of the residuals r
 //                                           near the markers, its harmonic extension beyond)
 //   Jaw:    J p                            (jaw_motion.hpp: hinge fitted to the chin markers)
 //   Skull, EyeLeft, EyeRight, Body: p      (rigid in the head frame)
+// where s_v is the vertex's share of the mandible's motion (AvatarMesh::jaw_share, 0 where the
+// mesh gives none) and r_j = d_j - s_j (J p_j - p_j) what the jaw leaves of marker j's offset,
+// so the markers still land exactly, while skin beyond the markers that rides on the mandible
+// (the lower lip's inner part, between its markers and the opening) follows it instead of the
+// interpolant's sag towards the still mouth corners.
 // then the eyelids close: p += c_left (blink_left - neutral) + c_right (blink_right - neutral)
 // (the mesh's closed-eye poses, only where they differ from the neutral); the lid shapes' own
 // displacement of the markers, c (blink - neutral) at each marker vertex, is taken off the
@@ -20,6 +26,7 @@
 //   world = (1 - w) p + w (R p + t),
 // R and t from RigFrame::head (face_motion.hpp), so the shoulders (w = 0) stay put.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <vector>
 
@@ -71,8 +78,9 @@ class FaceRig {
   };
   static BlinkDelta blink_delta(const AvatarMesh& mesh, const std::vector<Eigen::Vector3f>& shut);
 
-  void move_face(const Eigen::Matrix3Xf& offsets, std::vector<Eigen::Vector3f>& positions) const;
-  void move_jaw(const Eigen::Matrix3Xd& offsets, std::vector<Eigen::Vector3f>& positions) const;
+  void move_face(const Eigen::Matrix3Xd& offsets, const Eigen::Isometry3f& jaw,
+                 std::vector<Eigen::Vector3f>& positions) const;
+  void move_jaw(const Eigen::Isometry3f& jaw, std::vector<Eigen::Vector3f>& positions) const;
   static void close_lids(const BlinkDelta& blink, double closure,
                          std::vector<Eigen::Vector3f>& positions);
   void apply_head_pose(const HeadPose& head, std::vector<Eigen::Vector3f>& positions) const;

@@ -155,6 +155,28 @@ TEST_F(ProceduralHead, MarkersSitOnTheSkinAtTheTemplate) {
   EXPECT_NEAR(upper.y() - lower.y(), 2.4f, 1e-4f);
 }
 
+// The mandible carries the lower lip and the chin; the corners, the upper lip and the jaw's
+// angles are the markers' (face_rig.hpp), and the lips' rigid neighbours take no share.
+TEST_F(ProceduralHead, TheJawOwnsTheLowerLipAndTheChinOnly) {
+  ASSERT_EQ(head().jaw_share.size(), head().vertex_count());
+  const auto share = [&](const char* name) {
+    return head().jaw_share[head().marker_vertices[*marker_index(name)]];
+  };
+  for (const char* name : {"LOWER_LIP_C", "LOWER_LIP_L", "LOWER_LIP_R", "CHIN_L", "CHIN_R"}) {
+    EXPECT_FLOAT_EQ(share(name), 1.0f) << name;
+  }
+  EXPECT_GT(share("CHIN_C"), 0.85f);  // where the share starts to fade down the throat
+  for (const char* name : {"MOUTH_CORNER_L", "MOUTH_CORNER_R", "UPPER_LIP_C", "UPPER_LIP_L",
+                           "JAW_L", "CHEEK_L", "NASOLABIAL_L"}) {
+    EXPECT_FLOAT_EQ(share(name), 0.0f) << name;
+  }
+  for (std::size_t v = 0; v < head().vertex_count(); ++v) {
+    if (head().parts[v] != RigPart::Face) {
+      ASSERT_EQ(head().jaw_share[v], 0.0f) << v;
+    }
+  }
+}
+
 TEST_F(ProceduralHead, UpperAndLowerLipsAreSeparateSurfaces) {
   std::vector<std::vector<int>> neighbours(head().vertex_count());
   for (std::size_t t = 0; t < head().triangle_count(); ++t) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "core/error.hpp"
 #include "core/rng.hpp"
@@ -178,6 +179,61 @@ TEST(FaceRig, RigidPartsAndTheHeadPose) {
   EXPECT_LT((positions[f.body + 1].cast<double>() - 0.5 * (neck + world(neck))).norm(), 1e-5);
 }
 
+// Skin the mesh gives wholly to the mandible moves with it, where the interpolant alone would
+// bend it towards the markers that hold still: here the lower lip's edge 0.5 cm from a mouth
+// corner, when the jaw opens and carries the chin and lower-lip markers with it.
+TEST(FaceRig, SkinTheJawOwnsFollowsItNotTheStillCorners) {
+  TestFace f = test_face();
+  const Eigen::Vector3d pivot(0, -1, 1);
+  const Eigen::Matrix3d open = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitX()).matrix();
+  RigFrame frame = rest();
+  for (const char* name :
+       {"CHIN_L", "CHIN_C", "CHIN_R", "LOWER_LIP_L", "LOWER_LIP_C", "LOWER_LIP_R"}) {
+    const int m = *marker_index(name);
+    const Eigen::Vector3d p = f.mesh.marker_position(m).cast<double>();
+    frame.marker_offsets.col(m) = open * (p - pivot) + pivot - p;
+  }
+  const int edge = f.vertex(2, -6);
+  const Eigen::Vector3d p = f.mesh.positions[edge].cast<double>();
+  const Eigen::Vector3d jaw = open * (p - pivot) + pivot - p;
+  const auto error = [&](const FaceRig& rig) {
+    std::vector<Eigen::Vector3f> positions;
+    rig.deform(frame, positions);
+    return (positions[edge].cast<double>() - p - jaw).norm();
+  };
+  const double alone = error(FaceRig(f.mesh));
+  // The lower lip and the chin on the mandible: below the slit, between the corners.
+  f.mesh.jaw_share.assign(f.mesh.vertex_count(), 0.0f);
+  for (std::size_t v = 0; v < f.mesh.vertex_count(); ++v) {
+    const Eigen::Vector3f& q = f.mesh.positions[v];
+    if (f.mesh.parts[v] == RigPart::Face && q.y() <= -6 && std::abs(q.x()) <= 2.0f) {
+      f.mesh.jaw_share[v] = 1;
+    }
+  }
+  const FaceRig rig(f.mesh);
+  const double shared = error(rig);
+  std::printf(
+      "[ figures  ] the lip's edge misses the jaw's motion (%.2f cm) by %.2f cm alone, "
+      "by %.1e with the jaw's share\n",
+      jaw.norm(), alone, shared);
+  EXPECT_GT(alone, 0.5);
+  EXPECT_LT(shared, 1e-4);
+  // Any marker motion still lands exactly.
+  RigFrame random = rest();
+  Rng rng(11);
+  for (Eigen::Index i = 0; i < random.marker_offsets.size(); ++i) {
+    random.marker_offsets.data()[i] = rng.normal(0, 0.3);
+  }
+  std::vector<Eigen::Vector3f> positions;
+  rig.deform(random, positions);
+  for (int m = 0; m < kMarkerCount; ++m) {
+    const int v = f.mesh.marker_vertices[m];
+    const Eigen::Vector3f moved = positions[v] - f.mesh.positions[v];
+    EXPECT_LT((moved - random.marker_offsets.col(m).cast<float>()).norm(), 1e-4f)
+        << marker_set()[m].name;
+  }
+}
+
 TEST(FaceRig, BlinksLerpTowardsTheShutLids) {
   TestFace f = test_face();
   f.mesh.blink_left = f.mesh.positions;
@@ -251,6 +307,12 @@ TEST(FaceRig, RejectsBadFramesAndMeshes) {
   EXPECT_THROW(FaceRig{f.mesh}, Error);
   f = test_face();
   f.mesh.marker_vertices[0] = f.skull;
+  EXPECT_THROW(FaceRig{f.mesh}, Error);
+  f = test_face();
+  f.mesh.jaw_share.assign(f.mesh.vertex_count() - 1, 0.0f);  // one short
+  EXPECT_THROW(FaceRig{f.mesh}, Error);
+  f.mesh.jaw_share.assign(f.mesh.vertex_count(), 0.0f);
+  f.mesh.jaw_share[5] = 1.5f;
   EXPECT_THROW(FaceRig{f.mesh}, Error);
 }
 

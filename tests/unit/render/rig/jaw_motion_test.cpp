@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 
 #include "face/marker_set.hpp"
@@ -198,8 +199,10 @@ TEST_F(OpenJaw, TheOpenMouthShowsTheTongue) {
       tongue += hit == Material::Tongue;
     }
   }
-  // Measured 22 of 273; the tongue on the skull showed in 35, one on the jaw without its
-  // rising back in none: the lower lip hides everything below 6.35 cm under the midline.
+  // Measured 60 of 273; 22 while the lower lip followed the jaw only part way and hid
+  // everything below 6.35 cm under the midline.
+  std::printf("[ figures  ] %d of %d rays through the opening meet the tongue first\n", tongue,
+              rays);
   EXPECT_GT(tongue, rays / 20);
 }
 

@@ -91,36 +91,46 @@ MarkerLayout layout_of(const WorldMarkers& world, const Eigen::Matrix3Xd& kept_r
   return marker_layout(std::move(names), rest);
 }
 
+// The second fit, of the template markers with the rig's rigid markers at their mean head-frame
+// positions over the neutral frames of the first.
+std::vector<HeadPose> refit_with_rigid(const WorldMarkers& world, const Eigen::Matrix3Xd& from,
+                                       const Eigen::VectorXd& weights,
+                                       const std::vector<HeadPose>& poses,
+                                       const std::vector<Eigen::Index>& neutral,
+                                       const std::string& file) {
+  const Eigen::Matrix3Xd rigid = head_positions(poses, world.rigid, neutral);
+  Eigen::Matrix3Xd both(3, from.cols() + rigid.cols());
+  both << from, rigid;
+  // The skull's own markers with the rig's, however few of the skull's the corpus has: the
+  // face's markers only steady the first fit, when nothing else could.
+  Eigen::VectorXd stable(from.cols());
+  for (Eigen::Index i = 0; i < stable.size(); ++i)
+    stable[i] = marker_set()[world.template_indices[static_cast<std::size_t>(i)]].stable;
+  Eigen::VectorXd both_weights(both.cols());
+  both_weights << (stable.sum() + static_cast<double>(rigid.cols()) >= 3 ? stable : weights),
+      Eigen::VectorXd::Ones(rigid.cols());
+  Eigen::MatrixXd observed(world.rigid.rows(), world.template_markers.cols() + world.rigid.cols());
+  observed << world.template_markers, world.rigid;
+  return fit_poses(both, observed, both_weights, file);
+}
+
 }  // namespace
 
 FaceMotion fit_head_frame(const WorldMarkers& world, double frame_rate, const std::string& file) {
   const Eigen::Matrix3Xd from = template_positions(world.template_indices);
   const Eigen::VectorXd weights = head_fit_weights(world.template_indices);
   std::vector<HeadPose> poses = fit_poses(from, world.template_markers, weights, file);
-  const std::vector<Eigen::Index> neutral =
-      neutral_frames(in_head_frame(poses, world.template_markers));
+  Eigen::MatrixXd template_head = in_head_frame(poses, world.template_markers);
+  const std::vector<Eigen::Index> neutral = neutral_frames(template_head);
   if (world.rigid.cols() > 0) {
-    const Eigen::Matrix3Xd rigid = head_positions(poses, world.rigid, neutral);
-    Eigen::Matrix3Xd both(3, from.cols() + rigid.cols());
-    both << from, rigid;
-    // The skull's own markers with the rig's, however few of the skull's the corpus has: the
-    // face's markers only steady the first fit, when nothing else could.
-    Eigen::VectorXd stable(from.cols());
-    for (Eigen::Index i = 0; i < stable.size(); ++i)
-      stable[i] = marker_set()[world.template_indices[static_cast<std::size_t>(i)]].stable;
-    Eigen::VectorXd both_weights(both.cols());
-    both_weights << (stable.sum() + static_cast<double>(rigid.cols()) >= 3 ? stable : weights),
-        Eigen::VectorXd::Ones(rigid.cols());
-    Eigen::MatrixXd observed(world.rigid.rows(),
-                             world.template_markers.cols() + world.rigid.cols());
-    observed << world.template_markers, world.rigid;
-    poses = fit_poses(both, observed, both_weights, file);
+    poses = refit_with_rigid(world, from, weights, poses, neutral, file);
+    template_head = in_head_frame(poses, world.template_markers);
   }
   FaceMotion motion;
   motion.frame_rate = frame_rate;
   motion.layout = layout_of(world, head_positions(poses, world.kept, neutral));
   motion.markers.resize(world.template_markers.rows(), motion.layout.coordinates());
-  motion.markers << in_head_frame(poses, world.template_markers), in_head_frame(poses, world.kept);
+  motion.markers << template_head, in_head_frame(poses, world.kept);
   motion.head = std::move(poses);
   return motion;
 }

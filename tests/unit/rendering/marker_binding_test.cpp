@@ -4,13 +4,14 @@
 
 #include <Eigen/Geometry>
 
-#include "core/rng.hpp"
 #include "face/marker_set.hpp"
 #include "tests/support/error_text.hpp"
+#include "tests/support/jittered_points.hpp"
 
 namespace lasyn {
 namespace {
 using testing_support::error_of;
+using testing_support::jitter;
 
 // The avatar: the template scaled, turned and moved, so that the retargeting is a similarity.
 struct Similar {
@@ -21,13 +22,6 @@ struct Similar {
     return ((scale * rotation) * p).colwise() + translation;
   }
 };
-
-Eigen::Matrix3Xd jitter(const Eigen::Matrix3Xd& points, double sd, std::uint64_t seed) {
-  Rng rng(seed);
-  Eigen::Matrix3Xd out = points;
-  for (Eigen::Index i = 0; i < out.size(); ++i) out.data()[i] += rng.normal(0, sd);
-  return out;
-}
 
 // With the template's own markers the binding is the retargeting, to the last bit.
 TEST(MarkerBinding, IsTheRetargetingForTheTemplatesMarkers) {

@@ -5,32 +5,23 @@
 #include <Eigen/Geometry>
 
 #include "core/error.hpp"
-#include "core/rng.hpp"
-#include "face/marker_set.hpp"
+#include "face/marker_layout.hpp"
+#include "tests/support/jittered_points.hpp"
 
 namespace lasyn {
 namespace {
 
-Eigen::Matrix3Xd template_layout() {
-  return Eigen::Map<const Eigen::Matrix3Xd>(neutral_template().data(), 3, kMarkerCount);
-}
-
-Eigen::Matrix3Xd jitter(const Eigen::Matrix3Xd& points, double sd, std::uint64_t seed) {
-  Rng rng(seed);
-  Eigen::Matrix3Xd result = points;
-  for (Eigen::Index i = 0; i < result.size(); ++i) result.data()[i] += rng.normal(0, sd);
-  return result;
-}
+using testing_support::jitter;
 
 TEST(Retargeting, IdentityWhenLayoutsAgree) {
-  const Eigen::Matrix3Xd neutral = template_layout();
+  const Eigen::Matrix3Xd neutral = template_layout().rest;
   const Retargeting retargeting(neutral, neutral);
   const Eigen::Matrix3Xd frame = jitter(neutral, 0.3, 1);
   EXPECT_LT((retargeting.offsets(frame) - (frame - neutral)).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 TEST(Retargeting, RecoversASimilarity) {
-  const Eigen::Matrix3Xd actor = template_layout();
+  const Eigen::Matrix3Xd actor = template_layout().rest;
   const double scale = 0.85;
   const Eigen::Matrix3d rotation = (Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()) *
                                     Eigen::AngleAxisd(-0.1, Eigen::Vector3d::UnitX()))
@@ -44,7 +35,7 @@ TEST(Retargeting, RecoversASimilarity) {
 }
 
 TEST(Retargeting, WarpMapsNeutralOntoNeutralAndStaysSmooth) {
-  const Eigen::Matrix3Xd actor = template_layout();
+  const Eigen::Matrix3Xd actor = template_layout().rest;
   const Eigen::Matrix3Xd avatar = jitter(1.1 * actor, 0.4, 3);  // another face shape
   const Retargeting retargeting(actor, avatar);
   EXPECT_LT(retargeting.offsets(actor).cwiseAbs().maxCoeff(), 1e-9);
@@ -60,7 +51,7 @@ TEST(Retargeting, WarpMapsNeutralOntoNeutralAndStaysSmooth) {
 }
 
 TEST(Retargeting, RejectsBadLayouts) {
-  const Eigen::Matrix3Xd neutral = template_layout();
+  const Eigen::Matrix3Xd neutral = template_layout().rest;
   EXPECT_THROW(Retargeting(neutral, neutral.leftCols(10)), Error);
   EXPECT_THROW(Retargeting(neutral.leftCols(3), neutral.leftCols(3)), Error);
   Eigen::Matrix3Xd flat = neutral;

@@ -249,12 +249,24 @@ BoundedLeastSquares::BoundedLeastSquares(BoundedLeastSquaresProblem problem)
   q_ = p_.a.transpose() * p_.a + p_.r;
   q_.diagonal().array() += p_.tau;
   abs_q_ = q_.cwiseAbs();
-  for (Index i = 0; i < n; ++i) {
+  factor_unfixed();
+}
+
+void BoundedLeastSquares::factor_unfixed() {
+  unfixed_.clear();
+  for (Index i = 0; i < cols(); ++i) {
     if (p_.lo[i] < p_.hi[i]) unfixed_.push_back(i);
   }
   const MatrixXd block = principal_block(q_, unfixed_);
   check_positive_definite(block);
   q_unfixed_.compute(block);
+}
+
+BoundedLeastSquares BoundedLeastSquares::holding_at_lower(const std::vector<Index>& held) const {
+  BoundedLeastSquares copy = *this;
+  for (const Index i : held) copy.p_.hi[i] = copy.p_.lo[i];
+  copy.factor_unfixed();
+  return copy;
 }
 
 void BoundedLeastSquares::check_frame(const VectorXd& b, const VectorXd& x_prev) const {

@@ -62,6 +62,10 @@ class BoundedLeastSquares {
   BoundedLeastSquaresResult solve(const Eigen::VectorXd& b, const Eigen::VectorXd& x_prev,
                                   const Eigen::VectorXd& warm_start) const;
 
+  // The same problem with the variables `held` fixed at their lower bounds (hi = lo), made
+  // without forming Q again.
+  BoundedLeastSquares holding_at_lower(const std::vector<Eigen::Index>& held) const;
+
   // The objective above at x, bounds not checked.
   double objective(const Eigen::VectorXd& b, const Eigen::VectorXd& x_prev,
                    const Eigen::VectorXd& x) const;
@@ -74,6 +78,7 @@ class BoundedLeastSquares {
   BoundedLeastSquaresResult run(const Eigen::VectorXd& b, const Eigen::VectorXd& x_prev,
                                 Eigen::VectorXd start) const;
   void check_frame(const Eigen::VectorXd& b, const Eigen::VectorXd& x_prev) const;
+  void factor_unfixed();  // unfixed_ and Q's block on them
 
   BoundedLeastSquaresProblem p_;
   Eigen::MatrixXd q_;                      // A'A + R + tau I

@@ -53,7 +53,7 @@ std::vector<int> shape_of_canonical(const std::vector<std::optional<ArkitShape>>
 }  // namespace
 
 ExpressionSolve::ExpressionSolve(const AvatarMesh& mesh, const ExpressionBlend& blend,
-                                 const SceneRig& settings)
+                                 const Eigen::MatrixXd& kernel_inverse, const SceneRig& settings)
     : a_(blend.at_markers()) {
   check_setting(settings.ridge, "ridge");
   check_setting(settings.l1, "l1");
@@ -75,7 +75,9 @@ ExpressionSolve::ExpressionSolve(const AvatarMesh& mesh, const ExpressionBlend& 
   }
   mu_ = settings.l1 * scale;
   tau_ = settings.temporal * scale;
-  solver_ = std::make_unique<BoundedLeastSquares>(solver(switched_off()));
+  const BoundedLeastSquaresProblem base = problem(switched_off());
+  solver_ = std::make_unique<BoundedLeastSquares>(base);
+  cross_validation_ = std::make_unique<RigCrossValidation>(base, kernel_inverse);
 }
 
 std::vector<bool> ExpressionSolve::active_shapes(
@@ -129,19 +131,19 @@ std::vector<bool> ExpressionSolve::switched_off() const {
   return off;
 }
 
-BoundedLeastSquares ExpressionSolve::solver(const std::vector<bool>& off) const {
-  BoundedLeastSquaresProblem problem;
-  problem.a = a_;
-  problem.r = r_;
-  problem.mu = mu_;
-  problem.tau = tau_;
+BoundedLeastSquaresProblem ExpressionSolve::problem(const std::vector<bool>& off) const {
+  BoundedLeastSquaresProblem p;
+  p.a = a_;
+  p.r = r_;
+  p.mu = mu_;
+  p.tau = tau_;
   const auto n = static_cast<Eigen::Index>(off.size());
-  problem.lo = Eigen::VectorXd::Zero(n);
-  problem.hi = Eigen::VectorXd::Ones(n);
+  p.lo = Eigen::VectorXd::Zero(n);
+  p.hi = Eigen::VectorXd::Ones(n);
   for (Eigen::Index k = 0; k < n; ++k) {
-    if (off[k]) problem.hi[k] = 0;
+    if (off[k]) p.hi[k] = 0;
   }
-  return BoundedLeastSquares(std::move(problem));
+  return p;
 }
 
 Eigen::VectorXd ExpressionSolve::solve(const Eigen::Matrix3Xd& offsets,
@@ -151,17 +153,19 @@ Eigen::VectorXd ExpressionSolve::solve(const Eigen::Matrix3Xd& offsets,
   }
   const Eigen::VectorXd b = Eigen::Map<const Eigen::VectorXd>(offsets.data(), offsets.size());
   Eigen::VectorXd w = solver_->solve(b, previous, previous).x;
-  std::vector<bool> off = switched_off();
+  std::vector<Eigen::Index> held;  // the weaker of each opposing pair found both on
   // Each round switches one more shape off, so this ends after at most one round per pair.
   for (std::size_t round = 0; round < opposing_.size(); ++round) {
     const auto both_on = std::find_if(opposing_.begin(), opposing_.end(), [&](const auto& pair) {
       return w[pair.first] > 0 && w[pair.second] > 0;
     });
     if (both_on == opposing_.end()) break;
-    off[w[both_on->first] < w[both_on->second] ? both_on->first : both_on->second] = true;
-    w = solver(off).solve(b, previous, w.cwiseMin(1.0)).x;
+    held.push_back(w[both_on->first] < w[both_on->second] ? both_on->first : both_on->second);
+    w = solver_->holding_at_lower(held).solve(b, previous, w.cwiseMin(1.0)).x;
   }
-  return trust(b, w) * w;
+  const double kept = trust(b, w);
+  if (kept == 0) return Eigen::VectorXd::Zero(w.size());
+  return kept * cross_validation_->shape_share(b, previous, w) * w;
 }
 
 double ExpressionSolve::trust(const Eigen::VectorXd& b, const Eigen::VectorXd& w) const {

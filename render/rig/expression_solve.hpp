@@ -32,6 +32,13 @@
 // FaceKit head with each expression left out of the basis: the shapes helped where they left
 // less than a tenth unexplained and hurt where they left more than a fifth; the demo corpus's
 // laughs, retargeted onto that head, leave about a tenth (README, "The rig").
+//
+// Cross-validation. Shapes can explain every marker and still move the skin between them
+// wrongly; so the weights are scaled further by the share that best predicts each marker from
+// the other 32 (rig_cross_validation.hpp), the marker rig predicting by its interpolant, whose
+// kernel matrix's inverse the solve is given. On the ICT FaceKit head this turns the shapes
+// down where one shape stands in for a missing one (mouthLowerDown by its mirror, mouthShrugLower,
+// the smiles) and leaves them whole on combinations of the head's own shapes.
 #include <Eigen/Core>
 #include <memory>
 #include <optional>
@@ -44,6 +51,7 @@
 #include "render/avatar/avatar_mesh.hpp"
 #include "render/rig/bounded_least_squares.hpp"
 #include "render/rig/expression_blend.hpp"
+#include "render/rig/rig_cross_validation.hpp"
 
 namespace lasyn {
 
@@ -51,8 +59,10 @@ class ExpressionSolve {
  public:
   // Throws Error naming a setting that is negative or not finite, or an "off" name that is
   // not one of the mesh's shapes.
-  // The settings are the scene's rig section (its kind is the caller's business).
-  ExpressionSolve(const AvatarMesh& mesh, const ExpressionBlend& blend, const SceneRig& settings);
+  // The settings are the scene's rig section (its kind is the caller's business);
+  // `kernel_inverse` is the marker interpolant's (MarkerWeights::kernel_inverse).
+  ExpressionSolve(const AvatarMesh& mesh, const ExpressionBlend& blend,
+                  const Eigen::MatrixXd& kernel_inverse, const SceneRig& settings);
 
   std::size_t size() const { return active_.size(); }
   // Whether shape k takes part (not switched off).
@@ -73,7 +83,7 @@ class ExpressionSolve {
                                  const std::vector<int>& index, double ridge,
                                  double symmetry) const;
   std::vector<bool> switched_off() const;
-  BoundedLeastSquares solver(const std::vector<bool>& off) const;
+  BoundedLeastSquaresProblem problem(const std::vector<bool>& off) const;
   // The share c in [0, 1] of the solved weights kept (see "Trust" above).
   double trust(const Eigen::VectorXd& b, const Eigen::VectorXd& w) const;
 
@@ -83,6 +93,7 @@ class ExpressionSolve {
   std::vector<bool> active_;
   std::vector<std::pair<int, int>> opposing_;  // shape indices
   std::unique_ptr<BoundedLeastSquares> solver_;
+  std::unique_ptr<RigCrossValidation> cross_validation_;
 };
 
 }  // namespace lasyn

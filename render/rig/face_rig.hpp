@@ -65,6 +65,7 @@ class FaceRig {
   const std::vector<std::int8_t>& vertex_regions() const { return regions_; }
 
   const ExpressionBlend& expressions() const { return expressions_; }
+  const MarkerWeights& skin_weights() const { return weights_; }
 
   // What the expression shapes are solved against in a frame: the marker offsets less what
   // the frame's eyelid closure does at the markers.

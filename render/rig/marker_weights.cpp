@@ -118,6 +118,7 @@ MarkerWeights marker_weights(const AvatarMesh& mesh) {
   Eigen::MatrixXd all = Eigen::MatrixXd::Zero(vertex_count, kMarkerCount);
   std::vector<FillRole> roles(mesh.vertex_count());
   MarkerWeights result;
+  result.kernel_inverse = inverse;
   result.regions.assign(mesh.vertex_count(), -1);
   for (Eigen::Index v = 0; v < vertex_count; ++v) {
     Eigen::Index nearest = 0;

@@ -38,6 +38,9 @@ struct MarkerWeights {
   std::vector<int> vertices;  // the Face vertices, ascending
   // Row i: the weights of vertices[i], one column per marker of marker_set().
   Eigen::Matrix<float, Eigen::Dynamic, kMarkerCount, Eigen::RowMajor> weights;
+  // Phi^-1, marker by marker: what the interpolant's error at a marker left out of it takes
+  // (rig_cross_validation.hpp).
+  Eigen::MatrixXd kernel_inverse;
   // Per vertex of the mesh: the FaceRegion of the geodesically nearest marker on Face vertices,
   // -1 elsewhere.
   std::vector<std::int8_t> regions;

@@ -90,7 +90,9 @@ std::shared_ptr<const RiggedAvatar> rig_scene_avatar(const SceneDescription& sce
   }
   std::unique_ptr<const ExpressionSolve> solve;
   try {
-    if (shapes) solve = std::make_unique<const ExpressionSolve>(mesh, rig.expressions(), scene.rig);
+    if (shapes)
+      solve = std::make_unique<const ExpressionSolve>(mesh, rig.expressions(),
+                                                      rig.skin_weights().kernel_inverse, scene.rig);
   } catch (const Error& e) {
     throw Error(scene_name, std::string("/rig: ") + e.what());
   }

@@ -119,13 +119,14 @@ class ExpressionSolveIct : public ::testing::Test {
   static inline std::vector<bool> skin_;
 };
 
-// Measured: the shape rig is better than the marker rig on 36 of the 43 expressions the
-// markers can see (36.2 % against 37.8 % on average) and worse on 7: mouthLowerDown_L and _R
-// by 7.4 points (its mirror stays in the basis and moves the other side), mouthShrugLower by
-// 4.3, mouthSmile_L and _R by 1.2, cheekPuff_L and _R by 0.3. The aim, no worse on
-// any, is missed there; the limits guard these figures.
+// Measured: the shape rig is worse than the marker rig on 2 of the 43 expressions the markers
+// can see (35.8 % against 37.8 % on average): mouthLowerDown_L and _R, by 2.9 points (its mirror
+// stays in the basis and moves the other side of the lip, and the held-out markers do not show
+// all of it). Without the cross-validation it was worse on 7, by up to 7.4 points. The issue's
+// aim, no worse on any, is missed there; the limits guard these figures.
 TEST_F(ExpressionSolveIct, EachExpressionFromTheOthers) {
-  const ExpressionSolve full(*mesh_, rig_->expressions(), single_frame());
+  const ExpressionSolve full(*mesh_, rig_->expressions(), rig_->skin_weights().kernel_inverse,
+                             single_frame());
   std::vector<Errors> all;
   int worse = 0;
   double worst = 0;
@@ -133,7 +134,8 @@ TEST_F(ExpressionSolveIct, EachExpressionFromTheOthers) {
     if (!full.active(e)) continue;
     SceneRig settings = single_frame();
     settings.off = {mesh_->expressions[e].name};
-    const ExpressionSolve without(*mesh_, rig_->expressions(), settings);
+    const ExpressionSolve without(*mesh_, rig_->expressions(), rig_->skin_weights().kernel_inverse,
+                                  settings);
     Eigen::VectorXd weights = Eigen::VectorXd::Zero(mesh_->expressions.size());
     weights[e] = 1;
     const Errors errors = drive(weights, without, nullptr);
@@ -148,15 +150,16 @@ TEST_F(ExpressionSolveIct, EachExpressionFromTheOthers) {
               all.size(), 100 * average.markers, 100 * average.shapes, worse);
   EXPECT_EQ(all.size(), 43u);  // 53 less the 8 eyeLook and 2 eyeBlink shapes
   EXPECT_LT(average.shapes, average.markers);
-  EXPECT_LE(worse, 7);
-  EXPECT_LT(worst, 0.08);
+  EXPECT_LE(worse, 2);
+  EXPECT_LT(worst, 0.03);
 }
 
-// Measured: 26.9 % with the corpus's noise (the marker rig 44.1 %), 7.4 % without. The markers
+// Measured: 27.0 % with the corpus's noise (the marker rig 44.1 %), 7.4 % without. The markers
 // stay exact, so their noise is spread over the skin around them: with the noise the issue's
 // aim of 10 % is missed, without it met.
 TEST_F(ExpressionSolveIct, RandomSparseCombinations) {
-  const ExpressionSolve solve(*mesh_, rig_->expressions(), single_frame());
+  const ExpressionSolve solve(*mesh_, rig_->expressions(), rig_->skin_weights().kernel_inverse,
+                              single_frame());
   std::vector<int> active;
   for (std::size_t k = 0; k < mesh_->expressions.size(); ++k) {
     if (solve.active(k)) active.push_back(static_cast<int>(k));
@@ -191,7 +194,8 @@ TEST_F(ExpressionSolveIct, RandomSparseCombinations) {
 
 // Measured: 8.8 % (the marker rig 29.8 %).
 TEST_F(ExpressionSolveIct, LaughterLikeCombinations) {
-  const ExpressionSolve solve(*mesh_, rig_->expressions(), single_frame());
+  const ExpressionSolve solve(*mesh_, rig_->expressions(), rig_->skin_weights().kernel_inverse,
+                              single_frame());
   Rng rng(21), noise(22);
   std::vector<Errors> samples;
   for (int s = 0; s < 200; ++s) {

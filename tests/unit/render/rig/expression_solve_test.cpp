@@ -16,6 +16,9 @@ namespace {
 const char* const kNames[] = {"jawOpen",      "mouthLeft",    "mouthRight", "eyeLookUp_L",
                               "mouthSmile_L", "mouthSmile_R", "wrinkle"};
 constexpr int kShapes = 7;
+// The marker interpolant's kernel for markers too far apart to reach each other: it predicts a
+// marker left out of it at rest.
+const Eigen::MatrixXd kApart = Eigen::MatrixXd::Identity(kMarkerCount, kMarkerCount);
 
 AvatarMesh shaped_head(std::uint64_t seed) {
   AvatarMesh mesh;
@@ -48,7 +51,7 @@ Eigen::Matrix3Xd markers_of(const ExpressionBlend& blend, const Eigen::VectorXd&
 TEST(ExpressionSolve, RecoversWeightsTheMarkersDetermine) {
   const AvatarMesh mesh = shaped_head(1);
   const ExpressionBlend blend(mesh);
-  const ExpressionSolve solve(mesh, blend, exact());
+  const ExpressionSolve solve(mesh, blend, kApart, exact());
   Eigen::VectorXd truth(kShapes);
   truth << 0.7, 0.0, 0.4, 0.0, 0.9, 0.2, 0.5;
   const Eigen::VectorXd w = solve.solve(markers_of(blend, truth), Eigen::VectorXd::Zero(kShapes));
@@ -61,7 +64,7 @@ TEST(ExpressionSolve, HoldsShapesOffAndNeverBothOfAnOpposingPair) {
   const ExpressionBlend blend(mesh);
   SceneRig settings = exact();
   settings.off = {"wrinkle"};
-  const ExpressionSolve solve(mesh, blend, settings);
+  const ExpressionSolve solve(mesh, blend, kApart, settings);
   Eigen::VectorXd impossible(kShapes);  // the mouth pulled both ways at once
   impossible << 0.3, 0.6, 0.15, 0.0, 0.5, 0.5, 0.0;
   const Eigen::VectorXd w =
@@ -71,10 +74,10 @@ TEST(ExpressionSolve, HoldsShapesOffAndNeverBothOfAnOpposingPair) {
   EXPECT_EQ(w[2], 0.0) << w.transpose();  // the weaker of the two
   EXPECT_GT(w[1], 0.3);
   settings.off = {"frown"};
-  EXPECT_THROW(ExpressionSolve(mesh, blend, settings), Error);
+  EXPECT_THROW(ExpressionSolve(mesh, blend, kApart, settings), Error);
   settings.off.clear();
   settings.ridge = -1;
-  EXPECT_THROW(ExpressionSolve(mesh, blend, settings), Error);
+  EXPECT_THROW(ExpressionSolve(mesh, blend, kApart, settings), Error);
 }
 
 // Markers that move in no way the shapes can: the shapes are distrusted and the weights drop
@@ -84,7 +87,7 @@ TEST(ExpressionSolve, TrustsShapesOnlyAsFarAsTheyExplainTheMarkers) {
   const AvatarMesh mesh = shaped_head(3);
   const ExpressionBlend blend(mesh);
   SceneRig settings = exact();
-  const ExpressionSolve solve(mesh, blend, settings);
+  const ExpressionSolve solve(mesh, blend, kApart, settings);
   Eigen::VectorXd truth = Eigen::VectorXd::Zero(kShapes);
   truth[0] = 0.8;
   const Eigen::Matrix3Xd shaped = markers_of(blend, truth);
@@ -114,7 +117,7 @@ TEST(ExpressionSolve, TheTemporalTermCalmsNoisyFrames) {
     SceneRig settings;
     settings.temporal = temporal;
     const std::vector<Eigen::VectorXd> w =
-        ExpressionSolve(mesh, blend, settings).solve_sequence(frames);
+        ExpressionSolve(mesh, blend, kApart, settings).solve_sequence(frames);
     double sum = 0;
     for (std::size_t f = 101; f < w.size(); ++f) sum += (w[f] - w[f - 1]).squaredNorm();
     return std::sqrt(sum / 99);

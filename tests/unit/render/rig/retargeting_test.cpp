@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "face/marker_layout.hpp"
+#include "face/marker_set.hpp"
 #include "tests/support/jittered_points.hpp"
 
 namespace lasyn {

@@ -1,7 +1,7 @@
 #pragma once
 
 // The corpus a benchmark runs on: LASYN_BENCH_CORPUS if set, otherwise the demo corpus,
-// generated once into `scratch`/corpus and kept for later runs.
+// generated into `scratch`/corpus and kept for later runs of the same build.
 
 #include <cstdlib>
 #include <filesystem>
@@ -11,10 +11,23 @@
 
 namespace lasyn {
 
+// Writes the demo corpus into `dir` unless the one there is newer than this benchmark's program:
+// a corpus kept from an older build may not be the one this build writes.
+inline void ensure_demo_corpus(const std::filesystem::path& dir, const DemoCorpusOptions& options) {
+  const std::filesystem::path manifest = dir / "corpus.json";
+  if (std::filesystem::exists(manifest) &&
+      std::filesystem::last_write_time(manifest) >
+          std::filesystem::last_write_time(std::filesystem::read_symlink("/proc/self/exe"))) {
+    return;
+  }
+  std::filesystem::remove_all(dir);
+  write_demo_corpus(dir, options);
+}
+
 inline std::filesystem::path bench_corpus(const std::filesystem::path& scratch) {
   if (const char* given = std::getenv("LASYN_BENCH_CORPUS")) return given;
   const std::filesystem::path generated = scratch / "corpus";
-  if (!std::filesystem::exists(generated / "corpus.json")) write_demo_corpus(generated, {});
+  ensure_demo_corpus(generated, {});
   return generated;
 }
 

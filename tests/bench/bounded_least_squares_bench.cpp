@@ -17,6 +17,7 @@
 #include "core/rng.hpp"
 #include "render/rig/bounded_least_squares.hpp"
 #include "tests/bench/bench_markdown.hpp"
+#include "tests/bench/per_iteration_reporter.hpp"
 #include "tests/support/blendshape_problems.hpp"
 
 namespace {
@@ -82,52 +83,25 @@ void BM_Warm(benchmark::State& state) { run(state, true); }
 BENCHMARK(BM_Cold)->ArgName("l1_temporal")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Warm)->ArgName("l1_temporal")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
-// Remembers each benchmark's wall-clock seconds per frame (the median under
-// --benchmark_repetitions) and its face solves per frame.
-class FrameReporter : public benchmark::ConsoleReporter {
- public:
-  struct Figures {
-    double seconds = NAN, cpu_seconds = NAN, solves = NAN;
-  };
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& run : runs) {
-      const bool median = run.run_type == Run::RT_Aggregate && run.aggregate_name == "median";
-      if ((run.run_type == Run::RT_Iteration || median) && run.iterations > 0) {
-        Figures& f = figures_[run.run_name.str()];
-        f.seconds = run.real_accumulated_time / static_cast<double>(run.iterations);
-        f.cpu_seconds = run.cpu_accumulated_time / static_cast<double>(run.iterations);
-        f.solves = run.counters.at("solves_per_frame");
-      }
-    }
-  }
-  Figures figures(const std::string& name) const {
-    const auto found = figures_.find(name);
-    return found == figures_.end() ? Figures{} : found->second;
-  }
-
- private:
-  std::map<std::string, Figures> figures_;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  FrameReporter reporter;
+  lasyn::bench::PerIterationReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   lasyn::bench::MarkdownTable table(
       {"terms", "start", "µs / frame", "CPU µs / frame", "face solves / frame"});
   for (const int terms : {0, 1}) {
     const char* name = terms == 0 ? "ridge + pairs" : "ridge + pairs + L1 (mu 0.005) + tau 0.05";
     for (const char* start : {"Cold", "Warm"}) {
-      const FrameReporter::Figures f =
+      const lasyn::bench::PerIterationReporter::Figures f =
           reporter.figures(fmt::format("BM_{}/l1_temporal:{}", start, terms));
       std::printf("%s, %s start: %.1f us/frame (%.1f us CPU), %.2f face solves/frame\n", name,
-                  start, 1e6 * f.seconds, 1e6 * f.cpu_seconds, f.solves);
+                  start, 1e6 * f.seconds, 1e6 * f.cpu_seconds, f.counter("solves_per_frame"));
       table.row({name, start, fmt::format("{:.1f}", 1e6 * f.seconds),
-                 fmt::format("{:.1f}", 1e6 * f.cpu_seconds), fmt::format("{:.2f}", f.solves)});
+                 fmt::format("{:.1f}", 1e6 * f.cpu_seconds),
+                 fmt::format("{:.2f}", f.counter("solves_per_frame"))});
     }
   }
   lasyn::bench::write_markdown_section(

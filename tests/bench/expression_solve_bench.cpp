@@ -19,6 +19,7 @@
 #include "face/arkit_shapes.hpp"
 #include "render/rig/expression_solve.hpp"
 #include "tests/bench/bench_markdown.hpp"
+#include "tests/bench/per_iteration_reporter.hpp"
 #include "tests/support/blendshape_problems.hpp"
 
 namespace {
@@ -56,7 +57,8 @@ const Setup& setup() {
   static Setup s;
   if (s.solve) return s;
   lasyn::Rng rng(19);
-  const Eigen::MatrixXd a = lasyn::testing_support::correlated_shapes(3 * lasyn::kMarkerCount, kShapes, rng);
+  const Eigen::MatrixXd a =
+      lasyn::testing_support::correlated_shapes(3 * lasyn::kMarkerCount, kShapes, rng);
   s.mesh = shaped_head(a);
   s.blend = std::make_unique<lasyn::ExpressionBlend>(s.mesh);
   const lasyn::SceneRig settings;
@@ -113,47 +115,21 @@ void BM_BareSolve(benchmark::State& state) {
 BENCHMARK(BM_ExpressionSolve)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BareSolve)->Unit(benchmark::kMicrosecond);
 
-// Remembers each benchmark's wall-clock and CPU seconds per frame (the median under
-// --benchmark_repetitions).
-class FrameReporter : public benchmark::ConsoleReporter {
- public:
-  struct Figures {
-    double seconds = NAN, cpu_seconds = NAN;
-  };
-  void ReportRuns(const std::vector<Run>& runs) override {
-    ConsoleReporter::ReportRuns(runs);
-    for (const Run& run : runs) {
-      const bool median = run.run_type == Run::RT_Aggregate && run.aggregate_name == "median";
-      if ((run.run_type == Run::RT_Iteration || median) && run.iterations > 0) {
-        Figures& f = figures_[run.run_name.str()];
-        f.seconds = run.real_accumulated_time / static_cast<double>(run.iterations);
-        f.cpu_seconds = run.cpu_accumulated_time / static_cast<double>(run.iterations);
-      }
-    }
-  }
-  Figures figures(const std::string& name) const {
-    const auto found = figures_.find(name);
-    return found == figures_.end() ? Figures{} : found->second;
-  }
-
- private:
-  std::map<std::string, Figures> figures_;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  FrameReporter reporter;
+  lasyn::bench::PerIterationReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  const FrameReporter::Figures whole = reporter.figures("BM_ExpressionSolve");
-  const FrameReporter::Figures bare = reporter.figures("BM_BareSolve");
+  const lasyn::bench::PerIterationReporter::Figures whole = reporter.figures("BM_ExpressionSolve");
+  const lasyn::bench::PerIterationReporter::Figures bare = reporter.figures("BM_BareSolve");
   std::printf("expression solve: %.1f us/frame (%.1f us CPU); one bare solve %.1f us; ratio %.1f\n",
               1e6 * whole.seconds, 1e6 * whole.cpu_seconds, 1e6 * bare.seconds,
               whole.seconds / bare.seconds);
   lasyn::bench::MarkdownTable table({"solve", "µs / frame", "CPU µs / frame", "× one bare solve"});
-  table.row({"ExpressionSolve::solve (with cross-validation)", fmt::format("{:.1f}", 1e6 * whole.seconds),
+  table.row({"ExpressionSolve::solve (with cross-validation)",
+             fmt::format("{:.1f}", 1e6 * whole.seconds),
              fmt::format("{:.1f}", 1e6 * whole.cpu_seconds),
              fmt::format("{:.1f}", whole.seconds / bare.seconds)});
   table.row({"one bare warm-started solve", fmt::format("{:.1f}", 1e6 * bare.seconds),

@@ -38,6 +38,7 @@
 #include "render/raytracer/renderer.hpp"
 #include "rendering/avatar_animation.hpp"
 #include "rendering/scene_setup.hpp"
+#include "tests/bench/bench_corpus.hpp"
 #include "tests/integration/open_mouth_frame.hpp"
 
 namespace lasyn {
@@ -133,11 +134,9 @@ class FrameRenderer {
 Frame widest_laugh_frame(const SceneDescription& scene,
                          const std::shared_ptr<const RiggedAvatar>& avatar) {
   const fs::path corpus = kDir / "corpus";
-  if (!fs::exists(corpus / "corpus.json")) {
-    DemoCorpusOptions options;
-    options.utterances = 1;
-    write_demo_corpus(corpus, options);
-  }
+  DemoCorpusOptions options;
+  options.utterances = 1;
+  ensure_demo_corpus(corpus, options);
   const std::string name = demo_utterance_name(0, 1);
   const fs::path bvh = corpus / "bvh" / (name + ".bvh"), wav = corpus / "wav" / (name + ".wav");
   const FaceMotion motion = read_face_motion(bvh);

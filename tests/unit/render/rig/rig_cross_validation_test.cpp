@@ -135,8 +135,9 @@ TEST(RigCrossValidation, KeepsShapesThatPredictEveryMarker) {
   Eigen::VectorXd x = Eigen::VectorXd::Constant(kShapes, 0.5);
   const Eigen::VectorXd b = p.a * x;
   const Eigen::VectorXd w = BoundedLeastSquares(p).solve(b, Eigen::VectorXd::Zero(kShapes)).x;
-  EXPECT_NEAR(RigCrossValidation(p, phi.inverse()).shape_share(b, Eigen::VectorXd::Zero(kShapes), w),
-              1.0, 1e-6);
+  EXPECT_NEAR(
+      RigCrossValidation(p, phi.inverse()).shape_share(b, Eigen::VectorXd::Zero(kShapes), w), 1.0,
+      1e-6);
 }
 
 TEST(RigCrossValidation, RefusesAKernelOfTheWrongSize) {

@@ -1,11 +1,13 @@
 // What the shape rig's solve costs per frame of motion, everything included: the bounded least
-// squares, the opposing pairs, the trust and the cross-validation against the marker rig
-// (33 more solves, one without each marker). On a head of 33 vertices carrying the first 53 ARKit
-// shapes with correlated displacements (tests/support/blendshape_problems.hpp), the default
-// settings, and a 100 Hz sequence of weights in [0, 1] with the corpus's 0.03 cm marker noise.
-// The reference in the same run is one bare warm-started BoundedLeastSquares solve of the same
-// problem: the ratio is what everything around it costs. The marker interpolant's kernel is the
-// identity; its values do not change the work. One thread.
+// squares, the opposing pairs, the trust and the cross-validation against the marker rig (a
+// held-out update per marker, a masked solve where that leaves the box). On a head of 33
+// vertices carrying the first 53 ARKit shapes with correlated displacements
+// (tests/support/blendshape_problems.hpp), the default settings, and a 100 Hz sequence of
+// weights in [0, 1] with the corpus's 0.03 cm marker noise. The reference in the same run is
+// one bare warm-started BoundedLeastSquares solve of the same 53 shapes, the solve's ridge, L1
+// and temporal terms, none held at 0 (the solve holds the 10 eyeLook and eyeBlink ones): the
+// ratio is what everything around it costs. The marker interpolant's kernel is the identity;
+// its values do not change the work. One thread.
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
